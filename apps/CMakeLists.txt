@@ -1,0 +1,19 @@
+# The `mhbs` program: thin command-line front end.
+# deal_ii_setup_target() uses the plain target_link_libraries signature, so deal.II
+# targets here do too.
+add_library(mhbs_app STATIC
+  parameter_set.cpp
+  output_directory.cpp
+  state_parameters.cpp
+  command_laws.cpp
+)
+target_link_libraries(mhbs_app mhbs_fit mhbs_micro nlohmann_json::nlohmann_json MPI::MPI_C)
+target_include_directories(mhbs_app PUBLIC ${PROJECT_SOURCE_DIR})
+deal_ii_setup_target(mhbs_app)
+
+add_executable(mhbs main.cpp)
+target_link_libraries(mhbs mhbs_app)
+deal_ii_setup_target(mhbs)
+if(TARGET mhbs_macro)
+  target_link_libraries(mhbs mhbs_macro)
+endif()

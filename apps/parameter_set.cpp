@@ -1,0 +1,342 @@
+#include "apps/parameter_set.h"
+
+#include "micro/input_error.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace mhbs::app
+{
+  namespace
+  {
+    std::vector<std::string> split_path(const std::string &path)
+    {
+      std::vector<std::string> parts;
+      std::string              cur;
+      for (char ch : path)
+        if (ch == '/')
+          parts.push_back(cur), cur.clear();
+        else
+          cur += ch;
+      parts.push_back(cur);
+      return parts;
+    }
+
+    std::string trim(const std::string &s)
+    {
+      const auto b = s.find_first_not_of(" \t\r\n");
+      if (b == std::string::npos)
+        return "";
+      const auto e = s.find_last_not_of(" \t\r\n");
+      return s.substr(b, e - b + 1);
+    }
+
+    std::string format_number(double v)
+    {
+      std::ostringstream s;
+      s << std::setprecision(12) << v;
+      return s.str();
+    }
+  } // namespace
+
+  std::string RealRange::describe() const
+  {
+    const bool lo = std::isfinite(min), hi = std::isfinite(max);
+    std::string d;
+    if (lo && hi)
+      d = format_number(min) + (min_closed ? " <= " : " < ") + "x" + (max_closed ? " <= " : " < ") +
+          format_number(max);
+    else if (lo)
+      d = std::string("x ") + (min_closed ? ">= " : "> ") + format_number(min);
+    else if (hi)
+      d = std::string("x ") + (max_closed ? "<= " : "< ") + format_number(max);
+    else
+      d = "any real number";
+    return d;
+  }
+
+  bool RealRange::contains(double v) const
+  {
+    if (!std::isfinite(v))
+      return false;
+    const bool lo_ok = min_closed ? v >= min : v > min;
+    const bool hi_ok = max_closed ? v <= max : v < max;
+    return lo_ok && hi_ok;
+  }
+
+  struct ParameterSet::Impl
+  {
+    enum class Kind { real, integer, boolean, choice, string };
+    struct Entry
+    {
+      Kind        kind;
+      std::string default_value, unit, doc, options;
+      RealRange   range;
+      long        imin = 0, imax = 0;
+      std::string allowed() const
+      {
+        switch (kind)
+          {
+            case Kind::real: return "allowed: " + range.describe() + (unit.empty() ? "" : " [" + unit + "]");
+            case Kind::integer: return "allowed: integer " + std::to_string(imin) + " <= n <= " + std::to_string(imax);
+            case Kind::boolean: return "allowed: true|false";
+            case Kind::choice: return "allowed: " + options;
+            case Kind::string: return "allowed: any string";
+          }
+        return "";
+      }
+    };
+
+    dealii::ParameterHandler     prm;
+    std::map<std::string, Entry> entries; // ordered by path for printing; not used in hot code
+    std::vector<std::string>     order;
+
+    void declare(const std::string &path, const Entry &e, const dealii::Patterns::PatternBase &pattern)
+    {
+      const auto parts = split_path(path);
+      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+        prm.enter_subsection(parts[i]);
+      prm.declare_entry(parts.back(), e.default_value, pattern, e.doc);
+      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+        prm.leave_subsection();
+      if (!entries.count(path))
+        order.push_back(path);
+      entries[path] = e;
+    }
+
+    const Entry &entry(const std::string &path) const
+    {
+      const auto it = entries.find(path);
+      if (it == entries.end())
+        {
+          // Suggest the closest declared keys sharing the section or the key.
+          const auto  parts = split_path(path);
+          std::string hint;
+          for (const auto &p : order)
+            if (split_path(p).back() == parts.back() || p.rfind(parts.front() + "/", 0) == 0)
+              hint += (hint.empty() ? "" : ", ") + p;
+          throw InputError("unknown parameter '" + path + "'; " +
+                           (hint.empty() ? "see --print-parameters for the allowed ones"
+                                         : "allowed here: " + hint));
+        }
+      return it->second;
+    }
+
+    std::string raw(const std::string &path) const
+    {
+      entry(path);
+      const auto parts = split_path(path);
+      auto      &p     = const_cast<dealii::ParameterHandler &>(prm);
+      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+        p.enter_subsection(parts[i]);
+      const std::string v = p.get(parts.back());
+      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+        p.leave_subsection();
+      return v;
+    }
+
+    void validate(const std::string &path, const Entry &e, const std::string &v) const
+    {
+      bool ok = true;
+      switch (e.kind)
+        {
+          case Kind::real:
+            {
+              char  *end = nullptr;
+              double x   = std::strtod(v.c_str(), &end);
+              ok         = !v.empty() && end && *end == '\0' && e.range.contains(x);
+              break;
+            }
+          case Kind::integer:
+            {
+              char *end = nullptr;
+              long  n   = std::strtol(v.c_str(), &end, 10);
+              ok        = !v.empty() && end && *end == '\0' && n >= e.imin && n <= e.imax;
+              break;
+            }
+          case Kind::boolean: ok = (v == "true" || v == "false"); break;
+          case Kind::choice:
+            {
+              ok = false;
+              std::stringstream ss(e.options);
+              std::string       o;
+              while (std::getline(ss, o, '|'))
+                ok = ok || (o == v);
+              break;
+            }
+          case Kind::string: break;
+        }
+      if (!ok)
+        throw InputError(path, "'" + v + "'", e.allowed());
+    }
+  };
+
+  ParameterSet::ParameterSet()
+    : impl_(std::make_unique<Impl>())
+  {}
+  ParameterSet::~ParameterSet() = default;
+
+  void ParameterSet::declare_real(const std::string &path, double def, const std::string &unit,
+                                  const RealRange &range, const std::string &doc)
+  {
+    Impl::Entry e{Impl::Kind::real, format_number(def), unit, doc, "", range};
+    impl_->declare(path, e, dealii::Patterns::Double());
+  }
+
+  void ParameterSet::declare_integer(const std::string &path, long def, long min, long max,
+                                     const std::string &doc)
+  {
+    Impl::Entry e{Impl::Kind::integer, std::to_string(def), "", doc, "", {}};
+    e.imin = min, e.imax = max;
+    impl_->declare(path, e, dealii::Patterns::Integer());
+  }
+
+  void ParameterSet::declare_bool(const std::string &path, bool def, const std::string &doc)
+  {
+    Impl::Entry e{Impl::Kind::boolean, def ? "true" : "false", "", doc, "", {}};
+    impl_->declare(path, e, dealii::Patterns::Bool());
+  }
+
+  void ParameterSet::declare_choice(const std::string &path, const std::string &def,
+                                    const std::string &options, const std::string &doc)
+  {
+    Impl::Entry e{Impl::Kind::choice, def, "", doc, options, {}};
+    impl_->declare(path, e, dealii::Patterns::Selection(options));
+  }
+
+  void ParameterSet::declare_string(const std::string &path, const std::string &def,
+                                    const std::string &doc)
+  {
+    Impl::Entry e{Impl::Kind::string, def, "", doc, "", {}};
+    impl_->declare(path, e, dealii::Patterns::Anything());
+  }
+
+  void ParameterSet::set(const std::string &path, const std::string &value_in)
+  {
+    const std::string  value = trim(value_in);
+    const Impl::Entry &e     = impl_->entry(path);
+    impl_->validate(path, e, value);
+    const auto parts = split_path(path);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      impl_->prm.enter_subsection(parts[i]);
+    impl_->prm.set(parts.back(), value);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      impl_->prm.leave_subsection();
+  }
+
+  void ParameterSet::set_assignment(const std::string &a)
+  {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--set '" + a + "': expected section/key=value");
+    set(trim(a.substr(0, eq)), a.substr(eq + 1));
+  }
+
+  void ParameterSet::parse_file(const std::string &filename)
+  {
+    std::ifstream in(filename);
+    if (!in)
+      throw InputError("parameter file '" + filename + "' cannot be opened (missing or unreadable)");
+    std::vector<std::string> sections;
+    std::string              line;
+    int                      lineno = 0;
+    auto where = [&]() { return filename + ":" + std::to_string(lineno) + ": "; };
+    while (std::getline(in, line))
+      {
+        ++lineno;
+        const auto hash = line.find('#');
+        if (hash != std::string::npos)
+          line.erase(hash);
+        line = trim(line);
+        if (line.empty())
+          continue;
+        std::istringstream ls(line);
+        std::string        word;
+        ls >> word;
+        if (word == "subsection")
+          {
+            std::string name;
+            std::getline(ls, name);
+            name = trim(name);
+            if (name.empty())
+              throw InputError(where() + "'subsection' needs a name");
+            sections.push_back(name);
+          }
+        else if (word == "end")
+          {
+            if (sections.empty())
+              throw InputError(where() + "'end' without a matching 'subsection'");
+            sections.pop_back();
+          }
+        else if (word == "set")
+          {
+            std::string rest;
+            std::getline(ls, rest);
+            const auto eq = rest.find('=');
+            if (eq == std::string::npos)
+              throw InputError(where() + "expected 'set key = value'");
+            std::string path;
+            for (const auto &s : sections)
+              path += s + "/";
+            path += trim(rest.substr(0, eq));
+            try
+              {
+                set(path, rest.substr(eq + 1));
+              }
+            catch (const InputError &err)
+              {
+                throw InputError(where() + err.what());
+              }
+          }
+        else
+          throw InputError(where() + "expected 'subsection', 'set' or 'end', got '" + word + "'");
+      }
+    if (!sections.empty())
+      throw InputError(filename + ": subsection '" + sections.back() + "' is never closed with 'end'");
+  }
+
+  double ParameterSet::real(const std::string &path) const { return std::stod(impl_->raw(path)); }
+  long   ParameterSet::integer(const std::string &path) const { return std::stol(impl_->raw(path)); }
+  bool   ParameterSet::boolean(const std::string &path) const { return impl_->raw(path) == "true"; }
+  std::string ParameterSet::string(const std::string &path) const { return impl_->raw(path); }
+  bool        ParameterSet::empty() const { return impl_->entries.empty(); }
+
+  void ParameterSet::print(std::ostream &out) const
+  {
+    // Group by section, keeping declaration order inside each section.
+    std::vector<std::string> section_order;
+    std::map<std::string, std::vector<std::string>> by_section;
+    for (const auto &p : impl_->order)
+      {
+        const auto  pos = p.rfind('/');
+        std::string sec = pos == std::string::npos ? "" : p.substr(0, pos);
+        if (!by_section.count(sec))
+          section_order.push_back(sec);
+        by_section[sec].push_back(p);
+      }
+    for (const auto &sec : section_order)
+      {
+        const auto parts  = sec.empty() ? std::vector<std::string>{} : split_path(sec);
+        std::string indent;
+        for (const auto &s : parts)
+          out << indent << "subsection " << s << "\n", indent += "  ";
+        for (const auto &p : by_section[sec])
+          {
+            const auto &e   = impl_->entries.at(p);
+            const auto  key = split_path(p).back();
+            out << indent << "# " << e.doc << (e.unit.empty() ? "" : " [" + e.unit + "]")
+                << "; default " << e.default_value << "; " << e.allowed() << "\n";
+            out << indent << "set " << key << " = " << impl_->raw(p) << "\n";
+          }
+        for (std::size_t i = parts.size(); i-- > 0;)
+          out << std::string(2 * i, ' ') << "end\n";
+        out << "\n";
+      }
+  }
+} // namespace mhbs::app

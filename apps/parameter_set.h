@@ -1,0 +1,71 @@
+// Parameters of a command: declared next to the code that uses them, stored in a
+// deal.II ParameterHandler, read from .prm files and --set overrides, validated
+// with one-line errors (SPEC §8). deal.II stays behind a pimpl so command files
+// compile without its headers.
+#pragma once
+
+#include <iosfwd>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mhbs::app
+{
+  /// Allowed range of a real parameter; bounds may be open or closed.
+  struct RealRange
+  {
+    double min        = -std::numeric_limits<double>::infinity();
+    double max        = std::numeric_limits<double>::infinity();
+    bool   min_closed = true;
+    bool   max_closed = true;
+
+    static RealRange positive() { return {0.0, std::numeric_limits<double>::infinity(), false, true}; }
+    static RealRange non_negative() { return {0.0, std::numeric_limits<double>::infinity(), true, true}; }
+    static RealRange closed(double a, double b) { return {a, b, true, true}; }
+    static RealRange open(double a, double b) { return {a, b, false, false}; }
+    std::string describe() const;
+    bool        contains(double v) const;
+  };
+
+  class ParameterSet
+  {
+  public:
+    ParameterSet();
+    ~ParameterSet();
+    ParameterSet(const ParameterSet &) = delete;
+    ParameterSet &operator=(const ParameterSet &) = delete;
+
+    /// `path` is "section/sub/key". `unit` is printed in brackets ("Pa", "-", ...).
+    void declare_real(const std::string &path, double default_value, const std::string &unit,
+                      const RealRange &range, const std::string &doc);
+    void declare_integer(const std::string &path, long default_value, long min, long max,
+                         const std::string &doc);
+    void declare_bool(const std::string &path, bool default_value, const std::string &doc);
+    /// One of `options` ("a|b|c").
+    void declare_choice(const std::string &path, const std::string &default_value,
+                        const std::string &options, const std::string &doc);
+    void declare_string(const std::string &path, const std::string &default_value,
+                        const std::string &doc);
+
+    /// Reads a .prm file (`subsection`, `set key = value`, `end`, `#` comments).
+    void parse_file(const std::string &filename);
+    /// Sets one value after validating it; `path` is "section/key".
+    void set(const std::string &path, const std::string &value);
+    /// Parses "section/key=value" (the --set syntax).
+    void set_assignment(const std::string &assignment);
+
+    double      real(const std::string &path) const;
+    long        integer(const std::string &path) const;
+    bool        boolean(const std::string &path) const;
+    std::string string(const std::string &path) const;
+
+    /// Prints every parameter as a valid .prm file, with default, unit, range, doc.
+    void print(std::ostream &out) const;
+    bool empty() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+  };
+} // namespace mhbs::app

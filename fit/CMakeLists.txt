@@ -1,0 +1,5 @@
+# Macroscopic laws, campaign, fits. No deal.II.
+add_library(mhbs_fit STATIC
+  macroscopic_laws.cpp
+)
+target_link_libraries(mhbs_fit PUBLIC mhbs_micro)

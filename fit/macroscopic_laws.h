@@ -1,0 +1,56 @@
+// The paper's macroscopic laws for hydrate-bearing sand (Eqs 8, 10a, 10b, 12, 14, 16):
+// secant modulus E50, apparent cohesion c and friction angle φ as functions of the
+// state. The constants are a preset (the paper's) or come from a fit (fit/).
+#pragma once
+
+#include "micro/hydrate_properties.h"
+
+namespace mhbs::fit
+{
+  /// State of a sample or a Gauss point, as the laws see it.
+  struct MacroState
+  {
+    micro::HydrateState hydrate;     ///< σw [Pa], T [°C], ρ [kg/m³]
+    double              S_MH   = 0.4; ///< hydrate saturation [-]
+    double              sigma3 = 1e6; ///< effective confining pressure σ3' [Pa]
+  };
+
+  /// Constants of every law, defaulting to the values printed in the paper.
+  struct MacroLawConstants
+  {
+    double S_MH0 = 0.20;
+    // Eq 8: E50/pa = A1 σ3'/pa + (A2 σw/pa + A3)(S − S0)^A4
+    double A1 = 6.46, A2 = 1.36, A3 = 1470.0, A4 = 0.30;
+    // Eq 10a: c/pa = (B1 σw/pa + B2)(S − S0)^B3
+    double B1 = 0.115, B2 = -0.10, B3 = 0.43;
+    // Eq 10b: φ = C0 − C1 (σw/pa)^C2. C1 = +0.14: the printed −0.14 would make φ
+    // rise with σw, against the text and Fig 16.
+    double C0 = 23.2, C1 = 0.14, C2 = 0.72;
+    // Eq 12: E50 = a1 σ3' + a2 E_MH (S − S0)^a3
+    double a1 = 6.92, a2 = 0.55, a3 = 0.30;
+    // Eq 14: c = b1 σtMH (S − S0)^b2
+    double b1 = 0.20, b2 = 0.42;
+    // Eq 16: φ = φ_host − c1 (σtMH/pa)^c2  (σ_MH of Eq 16 is σtMH, as the text says)
+    double phi_host = 23.8, c1 = 0.21, c2 = 0.77;
+  };
+
+  /// The three surrogate parameters.
+  struct MohrCoulombParameters
+  {
+    double E50 = 0; ///< [Pa]
+    double c   = 0; ///< [Pa]
+    double phi = 0; ///< [degrees]
+  };
+
+  double E50_eq8(const MacroState &s, const MacroLawConstants &k = {});
+  double cohesion_eq10a(const MacroState &s, const MacroLawConstants &k = {});
+  double friction_angle_eq10b(const MacroState &s, const MacroLawConstants &k = {});
+  double E50_eq12(const MacroState &s, const MacroLawConstants &k = {});
+  double cohesion_eq14(const MacroState &s, const MacroLawConstants &k = {});
+  double friction_angle_eq16(const MacroState &s, const MacroLawConstants &k = {});
+
+  /// Eqs 12, 14, 16 (the general T-, ρ-dependent forms) after checking the state:
+  /// hydrate stable, S_MH > S_MH0, σ3' ≥ 0. Throws InputError otherwise.
+  MohrCoulombParameters surrogate_parameters(const MacroState        &s,
+                                             const MacroLawConstants &k = {});
+} // namespace mhbs::fit

@@ -1,0 +1,87 @@
+#include "micro/bond_law.h"
+
+#include <cmath>
+
+namespace mhbs::micro
+{
+  BondParameters bond_parameters(const BondGeometry &g, const HydrateProperties &h)
+  {
+    BondParameters p;
+    p.width = g.width;
+    p.kn    = g.width * h.E / g.thickness;
+    p.ks    = 2.0 / 3.0 * p.kn;
+    p.kr    = p.kn * g.width * g.width / 12.0;
+    p.R_tb  = g.width * h.sigma_t;
+    p.R_cb  = g.width * h.sigma_c;
+    return p;
+  }
+
+  namespace
+  {
+    // (Fn+Rtb)·ln((Rcb+Rtb)/(Fn+Rtb))^0.59, the shape shared by Eq 4a and 4b.
+    double envelope_shape(double Fn, double R_tb, double R_cb)
+    {
+      const double x = Fn + R_tb;
+      if (!(x > 0) || !(Fn < R_cb))
+        return 0.0;
+      return x * std::pow(std::log((R_cb + R_tb) / x), 0.59);
+    }
+  } // namespace
+
+  double shear_strength(double Fn, double R_tb, double R_cb)
+  {
+    return 1.38 * 0.38 * envelope_shape(Fn, R_tb, R_cb);
+  }
+
+  double rolling_strength(double Fn, double R_tb, double R_cb, double width)
+  {
+    return width * 1.366 * 0.741 * envelope_shape(Fn, R_tb, R_cb);
+  }
+
+  const char *to_string(BreakMode m)
+  {
+    switch (m)
+      {
+        case BreakMode::none: return "none";
+        case BreakMode::tension: return "tension";
+        case BreakMode::compression: return "compression";
+        case BreakMode::shear: return "shear";
+      }
+    return "?";
+  }
+
+  BreakMode breakage_test(const BondParameters &p, double Fn, double Fs, double M)
+  {
+    if (Fn <= -p.R_tb)
+      return BreakMode::tension;
+    if (Fn >= p.R_cb)
+      return BreakMode::compression;
+    const double rs = shear_strength(Fn, p.R_tb, p.R_cb);
+    const double rr = rolling_strength(Fn, p.R_tb, p.R_cb, p.width);
+    // Written without division so that rs, rr → 0 at the envelope's tips stays finite.
+    const double lhs = M * M * rs * rs + Fs * Fs * rr * rr;
+    if (lhs >= rs * rs * rr * rr)
+      return BreakMode::shear;
+    return BreakMode::none;
+  }
+
+  BreakMode update_bond(const BondParameters &p,
+                        BondState            &s,
+                        double                d_un,
+                        double                d_us,
+                        double                d_theta)
+  {
+    if (!s.intact)
+      return BreakMode::none;
+    s.Fn += p.kn * d_un;
+    s.Fs += p.ks * d_us;
+    s.M += p.kr * d_theta;
+    const BreakMode mode = breakage_test(p, s.Fn, s.Fs, s.M);
+    if (mode != BreakMode::none)
+      {
+        s.intact = false;
+        s.Fn = s.Fs = s.M = 0.0;
+      }
+    return mode;
+  }
+} // namespace mhbs::micro

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The README's demo command: install dependencies, build, run the main demo.
+# Now: hydrate properties and surrogate parameters over the paper's backpressure
+# range (to be replaced by the wellbore surrogate-vs-DEM comparison).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$root/scripts/setup.sh"
+bash "$root/scripts/build.sh"
+mhbs="${MHBS_BUILD_DIR:-$root/build}/apps/mhbs"
+out="${1:-$root/out/demo}"
+value() { awk -v k="\"$1\":" '$1 == k { gsub(",", "", $2); print $2; exit }'; }
+echo
+echo "Hydrate bond and Mohr-Coulomb surrogate over the paper's backpressure range"
+echo "(T = 1 degC, rho = 900 kg/m^3, S_MH = 0.4, sigma3' = 1 MPa; paper Eqs 5, 12, 14, 16)"
+printf '%10s %10s %12s %12s %12s %10s %9s %8s\n' "sigma_w" "P_eq" "E_MH" "sigma_cMH" "sigma_tMH" "E50" "c" "phi"
+printf '%10s %10s %12s %12s %12s %10s %9s %8s\n' "[MPa]" "[MPa]" "[MPa]" "[MPa]" "[MPa]" "[MPa]" "[MPa]" "[deg]"
+for sw in 5 10 15 20; do
+  h=$("$mhbs" hydrate --set state/sigma_w=${sw}e6 --json --output "$out/hydrate_$sw")
+  s=$("$mhbs" surrogate --set state/sigma_w=${sw}e6 --json --output "$out/surrogate_$sw")
+  awk -v sw="$sw" -v peq="$(value P_eq <<<"$h")" -v e="$(value E_MH <<<"$h")" \
+      -v sc="$(value sigma_c <<<"$h")" -v st="$(value sigma_t <<<"$h")" \
+      -v e50="$(value E50 <<<"$s")" -v c="$(value c <<<"$s")" -v phi="$(value phi <<<"$s")" \
+      'BEGIN { printf "%10.1f %10.2f %12.1f %12.2f %12.2f %10.1f %9.3f %8.2f\n",
+               sw, peq/1e6, e/1e6, sc/1e6, st/1e6, e50/1e6, c/1e6, phi }'
+done
+echo
+echo "Each run's summary.json is under $out/."

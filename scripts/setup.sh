@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Idempotent setup of everything mhbs needs on Debian 12 (run as root, or with sudo available).
+# Installs only missing packages; a second run takes a second.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ccache pkg-config
+  libdeal.ii-dev          # deal.II 9.4 with Trilinos, p4est, MPI
+  libeigen3-dev
+  libopenmpi-dev openmpi-bin
+  libhdf5-openmpi-dev
+  libgtest-dev libbenchmark-dev
+  nlohmann-json3-dev
+)
+# Optional extras: plots (scripts/plot.py) — set MHBS_WITH_PLOTS=1 to install.
+if [[ "${MHBS_WITH_PLOTS:-0}" == "1" ]]; then PACKAGES+=(python3-matplotlib); fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup: done"
