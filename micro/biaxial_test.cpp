@@ -1,0 +1,338 @@
+#include "micro/biaxial_test.h"
+
+#include "micro/bond_geometry.h"
+#include "micro/bond_law.h"
+#include "micro/input_error.h"
+#include "micro/saturation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace mhbs::micro
+{
+  namespace
+  {
+    double seconds_since(std::chrono::steady_clock::time_point t0)
+    {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    void require(bool ok, const char *name, double v, const char *allowed)
+    {
+      if (!ok)
+        throw InputError(name, to_string_exact(v), allowed);
+    }
+
+    /// Servo velocity of a wall pair: the walls move apart by 2·v·dt per step,
+    /// changing the stress by ≈ k_w v dt / L, with k_w the stiffness of the
+    /// contacts of one wall; `gain` is the fraction of the error removed per step.
+    double servo_velocity(const dem::DemSystem &sys, int w0, int w1, double sigma, double target,
+                          double length, double gain)
+    {
+      const double contacts = std::max(1.0, 0.5 * (sys.walls.contacts[w0] + sys.walls.contacts[w1]));
+      const double k_w      = sys.walls.kn * contacts;
+      return gain * (sigma - target) * length / (k_w * sys.dt);
+    }
+  } // namespace
+
+  void servo_walls(dem::DemSystem &sys, bool lateral_only, double target, double gain)
+  {
+    using namespace dem;
+    const Stress s  = sys.wall_stress();
+    const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, target, sys.walls.height(), gain);
+    sys.walls.vel[wall_left] = -vx, sys.walls.vel[wall_right] = vx;
+    if (!lateral_only)
+      {
+        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, target, sys.walls.width(), gain);
+        sys.walls.vel[wall_bottom] = -vy, sys.walls.vel[wall_top] = vy;
+      }
+  }
+
+  std::uint64_t consolidate(dem::DemSystem &sys, double sxx, double syy, double gain, double tol,
+                            double ufr_tol, std::uint64_t max_steps,
+                            const std::function<void(double)> &progress)
+  {
+    using namespace dem;
+    std::uint64_t n = 0;
+    for (; n < max_steps; ++n)
+      {
+        const Stress s  = sys.wall_stress();
+        const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, sxx, sys.walls.height(), gain);
+        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, syy, sys.walls.width(), gain);
+        sys.walls.vel = {-vx, vx, -vy, vy};
+        sys.step();
+        if (n % 200 == 199)
+          {
+            const Stress w = sys.wall_stress();
+            if (std::abs(w.xx / sxx - 1) < tol && std::abs(w.yy / syy - 1) < tol &&
+                sys.unbalanced_force_ratio() < ufr_tol)
+              {
+                ++n;
+                break;
+              }
+            if (progress)
+              progress(double(n) / max_steps);
+          }
+      }
+    sys.walls.vel = {0, 0, 0, 0};
+    return n;
+  }
+
+  BiaxialTest::BiaxialTest(BiaxialSpec s) : spec_(std::move(s))
+  {
+    const auto &c = spec_.contact;
+    require(spec_.sample.particles >= 4 && spec_.sample.particles <= 5000000, "sample/particles",
+            double(spec_.sample.particles), "allowed: 4 ... 5e6");
+    require(c.kn > 0, "contact/kn", c.kn, "allowed: > 0");
+    require(c.ks >= 0, "contact/ks", c.ks, "allowed: >= 0");
+    require(c.mu >= 0, "contact/mu", c.mu, "allowed: >= 0");
+    require(spec_.damping >= 0 && spec_.damping < 1, "contact/damping", spec_.damping, "allowed: [0, 1)");
+    require(spec_.dt_safety > 0 && spec_.dt_safety <= 1, "test/dt_safety", spec_.dt_safety, "allowed: (0, 1]");
+    require(spec_.strain_rate > 0, "test/strain_rate", spec_.strain_rate, "allowed: > 0");
+    require(spec_.max_strain > 0 && spec_.max_strain < 0.5, "test/max_strain", spec_.max_strain,
+            "allowed: (0, 0.5)");
+    require(spec_.sample.porosity > 0.08 && spec_.sample.porosity < 0.5, "sample/porosity",
+            spec_.sample.porosity, "allowed: (0.08, 0.5)");
+    if (spec_.wall_kn <= 0)
+      spec_.wall_kn = c.kn;
+    if (spec_.bonded)
+      {
+        require(spec_.S_MH > spec_.S_MH0 && spec_.S_MH < 1, "state/S_MH", spec_.S_MH,
+                ("allowed: S_MH0 = " + to_string_exact(spec_.S_MH0) + " < S_MH < 1").c_str());
+        checked_hydrate_properties(spec_.bond_state); // throws if unstable
+      }
+  }
+
+  void BiaxialTest::prepare(const BiaxialProgress &progress)
+  {
+    using namespace dem;
+    const auto t0 = std::chrono::steady_clock::now();
+    DemSystem &sys = prepared_;
+    sys.contact    = spec_.contact;
+    sys.contact.mu = spec_.mu_generation;
+    sys.damping    = spec_.damping;
+    sys.threads    = spec_.threads;
+    sys.walls.kn   = spec_.wall_kn;
+    SampleSpec ss  = spec_.sample;
+    ss.density *= spec_.density_scaling;
+    sys.dt = 0;
+    // dt from the contact stiffness (no bonds yet), at the final masses.
+    {
+      DemSystem probe;
+      probe.contact = sys.contact, probe.walls.kn = sys.walls.kn;
+      const double rmin = 0.5 * ss.psd.diameters.front();
+      probe.particles.add(0, 0, rmin, ss.density);
+      sys.dt = probe.critical_time_step(spec_.dt_safety);
+    }
+    if (progress)
+      progress("generate", 0.0, 0.0);
+    generate_sample(sys, ss);
+    d50_ = size_statistics(sys.particles.r).d50;
+    const double p0 = spec_.sigma_consolidation;
+    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
+                spec_.max_equilibrium_steps, [&](double f) {
+                  if (progress)
+                    progress("generate", f, 0.0);
+                });
+    // Test friction, re-equilibrated at 0.2 MPa.
+    sys.contact.mu = spec_.contact.mu;
+    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
+                spec_.max_equilibrium_steps, [&](double f) {
+                  if (progress)
+                    progress("consolidate 0.2 MPa", f, 0.0);
+                });
+    const double A  = sys.walls.width() * sys.walls.height();
+    const double As = solid_area(sys.particles);
+    e_p_            = (A - As) / As;
+
+    if (spec_.bonded)
+      {
+        if (progress)
+          progress("bond", 0.0, 0.0);
+        // Candidate pairs within the bonding gap: widen the skin for the search.
+        const double t0_th = spec_.t0_ratio * d50_;
+        const double skin  = sys.skin;
+        sys.skin           = std::max(skin, 1.01 * t0_th);
+        sys.refresh();
+        std::vector<BondedPair>    pairs;
+        std::vector<std::uint32_t> bi, bj;
+        std::vector<double>        gaps;
+        for (std::size_t k = 0; k < sys.pairs.size(); ++k)
+          {
+            const auto   i = sys.pairs.i[k], j = sys.pairs.j[k];
+            const double u = sys.overlap(i, j);
+            if (-u < t0_th)
+              {
+                const double Rb = equivalent_radius(sys.particles.r[i], sys.particles.r[j]);
+                pairs.push_back({Rb, std::max(-u, 0.0)});
+                bi.push_back(i), bj.push_back(j), gaps.push_back(std::max(-u, 0.0));
+              }
+          }
+        SaturationSample sample;
+        sample.area  = A;
+        sample.e_p   = e_p_;
+        sample.S_MH0 = spec_.S_MH0;
+        beta_        = beta_for_saturation(pairs, spec_.S_MH, sample);
+        S_MH_        = saturation(pairs, beta_, sample);
+        const HydrateProperties h = checked_hydrate_properties(spec_.bond_state);
+        for (std::size_t k = 0; k < bi.size(); ++k)
+          {
+            const auto g = bond_geometry(sys.particles.r[bi[k]], sys.particles.r[bj[k]], beta_, gaps[k]);
+            sys.add_bond(bi[k], bj[k], bond_parameters(g, h), pairs[k].R_bar, gaps[k]);
+          }
+        sys.skin = skin;
+        sys.refresh();
+      }
+    prep_steps_   = sys.steps;
+    prep_updates_ = sys.contact_updates;
+    prep_time_    = seconds_since(t0);
+  }
+
+  BiaxialResult BiaxialTest::shear(const HydrateState &test_state, double sigma3,
+                                   const BiaxialProgress &progress,
+                                   const BiaxialSnapshot &snapshot) const
+  {
+    using namespace dem;
+    require(sigma3 > 0, "state/sigma3", sigma3, "allowed: > 0 for a biaxial test");
+    const auto    t0 = std::chrono::steady_clock::now();
+    BiaxialResult res;
+    res.test_state = test_state;
+    res.sigma3     = sigma3;
+    res.beta = beta_, res.S_MH = spec_.bonded ? S_MH_ : 0.0, res.e_p = e_p_;
+    DemSystem sys  = prepared_; // whole-state copy: plain vectors
+    const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
+
+    // 4. σw switch: stiffness and strength from Eq 5 at the test state, forces kept.
+    if (spec_.bonded)
+      {
+        const HydrateProperties h = checked_hydrate_properties(test_state);
+        for (std::size_t k = 0; k < sys.bonds.size(); ++k)
+          {
+            const auto g = bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]],
+                                         beta_, sys.bonds.t0[k]);
+            sys.bonds.params[k] = bond_parameters(g, h);
+          }
+      }
+    res.bonds_formed = sys.bonds.size();
+    sys.dt = sys.critical_time_step(spec_.dt_safety);
+    res.dt = sys.dt;
+
+    // 5. Isotropic consolidation to σ3'.
+    consolidate(sys, sigma3, sigma3, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
+                spec_.max_equilibrium_steps, [&](double f) {
+                  if (progress)
+                    progress("consolidate", f, 0.0);
+                });
+    sys.bonds.breaks.clear(); // breaks of the shear stage only (consolidation ones counted below)
+    const std::size_t intact_before_shear = sys.bonds.intact;
+
+    // 6. Shear: platens close at ε̇·H0, lateral walls hold σ3'.
+    const double H0 = sys.walls.height(), A0 = sys.walls.width() * H0;
+    const double v  = spec_.strain_rate * H0;
+    const std::uint64_t total = static_cast<std::uint64_t>(std::ceil(spec_.max_strain * H0 / (v * sys.dt)));
+    const std::uint64_t every = std::max<std::uint64_t>(1, total / std::max(1, spec_.curve_points));
+    std::vector<double> snaps = spec_.snapshot_strains;
+    std::sort(snaps.begin(), snaps.end());
+    std::size_t next_snap = 0;
+    double      ufr_sum = 0;
+    auto record = [&]() {
+      CurvePoint   c;
+      const Stress w  = sys.wall_stress();
+      const Stress lw = sys.love_weber_stress();
+      c.eps_a = (H0 - sys.walls.height()) / H0;
+      c.eps_v = (sys.walls.width() * sys.walls.height() - A0) / A0;
+      c.sxx = w.xx, c.syy = w.yy, c.s = 0.5 * (w.xx + w.yy), c.t = 0.5 * (w.yy - w.xx);
+      c.sxx_lw = lw.xx, c.syy_lw = lw.yy;
+      c.intact_fraction = res.bonds_formed ? double(sys.bonds.intact) / res.bonds_formed : 0.0;
+      c.coordination    = sys.coordination_number();
+      c.ufr             = sys.unbalanced_force_ratio();
+      res.curve.push_back(c);
+      if (res.curve.size() > 1)
+        {
+          ufr_sum += c.ufr;
+          res.ufr_max = std::max(res.ufr_max, c.ufr);
+          res.sigma3_max_deviation = std::max(res.sigma3_max_deviation, std::abs(c.sxx / sigma3 - 1));
+        }
+      while (snapshot && next_snap < snaps.size() && snaps[next_snap] <= c.eps_a + 1e-12)
+        snapshot(snaps[next_snap++], sys);
+    };
+    record();
+    sys.walls.vel[wall_bottom] = 0.5 * v, sys.walls.vel[wall_top] = -0.5 * v;
+    for (std::uint64_t n = 1; n <= total; ++n)
+      {
+        servo_walls(sys, true, sigma3, spec_.servo_gain);
+        sys.step();
+        if (n % every == 0 || n == total)
+          {
+            record();
+            if (progress)
+              progress("shear", double(n) / total, res.curve.back().eps_a);
+          }
+      }
+    while (snapshot && next_snap < snaps.size()) // strains beyond the end
+      snapshot(snaps[next_snap++], sys);
+
+    res.particles        = sys.particles.size();
+    res.bonds_intact_end = sys.bonds.intact;
+    res.intact_bond_fraction_end = res.bonds_formed ? double(sys.bonds.intact) / res.bonds_formed : 0.0;
+    for (std::size_t k = 0; k < sys.bonds.size(); ++k)
+      ++res.breaks_by_mode[static_cast<int>(sys.bonds.mode[k])];
+    res.breaks_by_mode[0] = 0;
+    (void)intact_before_shear;
+    res.breaks = sys.bonds.breaks;
+    res.ufr_mean = res.curve.size() > 1 ? ufr_sum / (res.curve.size() - 1) : 0.0;
+    res.inertial_number = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
+    res.steps           = prep_steps_ + (sys.steps - steps0);
+    res.contact_updates = prep_updates_ + (sys.contact_updates - updates0);
+    res.wall_time_s     = prep_time_ + seconds_since(t0);
+    evaluate_curve(res);
+    return res;
+  }
+
+  void evaluate_curve(BiaxialResult &r)
+  {
+    const auto &c = r.curve;
+    if (c.size() < 2)
+      return;
+    std::size_t ip = 0;
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (c[k].t > c[ip].t)
+        ip = k;
+    r.peak_t               = c[ip].t;
+    r.axial_strain_at_peak = c[ip].eps_a;
+    // E50: secant of q = σyy − σxx from its start to half its peak.
+    const double q0 = c[0].syy - c[0].sxx, qp = 2 * r.peak_t, qh = q0 + 0.5 * (qp - q0);
+    for (std::size_t k = 1; k <= ip; ++k)
+      {
+        const double qa = c[k - 1].syy - c[k - 1].sxx, qb = c[k].syy - c[k].sxx;
+        if (qb >= qh)
+          {
+            const double f   = qb > qa ? (qh - qa) / (qb - qa) : 1.0;
+            const double e   = c[k - 1].eps_a + f * (c[k].eps_a - c[k - 1].eps_a);
+            r.E50            = e > c[0].eps_a ? (qh - q0) / (e - c[0].eps_a) : 0.0;
+            break;
+          }
+      }
+    const double e_end = c.back().eps_a;
+    double       sum = 0;
+    int          n   = 0;
+    for (const auto &p : c)
+      if (p.eps_a >= 0.9 * e_end)
+        sum += p.t, ++n;
+    r.residual_t = n ? sum / n : 0.0;
+    r.max_dilation = 0;
+    for (const auto &p : c)
+      r.max_dilation = std::max(r.max_dilation, p.eps_v);
+    r.max_dilation_rate = 0;
+    for (std::size_t a = 0, b = 0; a < c.size(); ++a)
+      {
+        while (b < c.size() && c[b].eps_a < c[a].eps_a + 0.01)
+          ++b;
+        if (b == c.size())
+          break;
+        r.max_dilation_rate =
+          std::max(r.max_dilation_rate, (c[b].eps_v - c[a].eps_v) / (c[b].eps_a - c[a].eps_a));
+      }
+  }
+} // namespace mhbs::micro

@@ -1,0 +1,158 @@
+#include "micro/dem/sample.h"
+
+#include "micro/dem/rng.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace mhbs::micro::dem
+{
+  SizeDistribution SizeDistribution::paper()
+  {
+    // Mass passing F(d), d in mm: piecewise linear through the paper's points.
+    auto F = [](double d) {
+      const double xs[] = {6.0, 6.1, 7.6, 9.0}, ys[] = {0.0, 0.1, 0.5, 1.0};
+      if (d <= xs[0])
+        return 0.0;
+      for (int k = 0; k < 3; ++k)
+        if (d <= xs[k + 1])
+          return ys[k] + (ys[k + 1] - ys[k]) * (d - xs[k]) / (xs[k + 1] - xs[k]);
+      return 1.0;
+    };
+    SizeDistribution s;
+    const int        n = 10;
+    for (int k = 0; k < n; ++k)
+      {
+        const double d  = 6.0 + 3.0 * k / (n - 1);
+        const double lo = k == 0 ? 6.0 : d - 1.5 / (n - 1);
+        const double hi = k == n - 1 ? 9.0 : d + 1.5 / (n - 1);
+        s.diameters.push_back(d * 1e-3);
+        s.mass_fractions.push_back(F(hi) - F(lo));
+      }
+    return s;
+  }
+
+  SizeStatistics size_statistics(const std::vector<double> &radii)
+  {
+    std::vector<double> d(radii.size());
+    for (std::size_t k = 0; k < d.size(); ++k)
+      d[k] = 2 * radii[k];
+    std::sort(d.begin(), d.end());
+    // Distinct sizes and the area passing each.
+    std::vector<double> size, passing;
+    double              total = 0;
+    for (double v : d)
+      total += v * v;
+    double acc = 0;
+    for (std::size_t k = 0; k < d.size(); ++k)
+      {
+        acc += d[k] * d[k];
+        if (k + 1 == d.size() || d[k + 1] != d[k])
+          size.push_back(d[k]), passing.push_back(acc / total);
+      }
+    auto quantile = [&](double q) {
+      // Linear between (size_k, passing_k); below the first size, between
+      // (first size − half spacing, 0) and the first point.
+      const double h  = size.size() > 1 ? 0.5 * (size[1] - size[0]) : 0.0;
+      double       x0 = size[0] - h, y0 = 0;
+      for (std::size_t k = 0; k < size.size(); ++k)
+        {
+          if (passing[k] >= q)
+            return x0 + (size[k] - x0) * (q - y0) / std::max(passing[k] - y0, 1e-300);
+          x0 = size[k], y0 = passing[k];
+        }
+      return size.back();
+    };
+    SizeStatistics s;
+    s.d10 = quantile(0.1), s.d50 = quantile(0.5), s.d60 = quantile(0.6);
+    s.Cu  = s.d60 / s.d10;
+    return s;
+  }
+
+  double solid_area(const Particles &p)
+  {
+    double a = 0;
+    for (double r : p.r)
+      a += M_PI * r * r;
+    return a;
+  }
+
+  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)
+  {
+    Rng                 rng(spec.seed);
+    const std::size_t   N = spec.particles;
+    const auto         &psd = spec.psd;
+    // Number fractions ∝ mass fraction / d²; counts by largest remainder.
+    std::vector<double> w(psd.diameters.size());
+    for (std::size_t k = 0; k < w.size(); ++k)
+      w[k] = psd.mass_fractions[k] / (psd.diameters[k] * psd.diameters[k]);
+    const double        wsum = std::accumulate(w.begin(), w.end(), 0.0);
+    std::vector<std::size_t> count(w.size());
+    std::vector<std::pair<double, std::size_t>> rem;
+    std::size_t              assigned = 0;
+    for (std::size_t k = 0; k < w.size(); ++k)
+      {
+        const double exact = N * w[k] / wsum;
+        count[k]           = static_cast<std::size_t>(exact);
+        assigned += count[k];
+        rem.push_back({-(exact - count[k]), k});
+      }
+    std::sort(rem.begin(), rem.end());
+    for (std::size_t k = 0; assigned < N; ++k, ++assigned)
+      ++count[rem[k % rem.size()].second];
+    std::vector<double> radii;
+    for (std::size_t k = 0; k < w.size(); ++k)
+      radii.insert(radii.end(), count[k], 0.5 * psd.diameters[k]);
+    for (std::size_t k = radii.size(); k > 1; --k) // Fisher–Yates
+      std::swap(radii[k - 1], radii[rng.below(k)]);
+
+    double As = 0, rmax = 0;
+    for (double r : radii)
+      As += M_PI * r * r, rmax = std::max(rmax, r);
+    const double A  = As / (1.0 - spec.porosity);
+    const double W  = std::sqrt(A / spec.aspect), H = spec.aspect * W;
+    const long   nx = std::max(1L, std::lround(std::sqrt(double(N) / spec.aspect)));
+    const long   ny = static_cast<long>((N + nx - 1) / nx);
+    const double sx = W / nx, sy = H / ny;
+    const double r0 = std::min(1.0, 0.98 * 0.5 * std::min(sx, sy) / rmax); // initial radius scale
+
+    DemSystem fresh;
+    fresh.contact = sys.contact, fresh.damping = sys.damping, fresh.threads = sys.threads;
+    fresh.walls.kn = sys.walls.kn;
+    fresh.walls.pos = {0.0, W, 0.0, H};
+    for (std::size_t k = 0; k < N; ++k)
+      {
+        const long   cx = static_cast<long>(k) % nx, cy = static_cast<long>(k) / nx;
+        const double rr = r0 * radii[k];
+        const double jx = 0.5 * sx - rr, jy = 0.5 * sy - rr;
+        fresh.particles.add((cx + 0.5) * sx + rng.uniform(-jx, jx), (cy + 0.5) * sy + rng.uniform(-jy, jy),
+                            radii[k], spec.density);
+      }
+    // Spatial order by grid row (already row-major) keeps neighbours close in memory.
+    sys = std::move(fresh);
+    sys.skin = 0.1 * 0.5 * psd.diameters.front();
+    if (sys.dt <= 0)
+      sys.dt = sys.critical_time_step(0.5);
+
+    // Grow the radii from r0·R to R.
+    Particles &p = sys.particles;
+    for (std::size_t k = 0; k < N; ++k)
+      p.r[k] = r0 * radii[k];
+    const std::uint64_t every = 10;
+    for (std::uint64_t s = 1; s <= growth_steps; ++s)
+      {
+        if (s % every == 0 || s == growth_steps)
+          {
+            const double f = r0 + (1.0 - r0) * double(s) / growth_steps;
+            for (std::size_t k = 0; k < N; ++k)
+              p.r[k] = f * radii[k];
+            sys.refresh();
+          }
+        sys.step();
+      }
+    for (std::size_t k = 0; k < N; ++k)
+      p.r[k] = radii[k];
+    sys.refresh();
+  }
+} // namespace mhbs::micro::dem

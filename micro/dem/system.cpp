@@ -1,0 +1,482 @@
+#include "micro/dem/system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mhbs::micro::dem
+{
+  namespace
+  {
+    inline double sign(double v) { return (v > 0) - (v < 0); }
+  } // namespace
+
+  double DemSystem::overlap(std::uint32_t i, std::uint32_t j) const
+  {
+    const Particles &p  = particles;
+    double           dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+    cell.branch(dx, dy);
+    return p.r[i] + p.r[j] - std::sqrt(dx * dx + dy * dy);
+  }
+
+  void DemSystem::add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &bp, double R_bar,
+                           double t0)
+  {
+    Bonds &b = bonds;
+    b.i.push_back(std::min(i, j));
+    b.j.push_back(std::max(i, j));
+    b.params.push_back(bp);
+    b.state.push_back(BondState{});
+    const double u = overlap(i, j);
+    b.overlap.push_back(u);
+    b.u0.push_back(u);
+    b.R_bar.push_back(R_bar);
+    b.t0.push_back(t0);
+    b.mode.push_back(BreakMode::none);
+    b.fresh_break.push_back(0);
+    for (auto *v : {&b.fx, &b.fy, &b.ti, &b.tj})
+      v->push_back(0.0);
+    ++b.intact;
+  }
+
+  bool DemSystem::needs_rebuild() const
+  {
+    const double lim2 = 0.25 * skin * skin;
+    for (int w = 0; w < 4; ++w)
+      if (std::abs(walls.pos[w] - wall_ref_[w]) > 0.5 * skin)
+        return true;
+    const std::size_t n = particles.size();
+    const double     *x = particles.x.data(), *y = particles.y.data();
+    const double     *xr = x_ref_.data(), *yr = y_ref_.data();
+    double            m  = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const double dx = x[k] - xr[k], dy = y[k] - yr[k];
+        m = std::max(m, dx * dx + dy * dy);
+      }
+    return m > lim2;
+  }
+
+  void DemSystem::rebuild_neighbours()
+  {
+    const Particles  &p = particles;
+    const std::size_t n = p.size();
+    ++rebuilds;
+    if (skin <= 0)
+      skin = 0.1 * *std::min_element(p.r.begin(), p.r.end());
+    x_ref_ = p.x, y_ref_ = p.y, wall_ref_ = walls.pos;
+
+    // Linked cells over the particles' bounding box.
+    double xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin, rmax = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        xmin = std::min(xmin, p.x[k]), xmax = std::max(xmax, p.x[k]);
+        ymin = std::min(ymin, p.y[k]), ymax = std::max(ymax, p.y[k]);
+        rmax = std::max(rmax, p.r[k]);
+      }
+    const double h  = 2 * rmax + skin;
+    const long   nx = std::max(1L, std::min(100000L, static_cast<long>((xmax - xmin) / h) + 1));
+    const long   ny = std::max(1L, std::min(100000L, static_cast<long>((ymax - ymin) / h) + 1));
+    auto cell_of = [&](std::size_t k) {
+      const long cx = std::min(nx - 1, static_cast<long>((p.x[k] - xmin) / h));
+      const long cy = std::min(ny - 1, static_cast<long>((p.y[k] - ymin) / h));
+      return cy * nx + cx;
+    };
+    cell_start_.assign(nx * ny + 1, 0);
+    for (std::size_t k = 0; k < n; ++k)
+      ++cell_start_[cell_of(k) + 1];
+    for (long c = 0; c < nx * ny; ++c)
+      cell_start_[c + 1] += cell_start_[c];
+    cell_items_.resize(n);
+    {
+      std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+      for (std::size_t k = 0; k < n; ++k) // ascending k inside each cell
+        cell_items_[fill[cell_of(k)]++] = static_cast<std::uint32_t>(k);
+    }
+
+    // New candidate pairs, sorted by (i, j).
+    new_i_.clear(), new_j_.clear();
+    for (std::size_t a = 0; a < n; ++a)
+      {
+        const long        c  = cell_of(a);
+        const long        cx = c % nx, cy = c / nx;
+        const std::size_t first = new_j_.size();
+        for (long oy = std::max(0L, cy - 1); oy <= std::min(ny - 1, cy + 1); ++oy)
+          for (long ox = std::max(0L, cx - 1); ox <= std::min(nx - 1, cx + 1); ++ox)
+            {
+              const long cc = oy * nx + ox;
+              for (std::uint32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s)
+                {
+                  const std::uint32_t b = cell_items_[s];
+                  if (b <= a)
+                    continue;
+                  double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
+                  cell.branch(dx, dy);
+                  const double reach = p.r[a] + p.r[b] + skin;
+                  if (dx * dx + dy * dy < reach * reach)
+                    {
+                      new_i_.push_back(static_cast<std::uint32_t>(a));
+                      new_j_.push_back(b);
+                    }
+                }
+            }
+        std::sort(new_j_.begin() + first, new_j_.end());
+      }
+
+    // Carry the shear history of pairs present in both lists (both sorted).
+    new_fs_.assign(new_i_.size(), 0.0);
+    for (std::size_t a = 0, b = 0; a < new_i_.size() && b < pairs.size();)
+      {
+        const std::uint64_t ka = (std::uint64_t(new_i_[a]) << 32) | new_j_[a];
+        const std::uint64_t kb = (std::uint64_t(pairs.i[b]) << 32) | pairs.j[b];
+        if (ka == kb)
+          new_fs_[a++] = pairs.fs[b++];
+        else if (ka < kb)
+          ++a;
+        else
+          ++b;
+      }
+    pairs.i.swap(new_i_), pairs.j.swap(new_j_), pairs.fs.swap(new_fs_);
+    const std::size_t m = pairs.size();
+    for (auto *v : {&pairs.fn, &pairs.fx, &pairs.fy, &pairs.ti, &pairs.tj})
+      v->assign(m, 0.0);
+
+    // Particles that may touch a wall before the next rebuild.
+    for (auto &l : near_wall_)
+      l.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        const double reach = p.r[k] + skin;
+        const auto   u     = static_cast<std::uint32_t>(k);
+        if (p.x[k] - walls.pos[wall_left] < reach)
+          near_wall_[wall_left].push_back(u);
+        if (walls.pos[wall_right] - p.x[k] < reach)
+          near_wall_[wall_right].push_back(u);
+        if (p.y[k] - walls.pos[wall_bottom] < reach)
+          near_wall_[wall_bottom].push_back(u);
+        if (walls.pos[wall_top] - p.y[k] < reach)
+          near_wall_[wall_top].push_back(u);
+      }
+  }
+
+  void DemSystem::compute_forces()
+  {
+    Particles        &p  = particles;
+    const std::size_t n  = p.size();
+    const double      h  = dt;
+    const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(),
+                 *om = p.omega.data(), *r = p.r.data();
+    const ContactLaw law = contact;
+    const WalledCell cl  = cell;
+
+    // Grain contacts.
+    const std::int64_t m = static_cast<std::int64_t>(pairs.size());
+    {
+      const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
+      double *fs = pairs.fs.data(), *fn = pairs.fn.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
+             *ti = pairs.ti.data(), *tj = pairs.tj.data();
+      std::uint64_t touching = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (threads > 1)
+      for (std::int64_t k = 0; k < m; ++k)
+        {
+          const std::uint32_t a = pi[k], b = pj[k];
+          double              dx = x[b] - x[a], dy = y[b] - y[a];
+          cl.branch(dx, dy);
+          const double d2 = dx * dx + dy * dy, rs = r[a] + r[b];
+          if (d2 >= rs * rs)
+            {
+              fs[k] = fn[k] = fx[k] = fy[k] = ti[k] = tj[k] = 0.0;
+              continue;
+            }
+          ++touching;
+          const double d = std::sqrt(d2), inv = 1.0 / d;
+          const double nx = dx * inv, ny = dy * inv; // normal from a to b
+          double       dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
+          cl.image_velocity(dx, dy, dvx, dvy);
+          const double vt = -dvx * ny + dvy * nx - om[a] * r[a] - om[b] * r[b];
+          const double f  = contact_force(law, rs - d, vt * h, fs[k]);
+          const double s  = fs[k];
+          fn[k]           = f;
+          fx[k]           = f * nx - s * ny;
+          fy[k]           = f * ny + s * nx;
+          ti[k]           = -r[a] * s;
+          tj[k]           = -r[b] * s;
+        }
+      contact_updates += touching;
+    }
+
+    // Bonds, in parallel with the grain contacts.
+    const std::int64_t nb = static_cast<std::int64_t>(bonds.size());
+    if (bonds.intact > 0)
+      {
+        Bonds        &B      = bonds;
+        std::uint64_t evals  = 0;
+        std::uint64_t broken = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (threads > 1)
+        for (std::int64_t k = 0; k < nb; ++k)
+          {
+            BondState &s = B.state[k];
+            if (!s.intact)
+              continue;
+            ++evals;
+            const std::uint32_t a = B.i[k], b = B.j[k];
+            double              dx = x[b] - x[a], dy = y[b] - y[a];
+            cl.branch(dx, dy);
+            const double d = std::sqrt(dx * dx + dy * dy), inv = 1.0 / d;
+            const double nx = dx * inv, ny = dy * inv;
+            double       dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
+            cl.image_velocity(dx, dy, dvx, dvy);
+            const double vt = -dvx * ny + dvy * nx - om[a] * r[a] - om[b] * r[b];
+            const double un = r[a] + r[b] - d;
+            const BreakMode mode =
+              update_bond(B.params[k], s, un - B.overlap[k], -vt * h, (om[b] - om[a]) * h);
+            B.overlap[k] = un;
+            if (mode != BreakMode::none)
+              {
+                B.mode[k]        = mode;
+                B.fresh_break[k] = 1;
+                ++broken;
+              }
+            B.fx[k] = s.Fn * nx - s.Fs * ny;
+            B.fy[k] = s.Fn * ny + s.Fs * nx;
+            B.ti[k] = -r[a] * s.Fs + s.M;
+            B.tj[k] = -r[b] * s.Fs - s.M;
+          }
+        contact_updates += evals;
+        if (broken > 0) // record in bond order: independent of the thread count
+          for (std::int64_t k = 0; k < nb; ++k)
+            if (B.fresh_break[k])
+              {
+                B.fresh_break[k]      = 0;
+                const std::uint32_t a = B.i[k], b = B.j[k];
+                B.breaks.push_back({steps, time, 0.5 * (x[a] + x[b]), 0.5 * (y[a] + y[b]),
+                                    static_cast<std::uint32_t>(k), B.mode[k]});
+                B.fx[k] = B.fy[k] = B.ti[k] = B.tj[k] = 0.0;
+                --B.intact;
+              }
+      }
+
+    // Gather in fixed order (bitwise independent of the thread count).
+    std::fill(p.fx.begin(), p.fx.end(), 0.0);
+    std::fill(p.fy.begin(), p.fy.end(), 0.0);
+    std::fill(p.torque.begin(), p.torque.end(), 0.0);
+    double *Fx = p.fx.data(), *Fy = p.fy.data(), *T = p.torque.data();
+    for (std::int64_t k = 0; k < m; ++k)
+      {
+        const double f = pairs.fn[k];
+        if (f == 0 && pairs.fs[k] == 0)
+          continue;
+        const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+        Fx[a] -= pairs.fx[k], Fy[a] -= pairs.fy[k], T[a] += pairs.ti[k];
+        Fx[b] += pairs.fx[k], Fy[b] += pairs.fy[k], T[b] += pairs.tj[k];
+      }
+    if (bonds.intact > 0)
+      for (std::int64_t k = 0; k < nb; ++k)
+        {
+          if (!bonds.state[k].intact)
+            continue;
+          const std::uint32_t a = bonds.i[k], b = bonds.j[k];
+          Fx[a] -= bonds.fx[k], Fy[a] -= bonds.fy[k], T[a] += bonds.ti[k];
+          Fx[b] += bonds.fx[k], Fy[b] += bonds.fy[k], T[b] += bonds.tj[k];
+        }
+
+    // Walls: frictionless linear springs.
+    for (int w = 0; w < 4; ++w)
+      {
+        double       F  = 0;
+        int          nc = 0;
+        const double wp = walls.pos[w];
+        for (const std::uint32_t k : near_wall_[w])
+          {
+            double ov;
+            switch (w)
+              {
+                case wall_left: ov = r[k] - (x[k] - wp); break;
+                case wall_right: ov = r[k] - (wp - x[k]); break;
+                case wall_bottom: ov = r[k] - (y[k] - wp); break;
+                default: ov = r[k] - (wp - y[k]); break;
+              }
+            if (ov <= 0)
+              continue;
+            const double f = walls.kn * ov;
+            F += f, ++nc;
+            switch (w)
+              {
+                case wall_left: Fx[k] += f; break;
+                case wall_right: Fx[k] -= f; break;
+                case wall_bottom: Fy[k] += f; break;
+                default: Fy[k] -= f; break;
+              }
+          }
+        walls.force[w]    = F;
+        walls.contacts[w] = nc;
+      }
+    (void)n;
+  }
+
+  void DemSystem::kick(double half_dt)
+  {
+    Particles        &p = particles;
+    const std::size_t n = p.size();
+    const double      a = damping;
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        double fx = p.fx[k], fy = p.fy[k], t = p.torque[k];
+        if (a > 0)
+          {
+            fx -= a * std::abs(fx) * sign(p.vx[k]);
+            fy -= a * std::abs(fy) * sign(p.vy[k]);
+            t -= a * std::abs(t) * sign(p.omega[k]);
+          }
+        p.vx[k] += half_dt * fx * p.inv_mass[k];
+        p.vy[k] += half_dt * fy * p.inv_mass[k];
+        p.omega[k] += half_dt * t * p.inv_inertia[k];
+      }
+  }
+
+  void DemSystem::refresh()
+  {
+    rebuild_neighbours();
+    compute_forces();
+  }
+
+  void DemSystem::step()
+  {
+    if (x_ref_.size() != particles.size())
+      refresh();
+    Particles        &p = particles;
+    const std::size_t n = p.size();
+    kick(0.5 * dt);
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        p.x[k] += dt * p.vx[k];
+        p.y[k] += dt * p.vy[k];
+        p.theta[k] += dt * p.omega[k];
+      }
+    for (int w = 0; w < 4; ++w)
+      walls.pos[w] += dt * walls.vel[w];
+    time += dt;
+    ++steps;
+    if (needs_rebuild())
+      rebuild_neighbours();
+    compute_forces();
+    kick(0.5 * dt);
+  }
+
+  void DemSystem::run(std::uint64_t n)
+  {
+    for (std::uint64_t k = 0; k < n; ++k)
+      step();
+  }
+
+  double DemSystem::critical_time_step(double safety) const
+  {
+    const Particles  &p = particles;
+    const std::size_t n = p.size();
+    std::vector<double> k_sum(n, 0.0);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (overlap(pairs.i[k], pairs.j[k]) > 0)
+        {
+          k_sum[pairs.i[k]] += contact.kn + contact.ks;
+          k_sum[pairs.j[k]] += contact.kn + contact.ks;
+        }
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds.state[k].intact)
+        {
+          const BondParameters &b = bonds.params[k];
+          const auto            a = bonds.i[k], c = bonds.j[k];
+          k_sum[a] += b.kn + b.ks + b.kr / (p.r[a] * p.r[a]);
+          k_sum[c] += b.kn + b.ks + b.kr / (p.r[c] * p.r[c]);
+        }
+    double dt_min = std::numeric_limits<double>::max();
+    const double floor_k = 4 * (contact.kn + contact.ks) + 2 * walls.kn;
+    for (std::size_t k = 0; k < n; ++k)
+      dt_min = std::min(dt_min, std::sqrt(p.mass[k] / std::max(k_sum[k] + 2 * walls.kn, floor_k)));
+    return safety * dt_min;
+  }
+
+  Stress DemSystem::love_weber_stress() const
+  {
+    const Particles &p = particles;
+    double           sxx = 0, syy = 0, sxy = 0, syx = 0;
+    auto add = [&](std::uint32_t a, std::uint32_t b, double fx, double fy) {
+      double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
+      cell.branch(lx, ly);
+      sxx += fx * lx, syy += fy * ly, sxy += fx * ly, syx += fy * lx;
+    };
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs.fn[k] != 0 || pairs.fs[k] != 0)
+        add(pairs.i[k], pairs.j[k], pairs.fx[k], pairs.fy[k]);
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds.state[k].intact)
+        add(bonds.i[k], bonds.j[k], bonds.fx[k], bonds.fy[k]);
+    // Wall contacts: force on the particle ⊗ (centre − contact point).
+    for (std::size_t k = 0; k < p.size(); ++k)
+      {
+        const double ol = p.r[k] - (p.x[k] - walls.pos[wall_left]);
+        const double orr = p.r[k] - (walls.pos[wall_right] - p.x[k]);
+        const double ob = p.r[k] - (p.y[k] - walls.pos[wall_bottom]);
+        const double ot = p.r[k] - (walls.pos[wall_top] - p.y[k]);
+        if (ol > 0)
+          sxx += walls.kn * ol * (p.r[k] - ol);
+        if (orr > 0)
+          sxx += walls.kn * orr * (p.r[k] - orr);
+        if (ob > 0)
+          syy += walls.kn * ob * (p.r[k] - ob);
+        if (ot > 0)
+          syy += walls.kn * ot * (p.r[k] - ot);
+      }
+    const double A = walls.width() * walls.height();
+    return {sxx / A, syy / A, 0.5 * (sxy + syx) / A};
+  }
+
+  Stress DemSystem::wall_stress() const
+  {
+    return {(walls.force[wall_left] + walls.force[wall_right]) / (2 * walls.height()),
+            (walls.force[wall_bottom] + walls.force[wall_top]) / (2 * walls.width()), 0.0};
+  }
+
+  double DemSystem::unbalanced_force_ratio() const
+  {
+    const Particles &p = particles;
+    double           sum_f = 0, sum_c = 0;
+    std::size_t      nc = 0;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      sum_f += std::hypot(p.fx[k], p.fy[k]);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs.fn[k] != 0)
+        sum_c += std::hypot(pairs.fx[k], pairs.fy[k]), ++nc;
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      if (bonds.state[k].intact)
+        sum_c += std::hypot(bonds.fx[k], bonds.fy[k]), ++nc;
+    if (nc == 0 || sum_c == 0)
+      return sum_f > 0 ? 1.0 : 0.0;
+    return (sum_f / p.size()) / (sum_c / nc);
+  }
+
+  std::size_t DemSystem::touching_pairs() const
+  {
+    std::size_t c = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      c += pairs.fn[k] > 0;
+    return c;
+  }
+
+  double DemSystem::coordination_number() const
+  {
+    std::size_t c = touching_pairs();
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      c += bonds.state[k].intact && bonds.overlap[k] <= 0;
+    return particles.size() ? 2.0 * c / particles.size() : 0.0;
+  }
+
+  double DemSystem::kinetic_energy() const
+  {
+    const Particles &p = particles;
+    double           e = 0;
+    for (std::size_t k = 0; k < p.size(); ++k)
+      e += 0.5 * p.mass[k] * (p.vx[k] * p.vx[k] + p.vy[k] * p.vy[k]) +
+           0.5 * p.omega[k] * p.omega[k] / p.inv_inertia[k];
+    return e;
+  }
+} // namespace mhbs::micro::dem

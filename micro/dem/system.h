@@ -1,0 +1,157 @@
+// The bonded 2D DEM engine: disks (SoA), a Verlet pair list built by linked
+// cells, grain contacts (contact_law.h) and hydrate bonds (micro/bond_law.h) in
+// parallel, four axis-aligned rigid walls, velocity-Verlet time stepping with
+// PFC local non-viscous damping, Love–Weber stress.
+//
+// Everything is plain vectors: copying a DemSystem copies the whole state
+// (positions, velocities, contact and bond histories, walls, clocks).
+//
+// Determinism: per-pair forces are computed (possibly by several OpenMP threads)
+// into per-pair storage, then gathered into the particles in the fixed pair
+// order by one thread, so results are bitwise independent of the thread count.
+#pragma once
+
+#include "micro/bond_law.h"
+#include "micro/dem/cell.h"
+#include "micro/dem/contact_law.h"
+#include "micro/dem/particles.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace mhbs::micro::dem
+{
+  /// Candidate neighbour pairs (i < j, sorted) with their contact history and the
+  /// force of the current step (force on j; on i it is the opposite).
+  struct Pairs
+  {
+    std::vector<std::uint32_t> i, j;
+    std::vector<double>        fs;     ///< stored tangential force (history) [N/m]
+    std::vector<double>        fn;     ///< normal force of the step [N/m]
+    std::vector<double>        fx, fy; ///< force on j [N/m]
+    std::vector<double>        ti, tj; ///< torques on i and j [N]
+    std::size_t                size() const { return i.size(); }
+  };
+
+  /// One bond breakage (SPEC §5: time, position and mode of each break).
+  struct BreakRecord
+  {
+    std::uint64_t step = 0;
+    double        time = 0, x = 0, y = 0; ///< x, y: bond centre [m]
+    std::uint32_t bond = 0;
+    BreakMode     mode = BreakMode::none;
+  };
+
+  /// Hydrate bonds: fixed at bonding, never re-formed once broken.
+  struct Bonds
+  {
+    std::vector<std::uint32_t>  i, j;
+    std::vector<BondParameters> params;
+    std::vector<BondState>      state;
+    std::vector<double>         overlap; ///< overlap at the last update [m] (u0 at bonding)
+    std::vector<double>         u0;      ///< overlap at bonding, negative for a gap [m]
+    std::vector<double>         R_bar, t0;
+    std::vector<BreakMode>      mode; ///< how it broke (none while intact)
+    std::vector<std::uint8_t>   fresh_break; ///< broke this step, not yet recorded
+    std::vector<double>         fx, fy, ti, tj;
+    std::vector<BreakRecord>    breaks;
+    std::size_t                 intact = 0;
+    std::size_t                 size() const { return i.size(); }
+  };
+
+  enum WallId : int
+  {
+    wall_left = 0,
+    wall_right = 1,
+    wall_bottom = 2,
+    wall_top = 3
+  };
+
+  /// Four rigid, frictionless walls: x = pos[left], x = pos[right], y = pos[bottom],
+  /// y = pos[top]; each moves with its prescribed velocity.
+  struct Walls
+  {
+    std::array<double, 4> pos{0, 0, 0, 0};
+    std::array<double, 4> vel{0, 0, 0, 0};
+    std::array<double, 4> force{0, 0, 0, 0}; ///< compressive normal force on each wall [N/m]
+    std::array<int, 4>    contacts{0, 0, 0, 0};
+    double                kn = 1.0e9; ///< wall–disk normal stiffness [N/m²]
+    double width() const { return pos[wall_right] - pos[wall_left]; }
+    double height() const { return pos[wall_top] - pos[wall_bottom]; }
+  };
+
+  /// Symmetric 2D stress, compression positive [Pa].
+  struct Stress
+  {
+    double xx = 0, yy = 0, xy = 0;
+  };
+
+  class DemSystem
+  {
+  public:
+    Particles  particles;
+    Pairs      pairs;
+    Bonds      bonds;
+    Walls      walls;
+    ContactLaw contact;
+    WalledCell cell;
+
+    double damping = 0.7;  ///< PFC local damping coefficient α [-]
+    double skin    = 0;    ///< Verlet skin [m]; 0: 0.1 × smallest radius
+    double dt      = 0;    ///< time step [s]
+    int    threads = 1;    ///< OpenMP threads for the force loops
+
+    double        time            = 0;
+    std::uint64_t steps           = 0;
+    std::uint64_t contact_updates = 0; ///< pair and bond law evaluations of interacting pairs
+    std::uint64_t rebuilds        = 0;
+
+    /// Advances one velocity-Verlet step (walls move with walls.vel).
+    void step();
+    /// Runs `n` steps.
+    void run(std::uint64_t n);
+
+    /// Rebuilds the Verlet list (keeping the shear history of surviving pairs)
+    /// and computes the forces of the current configuration. Call after
+    /// changing positions, radii or walls by hand.
+    void refresh();
+
+    /// safety × min over particles √(m_i / k_i), k_i the sum of the normal,
+    /// tangential and rolling (Kr/r²) stiffnesses of its contacts, bonds and walls,
+    /// at least four grain contacts. √(m/k) is the stability limit of the stiffest
+    /// mode (coupled translation and rotation) for velocity Verlet.
+    double critical_time_step(double safety) const;
+
+    /// Love–Weber: σ = (1/A) [Σ_pairs f⊗l + Σ_walls f⊗(x_p − x_c)], A the wall box.
+    Stress love_weber_stress() const;
+    /// From the wall forces: σxx = (F_left + F_right)/(2H), σyy = (F_bottom + F_top)/(2W).
+    Stress wall_stress() const;
+    /// Mean |resultant force| over particles / mean contact force.
+    double unbalanced_force_ratio() const;
+    /// 2 × (touching pairs + intact bonds across a gap) / particles.
+    double coordination_number() const;
+    /// Kinetic energy (translation + rotation) [J/m].
+    double kinetic_energy() const;
+    /// Touching pairs in the current configuration.
+    std::size_t touching_pairs() const;
+
+    /// Adds a bond between i and j with the given parameters (u0 = current overlap).
+    void add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &p, double R_bar, double t0);
+    /// Overlap (positive) or minus the gap between disks i and j [m].
+    double overlap(std::uint32_t i, std::uint32_t j) const;
+
+  private:
+    std::vector<double> x_ref_, y_ref_; // positions at the last rebuild
+    std::array<double, 4> wall_ref_{0, 0, 0, 0};
+    std::array<std::vector<std::uint32_t>, 4> near_wall_;
+    // Scratch of the rebuild, kept to avoid allocations.
+    std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
+    std::vector<double>        new_fs_;
+
+    void rebuild_neighbours();
+    bool needs_rebuild() const;
+    void compute_forces();
+    void kick(double half_dt);
+  };
+} // namespace mhbs::micro::dem
