@@ -1,3 +1,6 @@
+add_library(mhbs_constitutive STATIC linear_elastic.cpp mohr_coulomb.cpp)
+target_link_libraries(mhbs_constitutive PUBLIC mhbs_flags Eigen3::Eigen)
+
 # deal.II macro problem: constitutive interface, surrogate, wellbore BVP.
 set(MHBS_MACRO_SOURCES
 )
