@@ -6,9 +6,11 @@ add_library(mhbs_app STATIC
   output_directory.cpp
   state_parameters.cpp
   command_laws.cpp
+  command_biaxial.cpp
 )
 target_link_libraries(mhbs_app mhbs_fit mhbs_micro nlohmann_json::nlohmann_json MPI::MPI_C)
 target_include_directories(mhbs_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mhbs_app PRIVATE MHBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 deal_ii_setup_target(mhbs_app)
 
 add_executable(mhbs main.cpp)

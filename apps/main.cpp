@@ -2,6 +2,7 @@
 //      [--print-parameters]
 // Thin: parse, dispatch, report. Bad input → one line on stderr, exit code 2.
 #include "apps/command.h"
+#include "apps/command_biaxial.h"
 #include "apps/command_laws.h"
 #include "micro/input_error.h"
 
@@ -18,6 +19,7 @@ namespace mhbs::app
       {"hydrate", "hydrate properties (Eq 5) and stability at a state", declare_hydrate, run_hydrate},
       {"surrogate", "Mohr-Coulomb surrogate E50, c, phi (Eqs 12/14/16) at a state",
        declare_surrogate, run_surrogate},
+      {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial, run_biaxial},
     };
     return list;
   }

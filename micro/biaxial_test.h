@@ -42,7 +42,7 @@ namespace mhbs::micro
     double strain_rate = 0.5;           ///< axial strain rate [1/s]
     double max_strain  = 0.15;          ///< final axial strain [-]
     int    curve_points = 300;          ///< points of the stress–strain curve
-    double servo_gain  = 0.2;           ///< fraction of the stress error removed per step [-]
+    double servo_gain  = 0.8;           ///< fraction of the stress error removed per step [-]
     double stress_tolerance = 0.005;    ///< equilibrium: |σ/σ_target − 1| [-]
     double ufr_tolerance    = 0.01;     ///< equilibrium: unbalanced-force ratio [-]
     std::uint64_t max_equilibrium_steps = 400000;
@@ -66,7 +66,7 @@ namespace mhbs::micro
     double peak_t = 0, axial_strain_at_peak = 0, E50 = 0, residual_t = 0;
     double max_dilation = 0, max_dilation_rate = 0;
     std::size_t bonds_formed = 0, bonds_intact_end = 0, particles = 0;
-    std::array<std::size_t, 4> breaks_by_mode{0, 0, 0, 0}; ///< index = BreakMode
+    std::array<std::size_t, 4> breaks_by_mode{}; ///< index = BreakMode
     double intact_bond_fraction_end = 0;
     std::uint64_t steps = 0, contact_updates = 0; ///< of this test, preparation included
     double        wall_time_s = 0, dt = 0, inertial_number = 0, ufr_mean = 0, ufr_max = 0;

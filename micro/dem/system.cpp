@@ -159,11 +159,10 @@ namespace mhbs::micro::dem
       }
   }
 
-  void DemSystem::compute_forces()
+  void DemSystem::compute_forces(double h)
   {
     Particles        &p  = particles;
     const std::size_t n  = p.size();
-    const double      h  = dt;
     const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(),
                  *om = p.omega.data(), *r = p.r.data();
     const ContactLaw law = contact;
@@ -337,7 +336,7 @@ namespace mhbs::micro::dem
   void DemSystem::refresh()
   {
     rebuild_neighbours();
-    compute_forces();
+    compute_forces(0.0); // no velocity increments: refresh() leaves histories as they are
   }
 
   void DemSystem::step()
@@ -359,7 +358,7 @@ namespace mhbs::micro::dem
     ++steps;
     if (needs_rebuild())
       rebuild_neighbours();
-    compute_forces();
+    compute_forces(dt);
     kick(0.5 * dt);
   }
 

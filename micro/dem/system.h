@@ -72,10 +72,10 @@ namespace mhbs::micro::dem
   /// y = pos[top]; each moves with its prescribed velocity.
   struct Walls
   {
-    std::array<double, 4> pos{0, 0, 0, 0};
-    std::array<double, 4> vel{0, 0, 0, 0};
-    std::array<double, 4> force{0, 0, 0, 0}; ///< compressive normal force on each wall [N/m]
-    std::array<int, 4>    contacts{0, 0, 0, 0};
+    std::array<double, 4> pos{};
+    std::array<double, 4> vel{};
+    std::array<double, 4> force{}; ///< compressive normal force on each wall [N/m]
+    std::array<int, 4>    contacts{};
     double                kn = 1.0e9; ///< wall–disk normal stiffness [N/m²]
     double width() const { return pos[wall_right] - pos[wall_left]; }
     double height() const { return pos[wall_top] - pos[wall_bottom]; }
@@ -143,7 +143,7 @@ namespace mhbs::micro::dem
 
   private:
     std::vector<double> x_ref_, y_ref_; // positions at the last rebuild
-    std::array<double, 4> wall_ref_{0, 0, 0, 0};
+    std::array<double, 4> wall_ref_{};
     std::array<std::vector<std::uint32_t>, 4> near_wall_;
     // Scratch of the rebuild, kept to avoid allocations.
     std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
@@ -151,7 +151,9 @@ namespace mhbs::micro::dem
 
     void rebuild_neighbours();
     bool needs_rebuild() const;
-    void compute_forces();
+    /// Forces of the current configuration; `h` is the time over which the
+    /// velocities give the tangential and rotational increments (dt, or 0).
+    void compute_forces(double h);
     void kick(double half_dt);
   };
 } // namespace mhbs::micro::dem

@@ -1,0 +1,344 @@
+// `mhbs biaxial`: parameters, progress on stderr, curve.csv / breaks.csv / VTP
+// snapshots / summary.json. The physics is in micro/biaxial_test.
+#include "apps/command_biaxial.h"
+
+#include "apps/state_parameters.h"
+#include "micro/biaxial_test.h"
+#include "micro/dem/vtk.h"
+#include "micro/input_error.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace mhbs::app
+{
+  namespace
+  {
+    /// "5e6, 20e6" → {5e6, 20e6}; empty → {}. Every value must lie in `range`.
+    std::vector<double> real_list(const ParameterSet &prm, const std::string &path, const RealRange &range)
+    {
+      std::string s = prm.string(path);
+      for (char &c : s)
+        if (c == ',' || c == ';')
+          c = ' ';
+      std::istringstream  in(s);
+      std::vector<double> v;
+      std::string         word;
+      while (in >> word)
+        {
+          char  *end = nullptr;
+          double x   = std::strtod(word.c_str(), &end);
+          if (end == word.c_str() || *end != '\0' || !range.contains(x))
+            throw InputError(path, "'" + prm.string(path) + "'",
+                             "allowed: a comma-separated list of numbers in " + range.describe());
+          v.push_back(x);
+        }
+      return v;
+    }
+
+    std::string mpa(double pa)
+    {
+      std::ostringstream o;
+      o << pa / 1e6 << "MPa";
+      return o.str();
+    }
+
+    /// Throttled one-line progress on stderr: stage, strain, % done, ETA.
+    class Progress
+    {
+    public:
+      void label(std::string l) { label_ = std::move(l); }
+      void operator()(const std::string &stage, double fraction, double strain)
+      {
+        const auto now = std::chrono::steady_clock::now();
+        if (stage != stage_)
+          stage_ = stage, stage_start_ = now;
+        const double since_print = std::chrono::duration<double>(now - last_).count();
+        if (since_print < 1.0 && fraction < 1.0)
+          return;
+        last_              = now;
+        const double spent = std::chrono::duration<double>(now - stage_start_).count();
+        char         buf[256];
+        if (stage == "shear")
+          std::snprintf(buf, sizeof buf, "mhbs biaxial: %s shear: axial strain %.2f %%, %3.0f %% done, ETA %.0f s",
+                        label_.c_str(), 100 * strain, 100 * fraction,
+                        fraction > 0 ? spent * (1 - fraction) / fraction : 0.0);
+        else
+          std::snprintf(buf, sizeof buf, "mhbs biaxial: %s %s (%.0f s)", label_.c_str(), stage.c_str(), spent);
+        std::cerr << buf << std::endl;
+      }
+
+    private:
+      std::string                           label_, stage_;
+      std::chrono::steady_clock::time_point stage_start_{}, last_{};
+    };
+
+    nlohmann::json run_json(const micro::BiaxialResult &r)
+    {
+      const std::size_t breaks = r.breaks_by_mode[1] + r.breaks_by_mode[2] + r.breaks_by_mode[3];
+      return {{"sigma_w", r.test_state.sigma_w},
+              {"sigma3", r.sigma3},
+              {"beta", r.beta},
+              {"S_MH", r.S_MH},
+              {"e_p", r.e_p},
+              {"peak_t", r.peak_t},
+              {"axial_strain_at_peak", r.axial_strain_at_peak},
+              {"peak_s", 0.0},
+              {"E50", r.E50},
+              {"residual_t", r.residual_t},
+              {"max_dilation", r.max_dilation},
+              {"max_dilation_rate", r.max_dilation_rate},
+              {"bonds_formed", r.bonds_formed},
+              {"bonds_intact_end", r.bonds_intact_end},
+              {"intact_bond_fraction_end", r.intact_bond_fraction_end},
+              {"breaks",
+               {{"total", breaks},
+                {"tension", r.breaks_by_mode[1]},
+                {"compression", r.breaks_by_mode[2]},
+                {"shear", r.breaks_by_mode[3]}}},
+              {"particles", r.particles},
+              {"steps", r.steps},
+              {"contact_updates", r.contact_updates},
+              {"wall_time_s", r.wall_time_s},
+              {"contact_updates_per_s", r.wall_time_s > 0 ? r.contact_updates / r.wall_time_s : 0.0},
+              {"dt", r.dt},
+              {"inertial_number", r.inertial_number},
+              {"unbalanced_force_ratio_mean", r.ufr_mean},
+              {"unbalanced_force_ratio_max", r.ufr_max},
+              {"sigma3_max_deviation", r.sigma3_max_deviation}};
+    }
+  } // namespace
+
+  void declare_biaxial(ParameterSet &prm)
+  {
+    declare_state_parameters(prm);
+    const micro::BiaxialSpec d;
+    prm.declare_integer("sample/particles", 800, 4, 5000000, "number of disks");
+    prm.declare_integer("sample/seed", 1, 0, 2147483647, "random seed of the generation");
+    prm.declare_real("sample/aspect", d.sample.aspect, "-", RealRange::closed(0.25, 8), "height / width");
+    prm.declare_real("sample/density", d.sample.density, "kg/m^3", RealRange::positive(), "grain density");
+    prm.declare_real("sample/porosity", d.sample.porosity, "-", RealRange::open(0.08, 0.5),
+                     "target porosity of the radius expansion (final density: after consolidation)");
+    prm.declare_real("sample/mu_generation", d.mu_generation, "-", RealRange::non_negative(),
+                     "friction coefficient during generation (lower: denser)");
+    prm.declare_real("sample/density_scaling", d.density_scaling, "-", RealRange::positive(),
+                     "mass scaling factor for quasi-static runs (see inertial_number)");
+
+    prm.declare_real("contact/kn", d.contact.kn, "N/m^2", RealRange::positive(), "grain normal stiffness");
+    prm.declare_real("contact/ks", d.contact.ks, "N/m^2", RealRange::non_negative(), "grain tangential stiffness");
+    prm.declare_real("contact/mu", d.contact.mu, "-", RealRange::non_negative(), "grain friction coefficient");
+    prm.declare_real("contact/damping", d.damping, "-", RealRange{0.0, 1.0, true, false},
+                     "PFC local non-viscous damping coefficient");
+    prm.declare_real("contact/wall_kn", 0.0, "N/m^2", RealRange::non_negative(),
+                     "wall normal stiffness (0: contact/kn)");
+
+    prm.declare_bool("bond/enabled", true, "bond the sample (false: host sand)");
+    prm.declare_real("bond/sigma_w", d.bond_state.sigma_w, "Pa", RealRange::positive(),
+                     "backpressure at bonding (the paper: 4 MPa)");
+    prm.declare_real("bond/T", d.bond_state.T, "degC", RealRange::open(-273.15, 100.0), "temperature at bonding");
+    prm.declare_real("bond/S_MH0", d.S_MH0, "-", RealRange::closed(0, 1), "Eq 6 threshold saturation");
+    prm.declare_real("bond/t0_ratio", d.t0_ratio, "-", RealRange::non_negative(),
+                     "bonding gap threshold t0_th / d50");
+
+    prm.declare_real("test/sigma_consolidation", d.sigma_consolidation, "Pa", RealRange::positive(),
+                     "isotropic effective pressure of bonding");
+    prm.declare_real("test/strain_rate", d.strain_rate, "1/s", RealRange::positive(), "axial strain rate");
+    prm.declare_real("test/max_strain", d.max_strain, "-", RealRange::open(0, 0.5), "final axial strain");
+    prm.declare_integer("test/curve_points", d.curve_points, 10, 100000, "points of curve.csv per run");
+    prm.declare_real("test/servo_gain", d.servo_gain, "-", RealRange{0.0, 2.0, false, true},
+                     "fraction of the wall stress error removed per step");
+    prm.declare_real("test/dt_safety", d.dt_safety, "-", RealRange{0.0, 1.0, false, true},
+                     "time step = dt_safety x min sqrt(m/k)");
+    prm.declare_real("test/stress_tolerance", d.stress_tolerance, "-", RealRange::positive(),
+                     "equilibrium of a consolidation stage: |sigma/target - 1|");
+    prm.declare_real("test/ufr_tolerance", d.ufr_tolerance, "-", RealRange::positive(),
+                     "equilibrium of a consolidation stage: unbalanced-force ratio");
+    prm.declare_integer("test/max_equilibrium_steps", static_cast<long>(d.max_equilibrium_steps), 1, 100000000,
+                        "step limit of a consolidation stage");
+    prm.declare_integer("test/threads", 1, 1, 256, "OpenMP threads (results do not depend on it)");
+    prm.declare_string("test/sigma_w_values", "",
+                       "list of backpressures [Pa] run on the same bonded sample (empty: state/sigma_w)");
+    prm.declare_string("test/sigma3_values", "",
+                       "list of sigma3' [Pa] (empty: state/sigma3); >= 2 values give phi and c from peak t-s");
+    prm.declare_string("output/snapshot_strains", "0, 0.02, 0.15",
+                       "axial strains of the VTP snapshots of particles and bonds (empty: none)");
+    prm.declare_bool("output/plot", false, "run scripts/plot.py on curve.csv (needs python3-matplotlib)");
+  }
+
+  nlohmann::json run_biaxial(const ParameterSet &prm, RunContext &ctx)
+  {
+    micro::BiaxialSpec spec;
+    spec.sample.particles  = static_cast<std::size_t>(prm.integer("sample/particles"));
+    spec.sample.seed       = static_cast<std::uint64_t>(prm.integer("sample/seed"));
+    spec.sample.aspect     = prm.real("sample/aspect");
+    spec.sample.density    = prm.real("sample/density");
+    spec.sample.porosity   = prm.real("sample/porosity");
+    spec.mu_generation     = prm.real("sample/mu_generation");
+    spec.density_scaling   = prm.real("sample/density_scaling");
+    spec.contact.kn        = prm.real("contact/kn");
+    spec.contact.ks        = prm.real("contact/ks");
+    spec.contact.mu        = prm.real("contact/mu");
+    spec.damping           = prm.real("contact/damping");
+    spec.wall_kn           = prm.real("contact/wall_kn");
+    spec.bonded            = prm.boolean("bond/enabled");
+    const micro::HydrateState state = read_hydrate_state(prm);
+    spec.bond_state        = {prm.real("bond/sigma_w"), prm.real("bond/T"), state.rho};
+    spec.S_MH              = prm.real("state/S_MH");
+    spec.S_MH0             = prm.real("bond/S_MH0");
+    spec.t0_ratio          = prm.real("bond/t0_ratio");
+    spec.sigma_consolidation = prm.real("test/sigma_consolidation");
+    spec.strain_rate       = prm.real("test/strain_rate");
+    spec.max_strain        = prm.real("test/max_strain");
+    spec.curve_points      = static_cast<int>(prm.integer("test/curve_points"));
+    spec.servo_gain        = prm.real("test/servo_gain");
+    spec.dt_safety         = prm.real("test/dt_safety");
+    spec.stress_tolerance  = prm.real("test/stress_tolerance");
+    spec.ufr_tolerance     = prm.real("test/ufr_tolerance");
+    spec.max_equilibrium_steps = static_cast<std::uint64_t>(prm.integer("test/max_equilibrium_steps"));
+    spec.threads           = static_cast<int>(prm.integer("test/threads"));
+    spec.snapshot_strains  = real_list(prm, "output/snapshot_strains", RealRange::closed(0, 0.5));
+
+    std::vector<double> sigma_ws = real_list(prm, "test/sigma_w_values", RealRange::positive());
+    if (sigma_ws.empty())
+      sigma_ws.push_back(state.sigma_w);
+    std::vector<double> sigma3s = real_list(prm, "test/sigma3_values", RealRange::positive());
+    if (sigma3s.empty())
+      sigma3s.push_back(prm.real("state/sigma3"));
+    // Check every test state before the (long) preparation: bad input fails fast.
+    if (spec.bonded)
+      for (double sw : sigma_ws)
+        try
+          {
+            micro::checked_hydrate_properties({sw, state.T, state.rho});
+          }
+        catch (const InputError &e)
+          {
+            throw InputError(std::string("test state sigma_w = ") + to_string_exact(sw) + ": " + e.what());
+          }
+    for (double s3 : sigma3s)
+      if (!(s3 > 0))
+        throw InputError("state/sigma3", to_string_exact(s3), "allowed: > 0 for a biaxial test");
+    if (!spec.bonded)
+      sigma_ws.resize(1);
+
+    const auto           t0 = std::chrono::steady_clock::now();
+    micro::BiaxialTest   test(spec);
+    Progress             progress;
+    const bool           rank0 = ctx.mpi_rank == 0;
+    auto                 report = [&](const std::string &st, double f, double e) {
+      if (rank0)
+        progress(st, f, e);
+    };
+    progress.label("prepare");
+    test.prepare(report);
+
+    std::ostringstream curve, breaks;
+    curve << "# mhbs biaxial: strain compression positive, volumetric strain dilation positive, stress "
+             "compression positive; s = (sigma_y + sigma_x)/2, t = (sigma_y - sigma_x)/2; wall stresses "
+             "and Love-Weber (lw)\n"
+          << "sigma_w [Pa],sigma3 [Pa],axial_strain [-],volumetric_strain [-],sigma_x [Pa],sigma_y [Pa],"
+             "s [Pa],t [Pa],sigma_x_lw [Pa],sigma_y_lw [Pa],intact_bond_fraction [-],"
+             "coordination_number [-],unbalanced_force_ratio [-]\n";
+    breaks << "# bond breaks during consolidation to sigma3' and shear; time [s], x y [m] of the bond centre\n"
+           << "sigma_w [Pa],sigma3 [Pa],step [-],time [s],x [m],y [m],mode\n";
+    curve.precision(9), breaks.precision(9);
+
+    nlohmann::json runs = nlohmann::json::array();
+    std::uint64_t  steps = test.preparation_steps(), updates = test.preparation_contact_updates();
+    std::size_t    index = 0;
+    for (double sw : sigma_ws)
+      for (double s3 : sigma3s)
+        {
+          ++index;
+          progress.label("run " + std::to_string(index) + "/" + std::to_string(sigma_ws.size() * sigma3s.size()) +
+                         (spec.bonded ? " sigma_w=" + mpa(sw) : std::string(" host sand")) + " sigma3'=" + mpa(s3));
+          const std::string tag = (spec.bonded ? "sw" + mpa(sw) + "_" : std::string()) + "s3" + mpa(s3);
+          auto snapshot = [&](double e, const micro::dem::DemSystem &sys) {
+            if (!rank0)
+              return;
+            char name[64];
+            std::snprintf(name, sizeof name, "_e%.3f.vtp", e);
+            write_file_atomically(ctx.output->file("particles_" + tag + name), micro::dem::particles_vtp(sys));
+            if (sys.bonds.size())
+              write_file_atomically(ctx.output->file("bonds_" + tag + name), micro::dem::bonds_vtp(sys));
+          };
+          const micro::BiaxialResult r = test.shear({sw, state.T, state.rho}, s3, report, snapshot);
+          for (const auto &c : r.curve)
+            curve << sw << ',' << s3 << ',' << c.eps_a << ',' << c.eps_v << ',' << c.sxx << ',' << c.syy << ','
+                  << c.s << ',' << c.t << ',' << c.sxx_lw << ',' << c.syy_lw << ',' << c.intact_fraction << ','
+                  << c.coordination << ',' << c.ufr << '\n';
+          for (const auto &b : r.breaks)
+            breaks << sw << ',' << s3 << ',' << b.step << ',' << b.time << ',' << b.x << ',' << b.y << ','
+                   << micro::to_string(b.mode) << '\n';
+          nlohmann::json j = run_json(r);
+          for (const auto &c : r.curve)
+            if (c.eps_a == r.axial_strain_at_peak)
+              j["peak_s"] = c.s;
+          if (!spec.bonded)
+            j["sigma_w"] = nullptr;
+          runs.push_back(j);
+          steps += r.steps - test.preparation_steps();
+          updates += r.contact_updates - test.preparation_contact_updates();
+        }
+
+    nlohmann::json summary = runs[0];
+    summary["runs"]        = runs;
+    summary["steps"]       = steps;
+    summary["contact_updates"] = updates;
+    const double wall      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["wall_time_s"] = wall;
+    summary["contact_updates_per_s"] = wall > 0 ? updates / wall : 0.0;
+    const auto psd = micro::dem::size_statistics(test.prepared().particles.r);
+    summary["sample"] = {{"d10", psd.d10}, {"d50", psd.d50}, {"d60", psd.d60}, {"Cu", psd.Cu},
+                         {"width", test.prepared().walls.width()}, {"height", test.prepared().walls.height()},
+                         {"e_p", test.planar_void_ratio()}};
+    summary["bonded"] = spec.bonded;
+
+    // Peak t–s lines per σw: t = s sin φ + c cos φ (least squares over σ3').
+    if (sigma3s.size() >= 2)
+      {
+        nlohmann::json fits = nlohmann::json::array();
+        for (std::size_t a = 0; a < sigma_ws.size(); ++a)
+          {
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            const double n = double(sigma3s.size());
+            for (std::size_t b = 0; b < sigma3s.size(); ++b)
+              {
+                const auto  &j = runs[a * sigma3s.size() + b];
+                const double s = j["peak_s"], t = j["peak_t"];
+                sx += s, sy += t, sxx += s * s, sxy += s * t;
+              }
+            const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+            const double icpt  = (sy - slope * sx) / n;
+            const double phi   = std::asin(std::min(1.0, std::max(-1.0, slope)));
+            fits.push_back({{"sigma_w", spec.bonded ? nlohmann::json(sigma_ws[a]) : nlohmann::json(nullptr)},
+                            {"phi", phi * 180 / M_PI},
+                            {"c", icpt / std::cos(phi)}});
+          }
+        summary["peak_fits"] = fits;
+        summary["phi"]       = fits[0]["phi"];
+        summary["c"]         = fits[0]["c"];
+      }
+    summary["units"] = {{"stress", "Pa"}, {"E50", "Pa"}, {"strain", "- (compression positive)"},
+                        {"max_dilation", "- (dilation positive)"}, {"phi", "deg"}, {"dt", "s"}};
+
+    if (rank0)
+      {
+        write_file_atomically(ctx.output->file("curve.csv"), curve.str());
+        write_file_atomically(ctx.output->file("breaks.csv"), breaks.str());
+        if (prm.boolean("output/plot"))
+          {
+            const std::string script = std::string(MHBS_SOURCE_DIR) + "/scripts/plot.py";
+            const std::string cmd    = "python3 '" + script + "' '" + ctx.output->file("curve.csv") + "' >&2";
+            if (std::filesystem::exists(script) && std::system(cmd.c_str()) != 0)
+              std::cerr << "mhbs biaxial: plotting skipped (scripts/plot.py failed)\n";
+          }
+      }
+    return summary;
+  }
+} // namespace mhbs::app

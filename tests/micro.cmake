@@ -1,0 +1,9 @@
+# DEM engine and biaxial test (issue 3).
+mhbs_add_test(test_dem_engine LABELS unit SOURCES test_dem_engine.cpp LIBS mhbs_micro)
+
+mhbs_add_test(test_dem_biaxial LABELS integration SOURCES test_dem_biaxial.cpp LIBS mhbs_micro)
+
+mhbs_add_test(test_biaxial_cli LABELS integration SOURCES test_biaxial_cli.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_biaxial_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
+add_dependencies(test_biaxial_cli mhbs)

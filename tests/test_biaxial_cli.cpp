@@ -1,0 +1,73 @@
+// `mhbs biaxial` end to end on a tiny sample: files, summary keys, bad input.
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+  int run(const std::string &args, std::string &out, std::string &err)
+  {
+    const std::string errfile = testing::TempDir() + "mhbs_biaxial_err.txt";
+    FILE *p = popen((std::string(MHBS_EXECUTABLE) + " biaxial " + args + " 2>" + errfile).c_str(), "r");
+    std::array<char, 4096> buf;
+    out.clear(), err.clear();
+    while (fgets(buf.data(), buf.size(), p))
+      out += buf.data();
+    const int     status = pclose(p);
+    std::ifstream e(errfile);
+    err.assign(std::istreambuf_iterator<char>(e), {});
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  const std::string tiny = " --set sample/particles=120 --set test/max_strain=0.01 --set test/strain_rate=2"
+                           " --set test/curve_points=20 --set output/snapshot_strains=0,0.01";
+} // namespace
+
+TEST(BiaxialCli, RunsEndToEndAndWritesCurveSummaryAndSnapshots)
+{
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_ok";
+  fs::remove_all(dir);
+  std::string out, err;
+  ASSERT_EQ(run(tiny + " --set test/sigma_w_values=5e6,20e6 --output " + dir + " --json", out, err), 0) << err;
+  const auto j = nlohmann::json::parse(out);
+  for (const char *k : {"beta", "S_MH", "peak_t", "axial_strain_at_peak", "E50", "residual_t", "max_dilation",
+                        "bonds_formed", "intact_bond_fraction_end", "particles", "steps", "contact_updates",
+                        "wall_time_s", "contact_updates_per_s", "breaks"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["particles"], 120);
+  EXPECT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][1]["sigma_w"], 20e6);
+  std::ifstream curve(dir + "/curve.csv");
+  std::string   line1, line2;
+  std::getline(curve, line1), std::getline(curve, line2);
+  EXPECT_NE(line1.find("compression positive"), std::string::npos);
+  EXPECT_NE(line1.find("dilation positive"), std::string::npos);
+  EXPECT_NE(line2.find("axial_strain [-]"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir + "/particles_sw5MPa_s31MPa_e0.010.vtp"));
+  EXPECT_TRUE(fs::exists(dir + "/bonds_sw20MPa_s31MPa_e0.000.vtp"));
+  EXPECT_NE(err.find("shear"), std::string::npos) << "progress on stderr";
+}
+
+TEST(BiaxialCli, UnstableBackpressureIsOneLineExitTwoNoOutput)
+{
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_bad";
+  fs::remove_all(dir);
+  std::string out, err;
+  EXPECT_EQ(run(tiny + " --set test/sigma_w_values=5e6,2e6 --output " + dir, out, err), 2);
+  EXPECT_NE(err.find("sigma_w"), std::string::npos) << err;
+  EXPECT_NE(err.find("P_eq"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(run(tiny + " --set test/sigma3_values=1e6,abc --output " + dir, out, err), 2);
+  EXPECT_NE(err.find("test/sigma3_values"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir));
+}

@@ -1,0 +1,102 @@
+// The biaxial procedure on small samples: servo control, Love–Weber vs walls,
+// bitwise determinism, and the paper's σw effect on peak strength (§5.1).
+#include "micro/biaxial_test.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+using namespace mhbs::micro;
+
+namespace
+{
+  /// A small bonded sample sheared to a few percent: seconds, not minutes.
+  BiaxialSpec small_spec(std::size_t particles, double max_strain)
+  {
+    BiaxialSpec s;
+    s.sample.particles = particles;
+    s.sample.seed      = 7;
+    s.max_strain       = max_strain;
+    s.strain_rate      = 1.0;
+    s.curve_points     = 100;
+    s.S_MH             = 0.4;
+    return s;
+  }
+
+  bool bitwise_equal(const std::vector<CurvePoint> &a, const std::vector<CurvePoint> &b)
+  {
+    return a.size() == b.size() &&
+           std::memcmp(a.data(), b.data(), a.size() * sizeof(CurvePoint)) == 0;
+  }
+} // namespace
+
+// Love–Weber over the contacts (with the walls' half branches) must equal the
+// stress from the wall forces at equilibrium. 2 %: the residual unbalanced force
+// at the consolidation tolerance (ufr < 1 %) bounds the mismatch.
+TEST(DemBiaxial, LoveWeberEqualsWallStressAtEquilibrium)
+{
+  BiaxialTest test(small_spec(300, 0.01));
+  test.prepare();
+  const auto &sys = test.prepared();
+  const auto  lw = sys.love_weber_stress(), w = sys.wall_stress();
+  EXPECT_NEAR(w.xx, 0.2e6, 0.2e6 * 0.005 * 1.01) << "consolidated to 0.2 MPa";
+  EXPECT_NEAR(lw.xx / w.xx, 1.0, 0.02);
+  EXPECT_NEAR(lw.yy / w.yy, 1.0, 0.02);
+  EXPECT_LT(std::abs(lw.xy), 0.02 * w.xx);
+  // And after consolidation to σ3' at the start of shearing.
+  const auto r = test.shear({10e6, 1.0, 900.0}, 1e6);
+  EXPECT_NEAR(r.curve.front().sxx_lw / r.curve.front().sxx, 1.0, 0.02);
+  EXPECT_NEAR(r.curve.front().syy_lw / r.curve.front().syy, 1.0, 0.02);
+}
+
+// The servo-controlled lateral walls hold σ3' within 1 % at every curve point
+// during shear of a bonded sample (brittle breaks included): the requirement of
+// a constant-confinement biaxial test.
+TEST(DemBiaxial, ServoHoldsSigma3WithinOnePercentDuringShear)
+{
+  BiaxialTest test(small_spec(300, 0.05));
+  test.prepare();
+  const auto r = test.shear({20e6, 1.0, 900.0}, 1e6);
+  ASSERT_GT(r.curve.size(), 50u);
+  for (const auto &c : r.curve)
+    EXPECT_NEAR(c.sxx / 1e6, 1.0, 0.01) << "at axial strain " << c.eps_a;
+  EXPECT_LT(r.sigma3_max_deviation, 0.01);
+}
+
+// Same seed → bitwise the same curve; 1 and 2 threads → bitwise the same curve
+// (per-pair forces gathered in a fixed order).
+TEST(DemBiaxial, BitwiseDeterministicForSeedAndThreadCount)
+{
+  auto run = [](int threads, std::uint64_t seed) {
+    BiaxialSpec s  = small_spec(200, 0.01);
+    s.threads      = threads;
+    s.sample.seed  = seed;
+    BiaxialTest t(s);
+    t.prepare();
+    return t.shear({5e6, 1.0, 900.0}, 1e6);
+  };
+  const auto a = run(1, 3), b = run(1, 3), c = run(2, 3), d = run(1, 4);
+  EXPECT_TRUE(bitwise_equal(a.curve, b.curve)) << "same seed twice";
+  EXPECT_TRUE(bitwise_equal(a.curve, c.curve)) << "1 vs 2 threads";
+  EXPECT_EQ(a.breaks.size(), c.breaks.size());
+  EXPECT_EQ(a.contact_updates, c.contact_updates);
+  EXPECT_FALSE(bitwise_equal(a.curve, d.curve)) << "another seed, another sample";
+}
+
+// The paper's finding 1 (§5.1): on the same bonded sample, a higher backpressure
+// gives a higher peak deviator stress t; also (Fig 11) more bonds stay intact.
+// No numeric tolerance: a strict inequality between two runs of one sample, whose
+// bond strength differs by a factor 2.7 (σtMH 3.87 vs 10.62 MPa).
+TEST(DemBiaxial, HigherPeakAtTwentyThanAtFiveMPaBackpressure)
+{
+  BiaxialTest test(small_spec(500, 0.04));
+  test.prepare();
+  EXPECT_GT(test.prepared().bonds.size(), 400u);
+  EXPECT_NEAR(test.S_MH(), 0.4, 1e-9);
+  const auto r5  = test.shear({5e6, 1.0, 900.0}, 1e6);
+  const auto r20 = test.shear({20e6, 1.0, 900.0}, 1e6);
+  EXPECT_GT(r20.peak_t, r5.peak_t);
+  EXPECT_GT(r20.intact_bond_fraction_end, r5.intact_bond_fraction_end);
+  EXPECT_EQ(r5.bonds_formed, r20.bonds_formed);
+}
