@@ -258,6 +258,51 @@ TEST(MohrCoulomb, TangentWithCoincidentTrialPrincipalValues)
   }
 }
 
+TEST(MohrCoulomb, NearlyCoincidentAndCohesionless)
+{
+  // (a) Trial principal values split by 1e-9·scale around the coincident left/right edge
+  //     states: the tangent stays finite and equals the coincident one to ~1e-6 (the
+  //     eigenvectors of a nearly repeated pair are arbitrary, the tangent is not).
+  // (b) c = 0 (apex at the origin): returns on the surface, FD tangent as above.
+  const auto   m  = material(10);
+  const double nC = isotropic_elastic_tangent(m.E, m.nu).norm();
+  for (const auto &[base, type] :
+       {std::pair(Eigen::Vector3d(-1 * MPa, -1 * MPa, -8 * MPa), ReturnType::left_edge),
+        std::pair(Eigen::Vector3d(-1 * MPa, -8 * MPa, -8 * MPa), ReturnType::right_edge)})
+  {
+    const auto r0 = mohr_coulomb_return(m, rotated(base), 0);
+    for (double split : {1e-9, -1e-9, 1e-12})
+    {
+      Eigen::Vector3d t = base;
+      t[type == ReturnType::left_edge ? 0 : 1] += split * 8 * MPa;
+      const auto r = mohr_coulomb_return(m, rotated(t), 0);
+      EXPECT_EQ(r.type, type);
+      EXPECT_TRUE(r.tangent.allFinite());
+      EXPECT_LE((r.tangent - r0.tangent).norm(), 1e-6 * nC) << "split " << split;
+    }
+  }
+  auto mc = material(20);
+  mc.c    = 0;
+  for (const auto &[trial, type] :
+       {std::pair(Eigen::Vector3d(-1 * MPa, -3 * MPa, -8 * MPa), ReturnType::plane),
+        std::pair(Eigen::Vector3d(-1 * MPa, -1.2 * MPa, -8 * MPa), ReturnType::left_edge),
+        std::pair(Eigen::Vector3d(1 * MPa, -9.5 * MPa, -10 * MPa), ReturnType::right_edge),
+        std::pair(Eigen::Vector3d(1 * MPa, 0.8 * MPa, 0.5 * MPa), ReturnType::apex)})
+  {
+    SCOPED_TRACE(std::string("c = 0, ") + to_string(type));
+    auto       c = make_case(mc, rotated(trial));
+    const auto r = c.point.update(c.d_strain);
+    ASSERT_EQ(c.point.last_return(), type);
+    EXPECT_LE(std::abs(mohr_coulomb_yield(mc, r.stress, 0)), 1e-10 * trial.norm());
+    if (type == ReturnType::apex)
+    {
+      EXPECT_LE(r.stress.norm(), 1e-10 * trial.norm());
+    }
+    const Tangent6 D = fd_tangent(c.point, c.d_strain, 1e-7);
+    EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC);
+  }
+}
+
 TEST(MohrCoulomb, TangentWithSofteningMatchesFiniteDifferences)
 {
   // Softening branch (H < 0) and residual branch; FD as above. The points are chosen
