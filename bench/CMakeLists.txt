@@ -1,1 +1,5 @@
 # Benchmarks: never part of the test suite.
+
+# End-to-end DEM throughput (plain timing executable, no Google Benchmark needed).
+add_executable(dem_throughput dem_throughput.cpp)
+target_link_libraries(dem_throughput mhbs_micro)

@@ -39,7 +39,7 @@ namespace mhbs::micro
     HydrateState bond_state{4e6, 1.0, 900.0}; ///< hydrate state at bonding
 
     double sigma_consolidation = 0.2e6; ///< effective pressure of bonding [Pa]
-    double strain_rate = 0.5;           ///< axial strain rate [1/s]
+    double strain_rate = 1.0;           ///< axial strain rate [1/s]
     double max_strain  = 0.15;          ///< final axial strain [-]
     int    curve_points = 300;          ///< points of the stress–strain curve
     double servo_gain  = 0.8;           ///< fraction of the stress error removed per step [-]

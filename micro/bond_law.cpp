@@ -56,8 +56,12 @@ namespace mhbs::micro
       return BreakMode::tension;
     if (Fn >= p.R_cb)
       return BreakMode::compression;
-    const double rs = shear_strength(Fn, p.R_tb, p.R_cb);
-    const double rr = rolling_strength(Fn, p.R_tb, p.R_cb, p.width);
+    // Eq 4a and B × Eq 4b share their shape: evaluate pow/log once (the DEM
+    // engine calls this for every intact bond at every step). Same values, bit
+    // for bit, as shear_strength() and rolling_strength().
+    const double shape = envelope_shape(Fn, p.R_tb, p.R_cb);
+    const double rs    = 1.38 * 0.38 * shape;
+    const double rr    = p.width * 1.366 * 0.741 * shape;
     // Written without division so that rs, rr → 0 at the envelope's tips stays finite.
     const double lhs = M * M * rs * rs + Fs * Fs * rr * rr;
     if (lhs >= rs * rs * rr * rr)

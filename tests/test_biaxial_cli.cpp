@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -16,7 +17,8 @@ namespace
 {
   int run(const std::string &args, std::string &out, std::string &err)
   {
-    const std::string errfile = testing::TempDir() + "mhbs_biaxial_err.txt";
+    // One file per test process: ctest -j runs the tests of this file concurrently.
+    const std::string errfile = testing::TempDir() + "mhbs_biaxial_err_" + std::to_string(getpid()) + ".txt";
     FILE *p = popen((std::string(MHBS_EXECUTABLE) + " biaxial " + args + " 2>" + errfile).c_str(), "r");
     std::array<char, 4096> buf;
     out.clear(), err.clear();

@@ -10,25 +10,21 @@ namespace mhbs::micro::dem
 {
   SizeDistribution SizeDistribution::paper()
   {
-    // Mass passing F(d), d in mm: piecewise linear through the paper's points.
-    auto F = [](double d) {
-      const double xs[] = {6.0, 6.1, 7.6, 9.0}, ys[] = {0.0, 0.1, 0.5, 1.0};
-      if (d <= xs[0])
-        return 0.0;
-      for (int k = 0; k < 3; ++k)
-        if (d <= xs[k + 1])
-          return ys[k] + (ys[k + 1] - ys[k]) * (d - xs[k]) / (xs[k + 1] - xs[k]);
-      return 1.0;
+    // Mass passing at the 10 sizes, d in mm: linear through (6.0, 9 %),
+    // (7.6, 50 %), (9.0, 100 %). Interpolated between sizes (size_statistics)
+    // this gives d10 = 6.04, d50 = 7.58, d60 = 7.88 mm, Cu = 1.30.
+    auto P = [](double d) {
+      return d <= 7.6 ? 0.09 + 0.41 * (d - 6.0) / 1.6 : 0.5 + 0.5 * (d - 7.6) / 1.4;
     };
     SizeDistribution s;
-    const int        n = 10;
+    const int        n    = 10;
+    double           prev = 0;
     for (int k = 0; k < n; ++k)
       {
-        const double d  = 6.0 + 3.0 * k / (n - 1);
-        const double lo = k == 0 ? 6.0 : d - 1.5 / (n - 1);
-        const double hi = k == n - 1 ? 9.0 : d + 1.5 / (n - 1);
+        const double d = 6.0 + 3.0 * k / (n - 1);
         s.diameters.push_back(d * 1e-3);
-        s.mass_fractions.push_back(F(hi) - F(lo));
+        s.mass_fractions.push_back(P(d) - prev);
+        prev = P(d);
       }
     return s;
   }

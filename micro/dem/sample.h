@@ -17,8 +17,8 @@ namespace mhbs::micro::dem
     std::vector<double> mass_fractions; ///< sum 1
 
     /// The paper's: 10 equally spaced sizes 6.0–9.0 mm, mass passing linear
-    /// between (6.0 mm, 0), (6.1 mm, 10 %), (7.6 mm, 50 %), (9.0 mm, 100 %),
-    /// lumped into the 10 bins: d50 = 7.6 mm, d60/d10 = 7.88/6.1 ≈ 1.29.
+    /// through (6.0 mm, 9 %), (7.6 mm, 50 %), (9.0 mm, 100 %) at the sizes:
+    /// d50 = 7.58 mm, Cu = d60/d10 = 7.88/6.04 = 1.30 (size_statistics()).
     static SizeDistribution paper();
   };
 

@@ -8,7 +8,12 @@ namespace mhbs::micro::dem
 {
   namespace
   {
-    inline double sign(double v) { return (v > 0) - (v < 0); }
+    /// PFC local damping: F − α|F| sign(v), written branch-free (vectorizes).
+    inline double damped(double F, double v, double a)
+    {
+      const double d = std::copysign(a * std::abs(F), v);
+      return F - (v != 0 ? d : 0.0);
+    }
   } // namespace
 
   double DemSystem::overlap(std::uint32_t i, std::uint32_t j) const
@@ -37,24 +42,6 @@ namespace mhbs::micro::dem
     for (auto *v : {&b.fx, &b.fy, &b.ti, &b.tj})
       v->push_back(0.0);
     ++b.intact;
-  }
-
-  bool DemSystem::needs_rebuild() const
-  {
-    const double lim2 = 0.25 * skin * skin;
-    for (int w = 0; w < 4; ++w)
-      if (std::abs(walls.pos[w] - wall_ref_[w]) > 0.5 * skin)
-        return true;
-    const std::size_t n = particles.size();
-    const double     *x = particles.x.data(), *y = particles.y.data();
-    const double     *xr = x_ref_.data(), *yr = y_ref_.data();
-    double            m  = 0;
-    for (std::size_t k = 0; k < n; ++k)
-      {
-        const double dx = x[k] - xr[k], dy = y[k] - yr[k];
-        m = std::max(m, dx * dx + dy * dy);
-      }
-    return m > lim2;
   }
 
   void DemSystem::rebuild_neighbours()
@@ -318,18 +305,18 @@ namespace mhbs::micro::dem
     Particles        &p = particles;
     const std::size_t n = p.size();
     const double      a = damping;
+    double           *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data();
+    const double     *fx = p.fx.data(), *fy = p.fy.data(), *tq = p.torque.data();
+    const double     *im = p.inv_mass.data(), *ii = p.inv_inertia.data();
     for (std::size_t k = 0; k < n; ++k)
       {
-        double fx = p.fx[k], fy = p.fy[k], t = p.torque[k];
-        if (a > 0)
-          {
-            fx -= a * std::abs(fx) * sign(p.vx[k]);
-            fy -= a * std::abs(fy) * sign(p.vy[k]);
-            t -= a * std::abs(t) * sign(p.omega[k]);
-          }
-        p.vx[k] += half_dt * fx * p.inv_mass[k];
-        p.vy[k] += half_dt * fy * p.inv_mass[k];
-        p.omega[k] += half_dt * t * p.inv_inertia[k];
+        double Fx = fx[k], Fy = fy[k], T = tq[k];
+        Fx = damped(Fx, vx[k], a);
+        Fy = damped(Fy, vy[k], a);
+        T = damped(T, om[k], a);
+        vx[k] += half_dt * Fx * im[k];
+        vy[k] += half_dt * Fy * im[k];
+        om[k] += half_dt * T * ii[k];
       }
   }
 
@@ -345,21 +332,42 @@ namespace mhbs::micro::dem
       refresh();
     Particles        &p = particles;
     const std::size_t n = p.size();
-    kick(0.5 * dt);
+    const double      a = damping, h = 0.5 * dt;
+    double           *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data();
+    double           *th = p.theta.data(), *om = p.omega.data();
+    const double     *fx = p.fx.data(), *fy = p.fy.data(), *tq = p.torque.data();
+    const double     *im = p.inv_mass.data(), *ii = p.inv_inertia.data();
+    const double     *xr = x_ref_.data(), *yr = y_ref_.data();
+    double            moved2 = 0;
+    // First half kick (damped with the current velocity's sign) and drift, fused;
+    // the largest displacement since the last rebuild comes out of the same pass.
     for (std::size_t k = 0; k < n; ++k)
       {
-        p.x[k] += dt * p.vx[k];
-        p.y[k] += dt * p.vy[k];
-        p.theta[k] += dt * p.omega[k];
+        double Fx = fx[k], Fy = fy[k], T = tq[k];
+        Fx = damped(Fx, vx[k], a);
+        Fy = damped(Fy, vy[k], a);
+        T = damped(T, om[k], a);
+        vx[k] += h * Fx * im[k];
+        vy[k] += h * Fy * im[k];
+        om[k] += h * T * ii[k];
+        x[k] += dt * vx[k];
+        y[k] += dt * vy[k];
+        th[k] += dt * om[k];
+        const double dx = x[k] - xr[k], dy = y[k] - yr[k];
+        moved2          = std::max(moved2, dx * dx + dy * dy);
       }
+    bool rebuild = moved2 > 0.25 * skin * skin;
     for (int w = 0; w < 4; ++w)
-      walls.pos[w] += dt * walls.vel[w];
+      {
+        walls.pos[w] += dt * walls.vel[w];
+        rebuild = rebuild || std::abs(walls.pos[w] - wall_ref_[w]) > 0.5 * skin;
+      }
     time += dt;
     ++steps;
-    if (needs_rebuild())
+    if (rebuild)
       rebuild_neighbours();
     compute_forces(dt);
-    kick(0.5 * dt);
+    kick(h);
   }
 
   void DemSystem::run(std::uint64_t n)

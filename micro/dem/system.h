@@ -150,7 +150,6 @@ namespace mhbs::micro::dem
     std::vector<double>        new_fs_;
 
     void rebuild_neighbours();
-    bool needs_rebuild() const;
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
     void compute_forces(double h);
