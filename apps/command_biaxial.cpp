@@ -151,7 +151,7 @@ namespace mhbs::app
     prm.declare_real("test/max_strain", d.max_strain, "-", RealRange::open(0, 0.5), "final axial strain");
     prm.declare_integer("test/curve_points", d.curve_points, 10, 100000, "points of curve.csv per run");
     prm.declare_real("test/servo_gain", d.servo_gain, "-", RealRange{0.0, 2.0, false, true},
-                     "fraction of the wall stress error removed per step");
+                     "wall stress error removed per step, relative to the wall-contact stiffness");
     prm.declare_real("test/dt_safety", d.dt_safety, "-", RealRange{0.0, 1.0, false, true},
                      "time step = dt_safety x min sqrt(m/k)");
     prm.declare_real("test/stress_tolerance", d.stress_tolerance, "-", RealRange::positive(),

@@ -42,7 +42,7 @@ namespace mhbs::micro
     double strain_rate = 1.0;           ///< axial strain rate [1/s]
     double max_strain  = 0.15;          ///< final axial strain [-]
     int    curve_points = 300;          ///< points of the stress–strain curve
-    double servo_gain  = 0.8;           ///< fraction of the stress error removed per step [-]
+    double servo_gain  = 1.5; ///< stress error removed per step, relative to the wall-contact stiffness (the sample behind is softer: > 1 is stable) [-]
     double stress_tolerance = 0.005;    ///< equilibrium: |σ/σ_target − 1| [-]
     double ufr_tolerance    = 0.01;     ///< equilibrium: unbalanced-force ratio [-]
     std::uint64_t max_equilibrium_steps = 400000;

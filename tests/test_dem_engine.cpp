@@ -41,6 +41,16 @@ namespace
     return bond_parameters(bond_geometry(R, R, 0.8, 0.0), hydrate_properties_eq5(h));
   }
 
+  /// Two touching kinematic disks joined by a bond with parameters p; dt = 1 µs.
+  DemSystem bonded_pair(const BondParameters &p)
+  {
+    DemSystem s = two_disks(0.0);
+    make_kinematic(s);
+    s.add_bond(0, 1, p, R, 0.0);
+    s.dt = 1e-6;
+    return s;
+  }
+
   /// Eq 4a/4b by hand (the reference for the engine's breakage).
   double eq4_shape(double Fn, double Rt, double Rc)
   {
@@ -85,16 +95,13 @@ TEST(DemEngine, TwoDiskNormalImpactConservesEnergyWithoutDamping)
 // tension within one step's force increment of Rtb, and be recorded once.
 TEST(DemEngine, BondPulledApartBreaksAtRtbThroughTheEngine)
 {
-  const HydrateState h{10e6, 1.0, 900.0};
-  DemSystem          s = two_disks(0.0);
-  make_kinematic(s);
+  const HydrateState   h{10e6, 1.0, 900.0};
   const BondParameters p = bond_at(h);
-  s.add_bond(0, 1, p, R, 0.0);
+  DemSystem            s = bonded_pair(p);
   // Hand values: β = 0.8, R̄ = R, B = 0.8 R; A_b = R²(2β − β√(1−β²/4) − 2 asin(β/2)).
   const double B = 0.8 * R, Ab = R * R * (1.6 - 0.8 * std::sqrt(0.84) - 2 * std::asin(0.4));
   const double E = hydrate_properties_eq5(h).E, sigma_t = hydrate_properties_eq5(h).sigma_t;
   const double Kn = B * E / (Ab / B), Rtb = B * sigma_t;
-  s.dt                = 1e-6;
   const double v      = 1e-3; // opening speed of disk 1 [m/s]
   const double dF     = Kn * v * s.dt;
   s.particles.vx[1]   = v;
@@ -129,12 +136,8 @@ TEST(DemEngine, BondPulledApartBreaksAtRtbThroughTheEngine)
 // intact state must lie within 1 % of the ellipse (per-step increments are ~0.1 %).
 TEST(DemEngine, BondBreaksInShearOnTheEq3Ellipse)
 {
-  const HydrateState h{5e6, 1.0, 900.0};
-  DemSystem          s = two_disks(0.0);
-  make_kinematic(s);
-  const BondParameters p = bond_at(h);
-  s.add_bond(0, 1, p, R, 0.0);
-  s.dt = 1e-6;
+  const BondParameters p = bond_at({5e6, 1.0, 900.0});
+  DemSystem            s = bonded_pair(p);
   // Tangential motion of disk 1 plus opposite spins (a relative rotation that
   // adds no tangential slip at the contact): both Fs and M grow.
   s.particles.vy[1]    = 1e-4;
@@ -164,11 +167,8 @@ TEST(DemEngine, BondBreaksInShearOnTheEq3Ellipse)
 // the new Kn (tolerance 1e-9: one multiplication's round-off).
 TEST(DemEngine, BondSurvivesTheSigmaWSwitchWithItsStoredForce)
 {
-  DemSystem s = two_disks(0.0);
-  make_kinematic(s);
   const BondParameters p4 = bond_at({4e6, 1.0, 900.0}), p20 = bond_at({20e6, 1.0, 900.0});
-  s.add_bond(0, 1, p4, R, 0.0);
-  s.dt              = 1e-6;
+  DemSystem            s  = bonded_pair(p4);
   s.particles.vx[1] = -1e-3; // compress by 1 µm per 1000 steps
   s.run(1000);
   const double Fn4 = s.bonds.state[0].Fn, un = s.overlap(0, 1);

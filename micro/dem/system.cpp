@@ -14,6 +14,24 @@ namespace mhbs::micro::dem
       const double d = std::copysign(a * std::abs(F), v);
       return F - (v != 0 ? d : 0.0);
     }
+
+    /// Damped half kick of one particle, v += h F_damped / m (and ω likewise).
+    struct HalfKick
+    {
+      double       *vx, *vy, *om;
+      const double *fx, *fy, *tq, *im, *ii;
+      double        a, h;
+      explicit HalfKick(Particles &p, double damping, double half_dt)
+        : vx(p.vx.data()), vy(p.vy.data()), om(p.omega.data()), fx(p.fx.data()), fy(p.fy.data()),
+          tq(p.torque.data()), im(p.inv_mass.data()), ii(p.inv_inertia.data()), a(damping), h(half_dt)
+      {}
+      void operator()(std::size_t k) const
+      {
+        vx[k] += h * damped(fx[k], vx[k], a) * im[k];
+        vy[k] += h * damped(fy[k], vy[k], a) * im[k];
+        om[k] += h * damped(tq[k], om[k], a) * ii[k];
+      }
+    };
   } // namespace
 
   double DemSystem::overlap(std::uint32_t i, std::uint32_t j) const
@@ -302,22 +320,10 @@ namespace mhbs::micro::dem
 
   void DemSystem::kick(double half_dt)
   {
-    Particles        &p = particles;
-    const std::size_t n = p.size();
-    const double      a = damping;
-    double           *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data();
-    const double     *fx = p.fx.data(), *fy = p.fy.data(), *tq = p.torque.data();
-    const double     *im = p.inv_mass.data(), *ii = p.inv_inertia.data();
+    const HalfKick    kick_k(particles, damping, half_dt);
+    const std::size_t n = particles.size();
     for (std::size_t k = 0; k < n; ++k)
-      {
-        double Fx = fx[k], Fy = fy[k], T = tq[k];
-        Fx = damped(Fx, vx[k], a);
-        Fy = damped(Fy, vy[k], a);
-        T = damped(T, om[k], a);
-        vx[k] += half_dt * Fx * im[k];
-        vy[k] += half_dt * Fy * im[k];
-        om[k] += half_dt * T * ii[k];
-      }
+      kick_k(k);
   }
 
   void DemSystem::refresh()
@@ -332,24 +338,16 @@ namespace mhbs::micro::dem
       refresh();
     Particles        &p = particles;
     const std::size_t n = p.size();
-    const double      a = damping, h = 0.5 * dt;
-    double           *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data();
-    double           *th = p.theta.data(), *om = p.omega.data();
-    const double     *fx = p.fx.data(), *fy = p.fy.data(), *tq = p.torque.data();
-    const double     *im = p.inv_mass.data(), *ii = p.inv_inertia.data();
+    const HalfKick    kick_k(p, damping, 0.5 * dt);
+    double           *x = p.x.data(), *y = p.y.data(), *th = p.theta.data();
+    const double     *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data();
     const double     *xr = x_ref_.data(), *yr = y_ref_.data();
     double            moved2 = 0;
     // First half kick (damped with the current velocity's sign) and drift, fused;
     // the largest displacement since the last rebuild comes out of the same pass.
     for (std::size_t k = 0; k < n; ++k)
       {
-        double Fx = fx[k], Fy = fy[k], T = tq[k];
-        Fx = damped(Fx, vx[k], a);
-        Fy = damped(Fy, vy[k], a);
-        T = damped(T, om[k], a);
-        vx[k] += h * Fx * im[k];
-        vy[k] += h * Fy * im[k];
-        om[k] += h * T * ii[k];
+        kick_k(k);
         x[k] += dt * vx[k];
         y[k] += dt * vy[k];
         th[k] += dt * om[k];
@@ -367,7 +365,7 @@ namespace mhbs::micro::dem
     if (rebuild)
       rebuild_neighbours();
     compute_forces(dt);
-    kick(h);
+    kick(0.5 * dt);
   }
 
   void DemSystem::run(std::uint64_t n)
