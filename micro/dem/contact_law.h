@@ -11,7 +11,7 @@ namespace mhbs::micro::dem
   {
     double kn = 1.0e9; ///< normal stiffness [N/m²] (per unit thickness)
     double ks = 5.0e8; ///< tangential stiffness [N/m²]
-    double mu = 0.4;   ///< Coulomb friction coefficient [-] (calibrated: README)
+    double mu = 0.5;   ///< Coulomb friction coefficient [-] (calibrated to phi = 23.8 deg: README)
   };
 
   /// Normal force (compression positive) for an overlap (positive when the disks
