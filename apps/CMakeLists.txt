@@ -7,8 +7,9 @@ add_library(mhbs_app STATIC
   state_parameters.cpp
   command_laws.cpp
   command_biaxial.cpp
+  command_wellbore.cpp
 )
-target_link_libraries(mhbs_app mhbs_fit mhbs_micro nlohmann_json::nlohmann_json MPI::MPI_C)
+target_link_libraries(mhbs_app mhbs_macro mhbs_fit mhbs_micro nlohmann_json::nlohmann_json MPI::MPI_C)
 target_include_directories(mhbs_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mhbs_app PRIVATE MHBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 deal_ii_setup_target(mhbs_app)
@@ -16,6 +17,3 @@ deal_ii_setup_target(mhbs_app)
 add_executable(mhbs main.cpp)
 target_link_libraries(mhbs mhbs_app)
 deal_ii_setup_target(mhbs)
-if(TARGET mhbs_macro)
-  target_link_libraries(mhbs mhbs_macro)
-endif()

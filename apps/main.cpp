@@ -4,11 +4,13 @@
 #include "apps/command.h"
 #include "apps/command_biaxial.h"
 #include "apps/command_laws.h"
+#include "apps/command_wellbore.h"
 #include "micro/input_error.h"
 
 #include <deal.II/base/mpi.h>
 
 #include <cstring>
+#include <unistd.h>
 #include <iostream>
 
 namespace mhbs::app
@@ -20,6 +22,8 @@ namespace mhbs::app
       {"surrogate", "Mohr-Coulomb surrogate E50, c, phi (Eqs 12/14/16) at a state",
        declare_surrogate, run_surrogate},
       {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial, run_biaxial},
+      {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic",
+       declare_wellbore, run_wellbore_command},
     };
     return list;
   }
@@ -111,13 +115,17 @@ namespace mhbs::app
           return 0;
         }
 
-      OutputDirectory out(a.output);
+      // Every rank writes into rank 0's temporary directory.
+      long pid = ::getpid();
+      MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+      OutputDirectory out(a.output, std::to_string(pid), rank == 0);
       if (rank == 0)
         out.open();
       MPI_Barrier(MPI_COMM_WORLD);
       RunContext     ctx{&out, a.json, rank, size};
       nlohmann::json summary = a.command->run(prm, ctx);
       summary["command"]     = a.command->name;
+      MPI_Barrier(MPI_COMM_WORLD); // all pieces written before the rename
       if (rank == 0)
         {
           write_file_atomically(out.file("summary.json"), summary.dump(2) + "\n");
@@ -155,6 +163,8 @@ int main(int argc, char **argv)
         if (ch == '\n')
           ch = ' ';
       std::cerr << "mhbs: internal error: " << msg << std::endl;
+      if (size > 1) // the other ranks may be waiting in a collective call
+        MPI_Abort(MPI_COMM_WORLD, 1);
       return 1;
     }
 }

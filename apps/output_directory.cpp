@@ -4,23 +4,23 @@
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
 namespace mhbs::app
 {
-  OutputDirectory::OutputDirectory(std::string final_path)
+  OutputDirectory::OutputDirectory(std::string final_path, const std::string &tag, bool owner)
     : final_(std::move(final_path))
+    , owner_(owner)
   {
     while (final_.size() > 1 && final_.back() == '/')
       final_.pop_back();
-    tmp_ = final_ + ".tmp-" + std::to_string(::getpid());
+    tmp_ = final_ + ".tmp-" + tag;
   }
 
   OutputDirectory::~OutputDirectory()
   {
-    if (!committed_ && !tmp_.empty())
+    if (owner_ && !committed_ && !tmp_.empty())
       {
         std::error_code ec;
         fs::remove_all(tmp_, ec);

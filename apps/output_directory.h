@@ -11,7 +11,9 @@ namespace mhbs::app
   {
   public:
     /// `final_path` is the user's --output; nothing is created until open().
-    explicit OutputDirectory(std::string final_path);
+    /// `tag` makes the temporary name unique (the same on every MPI rank); only the
+    /// `owner` (rank 0) creates, commits or cleans up.
+    OutputDirectory(std::string final_path, const std::string &tag, bool owner = true);
     ~OutputDirectory(); ///< removes the temporary directory unless committed
 
     void open(); ///< creates the temporary directory
@@ -25,6 +27,7 @@ namespace mhbs::app
 
   private:
     std::string final_, tmp_;
+    bool        owner_     = true;
     bool        committed_ = false;
   };
 

@@ -11,12 +11,13 @@ namespace mhbs::app
     prm.declare_real("state/rho", 900.0, "kg/m^3", RealRange::positive(), "hydrate density");
   }
 
-  void declare_state_parameters(ParameterSet &prm)
+  void declare_state_parameters(ParameterSet &prm, bool with_sigma3)
   {
     declare_hydrate_state_parameters(prm);
     prm.declare_real("state/S_MH", 0.4, "-", RealRange::open(0.0, 1.0),
                      "hydrate saturation; must exceed S_MH0");
-    prm.declare_real("state/sigma3", 1e6, "Pa", RealRange::non_negative(),
+    if (with_sigma3)
+      prm.declare_real("state/sigma3", 1e6, "Pa", RealRange::non_negative(),
                      "effective confining pressure sigma3'");
   }
 
@@ -29,12 +30,12 @@ namespace mhbs::app
     return h;
   }
 
-  fit::MacroState read_state(const ParameterSet &prm)
+  fit::MacroState read_state(const ParameterSet &prm, bool with_sigma3)
   {
     fit::MacroState s;
     s.hydrate = read_hydrate_state(prm);
     s.S_MH            = prm.real("state/S_MH");
-    s.sigma3          = prm.real("state/sigma3");
+    s.sigma3          = with_sigma3 ? prm.real("state/sigma3") : 0.0;
     return s;
   }
 

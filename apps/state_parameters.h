@@ -11,9 +11,9 @@ namespace mhbs::app
   /// state/sigma_w, state/T, state/rho.
   void                declare_hydrate_state_parameters(ParameterSet &prm);
   micro::HydrateState read_hydrate_state(const ParameterSet &prm);
-  /// The hydrate state plus state/S_MH and state/sigma3.
-  void            declare_state_parameters(ParameterSet &prm);
-  fit::MacroState read_state(const ParameterSet &prm);
+  /// The hydrate state plus state/S_MH and (unless a model derives it) state/sigma3.
+  void            declare_state_parameters(ParameterSet &prm, bool with_sigma3 = true);
+  fit::MacroState read_state(const ParameterSet &prm, bool with_sigma3 = true);
 
   void                   declare_law_constants(ParameterSet &prm);
   fit::MacroLawConstants read_law_constants(const ParameterSet &prm);

@@ -1,12 +1,12 @@
 add_library(mhbs_constitutive STATIC linear_elastic.cpp mohr_coulomb.cpp)
 target_link_libraries(mhbs_constitutive PUBLIC mhbs_flags Eigen3::Eigen)
 
-# deal.II macro problem: constitutive interface, surrogate, wellbore BVP.
-set(MHBS_MACRO_SOURCES
-)
-if(MHBS_MACRO_SOURCES)
-  add_library(mhbs_macro STATIC ${MHBS_MACRO_SOURCES})
-  target_link_libraries(mhbs_macro mhbs_fit mhbs_micro MPI::MPI_C)
-  target_include_directories(mhbs_macro PUBLIC ${PROJECT_SOURCE_DIR})
-  deal_ii_setup_target(mhbs_macro)
-endif()
+# Closed-form references (Kirsch, Mohr-Coulomb cavity) and the model factory: no deal.II.
+add_library(mhbs_macro_core STATIC analytic_solutions.cpp material_factory.cpp)
+target_link_libraries(mhbs_macro_core PUBLIC mhbs_constitutive mhbs_fit mhbs_micro)
+
+# The deal.II wellbore boundary-value problem: the one heavy translation unit.
+add_library(mhbs_macro STATIC wellbore_problem.cpp)
+target_link_libraries(mhbs_macro mhbs_macro_core MPI::MPI_C)
+target_include_directories(mhbs_macro PUBLIC ${PROJECT_SOURCE_DIR})
+deal_ii_setup_target(mhbs_macro)

@@ -1,14 +1,22 @@
 include(GoogleTest)
 
-# mhbs_add_test(<name> LABELS <labels...> SOURCES <files...> LIBS <targets...>)
+# mhbs_add_test(<name> [DEALII] LABELS <labels...> SOURCES <files...> LIBS <targets...>)
 # One executable per topic; every TEST() becomes its own ctest entry with the labels.
 function(mhbs_add_test name)
-  cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS;DEALII" ${ARGN})
+  cmake_parse_arguments(T "DEALII" "" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} ${T_LIBS} GTest::gtest GTest::gtest_main)
+  if(T_DEALII)
+    # deal.II tests bring their own main() (MPI initialisation).
+    target_link_libraries(${name} ${T_LIBS} GTest::gtest)
+    deal_ii_setup_target(${name})
+  else()
+    target_link_libraries(${name} ${T_LIBS} GTest::gtest GTest::gtest_main)
+  endif()
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     MHBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MHBS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # A hung test (e.g. an MPI deadlock) fails after 5 minutes instead of stalling CI.
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 mhbs_add_test(test_laws LABELS unit
@@ -16,8 +24,7 @@ mhbs_add_test(test_laws LABELS unit
           test_saturation.cpp test_macroscopic_laws.cpp
   LIBS mhbs_fit mhbs_micro)
 
-mhbs_add_test(test_parameters LABELS unit SOURCES test_parameter_set.cpp LIBS mhbs_app)
-deal_ii_setup_target(test_parameters)
+mhbs_add_test(test_parameters LABELS unit SOURCES test_parameter_set.cpp LIBS mhbs_app GTest::gtest_main DEALII)
 
 mhbs_add_test(test_cli LABELS integration SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
@@ -26,3 +33,4 @@ add_dependencies(test_cli mhbs)
 # Later topics add their own files here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/micro.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/macro.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/wellbore.cmake OPTIONAL)

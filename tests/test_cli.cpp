@@ -1,51 +1,22 @@
 // The `mhbs` program end to end: check values through --json, and the bad-input
 // contract (one line, exit code 2, no output written).
+#include "tests/cli_runner.h"
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
+using mhbs::test::run_mhbs;
+
 namespace
 {
-  struct Result
-  {
-    int         code;
-    std::string out, err;
-  };
-
-  Result run(const std::string &args)
-  {
-    const std::string errfile = testing::TempDir() + "mhbs_cli_err.txt";
-    const std::string cmd     = std::string(MHBS_EXECUTABLE) + " " + args + " 2>" + errfile;
-    Result            r;
-    FILE             *p = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf;
-    while (fgets(buf.data(), buf.size(), p))
-      r.out += buf.data();
-    const int status = pclose(p);
-    r.code           = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    FILE *e          = fopen(errfile.c_str(), "r");
-    while (e && fgets(buf.data(), buf.size(), e))
-      r.err += buf.data();
-    if (e)
-      fclose(e);
-    return r;
-  }
-
-  std::string tmp_out(const std::string &name)
-  {
-    const std::string d = testing::TempDir() + "mhbs_cli_" + name;
-    fs::remove_all(d);
-    return d;
-  }
+  mhbs::test::CliResult run(const std::string &args) { return run_mhbs(args); }
+  std::string tmp_out(const std::string &name) { return mhbs::test::fresh_output_dir(name); }
 } // namespace
 
 TEST(Cli, SurrogateCheckValues)

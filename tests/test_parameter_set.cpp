@@ -37,7 +37,11 @@ namespace
 
   std::string write_prm(const std::string &text)
   {
-    const std::string name = testing::TempDir() + "mhbs_test.prm";
+    // One file per test: ctest runs the tests of this binary in parallel.
+    static int        count = 0;
+    const std::string name  = testing::TempDir() + "mhbs_" +
+                             testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+                             std::to_string(count++) + ".prm";
     std::ofstream(name) << text;
     return name;
   }

@@ -1,0 +1,161 @@
+// `mhbs wellbore`: the plane-strain wellbore with the Mohr–Coulomb surrogate (or a
+// linear elastic rock), verified against the closed forms where they apply.
+#include "apps/command_wellbore.h"
+
+#include "apps/state_parameters.h"
+#include "micro/input_error.h"
+
+#include <algorithm>
+
+namespace mhbs::app
+{
+  void declare_wellbore(ParameterSet &prm)
+  {
+    declare_state_parameters(prm, false);
+    declare_law_constants(prm);
+    prm.declare_real("geometry/inner_radius", 0.1, "m", RealRange::positive(), "wellbore radius a");
+    prm.declare_real("geometry/outer_radius_ratio", 20.0, "-", RealRange::closed(2.0, 1000.0),
+                     "outer radius of the model over a");
+    prm.declare_integer("mesh/angular_cells", 2, 1, 64, "coarse cells over the quarter circle");
+    prm.declare_integer("mesh/global_refinements", 4, 0, 8, "uniform refinements of the coarse mesh");
+    prm.declare_integer("mesh/fe_degree", 2, 1, 4, "polynomial degree of the displacement");
+    prm.declare_real("in_situ/sigma_H", 15e6, "Pa", RealRange::positive(),
+                     "total far-field stress along x (theta = 0)");
+    prm.declare_real("in_situ/sigma_h", 15e6, "Pa", RealRange::positive(),
+                     "total far-field stress along y (theta = 90 deg)");
+    prm.declare_real("loading/mud_pressure", 11e6, "Pa", RealRange::non_negative(),
+                     "final total mud pressure; the drawdown starts from the in-situ stress");
+    prm.declare_integer("loading/load_steps", 10, 1, 10000, "load steps of the drawdown");
+    prm.declare_choice("loading/outer_boundary", "in_situ", "in_situ|exact",
+                       "outer traction: in-situ stress, or the infinite-medium closed form (verification)");
+    prm.declare_choice("material/model", "mohr_coulomb", "elastic|mohr_coulomb", "constitutive model");
+    prm.declare_choice("material/parameters", "surrogate", "surrogate|explicit",
+                       "surrogate: E = E50 (Eq 12 at the in-situ minor in-plane sigma3'), c (Eq 14), "
+                       "phi (Eq 16) from the state; explicit: the values below");
+    prm.declare_real("material/E", 100e6, "Pa", RealRange::positive(), "Young's modulus (explicit)");
+    prm.declare_real("material/c", 0.6e6, "Pa", RealRange::non_negative(), "cohesion (explicit)");
+    prm.declare_real("material/phi", 20.0, "deg", RealRange::open(0.0, 90.0), "friction angle (explicit)");
+    prm.declare_real("material/poisson_ratio", 0.3, "-", RealRange{0.0, 0.5, true, false}, "Poisson's ratio");
+    prm.declare_real("material/dilatancy_angle", 0.0, "deg", RealRange::closed(0.0, 90.0),
+                     "dilatancy angle psi <= phi (psi = phi: associated flow)");
+    prm.declare_real("material/softening_modulus", 0.0, "Pa", RealRange{-1e300, 0.0, true, true},
+                     "dc/d(eps_p) of linear cohesion softening (0: off)");
+    prm.declare_real("material/residual_cohesion", 0.0, "Pa", RealRange::non_negative(),
+                     "cohesion after softening");
+    prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
+                     "Newton stops when |R| <= tol |F_drawdown|");
+    prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
+    prm.declare_integer("solver/max_cutbacks", 6, 0, 50, "load-step halvings before giving up");
+    prm.declare_choice("solver/linear_solver", "direct", "direct|cg_amg",
+                       "direct (Amesos KLU, rank-count independent) or CG + AMG (large meshes)");
+    prm.declare_integer("output/vtu_interval", 1, 0, 100000, "VTU every n-th step (0: last only)");
+  }
+
+  macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *info)
+  {
+    macro::WellboreParameters p;
+    p.inner_radius          = prm.real("geometry/inner_radius");
+    p.outer_radius_ratio    = prm.real("geometry/outer_radius_ratio");
+    p.angular_cells         = prm.integer("mesh/angular_cells");
+    p.global_refinements    = prm.integer("mesh/global_refinements");
+    p.fe_degree             = prm.integer("mesh/fe_degree");
+    p.sigma_H               = prm.real("in_situ/sigma_H");
+    p.sigma_h               = prm.real("in_situ/sigma_h");
+    p.pore_pressure         = prm.real("state/sigma_w");
+    p.mud_pressure          = prm.real("loading/mud_pressure");
+    p.load_steps            = prm.integer("loading/load_steps");
+    p.outer_boundary        = prm.string("loading/outer_boundary");
+    p.newton_tolerance      = prm.real("solver/newton_tolerance");
+    p.max_newton_iterations = prm.integer("solver/max_newton_iterations");
+    p.max_cutbacks          = prm.integer("solver/max_cutbacks");
+    p.linear_solver         = prm.string("solver/linear_solver");
+    p.vtu_interval          = prm.integer("output/vtu_interval");
+
+    macro::MaterialSpec &m = p.material;
+    m.model                = prm.string("material/model");
+    m.nu                   = prm.real("material/poisson_ratio");
+    m.psi                  = prm.real("material/dilatancy_angle");
+    m.softening_modulus    = prm.real("material/softening_modulus");
+    m.c_residual           = prm.real("material/residual_cohesion");
+    if (prm.string("material/parameters") == "explicit")
+      {
+        m.E   = prm.real("material/E");
+        m.c   = prm.real("material/c");
+        m.phi = prm.real("material/phi");
+        if (info)
+          *info = {{"source", "explicit"}};
+      }
+    else
+      {
+        // σ3' of Eq 12: the minor in-plane principal effective stress in situ.
+        fit::MacroState s = read_state(prm, false);
+        s.sigma3          = std::min(p.sigma_H, p.sigma_h) - p.pore_pressure;
+        const auto mc     = fit::surrogate_parameters(s, read_law_constants(prm));
+        m.E = mc.E50, m.c = mc.c, m.phi = mc.phi;
+        if (info)
+          *info = {{"source", "surrogate (Eqs 12, 14, 16)"}, {"sigma3", s.sigma3}};
+      }
+    if (m.psi > m.phi)
+      throw InputError("material/dilatancy_angle", to_string_exact(m.psi),
+                       "allowed: 0 <= psi <= phi = " + to_string_exact(m.phi) + " deg");
+    if (info)
+      {
+        (*info)["E"]   = m.E;
+        (*info)["c"]   = m.c;
+        (*info)["phi"] = m.phi;
+        (*info)["psi"] = m.psi;
+        (*info)["nu"]  = m.nu;
+      }
+    return p;
+  }
+
+  nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)
+  {
+    std::vector<unsigned> its;
+    for (std::size_t i = 1; i < r.steps.size(); ++i)
+      its.push_back(r.steps[i].newton_iterations);
+    nlohmann::json j = {
+      {"wall_displacement", r.steps.back().wall_closure},
+      {"wall_displacement_theta0", r.steps.back().wall_closure_x},
+      {"wall_displacement_theta90", r.steps.back().wall_closure_y},
+      {"plastic_radius", r.plastic_radius},
+      {"plastic_radius_theta90", r.plastic_radius_y},
+      {"newton_iterations", r.total_newton_iterations},
+      {"newton_iterations_per_step", its},
+      {"load_steps", r.steps.size() - 1},
+      {"cutbacks", r.cutbacks},
+      {"dem_points", r.dem_points},
+      {"contact_updates", r.contact_updates},
+      {"wall_time_s", r.wall_time_s},
+      {"cells", r.n_cells},
+      {"dofs", r.n_dofs},
+      {"gauss_points", r.n_gauss_points},
+      {"model", p.material.model},
+      {"files", r.files},
+      {"units",
+       {{"wall_displacement", "m, inward radial displacement of the wall (closure), mean over the quarter wall"},
+        {"plastic_radius", "m, along theta = 0"}}}};
+    if (r.reference.available)
+      j["reference"] = {{"solution", r.reference.name},
+                        {"wall_displacement", r.reference.wall_closure_exact},
+                        {"plastic_radius", r.reference.plastic_radius_exact},
+                        {"error_wall_displacement", r.reference.error_wall_displacement},
+                        {"error_plastic_radius", r.reference.error_plastic_radius},
+                        {"error_stress_l2", r.reference.error_stress_l2},
+                        {"error_displacement_l2", r.reference.error_displacement_l2}};
+    return j;
+  }
+
+  nlohmann::json run_wellbore_command(const ParameterSet &prm, RunContext &ctx)
+  {
+    nlohmann::json            material;
+    macro::WellboreParameters p = read_wellbore(prm, &material);
+    p.output_directory          = ctx.output->work_path();
+    p.verbose                   = true;
+    const auto     r            = macro::run_wellbore(p);
+    nlohmann::json j            = wellbore_summary(p, r);
+    j["material"]               = material;
+    j["mpi_ranks"]              = ctx.mpi_size;
+    return j;
+  }
+} // namespace mhbs::app

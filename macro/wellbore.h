@@ -1,0 +1,96 @@
+// Plane-strain wellbore: a quarter annulus around a borehole of radius a, loaded
+// from the in-situ state by reducing the mud pressure (SPEC §7). Effective-stress
+// analysis with a uniform pore pressure σw. This header is deal.II-free; the
+// solver lives in wellbore_problem.cpp.
+#pragma once
+
+#include "macro/material_factory.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace mhbs::macro
+{
+  struct WellboreParameters
+  {
+    // Geometry and mesh. Radial grading is geometric: cells are refined in
+    // (ln r, θ), so every cell has about the same aspect ratio.
+    double   inner_radius       = 0.1;  ///< a [m]
+    double   outer_radius_ratio = 20.0; ///< R/a
+    unsigned angular_cells      = 2;    ///< coarse cells over 90°, before refinement
+    unsigned global_refinements = 4;
+    unsigned fe_degree          = 2;
+
+    // In-situ state, total stresses, compression positive [Pa].
+    double sigma_H       = 15e6; ///< along x
+    double sigma_h       = 15e6; ///< along y
+    double pore_pressure = 10e6; ///< = σw, uniform
+
+    // Loading: the wall traction goes from the in-situ stress to the mud pressure.
+    double   mud_pressure = 11e6; ///< final mud pressure, total [Pa]
+    unsigned load_steps   = 10;
+    unsigned max_cutbacks = 6;
+
+    /// "in_situ": outer traction = in-situ stress (the production setting);
+    /// "exact": traction of the infinite-medium closed form (verification: Kirsch,
+    /// or the Mohr–Coulomb cavity), so only discretisation error remains.
+    std::string outer_boundary = "in_situ";
+
+    MaterialSpec material;
+
+    // Newton–Raphson.
+    double   newton_tolerance = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
+    unsigned max_newton_iterations = 25;
+    std::string linear_solver      = "direct"; ///< direct | cg_amg
+
+    // Output (all written into output_directory; empty: no files).
+    std::string output_directory;
+    unsigned    vtu_interval = 1; ///< write VTU every n-th load step (0: only the last)
+    bool        verbose      = true;
+  };
+
+  /// One converged load step.
+  struct LoadStepRecord
+  {
+    double   lambda            = 0; ///< load factor in [0, 1]
+    double   mud_pressure      = 0; ///< total [Pa]
+    double   wall_closure      = 0; ///< mean inward radial wall displacement [m]
+    double   wall_closure_x    = 0; ///< at θ = 0 (along σH) [m]
+    double   wall_closure_y    = 0; ///< at θ = 90° [m]
+    unsigned newton_iterations = 0;
+    unsigned yielding_points   = 0;
+  };
+
+  /// Error against the closed form, where one applies (isotropic far field for
+  /// Mohr–Coulomb, any far field for the elastic model).
+  struct ReferenceError
+  {
+    bool        available = false;
+    std::string name;                   ///< "kirsch" | "mohr_coulomb_cavity"
+    double      wall_closure_exact = 0; ///< [m]
+    double      plastic_radius_exact = 0;
+    double      error_wall_displacement = 0; ///< relative
+    double      error_plastic_radius    = 0; ///< relative
+    double      error_stress_l2         = 0; ///< ‖σh − σ‖/‖σ − σ0‖ over the domain
+    double      error_displacement_l2   = 0; ///< ‖uh − u‖/‖u‖ over the domain
+  };
+
+  struct WellboreResult
+  {
+    std::vector<LoadStepRecord> steps;
+    double         plastic_radius = 0; ///< along θ = 0, from the yield function [m]
+    double         plastic_radius_y = 0; ///< along θ = 90° [m]
+    ReferenceError reference;
+    unsigned       total_newton_iterations = 0;
+    unsigned       cutbacks                = 0;
+    unsigned long  n_dofs = 0, n_cells = 0, n_gauss_points = 0;
+    unsigned long  dem_points = 0, contact_updates = 0;
+    double         wall_time_s = 0;
+    std::vector<std::string> files; ///< written, relative to output_directory
+  };
+
+  /// Runs the whole analysis (collective over MPI_COMM_WORLD). Throws InputError
+  /// on bad parameters or when Newton fails after max_cutbacks.
+  WellboreResult run_wellbore(const WellboreParameters &p);
+} // namespace mhbs::macro

@@ -1,0 +1,147 @@
+// The deal.II wellbore against closed forms: Kirsch (elastic, anisotropic far
+// field) with measured convergence orders, and the Mohr–Coulomb cavity (Salençon)
+// for associated and non-associated flow.
+#include "macro/analytic_solutions.h"
+#include "macro/wellbore.h"
+#include "micro/input_error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+using namespace mhbs::macro;
+
+namespace
+{
+  WellboreParameters base(const std::string &model, unsigned refinements, unsigned degree)
+  {
+    WellboreParameters p;
+    p.material.model      = model;
+    p.material.E          = 100e6;
+    p.material.nu         = 0.3;
+    p.material.c          = 0.6e6;
+    p.material.phi        = 20.0;
+    p.global_refinements  = refinements;
+    p.fe_degree           = degree;
+    p.outer_boundary      = "exact"; // only discretisation error remains
+    p.verbose             = false;
+    p.pore_pressure       = 10e6;
+    p.sigma_H = p.sigma_h = 15e6; // effective 5 MPa
+    p.mud_pressure        = 11e6; // effective 1 MPa at the wall
+    return p;
+  }
+
+  double order(double e_coarse, double e_fine) { return std::log2(e_coarse / e_fine); }
+} // namespace
+
+TEST(WellboreElastic, KirschConvergenceQ2)
+{
+  // Anisotropic far field 20/15 MPa total. Q2 on a curved (exact-geometry) mesh:
+  // expected orders 3 (displacement L2) and 2 (stress L2); 0.2 below for
+  // pre-asymptotic meshes.
+  double eu[3], es[3];
+  for (unsigned k = 0; k < 3; ++k)
+    {
+      auto p       = base("elastic", 2 + k, 2);
+      p.sigma_H    = 20e6;
+      p.load_steps = 1;
+      const auto r = run_wellbore(p);
+      ASSERT_TRUE(r.reference.available);
+      eu[k] = r.reference.error_displacement_l2;
+      es[k] = r.reference.error_stress_l2;
+      std::cout << "Q2 refinement " << 2 + k << ": dofs " << r.n_dofs << "  |e_u| " << eu[k]
+                << "  |e_sigma| " << es[k] << "  wall " << r.reference.error_wall_displacement << "\n";
+    }
+  EXPECT_GT(order(eu[1], eu[2]), 2.8);
+  EXPECT_GT(order(es[1], es[2]), 1.8);
+  EXPECT_LT(eu[2], 1e-5);
+}
+
+TEST(WellboreElastic, KirschConvergenceQ1)
+{
+  double eu[2], es[2];
+  for (unsigned k = 0; k < 2; ++k)
+    {
+      auto p       = base("elastic", 3 + k, 1);
+      p.sigma_H    = 20e6;
+      p.load_steps = 1;
+      const auto r = run_wellbore(p);
+      eu[k]        = r.reference.error_displacement_l2;
+      es[k]        = r.reference.error_stress_l2;
+    }
+  EXPECT_GT(order(eu[0], eu[1]), 1.8); // expected 2
+  EXPECT_GT(order(es[0], es[1]), 0.9); // expected 1
+}
+
+TEST(WellboreElastic, LinearProblemNeedsOneNewtonStepPerLoadStep)
+{
+  auto p       = base("elastic", 3, 2);
+  p.load_steps = 4;
+  const auto r = run_wellbore(p);
+  ASSERT_EQ(r.steps.size(), 5u);
+  for (std::size_t i = 1; i < r.steps.size(); ++i)
+    EXPECT_EQ(r.steps[i].newton_iterations, 1u);
+  // Closure grows linearly with the drawdown: Lamé, u = Δp a / (2G).
+  const double G = 100e6 / 2.6;
+  EXPECT_NEAR(r.steps.back().wall_closure, 4e6 * 0.1 / (2 * G), 1e-6 * 4e6 * 0.1 / (2 * G));
+  EXPECT_NEAR(r.steps[2].wall_closure, 0.5 * r.steps.back().wall_closure, 1e-9);
+}
+
+namespace
+{
+  void check_cavity(double psi)
+  {
+    // Default refinement (4) and degree (2): the issue asks for ≤ 0.5 % error.
+    auto p         = base("mohr_coulomb", 4, 2);
+    p.material.psi = psi;
+    p.load_steps   = 20;
+    const auto r   = run_wellbore(p);
+    ASSERT_TRUE(r.reference.available);
+    EXPECT_EQ(r.reference.name, "mohr_coulomb_cavity");
+    std::cout << "psi " << psi << ": Rp " << r.plastic_radius << " (exact " << r.reference.plastic_radius_exact
+              << ")  closure " << r.steps.back().wall_closure << " (exact " << r.reference.wall_closure_exact
+              << ")  e_Rp " << r.reference.error_plastic_radius << "  e_u " << r.reference.error_wall_displacement
+              << "  e_sigma " << r.reference.error_stress_l2 << "  Newton " << r.total_newton_iterations << "\n";
+    EXPECT_GT(r.reference.plastic_radius_exact, 1.3 * p.inner_radius) << "a real plastic zone";
+    EXPECT_LT(r.reference.error_plastic_radius, 5e-3);
+    EXPECT_LT(r.reference.error_wall_displacement, 5e-3);
+    EXPECT_LT(r.reference.error_stress_l2, 5e-3);
+    EXPECT_NEAR(r.plastic_radius_y, r.plastic_radius, 5e-3 * r.plastic_radius) << "isotropy";
+  }
+} // namespace
+
+TEST(WellboreMohrCoulomb, CavityNonAssociated) { check_cavity(0.0); }
+TEST(WellboreMohrCoulomb, CavityAssociated) { check_cavity(20.0); }
+
+TEST(WellboreMohrCoulomb, CavityConvergesUnderRefinement)
+{
+  double e[3];
+  for (unsigned k = 0; k < 3; ++k)
+    {
+      auto p       = base("mohr_coulomb", 2 + k, 2);
+      p.load_steps = 10;
+      e[k]         = run_wellbore(p).reference.error_wall_displacement;
+      std::cout << "MC refinement " << 2 + k << ": e_u(wall) " << e[k] << "\n";
+    }
+  EXPECT_LT(e[2], e[0]);
+  EXPECT_GT(order(e[0], e[2]) / 2, 1.0) << "at least first order in h";
+}
+
+TEST(WellboreMohrCoulomb, DeterministicRerun)
+{
+  auto       p = base("mohr_coulomb", 3, 2);
+  const auto a = run_wellbore(p), b = run_wellbore(p);
+  EXPECT_EQ(a.steps.back().wall_closure, b.steps.back().wall_closure);
+  EXPECT_EQ(a.plastic_radius, b.plastic_radius);
+}
+
+TEST(WellboreInput, BadParametersAreInputErrors)
+{
+  auto p         = base("elastic", 1, 1);
+  p.inner_radius = -1;
+  EXPECT_THROW(run_wellbore(p), mhbs::InputError);
+  p         = base("mohr_coulomb", 1, 1);
+  p.sigma_H = 5e6; // below the pore pressure
+  EXPECT_THROW(run_wellbore(p), mhbs::InputError);
+}

@@ -1,0 +1,76 @@
+// `mhbs wellbore` as a user runs it: 1 vs 2 MPI ranks agree, output files exist,
+// a non-converging drawdown fails cleanly.
+#include "tests/cli_runner.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using mhbs::test::fresh_output_dir;
+using mhbs::test::run_mhbs;
+
+namespace
+{
+  const std::string mpirun = "mpirun --oversubscribe --allow-run-as-root";
+  const std::string case_args =
+    "wellbore --set mesh/global_refinements=3 --set loading/load_steps=5 --json";
+
+  nlohmann::json run_ranks(int n, const std::string &dir)
+  {
+    const auto r = run_mhbs(case_args + " --output " + dir, mpirun + " -np " + std::to_string(n));
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  }
+
+  void expect_rel(double a, double b, double tol, const char *what)
+  {
+    EXPECT_LE(std::abs(a - b), tol * std::max(std::abs(a), std::abs(b))) << what << ": " << a << " vs " << b;
+  }
+} // namespace
+
+TEST(WellboreCli, OneAndTwoRanksAgree)
+{
+  // Direct (KLU) solves: only the summation order of assembly differs between
+  // rank counts, so results agree to round-off; 1e-10 relative as the issue asks.
+  const auto d1 = fresh_output_dir("wb_np1"), d2 = fresh_output_dir("wb_np2");
+  const auto a = run_ranks(1, d1), b = run_ranks(2, d2);
+  expect_rel(a["wall_displacement"], b["wall_displacement"], 1e-10, "wall displacement");
+  expect_rel(a["plastic_radius"], b["plastic_radius"], 1e-10, "plastic radius");
+  EXPECT_EQ(a["newton_iterations"], b["newton_iterations"]);
+  EXPECT_EQ(b["mpi_ranks"], 2);
+  for (const char *f : {"summary.json", "wall.csv", "profile.csv", "wellbore.pvd"})
+    EXPECT_TRUE(fs::exists(d2 + "/" + f)) << f;
+  EXPECT_TRUE(fs::exists(d2 + "/wellbore_0005.1.vtu")) << "per-rank VTU pieces";
+  EXPECT_TRUE(fs::exists(d2 + "/wellbore_0005.pvtu"));
+}
+
+TEST(WellboreCli, NonConvergingDrawdownFailsCleanly)
+{
+  // A mud pressure far below what the rock can carry, with a single load step and
+  // no cutbacks allowed: Newton must give up with exit code 2 and leave nothing.
+  const auto d = fresh_output_dir("wb_fail");
+  const auto r = run_mhbs("wellbore --set loading/mud_pressure=0 --set loading/load_steps=1 "
+                          "--set solver/max_cutbacks=0 --set solver/max_newton_iterations=3 "
+                          "--set mesh/global_refinements=2 --output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("Newton did not converge"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d));
+}
+
+TEST(WellboreCli, ExampleRunsAndWritesCurves)
+{
+  const auto d = fresh_output_dir("wb_example");
+  const auto r = run_mhbs("wellbore " + std::string(MHBS_SOURCE_DIR) + "/examples/wellbore_surrogate.prm --json --output " + d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["plastic_radius"].get<double>(), 0.1) << "the example drawdown yields the wall";
+  EXPECT_LT(j["wall_time_s"].get<double>(), 60.0);
+  std::ifstream wall(d + "/wall.csv");
+  std::string   header;
+  std::getline(wall, header);
+  EXPECT_NE(header.find("closure"), std::string::npos);
+}

@@ -1,0 +1,8 @@
+# deal.II wellbore: verification against Kirsch and the Mohr-Coulomb cavity.
+mhbs_add_test(test_wellbore LABELS integration SOURCES test_wellbore.cpp test_analytic_solutions.cpp mpi_main.cpp
+  LIBS mhbs_macro DEALII)
+
+# The program under mpirun: rank-count independence and the failure contract.
+mhbs_add_test(test_wellbore_cli LABELS mpi SOURCES test_wellbore_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_wellbore_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
+add_dependencies(test_wellbore_cli mhbs)
