@@ -56,6 +56,18 @@ namespace mhbs::micro
       return BreakMode::tension;
     if (Fn >= p.R_cb)
       return BreakMode::compression;
+    // Fast path, exact in its verdict: with x = Fn + Rtb, K = Rcb + Rtb and
+    // L = ln(K/x) ≥ 1 − x/K, L^0.59 ≥ min(1, L) ≥ (K − x)/K, so the envelope shape
+    // is at least x(K − x)/K. A point inside the ellipse built on that lower bound
+    // (with 1 % margin for round-off) is inside Eq 3: no pow/log needed. The DEM
+    // engine calls this for every intact bond at every step, mostly far inside.
+    {
+      const double x = Fn + p.R_tb, K = p.R_cb + p.R_tb;
+      const double lb = 0.99 * x * (K - x) / K;
+      const double rs = 1.38 * 0.38 * lb, rr = p.width * 1.366 * 0.741 * lb;
+      if (M * M * rs * rs + Fs * Fs * rr * rr < rs * rs * rr * rr)
+        return BreakMode::none;
+    }
     // Eq 4a and B × Eq 4b share their shape: evaluate pow/log once (the DEM
     // engine calls this for every intact bond at every step). Same values, bit
     // for bit, as shear_strength() and rolling_strength().

@@ -204,3 +204,35 @@ TEST(DemEngine, ShearHistorySurvivesNeighbourRebuilds)
   EXPECT_EQ(s.pairs.fs[0], fs);
   EXPECT_LE(std::abs(fs), s.contact.mu * s.pairs.fn[0] * (1 + 1e-12)) << "Coulomb cap";
 }
+
+// breakage_test() skips pow/log for points far inside the envelope (a lower
+// bound of Eq 4's shape). Its verdict must equal Eq 3–4 evaluated by hand on
+// 200 000 random states, most of them near the ellipse (λ ∈ [0.3, 1.3]); points
+// within 1e-9 of the ellipse are skipped (round-off decides them either way).
+TEST(DemEngine, BreakageFastPathAgreesWithEq3Everywhere)
+{
+  const BondParameters p = bond_at({5e6, 1.0, 900.0});
+  std::uint64_t        state = 12345;
+  auto uniform = [&]() { // SplitMix64, as the engine's generator
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z               = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z               = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  int checked = 0;
+  for (int n = 0; n < 200000; ++n)
+    {
+      const double Fn  = -p.R_tb + (p.R_cb + p.R_tb) * uniform();
+      const double Rs0 = 1.38 * 0.38 * eq4_shape(Fn, p.R_tb, p.R_cb);
+      const double Rr0 = p.width * 1.366 * 0.741 * eq4_shape(Fn, p.R_tb, p.R_cb);
+      const double lam = 0.3 + 1.0 * uniform(), ang = 2 * M_PI * uniform();
+      const double Fs = lam * Rs0 * std::cos(ang), M = lam * Rr0 * std::sin(ang);
+      const double f  = Fs * Fs / (Rs0 * Rs0) + M * M / (Rr0 * Rr0);
+      if (std::abs(f - 1) < 1e-9 || Fn <= -p.R_tb || Fn >= p.R_cb)
+        continue;
+      ++checked;
+      ASSERT_EQ(breakage_test(p, Fn, Fs, M), f >= 1 ? BreakMode::shear : BreakMode::none)
+        << "Fn " << Fn << " Fs " << Fs << " M " << M;
+    }
+  EXPECT_GT(checked, 190000);
+}
