@@ -423,24 +423,31 @@ namespace mhbs::macro
 
   bool WellboreProblem::solve_load_step(double lambda, unsigned &iterations)
   {
-    TrilinosWrappers::MPI::Vector du(locally_owned, comm), diff(locally_owned, comm);
+    // Newton–Raphson from the committed state. Each update δu is damped by a
+    // backtracking line search on ‖R‖ (α = 1, ½, ¼, ...): while the set of
+    // yielding points still changes, full steps can overshoot; near the solution
+    // α = 1 is accepted and convergence is quadratic.
+    TrilinosWrappers::MPI::Vector du(locally_owned, comm), u_start(locally_owned, comm);
     const double                  tol = prm.newton_tolerance * force_scale;
-    double                        res = 0, prev = 0;
-    for (iterations = 0; iterations <= prm.max_newton_iterations; ++iterations)
+    auto set_trial = [&](const TrilinosWrappers::MPI::Vector &u) {
+      TrilinosWrappers::MPI::Vector diff(u);
+      diff -= u_committed_owned;
+      du_ghost = diff;
+    };
+    set_trial(u_owned);
+    double res = assemble(lambda, true);
+    for (iterations = 0;; ++iterations)
       {
-        diff = u_owned;
-        diff -= u_committed_owned;
-        du_ghost = diff;
-        res      = assemble(lambda, true);
+        if (std::getenv("MHBS_NEWTON_TRACE"))
+          pcerr << "  newton " << iterations << " |R|/|F| " << res / force_scale << "\n";
         if (!std::isfinite(res))
           return false;
         if (res <= tol)
           return true;
-        if (iterations == prm.max_newton_iterations || (iterations > 3 && res > 1e3 * prev && prev > 0))
+        if (iterations == prm.max_newton_iterations)
           return false;
-        prev = res;
-        du   = 0;
-        // A singular tangent (e.g. many apex returns) counts as a failed iteration:
+        du = 0;
+        // A singular tangent (e.g. many apex returns) counts as a failed step:
         // the load step is cut back rather than aborting the run.
         int ok = 1;
         try
@@ -453,9 +460,34 @@ namespace mhbs::macro
           }
         if (Utilities::MPI::min(ok, comm) == 0)
           return false;
-        u_owned += du;
+        // Full step first, assembled with its tangent (the usual case costs nothing
+        // extra); on a tenfold increase of ‖R‖ halve α with residual-only assemblies.
+        u_start = u_owned;
+        u_owned.add(1.0, du);
+        set_trial(u_owned);
+        const double full = assemble(lambda, true);
+        if (std::isfinite(full) && full < 10 * res) // non-monotone: the active set may still move
+          {
+            res = full;
+            continue;
+          }
+        double best = full, best_alpha = 1.0;
+        for (double alpha = 0.5; alpha > 0.05; alpha *= 0.5)
+          {
+            u_owned = u_start;
+            u_owned.add(alpha, du);
+            set_trial(u_owned);
+            const double r = assemble(lambda, false);
+            if (std::isfinite(r) && (r < best || !std::isfinite(best)))
+              best = r, best_alpha = alpha;
+            if (r < res)
+              break;
+          }
+        u_owned = u_start;
+        u_owned.add(best_alpha, du);
+        set_trial(u_owned);
+        res = assemble(lambda, true); // tangent at the accepted point
       }
-    return false;
   }
 
   void WellboreProblem::commit_gauss_points()
