@@ -3,6 +3,7 @@
 // Thin: parse, dispatch, report. Bad input → one line on stderr, exit code 2.
 #include "apps/command.h"
 #include "apps/command_biaxial.h"
+#include "apps/command_compare.h"
 #include "apps/command_laws.h"
 #include "apps/command_wellbore.h"
 #include "micro/input_error.h"
@@ -24,6 +25,8 @@ namespace mhbs::app
       {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial, run_biaxial},
       {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic",
        declare_wellbore, run_wellbore_command},
+      {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",
+       declare_compare, run_compare},
     };
     return list;
   }

@@ -305,6 +305,28 @@ namespace mhbs::app
   long   ParameterSet::integer(const std::string &path) const { return std::stol(impl_->raw(path)); }
   bool   ParameterSet::boolean(const std::string &path) const { return impl_->raw(path) == "true"; }
   std::string ParameterSet::string(const std::string &path) const { return impl_->raw(path); }
+  std::vector<double> ParameterSet::real_list(const std::string &path, const RealRange &range) const
+  {
+    const std::string raw = impl_->raw(path);
+    std::string       s   = raw;
+    for (char &c : s)
+      if (c == ',' || c == ';')
+        c = ' ';
+    std::istringstream  in(s);
+    std::vector<double> v;
+    std::string         word;
+    while (in >> word)
+      {
+        char        *end = nullptr;
+        const double x   = std::strtod(word.c_str(), &end);
+        if (end == word.c_str() || *end != '\0' || !range.contains(x))
+          throw InputError(path, "'" + raw + "'",
+                           "allowed: a comma-separated list of numbers with " + range.describe());
+        v.push_back(x);
+      }
+    return v;
+  }
+
   bool        ParameterSet::empty() const { return impl_->entries.empty(); }
 
   void ParameterSet::print(std::ostream &out) const

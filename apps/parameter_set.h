@@ -59,6 +59,8 @@ namespace mhbs::app
     long        integer(const std::string &path) const;
     bool        boolean(const std::string &path) const;
     std::string string(const std::string &path) const;
+    /// A string parameter holding "a, b, c": the numbers, each checked against `range`.
+    std::vector<double> real_list(const std::string &path, const RealRange &range) const;
 
     /// Prints every parameter as a valid .prm file, with default, unit, range, doc.
     void print(std::ostream &out) const;

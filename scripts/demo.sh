@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The README's demo command: install dependencies, build, run the main demo.
-# Now: hydrate properties and surrogate parameters over the paper's backpressure
-# range (to be replaced by the wellbore surrogate-vs-DEM comparison).
+# The README's demo command: install dependencies, build, run the main demo:
+# the hydrate and surrogate laws over the paper's backpressure range, then the
+# wellbore speed-vs-error comparison (`mhbs compare examples/compare.prm`; the
+# DEM-RVE and adaptive variants join it once the periodic RVE exists).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
@@ -24,4 +25,5 @@ for sw in 5 10 15 20; do
                sw, peq/1e6, e/1e6, sc/1e6, st/1e6, e50/1e6, c/1e6, phi }'
 done
 echo
-echo "Each run's summary.json is under $out/."
+"$mhbs" compare "$root/examples/compare.prm" --output "$out/compare"
+echo "Each run's summary.json is under $out/; the comparison table is $out/compare/comparison.csv."

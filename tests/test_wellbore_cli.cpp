@@ -74,3 +74,24 @@ TEST(WellboreCli, ExampleRunsAndWritesCurves)
   std::getline(wall, header);
   EXPECT_NE(header.find("closure"), std::string::npos);
 }
+
+TEST(CompareCli, SpeedErrorTableHasEveryVariant)
+{
+  const auto d = fresh_output_dir("compare");
+  const auto r = run_mhbs("compare --set compare/variants=mohr_coulomb@1,mohr_coulomb@2,elastic@1 "
+                          "--set loading/outer_boundary=exact --set loading/load_steps=5 --json --output " + d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["variants"].size(), 3u);
+  EXPECT_EQ(j["reference"], "closed_form");
+  for (const auto &v : j["variants"])
+    for (const char *k : {"wall_time_s", "speedup", "dem_points", "error_wall_displacement",
+                          "error_plastic_radius", "error_stress_l2"})
+      EXPECT_TRUE(v.contains(k)) << k;
+  // Refining the mesh reduces the error against the closed form.
+  EXPECT_LT(j["variants"][1]["error_wall_displacement"].get<double>(),
+            j["variants"][0]["error_wall_displacement"].get<double>());
+  EXPECT_TRUE(fs::exists(d + "/comparison.csv"));
+  const auto bad = run_mhbs("compare --set compare/variants=dem@9 --output " + fresh_output_dir("compare_bad"));
+  EXPECT_EQ(bad.code, 2);
+}
