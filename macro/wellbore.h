@@ -60,6 +60,7 @@ namespace mhbs::macro
     double   wall_closure_y    = 0; ///< at θ = 90° [m]
     unsigned newton_iterations = 0;
     unsigned yielding_points   = 0;
+    std::vector<double> residuals; ///< ‖R‖/‖F_drawdown‖ at each Newton iteration
   };
 
   /// Error against the closed form, where one applies (isotropic far field for

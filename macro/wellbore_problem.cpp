@@ -193,6 +193,7 @@ namespace mhbs::macro
     Mandel6 sigma0;      // in-situ effective stress, tension positive
     double  force_scale; // ‖F‖ of the in-situ wall traction, for the Newton test
     std::vector<std::pair<double, std::string>> pvd_records;
+    std::vector<double> residual_history; // of the last load step
   };
 
   WellboreProblem::WellboreProblem(const WellboreParameters &p)
@@ -436,8 +437,10 @@ namespace mhbs::macro
     };
     set_trial(u_owned);
     double res = assemble(lambda, true);
+    residual_history.clear();
     for (iterations = 0;; ++iterations)
       {
+        residual_history.push_back(res / force_scale);
         if (std::getenv("MHBS_NEWTON_TRACE"))
           pcerr << "  newton " << iterations << " |R|/|F| " << res / force_scale << "\n";
         if (!std::isfinite(res))
@@ -836,6 +839,7 @@ namespace mhbs::macro
             ++step;
             LoadStepRecord rec    = measure_wall(lambda);
             rec.newton_iterations = its;
+            rec.residuals         = residual_history;
             res.total_newton_iterations += its;
             res.steps.push_back(rec);
             const bool last = lambda >= 1.0 - 1e-12;

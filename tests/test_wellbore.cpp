@@ -128,6 +128,28 @@ TEST(WellboreMohrCoulomb, CavityConvergesUnderRefinement)
   EXPECT_GT(order(e[0], e[2]) / 2, 1.0) << "at least first order in h";
 }
 
+TEST(WellboreMohrCoulomb, NewtonConvergesQuadratically)
+{
+  // With the consistent tangent, once the relative residual r is below 0.1 (and
+  // after the first iteration, whose tangent is the committed elastic one) each
+  // iteration satisfies r_{k+1} ≤ K r_k² + 1e-12 (round-off floor), K = 10. A
+  // merely convergent tangent (r_{k+1} ≈ ρ r_k, ρ ~ 0.1) fails it as soon as
+  // r_k < 0.01, where ρ r_k > K r_k².
+  auto       p = base("mohr_coulomb", 3, 2);
+  const auto r = run_wellbore(p);
+  unsigned   checked = 0;
+  for (const auto &s : r.steps)
+    if (s.yielding_points > 0)
+      for (std::size_t k = 1; k + 1 < s.residuals.size(); ++k)
+        if (s.residuals[k] < 0.1)
+          {
+            EXPECT_LT(s.residuals[k + 1], 10 * s.residuals[k] * s.residuals[k] + 1e-12)
+              << "step lambda " << s.lambda << ", iteration " << k;
+            ++checked;
+          }
+  EXPECT_GE(checked, 5u);
+}
+
 TEST(WellboreMohrCoulomb, DeterministicRerun)
 {
   auto       p = base("mohr_coulomb", 3, 2);
