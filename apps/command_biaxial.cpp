@@ -268,12 +268,13 @@ namespace mhbs::app
               write_file_atomically(ctx.output->file("bonds_" + tag + name), micro::dem::bonds_vtp(sys));
           };
           const micro::BiaxialResult r = test.shear({sw, state.T, state.rho}, s3, report, snapshot);
+          const double sw_csv = spec.bonded ? sw : std::nan(""); // host sand: no σw
           for (const auto &c : r.curve)
-            curve << sw << ',' << s3 << ',' << c.eps_a << ',' << c.eps_v << ',' << c.sxx << ',' << c.syy << ','
+            curve << sw_csv << ',' << s3 << ',' << c.eps_a << ',' << c.eps_v << ',' << c.sxx << ',' << c.syy << ','
                   << c.s << ',' << c.t << ',' << c.sxx_lw << ',' << c.syy_lw << ',' << c.intact_fraction << ','
                   << c.coordination << ',' << c.ufr << '\n';
           for (const auto &b : r.breaks)
-            breaks << sw << ',' << s3 << ',' << b.step << ',' << b.time << ',' << b.x << ',' << b.y << ','
+            breaks << sw_csv << ',' << s3 << ',' << b.step << ',' << b.time << ',' << b.x << ',' << b.y << ','
                    << micro::to_string(b.mode) << '\n';
           nlohmann::json j = run_json(r);
           for (const auto &c : r.curve)
