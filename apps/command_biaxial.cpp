@@ -19,28 +19,6 @@ namespace mhbs::app
 {
   namespace
   {
-    /// "5e6, 20e6" → {5e6, 20e6}; empty → {}. Every value must lie in `range`.
-    std::vector<double> real_list(const ParameterSet &prm, const std::string &path, const RealRange &range)
-    {
-      std::string s = prm.string(path);
-      for (char &c : s)
-        if (c == ',' || c == ';')
-          c = ' ';
-      std::istringstream  in(s);
-      std::vector<double> v;
-      std::string         word;
-      while (in >> word)
-        {
-          char  *end = nullptr;
-          double x   = std::strtod(word.c_str(), &end);
-          if (end == word.c_str() || *end != '\0' || !range.contains(x))
-            throw InputError(path, "'" + prm.string(path) + "'",
-                             "allowed: a comma-separated list of numbers in " + range.describe());
-          v.push_back(x);
-        }
-      return v;
-    }
-
     std::string mpa(double pa)
     {
       std::ostringstream o;
@@ -201,12 +179,12 @@ namespace mhbs::app
     spec.ufr_tolerance     = prm.real("test/ufr_tolerance");
     spec.max_equilibrium_steps = static_cast<std::uint64_t>(prm.integer("test/max_equilibrium_steps"));
     spec.threads           = static_cast<int>(prm.integer("test/threads"));
-    spec.snapshot_strains  = real_list(prm, "output/snapshot_strains", RealRange::closed(0, 0.5));
+    spec.snapshot_strains  = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
 
-    std::vector<double> sigma_ws = real_list(prm, "test/sigma_w_values", RealRange::positive());
+    std::vector<double> sigma_ws = prm.real_list("test/sigma_w_values", RealRange::positive());
     if (sigma_ws.empty())
       sigma_ws.push_back(state.sigma_w);
-    std::vector<double> sigma3s = real_list(prm, "test/sigma3_values", RealRange::positive());
+    std::vector<double> sigma3s = prm.real_list("test/sigma3_values", RealRange::positive());
     if (sigma3s.empty())
       sigma3s.push_back(prm.real("state/sigma3"));
     // Check every test state before the (long) preparation: bad input fails fast.
