@@ -49,6 +49,12 @@ namespace mhbs::app
     prm.declare_choice("solver/linear_solver", "direct", "direct|cg_amg",
                        "direct (Amesos KLU, rank-count independent) or CG + AMG (large meshes)");
     prm.declare_integer("output/vtu_interval", 1, 0, 100000, "VTU every n-th step (0: last only)");
+    prm.declare_integer("output/checkpoint_interval", 5, 0, 100000,
+                        "HDF5 checkpoint.<rank>.h5 every n-th step and at the end (0: none)");
+    prm.declare_string("restart/directory", "",
+                       "continue from the checkpoint in this earlier output directory (same mesh, same -np)");
+    prm.declare_integer("loading/stop_after_steps", 0, 0, 100000,
+                        "stop after this many load steps of this run, to restart later (0: run to the end)");
   }
 
   macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *info)
@@ -70,6 +76,9 @@ namespace mhbs::app
     p.max_cutbacks          = prm.integer("solver/max_cutbacks");
     p.linear_solver         = prm.string("solver/linear_solver");
     p.vtu_interval          = prm.integer("output/vtu_interval");
+    p.checkpoint_interval   = prm.integer("output/checkpoint_interval");
+    p.restart_directory     = prm.string("restart/directory");
+    p.stop_after_steps      = prm.integer("loading/stop_after_steps");
 
     macro::MaterialSpec &m = p.material;
     m.model                = prm.string("material/model");
@@ -124,6 +133,8 @@ namespace mhbs::app
       {"newton_iterations_per_step", its},
       {"load_steps", r.steps.size() - 1},
       {"cutbacks", r.cutbacks},
+      {"complete", r.complete},
+      {"final_load_factor", r.steps.back().lambda},
       {"dem_points", r.dem_points},
       {"contact_updates", r.contact_updates},
       {"wall_time_s", r.wall_time_s},

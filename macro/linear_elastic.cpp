@@ -25,4 +25,15 @@ namespace mhbs::macro
   {
     return std::make_unique<LinearElasticPoint>(*this);
   }
+  void LinearElasticPoint::save_state(std::vector<double> &out) const
+  {
+    out.insert(out.end(), sigma_n_.data(), sigma_n_.data() + 6);
+  }
+
+  const double *LinearElasticPoint::restore_state(const double *in)
+  {
+    sigma_n_ = Eigen::Map<const Mandel6>(in);
+    sigma_   = sigma_n_;
+    return in + 6;
+  }
 } // namespace mhbs::macro

@@ -21,6 +21,8 @@ namespace mhbs::macro
     Mandel6          committed_stress() const override { return sigma_n_; }
     const char      *model_name() const override { return "elastic"; }
     std::unique_ptr<MaterialPoint> clone() const override;
+    void          save_state(std::vector<double> &out) const override;
+    const double *restore_state(const double *in) override;
 
     const Mandel6  &trial_stress() const { return sigma_; }
     const Tangent6 &stiffness() const { return C_; }

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <memory>
+#include <vector>
 
 namespace mhbs::macro
 {
@@ -52,6 +53,12 @@ namespace mhbs::macro
     /// A short name ("elastic", "mohr_coulomb", "dem_rve", ...) for output.
     virtual const char *model_name() const = 0;
     virtual std::unique_ptr<MaterialPoint> clone() const = 0;
+
+    /// Appends the committed state to `out` (checkpoints).
+    virtual void save_state(std::vector<double> &out) const = 0;
+    /// Reads a state written by save_state() of the same model; trial := committed.
+    /// Returns the position after it.
+    virtual const double *restore_state(const double *in) = 0;
   };
 
   /// Isotropic linear elasticity in Mandel notation: C = λ I⊗I + 2μ I.

@@ -441,4 +441,19 @@ namespace mhbs::macro
   {
     return std::make_unique<MohrCoulombPoint>(*this);
   }
+  void MohrCoulombPoint::save_state(std::vector<double> &out) const
+  {
+    out.insert(out.end(), sigma_n_.data(), sigma_n_.data() + 6);
+    out.insert(out.end(), eps_plastic_n_.data(), eps_plastic_n_.data() + 6);
+    out.push_back(eps_p_n_);
+  }
+
+  const double *MohrCoulombPoint::restore_state(const double *in)
+  {
+    sigma_n_       = Eigen::Map<const Mandel6>(in);
+    eps_plastic_n_ = Eigen::Map<const Mandel6>(in + 6);
+    eps_p_n_       = in[12];
+    rollback(); // trial := committed
+    return in + 13;
+  }
 } // namespace mhbs::macro

@@ -114,6 +114,9 @@ namespace mhbs::macro
     bool    yielding() const override { return type_ != ReturnType::elastic; }
     const char *model_name() const override { return "mohr_coulomb"; }
     std::unique_ptr<MaterialPoint> clone() const override;
+    /// Committed σ, ε^p and ε̄p: 13 numbers.
+    void          save_state(std::vector<double> &out) const override;
+    const double *restore_state(const double *in) override;
 
     const Mandel6 &trial_stress() const { return sigma_; }
     /// Plastic strain tensor ε^p of the trial state (Mandel; 0 at construction).

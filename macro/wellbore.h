@@ -47,6 +47,13 @@ namespace mhbs::macro
     // Output (all written into output_directory; empty: no files).
     std::string output_directory;
     unsigned    vtu_interval = 1; ///< write VTU every n-th load step (0: only the last)
+    /// Write checkpoint.<rank>.h5 every n-th load step and at the end (0: never).
+    unsigned    checkpoint_interval = 5;
+    /// Continue from the checkpoint in this directory (a previous output directory).
+    std::string restart_directory;
+    /// Stop after this many load steps of this run (0: run to the end); with a
+    /// checkpoint this splits a long run into pieces.
+    unsigned    stop_after_steps = 0;
     bool        verbose      = true;
   };
 
@@ -88,6 +95,7 @@ namespace mhbs::macro
     unsigned long  n_dofs = 0, n_cells = 0, n_gauss_points = 0;
     unsigned long  dem_points = 0, contact_updates = 0;
     double         wall_time_s = 0;
+    bool           complete    = true; ///< false when stopped by stop_after_steps
     std::vector<std::string> files; ///< written, relative to output_directory
   };
 

@@ -9,6 +9,7 @@
 // solved by Newton–Raphson with the consistent tangent of each MaterialPoint.
 // Sign convention inside: tension positive; reports are compression positive.
 #include "macro/analytic_solutions.h"
+#include "macro/hdf5_file.h"
 #include "macro/wellbore.h"
 #include "micro/input_error.h"
 
@@ -41,6 +42,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -167,6 +169,8 @@ namespace mhbs::macro
     void   compute_reference_error(WellboreResult &res) const;
     void   write_vtu(unsigned step, double lambda, WellboreResult &res);
     void   write_csv(const WellboreResult &res) const;
+    void   write_checkpoint(double lambda, double d_lambda, unsigned step, const WellboreResult &res) const;
+    void   read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res);
 
     const WellboreParameters &prm;
     MPI_Comm                  comm;
@@ -654,7 +658,7 @@ namespace mhbs::macro
   {
     ReferenceError &ref       = res.reference;
     const bool      isotropic = std::abs(prm.sigma_H - prm.sigma_h) <= 1e-12 * std::abs(prm.sigma_H);
-    const double    SH = -sigma0[0], Sh = -sigma0[1], pw = effective_wall_pressure(1.0);
+    const double    SH = -sigma0[0], Sh = -sigma0[1], pw = effective_wall_pressure(res.steps.back().lambda);
     const double    a = prm.inner_radius;
     std::function<PolarSolution(double, double)> exact;
     if (prm.material.model == "elastic")
@@ -801,6 +805,93 @@ namespace mhbs::macro
           << p.yield_value << ',' << p.yielding << '\n';
   }
 
+  // ----- checkpoint / restart -----------------------------------------------
+
+  namespace
+  {
+    constexpr int record_size = 7; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding
+
+    std::string checkpoint_name(const std::string &dir, unsigned rank)
+    {
+      return dir + "/checkpoint." + std::to_string(rank) + ".h5";
+    }
+  } // namespace
+
+  void WellboreProblem::write_checkpoint(double lambda, double d_lambda, unsigned step,
+                                         const WellboreResult &res) const
+  {
+    // One file per rank: this rank's displacement entries (in the order of its
+    // locally owned dofs) and the committed state of its Gauss points (in cell
+    // order). A restart needs the same mesh and rank count, which it checks.
+    if (prm.output_directory.empty())
+      return;
+    std::vector<double> u, gp, steps;
+    for (const auto i : locally_owned)
+      u.push_back(u_committed_owned[i]);
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &g : gauss_points.get_data(cell))
+          g->model->save_state(gp);
+    for (const auto &r : res.steps)
+      steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y,
+                                 double(r.newton_iterations), double(r.yielding_points)});
+    const std::string name = checkpoint_name(prm.output_directory, rank);
+    {
+      Hdf5File f(name + ".part", Hdf5File::Mode::write);
+      f.set_attribute("ranks", Utilities::MPI::n_mpi_processes(comm));
+      f.set_attribute("dofs", dof_handler.n_dofs());
+      f.set_attribute("cells", triangulation.n_global_active_cells());
+      f.set_attribute("step", step);
+      f.set_attribute("lambda", lambda);
+      f.set_attribute("d_lambda", d_lambda);
+      f.set_attribute("cutbacks", res.cutbacks);
+      f.set_attribute("newton_iterations", res.total_newton_iterations);
+      f.write("displacement", u);
+      f.write("gauss_point_states", gp);
+      f.write("load_steps", steps);
+    }
+    std::rename((name + ".part").c_str(), name.c_str());
+  }
+
+  void WellboreProblem::read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res)
+  {
+    const Hdf5File f(checkpoint_name(prm.restart_directory, rank), Hdf5File::Mode::read);
+    const double   ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
+    if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
+      throw InputError("restart/directory", prm.restart_directory,
+                       "its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
+                         " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
+    step     = unsigned(f.attribute("step"));
+    lambda   = f.attribute("lambda");
+    d_lambda = f.attribute("d_lambda");
+    res.cutbacks                = unsigned(f.attribute("cutbacks"));
+    res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
+    const auto u = f.read("displacement"), gp = f.read("gauss_point_states"), steps = f.read("load_steps");
+    if (u.size() != locally_owned.n_elements())
+      throw InputError("restart/directory", prm.restart_directory, "checkpoint does not match this rank's mesh part");
+    std::size_t k = 0;
+    for (const auto i : locally_owned)
+      u_owned[i] = u[k++];
+    u_owned.compress(VectorOperation::insert);
+    u_committed_owned = u_owned;
+    const double *in  = gp.data();
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (auto &g : gauss_points.get_data(cell))
+          in = g->model->restore_state(in);
+    if (in != gp.data() + gp.size())
+      throw InputError("restart/directory", prm.restart_directory,
+                       "checkpoint Gauss-point states do not match material/model; allowed: the same model");
+    for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
+      {
+        LoadStepRecord r;
+        r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
+        r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
+        r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
+        res.steps.push_back(r);
+      }
+  }
+
   // ----- driver ---------------------------------------------------------------
 
   WellboreResult WellboreProblem::run()
@@ -825,10 +916,26 @@ namespace mhbs::macro
 
     double   lambda = 0, d_lambda = 1.0 / prm.load_steps;
     unsigned step   = 0;
-    res.steps.push_back(measure_wall(0.0));
-    write_vtu(step, 0.0, res);
+    if (prm.restart_directory.empty())
+      {
+        res.steps.push_back(measure_wall(0.0));
+        write_vtu(step, 0.0, res);
+      }
+    else
+      {
+        read_checkpoint(lambda, d_lambda, step, res);
+        pcerr << "wellbore: restarted from " << prm.restart_directory << " at step " << step << ", lambda "
+              << lambda << "\n";
+      }
+    unsigned steps_this_run = 0;
     while (lambda < 1.0 - 1e-12)
       {
+        if (prm.stop_after_steps > 0 && steps_this_run == prm.stop_after_steps)
+          {
+            res.complete = false;
+            pcerr << "wellbore: stopping after " << steps_this_run << " steps as asked; restart from the checkpoint\n";
+            break;
+          }
         const double target = std::min(1.0, lambda + d_lambda);
         unsigned     its    = 0;
         if (solve_load_step(target, its))
@@ -842,9 +949,13 @@ namespace mhbs::macro
             rec.residuals         = residual_history;
             res.total_newton_iterations += its;
             res.steps.push_back(rec);
+            ++steps_this_run;
             const bool last = lambda >= 1.0 - 1e-12;
             if (last || (prm.vtu_interval > 0 && step % prm.vtu_interval == 0))
               write_vtu(step, lambda, res);
+            if (prm.checkpoint_interval > 0 &&
+                (step % prm.checkpoint_interval == 0 || last || steps_this_run == prm.stop_after_steps))
+              write_checkpoint(lambda, d_lambda, step, res);
             const double t = timer.wall_time();
             pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda
                   << "  mud pressure " << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3
@@ -872,6 +983,8 @@ namespace mhbs::macro
     write_csv(res);
     if (!prm.output_directory.empty())
       res.files.insert(res.files.end(), {"wellbore.pvd", "wall.csv", "profile.csv"});
+    if (!prm.output_directory.empty() && prm.checkpoint_interval > 0)
+      res.files.push_back("checkpoint.<rank>.h5");
     res.wall_time_s = timer.wall_time();
     return res;
   }

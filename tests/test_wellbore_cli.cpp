@@ -95,3 +95,31 @@ TEST(CompareCli, SpeedErrorTableHasEveryVariant)
   const auto bad = run_mhbs("compare --set compare/variants=dem@9 --output " + fresh_output_dir("compare_bad"));
   EXPECT_EQ(bad.code, 2);
 }
+
+TEST(WellboreCli, CheckpointRestartReproducesTheFullRun)
+{
+  // Stop after 3 of 6 load steps, restart from the HDF5 checkpoint: the final
+  // state must equal the uninterrupted run's to round-off (the committed state is
+  // stored exactly; only the order of operations is the same, so 1e-12).
+  const std::string args = "wellbore --set mesh/global_refinements=2 --set loading/load_steps=6 "
+                           "--set output/checkpoint_interval=1 --json";
+  const auto full = run_mhbs(args + " --output " + fresh_output_dir("ck_full"));
+  ASSERT_EQ(full.code, 0) << full.err;
+  const auto d1    = fresh_output_dir("ck_part1");
+  const auto part1 = run_mhbs(args + " --set loading/stop_after_steps=3 --output " + d1);
+  ASSERT_EQ(part1.code, 0) << part1.err;
+  EXPECT_FALSE(nlohmann::json::parse(part1.out)["complete"].get<bool>());
+  EXPECT_TRUE(fs::exists(d1 + "/checkpoint.0.h5"));
+  const auto part2 = run_mhbs(args + " --set restart/directory=" + d1 + " --output " + fresh_output_dir("ck_part2"));
+  ASSERT_EQ(part2.code, 0) << part2.err;
+  const auto a = nlohmann::json::parse(full.out), b = nlohmann::json::parse(part2.out);
+  EXPECT_TRUE(b["complete"].get<bool>());
+  expect_rel(a["wall_displacement"], b["wall_displacement"], 1e-12, "wall displacement");
+  expect_rel(a["plastic_radius"], b["plastic_radius"], 1e-12, "plastic radius");
+  EXPECT_EQ(a["newton_iterations"], b["newton_iterations"]);
+  // A checkpoint from another mesh is refused with a one-line error.
+  const auto bad = run_mhbs("wellbore --set mesh/global_refinements=3 --set restart/directory=" + d1 +
+                            " --output " + fresh_output_dir("ck_bad"));
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("restart/directory"), std::string::npos) << bad.err;
+}

@@ -1,0 +1,82 @@
+#include "macro/hdf5_file.h"
+
+#include "micro/input_error.h"
+
+#include <hdf5.h>
+
+namespace mhbs::macro
+{
+  Hdf5File::Hdf5File(const std::string &path, Mode mode)
+    : path_(path)
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // report errors ourselves, in one line
+    id_ = mode == Mode::write ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
+                              : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id_ < 0)
+      throw InputError("HDF5 file '" + path + "' cannot be " +
+                       (mode == Mode::write ? "created" : "opened (missing or not HDF5)"));
+  }
+
+  Hdf5File::~Hdf5File()
+  {
+    if (id_ >= 0)
+      H5Fclose(hid_t(id_));
+  }
+
+  void Hdf5File::write(const std::string &name, const std::vector<double> &data)
+  {
+    const hsize_t n     = data.size();
+    const hid_t   space = H5Screate_simple(1, &n, nullptr);
+    const hid_t   set   = H5Dcreate2(hid_t(id_), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t  err   = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    if (set >= 0)
+      H5Dclose(set);
+    H5Sclose(space);
+    if (err < 0)
+      throw InputError("cannot write dataset '" + name + "' to '" + path_ + "'");
+  }
+
+  std::vector<double> Hdf5File::read(const std::string &name) const
+  {
+    const hid_t set = H5Dopen2(hid_t(id_), name.c_str(), H5P_DEFAULT);
+    if (set < 0)
+      throw InputError("checkpoint '" + path_ + "' has no dataset '" + name + "'");
+    const hid_t space = H5Dget_space(set);
+    hsize_t     n     = 0;
+    H5Sget_simple_extent_dims(space, &n, nullptr);
+    std::vector<double> data(n);
+    const herr_t        err = H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    H5Sclose(space);
+    H5Dclose(set);
+    if (err < 0)
+      throw InputError("cannot read dataset '" + name + "' of '" + path_ + "'");
+    return data;
+  }
+
+  void Hdf5File::set_attribute(const std::string &name, double value)
+  {
+    const hid_t  space = H5Screate(H5S_SCALAR);
+    const hid_t  attr  = H5Acreate2(hid_t(id_), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t err   = attr < 0 ? -1 : H5Awrite(attr, H5T_NATIVE_DOUBLE, &value);
+    if (attr >= 0)
+      H5Aclose(attr);
+    H5Sclose(space);
+    if (err < 0)
+      throw InputError("cannot write attribute '" + name + "' to '" + path_ + "'");
+  }
+
+  double Hdf5File::attribute(const std::string &name) const
+  {
+    const hid_t attr = H5Aopen(hid_t(id_), name.c_str(), H5P_DEFAULT);
+    double      v    = 0;
+    if (attr < 0 || H5Aread(attr, H5T_NATIVE_DOUBLE, &v) < 0)
+      {
+        if (attr >= 0)
+          H5Aclose(attr);
+        throw InputError("checkpoint '" + path_ + "' has no attribute '" + name + "'");
+      }
+    H5Aclose(attr);
+    return v;
+  }
+} // namespace mhbs::macro
