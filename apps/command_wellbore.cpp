@@ -42,6 +42,9 @@ namespace mhbs::app
                      "dc/d(eps_p) of linear cohesion softening (0: off)");
     prm.declare_real("material/residual_cohesion", 0.0, "Pa", RealRange::non_negative(),
                      "cohesion after softening");
+    prm.declare_real("material/softening_length", 0.0, "m", RealRange::non_negative(),
+                     "regularisation: softening_modulus holds for cells of this size, scaled by "
+                     "length/h elsewhere (0: off)");
     prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
@@ -85,6 +88,7 @@ namespace mhbs::app
     m.nu                   = prm.real("material/poisson_ratio");
     m.psi                  = prm.real("material/dilatancy_angle");
     m.softening_modulus    = prm.real("material/softening_modulus");
+    m.softening_length     = prm.real("material/softening_length");
     m.c_residual           = prm.real("material/residual_cohesion");
     if (prm.string("material/parameters") == "explicit")
       {

@@ -9,7 +9,8 @@
 namespace mhbs::macro
 {
   std::unique_ptr<MaterialPoint> make_material_point(const MaterialSpec &spec,
-                                                     const Mandel6      &initial_stress)
+                                                     const Mandel6      &initial_stress,
+                                                     double              cell_size)
   {
     if (spec.model == "elastic")
       return std::make_unique<LinearElasticPoint>(spec.E, spec.nu, initial_stress);
@@ -23,6 +24,8 @@ namespace mhbs::macro
         m.psi_deg           = spec.psi;
         m.c_residual        = spec.c_residual;
         m.softening_modulus = spec.softening_modulus;
+        if (spec.softening_length > 0 && cell_size > 0)
+          m.softening_modulus *= spec.softening_length / cell_size;
         m.apex_stiffness_fraction = spec.apex_stiffness_fraction;
         return std::make_unique<MohrCoulombPoint>(m, initial_stress);
       }

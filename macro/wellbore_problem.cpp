@@ -274,8 +274,9 @@ namespace mhbs::macro
       if (cell->is_locally_owned())
         {
           gauss_points.initialize(cell, quadrature.size());
+          const double h = std::sqrt(cell->measure());
           for (auto &gp : gauss_points.get_data(cell))
-            gp->model = make_material_point(prm.material, sigma0);
+            gp->model = make_material_point(prm.material, sigma0, h);
         }
   }
 

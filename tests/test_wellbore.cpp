@@ -150,6 +150,23 @@ TEST(WellboreMohrCoulomb, NewtonConvergesQuadratically)
   EXPECT_GE(checked, 5u);
 }
 
+TEST(WellboreMohrCoulomb, SofteningLiesBetweenPeakAndResidualCohesion)
+{
+  // Cohesion softening from c to c_res: the closure must lie between the perfectly
+  // plastic solutions with c and with c_res (monotone in c), strictly inside.
+  auto peak = base("mohr_coulomb", 3, 2), residual = peak, soft = peak;
+  residual.material.c             = 0.3e6;
+  soft.material.softening_modulus = -2e6;
+  soft.material.c_residual        = 0.3e6;
+  soft.material.softening_length  = 0.01;
+  soft.outer_boundary = peak.outer_boundary = residual.outer_boundary = "in_situ";
+  const double u_peak = run_wellbore(peak).steps.back().wall_closure;
+  const double u_res  = run_wellbore(residual).steps.back().wall_closure;
+  const double u_soft = run_wellbore(soft).steps.back().wall_closure;
+  EXPECT_GT(u_soft, u_peak * (1 + 1e-3));
+  EXPECT_LT(u_soft, u_res * (1 - 1e-3));
+}
+
 TEST(WellboreMohrCoulomb, DeterministicRerun)
 {
   auto       p = base("mohr_coulomb", 3, 2);
