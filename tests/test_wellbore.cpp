@@ -33,45 +33,42 @@ namespace
   }
 
   double order(double e_coarse, double e_fine) { return std::log2(e_coarse / e_fine); }
+
+  struct L2Errors
+  {
+    double u, sigma;
+  };
+
+  /// Kirsch with the anisotropic far field 20/15 MPa at one refinement level.
+  L2Errors kirsch_errors(unsigned refinements, unsigned degree)
+  {
+    auto p       = base("elastic", refinements, degree);
+    p.sigma_H    = 20e6;
+    p.load_steps = 1;
+    const auto r = run_wellbore(p);
+    EXPECT_TRUE(r.reference.available);
+    std::cout << "Q" << degree << " refinement " << refinements << ": dofs " << r.n_dofs << "  |e_u| "
+              << r.reference.error_displacement_l2 << "  |e_sigma| " << r.reference.error_stress_l2
+              << "  wall " << r.reference.error_wall_displacement << "\n";
+    return {r.reference.error_displacement_l2, r.reference.error_stress_l2};
+  }
 } // namespace
 
 TEST(WellboreElastic, KirschConvergenceQ2)
 {
-  // Anisotropic far field 20/15 MPa total. Q2 on a curved (exact-geometry) mesh:
-  // expected orders 3 (displacement L2) and 2 (stress L2); 0.2 below for
-  // pre-asymptotic meshes.
-  double eu[3], es[3];
-  for (unsigned k = 0; k < 3; ++k)
-    {
-      auto p       = base("elastic", 2 + k, 2);
-      p.sigma_H    = 20e6;
-      p.load_steps = 1;
-      const auto r = run_wellbore(p);
-      ASSERT_TRUE(r.reference.available);
-      eu[k] = r.reference.error_displacement_l2;
-      es[k] = r.reference.error_stress_l2;
-      std::cout << "Q2 refinement " << 2 + k << ": dofs " << r.n_dofs << "  |e_u| " << eu[k]
-                << "  |e_sigma| " << es[k] << "  wall " << r.reference.error_wall_displacement << "\n";
-    }
-  EXPECT_GT(order(eu[1], eu[2]), 2.8);
-  EXPECT_GT(order(es[1], es[2]), 1.8);
-  EXPECT_LT(eu[2], 1e-5);
+  // Q2 on a curved (exact-geometry) mesh: expected orders 3 (displacement L2) and
+  // 2 (stress L2); 0.2 below allows for pre-asymptotic meshes.
+  const L2Errors coarse = kirsch_errors(3, 2), fine = kirsch_errors(4, 2);
+  EXPECT_GT(order(coarse.u, fine.u), 2.8);
+  EXPECT_GT(order(coarse.sigma, fine.sigma), 1.8);
+  EXPECT_LT(fine.u, 1e-5);
 }
 
 TEST(WellboreElastic, KirschConvergenceQ1)
 {
-  double eu[2], es[2];
-  for (unsigned k = 0; k < 2; ++k)
-    {
-      auto p       = base("elastic", 3 + k, 1);
-      p.sigma_H    = 20e6;
-      p.load_steps = 1;
-      const auto r = run_wellbore(p);
-      eu[k]        = r.reference.error_displacement_l2;
-      es[k]        = r.reference.error_stress_l2;
-    }
-  EXPECT_GT(order(eu[0], eu[1]), 1.8); // expected 2
-  EXPECT_GT(order(es[0], es[1]), 0.9); // expected 1
+  const L2Errors coarse = kirsch_errors(3, 1), fine = kirsch_errors(4, 1);
+  EXPECT_GT(order(coarse.u, fine.u), 1.8);         // expected 2
+  EXPECT_GT(order(coarse.sigma, fine.sigma), 0.9); // expected 1
 }
 
 TEST(WellboreElastic, LinearProblemNeedsOneNewtonStepPerLoadStep)
