@@ -113,6 +113,7 @@ namespace mhbs::micro
     sys.contact.mu = spec_.mu_generation;
     sys.damping    = spec_.damping;
     sys.threads    = spec_.threads;
+    sys.parallel_min_items = spec_.parallel_min_items;
     sys.walls.kn   = spec_.wall_kn;
     SampleSpec ss  = spec_.sample;
     ss.density *= spec_.density_scaling;

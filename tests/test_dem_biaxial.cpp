@@ -65,12 +65,14 @@ TEST(DemBiaxial, ServoHoldsSigma3WithinOnePercentDuringShear)
 }
 
 // Same seed → bitwise the same curve; 1 and 2 threads → bitwise the same curve
-// (per-pair forces gathered in a fixed order).
+// (per-pair forces, then a per-particle gather in pair order). All loops run
+// in parallel here (parallel_min_items = 0), small as the sample is.
 TEST(DemBiaxial, BitwiseDeterministicForSeedAndThreadCount)
 {
   auto run = [](int threads, std::uint64_t seed) {
     BiaxialSpec s  = small_spec(200, 0.01);
     s.threads      = threads;
+    s.parallel_min_items = 0; // parallel loops even on this small sample
     s.sample.seed  = seed;
     BiaxialTest t(s);
     t.prepare();

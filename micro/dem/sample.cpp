@@ -115,6 +115,7 @@ namespace mhbs::micro::dem
 
     DemSystem fresh;
     fresh.contact = sys.contact, fresh.damping = sys.damping, fresh.threads = sys.threads;
+    fresh.parallel_min_items = sys.parallel_min_items;
     fresh.walls.kn = sys.walls.kn;
     fresh.walls.pos = {0.0, W, 0.0, H};
     for (std::size_t k = 0; k < N; ++k)

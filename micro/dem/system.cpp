@@ -62,6 +62,33 @@ namespace mhbs::micro::dem
     ++b.intact;
   }
 
+  namespace
+  {
+    /// Per-particle lists of (pair index << 1 | side), pair indices ascending.
+    void build_csr(std::size_t n, const std::vector<std::uint32_t> &I, const std::vector<std::uint32_t> &J,
+                   std::vector<std::uint32_t> &start, std::vector<std::uint32_t> &ref)
+    {
+      start.assign(n + 1, 0);
+      for (std::size_t k = 0; k < I.size(); ++k)
+        ++start[I[k] + 1], ++start[J[k] + 1];
+      for (std::size_t q = 0; q < n; ++q)
+        start[q + 1] += start[q];
+      ref.resize(2 * I.size());
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < I.size(); ++k)
+        {
+          ref[fill[I[k]]++] = static_cast<std::uint32_t>(k << 1);
+          ref[fill[J[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
+        }
+    }
+  } // namespace
+
+  void DemSystem::build_bond_csr()
+  {
+    build_csr(particles.size(), bonds.i, bonds.j, bp_start_, bp_ref_);
+    bond_csr_size_ = bonds.size();
+  }
+
   void DemSystem::rebuild_neighbours()
   {
     const Particles  &p = particles;
@@ -146,6 +173,9 @@ namespace mhbs::micro::dem
     for (auto *v : {&pairs.fn, &pairs.fx, &pairs.fy, &pairs.ti, &pairs.tj})
       v->assign(m, 0.0);
 
+    build_csr(n, pairs.i, pairs.j, pp_start_, pp_ref_);
+    build_bond_csr();
+
     // Particles that may touch a wall before the next rebuild.
     for (auto &l : near_wall_)
       l.clear();
@@ -170,7 +200,8 @@ namespace mhbs::micro::dem
     const std::size_t n  = p.size();
     const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(),
                  *om = p.omega.data(), *r = p.r.data();
-    const ContactLaw law = contact;
+    const ContactLaw   law          = contact;
+    const std::int64_t parallel_min = parallel_min_items;
     const WalledCell cl  = cell;
 
     // Grain contacts.
@@ -180,7 +211,7 @@ namespace mhbs::micro::dem
       double *fs = pairs.fs.data(), *fn = pairs.fn.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
              *ti = pairs.ti.data(), *tj = pairs.tj.data();
       std::uint64_t touching = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (threads > 1)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (threads > 1 && m >= parallel_min)
       for (std::int64_t k = 0; k < m; ++k)
         {
           const std::uint32_t a = pi[k], b = pj[k];
@@ -216,7 +247,7 @@ namespace mhbs::micro::dem
         Bonds        &B      = bonds;
         std::uint64_t evals  = 0;
         std::uint64_t broken = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (threads > 1)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (threads > 1 && nb >= parallel_min)
         for (std::int64_t k = 0; k < nb; ++k)
           {
             BondState &s = B.state[k];
@@ -260,29 +291,45 @@ namespace mhbs::micro::dem
               }
       }
 
-    // Gather in fixed order (bitwise independent of the thread count).
-    std::fill(p.fx.begin(), p.fx.end(), 0.0);
-    std::fill(p.fy.begin(), p.fy.end(), 0.0);
-    std::fill(p.torque.begin(), p.torque.end(), 0.0);
-    double *Fx = p.fx.data(), *Fy = p.fy.data(), *T = p.torque.data();
-    for (std::int64_t k = 0; k < m; ++k)
+    // Gather: each particle sums its pairs in pair order, then its bonds in bond
+    // order — the same additions in the same order whatever the thread count.
+    if (bond_csr_size_ != bonds.size())
+      build_bond_csr();
+    double      *Fx = p.fx.data(), *Fy = p.fy.data(), *T = p.torque.data();
+    const auto  *ps = pp_start_.data(), *pr = pp_ref_.data(), *bs = bp_start_.data(), *br = bp_ref_.data();
+    const double *pfn = pairs.fn.data(), *pfs = pairs.fs.data(), *pfx = pairs.fx.data(), *pfy = pairs.fy.data(),
+                 *pti = pairs.ti.data(), *ptj = pairs.tj.data();
+    const double *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
+    const BondState *bst = bonds.state.data();
+    const bool       any_bond = bonds.intact > 0;
+    const std::int64_t np = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && np >= parallel_min)
+    for (std::int64_t q = 0; q < np; ++q)
       {
-        const double f = pairs.fn[k];
-        if (f == 0 && pairs.fs[k] == 0)
-          continue;
-        const std::uint32_t a = pairs.i[k], b = pairs.j[k];
-        Fx[a] -= pairs.fx[k], Fy[a] -= pairs.fy[k], T[a] += pairs.ti[k];
-        Fx[b] += pairs.fx[k], Fy[b] += pairs.fy[k], T[b] += pairs.tj[k];
+        double gx = 0.0, gy = 0.0, gt = 0.0;
+        for (std::uint32_t s = ps[q]; s < ps[q + 1]; ++s)
+          {
+            const std::uint32_t ref = pr[s], k = ref >> 1;
+            if (pfn[k] == 0 && pfs[k] == 0)
+              continue;
+            if (ref & 1u)
+              gx += pfx[k], gy += pfy[k], gt += ptj[k];
+            else
+              gx -= pfx[k], gy -= pfy[k], gt += pti[k];
+          }
+        if (any_bond)
+          for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
+            {
+              const std::uint32_t ref = br[s], k = ref >> 1;
+              if (!bst[k].intact)
+                continue;
+              if (ref & 1u)
+                gx += bfx[k], gy += bfy[k], gt += btj[k];
+              else
+                gx -= bfx[k], gy -= bfy[k], gt += bti[k];
+            }
+        Fx[q] = gx, Fy[q] = gy, T[q] = gt;
       }
-    if (bonds.intact > 0)
-      for (std::int64_t k = 0; k < nb; ++k)
-        {
-          if (!bonds.state[k].intact)
-            continue;
-          const std::uint32_t a = bonds.i[k], b = bonds.j[k];
-          Fx[a] -= bonds.fx[k], Fy[a] -= bonds.fy[k], T[a] += bonds.ti[k];
-          Fx[b] += bonds.fx[k], Fy[b] += bonds.fy[k], T[b] += bonds.tj[k];
-        }
 
     // Walls: frictionless linear springs.
     for (int w = 0; w < 4; ++w)
@@ -320,9 +367,11 @@ namespace mhbs::micro::dem
 
   void DemSystem::kick(double half_dt)
   {
-    const HalfKick    kick_k(particles, damping, half_dt);
-    const std::size_t n = particles.size();
-    for (std::size_t k = 0; k < n; ++k)
+    const HalfKick     kick_k(particles, damping, half_dt);
+    const std::int64_t parallel_min = parallel_min_items;
+    const std::int64_t n = static_cast<std::int64_t>(particles.size());
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && n >= parallel_min)
+    for (std::int64_t k = 0; k < n; ++k)
       kick_k(k);
   }
 
@@ -339,13 +388,16 @@ namespace mhbs::micro::dem
     Particles        &p = particles;
     const std::size_t n = p.size();
     const HalfKick    kick_k(p, damping, 0.5 * dt);
+    const std::int64_t parallel_min = parallel_min_items;
     double           *x = p.x.data(), *y = p.y.data(), *th = p.theta.data();
     const double     *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data();
     const double     *xr = x_ref_.data(), *yr = y_ref_.data();
     double            moved2 = 0;
     // First half kick (damped with the current velocity's sign) and drift, fused;
     // the largest displacement since the last rebuild comes out of the same pass.
-    for (std::size_t k = 0; k < n; ++k)
+    const std::int64_t nn = static_cast<std::int64_t>(n);
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (threads > 1 && nn >= parallel_min)
+    for (std::int64_t k = 0; k < nn; ++k)
       {
         kick_k(k);
         x[k] += dt * vx[k];

@@ -7,8 +7,9 @@
 // (positions, velocities, contact and bond histories, walls, clocks).
 //
 // Determinism: per-pair forces are computed (possibly by several OpenMP threads)
-// into per-pair storage, then gathered into the particles in the fixed pair
-// order by one thread, so results are bitwise independent of the thread count.
+// into per-pair storage, then each particle gathers its pairs in pair order and
+// its bonds in bond order (also in parallel), so results are bitwise independent
+// of the thread count.
 #pragma once
 
 #include "micro/bond_law.h"
@@ -101,6 +102,9 @@ namespace mhbs::micro::dem
     double skin    = 0;    ///< Verlet skin [m]; 0: 0.1 × smallest radius
     double dt      = 0;    ///< time step [s]
     int    threads = 1;    ///< OpenMP threads for the force loops
+    /// Loops shorter than this run on one thread: below a few thousand items a
+    /// parallel region costs more than it saves (much more on a busy machine).
+    std::int64_t parallel_min_items = 8192;
 
     double        time            = 0;
     std::uint64_t steps           = 0;
@@ -148,8 +152,12 @@ namespace mhbs::micro::dem
     // Scratch of the rebuild, kept to avoid allocations.
     std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
     std::vector<double>        new_fs_;
+    // Per-particle pair and bond lists of the gather (see compute_forces()).
+    std::vector<std::uint32_t> pp_start_, pp_ref_, bp_start_, bp_ref_;
+    std::size_t                bond_csr_size_ = 0;
 
     void rebuild_neighbours();
+    void build_bond_csr();
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
     void compute_forces(double h);
