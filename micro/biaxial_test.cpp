@@ -225,8 +225,6 @@ namespace mhbs::micro
                   if (progress)
                     progress("consolidate", f, 0.0);
                 });
-    sys.bonds.breaks.clear(); // breaks of the shear stage only (consolidation ones counted below)
-    const std::size_t intact_before_shear = sys.bonds.intact;
 
     // 6. Shear: platens close at ε̇·H0, lateral walls hold σ3'.
     const double H0 = sys.walls.height(), A0 = sys.walls.width() * H0;
@@ -280,7 +278,6 @@ namespace mhbs::micro
     for (std::size_t k = 0; k < sys.bonds.size(); ++k)
       ++res.breaks_by_mode[static_cast<int>(sys.bonds.mode[k])];
     res.breaks_by_mode[0] = 0;
-    (void)intact_before_shear;
     res.breaks = sys.bonds.breaks;
     res.ufr_mean = res.curve.size() > 1 ? ufr_sum / (res.curve.size() - 1) : 0.0;
     res.inertial_number = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
