@@ -4,6 +4,7 @@
 #include "apps/command.h"
 #include "apps/command_biaxial.h"
 #include "apps/command_compare.h"
+#include "apps/command_fit.h"
 #include "apps/command_laws.h"
 #include "apps/command_wellbore.h"
 #include "micro/input_error.h"
@@ -25,6 +26,8 @@ namespace mhbs::app
       {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial, run_biaxial},
       {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic",
        declare_wellbore, run_wellbore_command},
+      {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm",
+       declare_fit, run_fit},
       {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",
        declare_compare, run_compare},
     };
@@ -35,7 +38,7 @@ namespace mhbs::app
   {
     void print_usage(std::ostream &out)
     {
-      out << "usage: mhbs <command> [file.prm] [--set section/key=value ...] [--output DIR] "
+      out << "usage: mhbs <command> [file.prm ...] [--set section/key=value ...] [--output DIR] "
              "[--json] [--print-parameters]\ncommands:\n";
       for (const auto &c : commands())
         out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
@@ -44,7 +47,8 @@ namespace mhbs::app
     struct Arguments
     {
       const Command           *command = nullptr;
-      std::string              prm_file, output;
+      std::vector<std::string> prm_files; ///< read in order: later files override earlier ones
+      std::string              output;
       std::vector<std::string> assignments;
       bool                     json = false, print_parameters = false;
     };
@@ -85,11 +89,11 @@ namespace mhbs::app
             a.json = true;
           else if (arg == "--print-parameters")
             a.print_parameters = true;
-          else if (!arg.empty() && arg[0] != '-' && a.prm_file.empty())
-            a.prm_file = arg;
+          else if (!arg.empty() && arg[0] != '-')
+            a.prm_files.push_back(arg);
           else
             throw InputError("argument", "'" + arg + "'",
-                             "allowed: one .prm file, --set k=v, --output DIR, --json, "
+                             "allowed: .prm files, --set k=v, --output DIR, --json, "
                              "--print-parameters");
         }
       if (a.output.empty())
@@ -107,8 +111,8 @@ namespace mhbs::app
       const Arguments a = parse_arguments(argc, argv);
       ParameterSet    prm;
       a.command->declare_parameters(prm);
-      if (!a.prm_file.empty())
-        prm.parse_file(a.prm_file);
+      for (const auto &f : a.prm_files)
+        prm.parse_file(f);
       for (const auto &s : a.assignments)
         prm.set_assignment(s);
       if (a.print_parameters)

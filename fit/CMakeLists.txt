@@ -1,5 +1,7 @@
 # Macroscopic laws, campaign, fits. No deal.II.
 add_library(mhbs_fit STATIC
   macroscopic_laws.cpp
+  least_squares.cpp
+  law_fits.cpp
 )
 target_link_libraries(mhbs_fit PUBLIC mhbs_micro)

@@ -1,0 +1,48 @@
+// `mhbs fit`: least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign
+// table; writes the fitted constants as surrogate.prm (a `laws` section).
+#include "apps/command_fit.h"
+
+#include "apps/state_parameters.h"
+#include "fit/law_fits.h"
+#include "micro/input_error.h"
+
+#include <fstream>
+#include <iostream>
+
+namespace mhbs::app
+{
+  void declare_fit(ParameterSet &prm)
+  {
+    declare_law_constants(prm); // start values; S_MH0 is kept
+    prm.declare_string("fit/table", "",
+                       "campaign CSV: sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]");
+  }
+
+  nlohmann::json run_fit(const ParameterSet &prm, RunContext &ctx)
+  {
+    const std::string table = prm.string("fit/table");
+    if (table.empty())
+      throw InputError("fit/table", "''", "allowed: the path of a campaign CSV (see mhbs fit --print-parameters)");
+    const auto             records = fit::read_campaign_table(table);
+    fit::MacroLawConstants k       = read_law_constants(prm);
+    const auto             fits    = fit::fit_laws(records, k);
+    nlohmann::json         laws    = nlohmann::json::object();
+    for (const auto &f : fits)
+      {
+        nlohmann::json c = nlohmann::json::object(), se = nlohmann::json::object();
+        for (std::size_t j = 0; j < f.names.size(); ++j)
+          c[f.names[j]] = f.values[j], se[f.names[j]] = f.standard_errors[j];
+        laws[f.law] = {{"quantity", f.quantity}, {"constants", c}, {"standard_errors", se}, {"r2", f.r2},
+                       {"rmse", f.rmse}, {"points", f.points}, {"converged", f.converged}};
+      }
+    if (ctx.mpi_rank == 0)
+      {
+        std::ofstream(ctx.output->file("surrogate.prm")) << fit::surrogate_prm(k, fits, table);
+        if (!ctx.json)
+          for (const auto &f : fits)
+            std::cerr << "fit: " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
+                      << ", RMSE = " << f.rmse << "\n";
+      }
+    return {{"table", table}, {"records", records.size()}, {"laws", laws}, {"files", {"surrogate.prm"}}};
+  }
+} // namespace mhbs::app

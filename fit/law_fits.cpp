@@ -1,0 +1,197 @@
+#include "fit/law_fits.h"
+
+#include "fit/least_squares.h"
+#include "micro/input_error.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace mhbs::fit
+{
+  namespace
+  {
+    using Law = double (*)(const MacroState &, const MacroLawConstants &);
+
+    struct LawSpec
+    {
+      const char *name, *quantity;
+      Law         law;
+      std::vector<std::pair<const char *, double MacroLawConstants::*>> constants;
+    };
+
+    const std::vector<LawSpec> &law_specs()
+    {
+      using K = MacroLawConstants;
+      static const std::vector<LawSpec> specs = {
+        {"eq8", "E50", E50_eq8, {{"A1", &K::A1}, {"A2", &K::A2}, {"A3", &K::A3}, {"A4", &K::A4}}},
+        {"eq10a", "c", cohesion_eq10a, {{"B1", &K::B1}, {"B2", &K::B2}, {"B3", &K::B3}}},
+        {"eq10b", "phi", friction_angle_eq10b, {{"C0", &K::C0}, {"C1", &K::C1}, {"C2", &K::C2}}},
+        {"eq12", "E50", E50_eq12, {{"a1", &K::a1}, {"a2", &K::a2}, {"a3", &K::a3}}},
+        {"eq14", "c", cohesion_eq14, {{"b1", &K::b1}, {"b2", &K::b2}}},
+        {"eq16", "phi", friction_angle_eq16, {{"phi_host", &K::phi_host}, {"c1", &K::c1}, {"c2", &K::c2}}},
+      };
+      return specs;
+    }
+
+    double quantity_of(const CampaignRecord &r, const std::string &q)
+    {
+      return q == "E50" ? r.E50 : q == "c" ? r.c : r.phi;
+    }
+  } // namespace
+
+  std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &k)
+  {
+    for (const auto &r : records)
+      if (!(r.state.S_MH > k.S_MH0))
+        throw InputError("campaign S_MH", to_string_exact(r.state.S_MH),
+                         "allowed: S_MH > S_MH0 = " + to_string_exact(k.S_MH0) + " on every row");
+    std::vector<LawFit> fits;
+    for (const auto &spec : law_specs())
+      {
+        std::vector<const CampaignRecord *> rows;
+        for (const auto &r : records)
+          if (std::isfinite(quantity_of(r, spec.quantity)))
+            rows.push_back(&r);
+        const int np = int(spec.constants.size());
+        if (int(rows.size()) <= np)
+          continue; // not enough data for this law
+        // Residuals relative to the mean magnitude: constants of very different
+        // size (A3 ~ 1e3, A4 ~ 0.3) then meet a well-scaled problem.
+        double scale = 0;
+        for (const auto *r : rows)
+          scale += std::abs(quantity_of(*r, spec.quantity)) / rows.size();
+        scale = scale > 0 ? scale : 1.0;
+        auto model = [&](const Eigen::VectorXd &p, const CampaignRecord &r) {
+          MacroLawConstants kk = k;
+          for (int j = 0; j < np; ++j)
+            kk.*(spec.constants[j].second) = p[j];
+          return spec.law(r.state, kk);
+        };
+        Eigen::VectorXd p0(np);
+        for (int j = 0; j < np; ++j)
+          p0[j] = k.*(spec.constants[j].second);
+        const auto res = levenberg_marquardt(
+          [&](const Eigen::VectorXd &p, int i) {
+            return (model(p, *rows[i]) - quantity_of(*rows[i], spec.quantity)) / scale;
+          },
+          int(rows.size()), p0);
+
+        LawFit f;
+        f.law = spec.name, f.quantity = spec.quantity, f.points = int(rows.size()), f.converged = res.converged;
+        double mean = 0, ss_res = 0, ss_tot = 0;
+        for (const auto *r : rows)
+          mean += quantity_of(*r, spec.quantity) / rows.size();
+        for (const auto *r : rows)
+          {
+            const double y = quantity_of(*r, spec.quantity), e = model(res.params, *r) - y;
+            ss_res += e * e, ss_tot += (y - mean) * (y - mean);
+          }
+        f.r2   = ss_tot > 0 ? 1 - ss_res / ss_tot : 1.0;
+        f.rmse = std::sqrt(ss_res / rows.size());
+        for (int j = 0; j < np; ++j)
+          {
+            f.names.push_back(spec.constants[j].first);
+            f.values.push_back(res.params[j]);
+            f.standard_errors.push_back(res.standard_error[j]);
+            k.*(spec.constants[j].second) = res.params[j];
+          }
+        fits.push_back(f);
+      }
+    return fits;
+  }
+
+  namespace
+  {
+    const char *columns[] = {"sigma_w", "T", "rho", "S_MH", "sigma3", "E50", "c", "phi"};
+    const char *units[]   = {"Pa", "degC", "kg/m^3", "-", "Pa", "Pa", "Pa", "deg"};
+  } // namespace
+
+  std::string campaign_table_header()
+  {
+    std::string h;
+    for (int i = 0; i < 8; ++i)
+      h += std::string(i ? "," : "") + columns[i] + "[" + units[i] + "]";
+    return h + "\n";
+  }
+
+  std::string campaign_table_row(const CampaignRecord &r)
+  {
+    std::ostringstream o;
+    o << std::setprecision(17) << r.state.hydrate.sigma_w << ',' << r.state.hydrate.T << ','
+      << r.state.hydrate.rho << ',' << r.state.S_MH << ',' << r.state.sigma3 << ',' << r.E50 << ','
+      << r.c << ',' << r.phi << '\n';
+    return o.str();
+  }
+
+  std::vector<CampaignRecord> read_campaign_table(const std::string &path)
+  {
+    std::ifstream in(path);
+    if (!in)
+      throw InputError("campaign table '" + path + "' cannot be opened (missing or unreadable)");
+    std::string line;
+    int         lineno = 0;
+    std::map<std::string, int> col;
+    std::vector<CampaignRecord> out;
+    while (std::getline(in, line))
+      {
+        ++lineno;
+        if (line.empty() || line[0] == '#')
+          continue;
+        std::vector<std::string> cells;
+        std::stringstream        ls(line);
+        std::string              cell;
+        while (std::getline(ls, cell, ','))
+          cells.push_back(cell);
+        if (col.empty())
+          {
+            for (std::size_t i = 0; i < cells.size(); ++i)
+              col[cells[i].substr(0, cells[i].find('['))] = int(i);
+            for (const char *c : columns)
+              if (!col.count(c))
+                throw InputError(path + ":" + std::to_string(lineno) + ": missing column '" + c +
+                                 "'; allowed header: " + campaign_table_header().substr(0, 80) + "...");
+            continue;
+          }
+        double v[8];
+        for (int i = 0; i < 8; ++i)
+          {
+            const std::string &s   = cells.size() > std::size_t(col[columns[i]]) ? cells[col[columns[i]]] : "";
+            char              *end = nullptr;
+            v[i]                   = s.empty() ? NAN : std::strtod(s.c_str(), &end);
+            if (!s.empty() && (end == s.c_str() || *end != '\0'))
+              throw InputError(path + ":" + std::to_string(lineno) + ": column " + columns[i] + " = '" + s +
+                               "': allowed: a number, nan or empty");
+          }
+        CampaignRecord r;
+        r.state.hydrate = {v[0], v[1], v[2]};
+        r.state.S_MH    = v[3];
+        r.state.sigma3  = v[4];
+        r.E50 = v[5], r.c = v[6], r.phi = v[7];
+        out.push_back(r);
+      }
+    if (out.empty())
+      throw InputError("campaign table '" + path + "' has no data rows");
+    return out;
+  }
+
+  std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits,
+                            const std::string &source)
+  {
+    std::ostringstream o;
+    o << std::setprecision(10) << "# Macroscopic-law constants fitted by `mhbs fit` from " << source << "\n";
+    for (const auto &f : fits)
+      o << "#   " << f.law << " (" << f.quantity << "): R^2 = " << f.r2 << ", RMSE = " << f.rmse << ", "
+        << f.points << " points" << (f.converged ? "" : ", NOT converged") << "\n";
+    o << "# Use: mhbs surrogate " << "this.prm ... or mhbs wellbore case.prm this.prm\n";
+    o << "subsection laws\n  set S_MH0 = " << k.S_MH0 << "\n";
+    for (const auto &f : fits)
+      for (std::size_t j = 0; j < f.names.size(); ++j)
+        o << "  set " << f.names[j] << " = " << f.values[j] << "   # ± " << f.standard_errors[j] << " (" << f.law
+          << ")\n";
+    o << "end\n";
+    return o.str();
+  }
+} // namespace mhbs::fit

@@ -1,0 +1,48 @@
+// Least-squares fits of the paper's macroscopic laws (Eqs 8, 10a, 10b, 12, 14, 16)
+// to a campaign table, reusing the law implementations of macroscopic_laws.h: a
+// fit only chooses which constants of MacroLawConstants are free.
+#pragma once
+
+#include "fit/macroscopic_laws.h"
+
+#include <string>
+#include <vector>
+
+namespace mhbs::fit
+{
+  /// One biaxial test (or one group of tests for c, φ), SI units, φ in degrees.
+  /// c and φ come from the peak t–s line over several σ3' and may be NaN on rows
+  /// that do not carry them.
+  struct CampaignRecord
+  {
+    MacroState state;
+    double     E50 = 0, c = 0, phi = 0;
+  };
+
+  struct LawFit
+  {
+    std::string              law;      ///< "eq8", "eq10a", ...
+    std::string              quantity; ///< "E50", "c" or "phi"
+    std::vector<std::string> names;    ///< fitted constants
+    std::vector<double>      values, standard_errors;
+    double                   r2 = 0, rmse = 0; ///< on the quantity, in its units
+    int                      points    = 0;
+    bool                     converged = false;
+  };
+
+  /// Fits every law for which the table has data. `constants` gives the start
+  /// values and S_MH0 (not fitted) and receives the fitted constants.
+  std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &constants);
+
+  /// Reads a campaign table (CSV, '#' comments, header names with [unit]):
+  /// sigma_w, T, rho, S_MH, sigma3, E50, c, phi. Throws InputError naming the
+  /// file, line and column on a bad table.
+  std::vector<CampaignRecord> read_campaign_table(const std::string &path);
+  std::string                 campaign_table_header();
+  std::string                 campaign_table_row(const CampaignRecord &r);
+
+  /// The constants as a `laws` subsection of a .prm file, with the fits' quality
+  /// in comments: usable as `mhbs surrogate fitted.prm` or with `mhbs wellbore`.
+  std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits,
+                            const std::string &source);
+} // namespace mhbs::fit

@@ -1,0 +1,158 @@
+// Fits of the macroscopic laws: a synthetic campaign generated from known
+// constants must give them back (exactly without noise, within the noise with it).
+#include "fit/law_fits.h"
+#include "fit/least_squares.h"
+#include "micro/input_error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+using namespace mhbs::fit;
+
+namespace
+{
+  /// The paper's grid of states: σw 5–20 MPa, S_MH 0.3–0.5, σ3' 1–3 MPa, T 1–5 °C,
+  /// ρ 0.88–0.92 g/cm³; E50, c, φ from the given constants, times (1 + noise·N(0,1)).
+  std::vector<CampaignRecord> synthetic(const MacroLawConstants &k, double noise, bool use_eq12_family)
+  {
+    std::mt19937                     rng(42);
+    std::normal_distribution<double> n01;
+    std::vector<CampaignRecord>      out;
+    for (double sw : {5e6, 10e6, 15e6, 20e6})
+      for (double S : {0.3, 0.4, 0.5})
+        for (double s3 : {1e6, 2e6, 3e6})
+          for (double T : {1.0, 5.0})
+            for (double rho : {880.0, 920.0})
+              {
+                CampaignRecord r;
+                r.state.hydrate = {sw, T, rho};
+                r.state.S_MH    = S;
+                r.state.sigma3  = s3;
+                r.E50 = (use_eq12_family ? E50_eq12(r.state, k) : E50_eq8(r.state, k)) * (1 + noise * n01(rng));
+                r.c   = (use_eq12_family ? cohesion_eq14(r.state, k) : cohesion_eq10a(r.state, k)) *
+                      (1 + noise * n01(rng));
+                r.phi = (use_eq12_family ? friction_angle_eq16(r.state, k) : friction_angle_eq10b(r.state, k)) *
+                        (1 + noise * n01(rng));
+                out.push_back(r);
+              }
+    return out;
+  }
+
+  const LawFit &find(const std::vector<LawFit> &fits, const std::string &law)
+  {
+    for (const auto &f : fits)
+      if (f.law == law)
+        return f;
+    throw std::runtime_error("no fit " + law);
+  }
+} // namespace
+
+TEST(LeastSquares, RecoversAnExponentialDecay)
+{
+  // y = 3 exp(−0.7 x) sampled exactly: LM from (1, 0.1) must land on (3, 0.7).
+  const auto res = levenberg_marquardt(
+    [](const Eigen::VectorXd &p, int i) { return p[0] * std::exp(-p[1] * 0.1 * i) - 3 * std::exp(-0.07 * i); },
+    50, Eigen::Vector2d(1.0, 0.1));
+  EXPECT_TRUE(res.converged);
+  EXPECT_NEAR(res.params[0], 3.0, 1e-8);
+  EXPECT_NEAR(res.params[1], 0.7, 1e-8);
+  EXPECT_LT(res.rss, 1e-20);
+}
+
+TEST(LawFits, ExactDataGivesTheConstantsBack)
+{
+  // The σw-only family (Eqs 8, 10a, 10b) and the E_MH/σtMH family (12, 14, 16)
+  // from perturbed starts: noise-free data pins every constant to 1e-6 relative.
+  const MacroLawConstants truth;
+  for (bool family12 : {false, true})
+    {
+      const auto        data = synthetic(truth, 0.0, family12);
+      MacroLawConstants k    = truth;
+      for (double *p : {&k.A1, &k.A2, &k.A3, &k.A4, &k.B1, &k.B3, &k.C0, &k.C1, &k.C2, &k.a1, &k.a2, &k.a3,
+                        &k.b1, &k.b2, &k.phi_host, &k.c1, &k.c2})
+        *p *= 1.3; // start 30 % off
+      const auto fits = fit_laws(data, k);
+      for (const char *law : family12 ? std::vector<const char *>{"eq12", "eq14", "eq16"}
+                                      : std::vector<const char *>{"eq8", "eq10a", "eq10b"})
+        {
+          const auto &f = find(fits, law);
+          EXPECT_TRUE(f.converged) << law;
+          EXPECT_GT(f.r2, 1 - 1e-10) << law;
+        }
+      const double tol = 1e-6;
+      if (family12)
+        {
+          EXPECT_NEAR(k.a1 / truth.a1, 1, tol);
+          EXPECT_NEAR(k.a2 / truth.a2, 1, tol);
+          EXPECT_NEAR(k.a3 / truth.a3, 1, tol);
+          EXPECT_NEAR(k.b1 / truth.b1, 1, tol);
+          EXPECT_NEAR(k.b2 / truth.b2, 1, tol);
+          EXPECT_NEAR(k.phi_host / truth.phi_host, 1, tol);
+          EXPECT_NEAR(k.c1 / truth.c1, 1, tol);
+          EXPECT_NEAR(k.c2 / truth.c2, 1, tol);
+        }
+      else
+        {
+          EXPECT_NEAR(k.A1 / truth.A1, 1, tol);
+          EXPECT_NEAR(k.A3 / truth.A3, 1, tol);
+          EXPECT_NEAR(k.A4 / truth.A4, 1, tol);
+          EXPECT_NEAR(k.B1 / truth.B1, 1, tol);
+          EXPECT_NEAR(k.C1 / truth.C1, 1, tol);
+          EXPECT_NEAR(k.C2 / truth.C2, 1, tol);
+        }
+    }
+}
+
+TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)
+{
+  // 1 % multiplicative noise on 144 tests: each fitted constant lies within 4
+  // standard errors of the truth (a 4σ band fails by chance with p ≈ 6e-5).
+  const MacroLawConstants truth;
+  MacroLawConstants       k    = truth;
+  const auto              fits = fit_laws(synthetic(truth, 0.01, true), k);
+  for (const char *law : {"eq12", "eq14", "eq16"})
+    {
+      const auto &f = find(fits, law);
+      EXPECT_GT(f.r2, 0.95) << law;
+      for (std::size_t j = 0; j < f.names.size(); ++j)
+        {
+          const double      exact = f.names[j] == "a1" ? truth.a1 : f.names[j] == "a2" ? truth.a2
+                                   : f.names[j] == "a3" ? truth.a3 : f.names[j] == "b1" ? truth.b1
+                                   : f.names[j] == "b2" ? truth.b2 : f.names[j] == "phi_host" ? truth.phi_host
+                                   : f.names[j] == "c1" ? truth.c1 : truth.c2;
+          EXPECT_LT(std::abs(f.values[j] - exact), 4 * f.standard_errors[j] + 1e-12)
+            << law << " " << f.names[j] << " = " << f.values[j] << " ± " << f.standard_errors[j];
+        }
+    }
+}
+
+TEST(LawFits, TableRoundTripAndPrmOutput)
+{
+  const MacroLawConstants truth;
+  const auto              data = synthetic(truth, 0.0, true);
+  const std::string       path = testing::TempDir() + "mhbs_campaign.csv";
+  {
+    std::ofstream f(path);
+    f << "# synthetic\n" << campaign_table_header();
+    for (const auto &r : data)
+      f << campaign_table_row(r);
+  }
+  const auto back = read_campaign_table(path);
+  ASSERT_EQ(back.size(), data.size());
+  EXPECT_DOUBLE_EQ(back[7].E50, data[7].E50);
+  EXPECT_DOUBLE_EQ(back[7].state.hydrate.rho, data[7].state.hydrate.rho);
+  MacroLawConstants k    = truth;
+  const auto        fits = fit_laws(back, k);
+  const std::string prm  = surrogate_prm(k, fits, path);
+  EXPECT_NE(prm.find("subsection laws"), std::string::npos);
+  EXPECT_NE(prm.find("set a2 = "), std::string::npos);
+  EXPECT_THROW(read_campaign_table("/nonexistent.csv"), mhbs::InputError);
+  {
+    std::ofstream f(path);
+    f << "sigma_w[Pa],T[degC]\n1,2\n";
+  }
+  EXPECT_THROW(read_campaign_table(path), mhbs::InputError);
+}

@@ -1,0 +1,54 @@
+// `mhbs fit` end to end: a campaign table made from the paper's constants gives a
+// surrogate.prm that `mhbs surrogate` reads back to the same E50, c, φ.
+#include "fit/law_fits.h"
+#include "tests/cli_runner.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace mhbs::fit;
+using mhbs::test::fresh_output_dir;
+using mhbs::test::run_mhbs;
+
+TEST(FitCli, FittedPrmReproducesTheSurrogate)
+{
+  const MacroLawConstants paper;
+  const std::string       table = testing::TempDir() + "mhbs_fit_cli_campaign.csv";
+  {
+    std::ofstream f(table);
+    f << campaign_table_header();
+    for (double sw : {5e6, 10e6, 20e6})
+      for (double S : {0.3, 0.5})
+        for (double s3 : {1e6, 3e6})
+          for (double rho : {880.0, 920.0})
+            {
+              CampaignRecord r;
+              r.state.hydrate = {sw, 1.0, rho};
+              r.state.S_MH    = S;
+              r.state.sigma3  = s3;
+              r.E50           = E50_eq12(r.state, paper);
+              r.c             = cohesion_eq14(r.state, paper);
+              r.phi           = friction_angle_eq16(r.state, paper);
+              f << campaign_table_row(r);
+            }
+  }
+  const auto d   = fresh_output_dir("fit");
+  const auto fit = run_mhbs("fit --set fit/table=" + table + " --set laws/a2=1.0 --set laws/c1=0.5 --json --output " + d);
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  const auto j = nlohmann::json::parse(fit.out);
+  EXPECT_GT(j["laws"]["eq12"]["r2"].get<double>(), 1 - 1e-10);
+  ASSERT_TRUE(std::filesystem::exists(d + "/surrogate.prm"));
+  // The fitted file as a second .prm overrides the laws section (start values were off).
+  const auto s = run_mhbs("surrogate " + d + "/surrogate.prm --set state/sigma_w=10e6 --json --output " +
+                          fresh_output_dir("fit_surrogate"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  const auto m = nlohmann::json::parse(s.out);
+  EXPECT_NEAR(m["E50"].get<double>() / 1e6, 107.3, 0.05);
+  EXPECT_NEAR(m["phi"].get<double>(), 18.85, 0.005);
+  const auto bad = run_mhbs("fit --set fit/table=/nonexistent.csv --output " + fresh_output_dir("fit_bad"));
+  EXPECT_EQ(bad.code, 2);
+}
