@@ -10,6 +10,7 @@ add_library(mhbs_app STATIC
   command_wellbore.cpp
   command_compare.cpp
   command_fit.cpp
+  command_campaign.cpp
 )
 target_link_libraries(mhbs_app mhbs_macro mhbs_fit mhbs_micro nlohmann_json::nlohmann_json MPI::MPI_C)
 target_include_directories(mhbs_app PUBLIC ${PROJECT_SOURCE_DIR})

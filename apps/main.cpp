@@ -3,6 +3,7 @@
 // Thin: parse, dispatch, report. Bad input → one line on stderr, exit code 2.
 #include "apps/command.h"
 #include "apps/command_biaxial.h"
+#include "apps/command_campaign.h"
 #include "apps/command_compare.h"
 #include "apps/command_fit.h"
 #include "apps/command_laws.h"
@@ -26,6 +27,8 @@ namespace mhbs::app
       {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial, run_biaxial},
       {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic",
        declare_wellbore, run_wellbore_command},
+      {"campaign", "biaxial tests over S_MH x sigma_w x sigma3', then the fits of the laws -> surrogate.prm",
+       declare_campaign, run_campaign},
       {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm",
        declare_fit, run_fit},
       {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",

@@ -327,6 +327,13 @@ namespace mhbs::app
     return v;
   }
 
+  void ParameterSet::copy_values_from(const ParameterSet &other)
+  {
+    for (const auto &path : impl_->order)
+      if (other.impl_->entries.count(path))
+        set(path, other.impl_->raw(path));
+  }
+
   bool        ParameterSet::empty() const { return impl_->entries.empty(); }
 
   void ParameterSet::print(std::ostream &out) const

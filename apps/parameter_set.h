@@ -62,6 +62,10 @@ namespace mhbs::app
     /// A string parameter holding "a, b, c": the numbers, each checked against `range`.
     std::vector<double> real_list(const std::string &path, const RealRange &range) const;
 
+    /// Takes the value of every parameter that `other` declares too (commands that
+    /// run another command with a few parameters changed).
+    void copy_values_from(const ParameterSet &other);
+
     /// Prints every parameter as a valid .prm file, with default, unit, range, doc.
     void print(std::ostream &out) const;
     bool empty() const;

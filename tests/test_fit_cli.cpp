@@ -52,3 +52,31 @@ TEST(FitCli, FittedPrmReproducesTheSurrogate)
   const auto bad = run_mhbs("fit --set fit/table=/nonexistent.csv --output " + fresh_output_dir("fit_bad"));
   EXPECT_EQ(bad.code, 2);
 }
+
+TEST(CampaignCli, SmallCampaignFitsTheLaws)
+{
+  // 2 S_MH x 2 sigma_w x 2 sigma3' on 300 disks to 3 % strain (~10 s): the table has
+  // 8 tests, cohesion rises with sigma_w in each sample (the paper's Fig 15), and the
+  // fitted surrogate.prm is a valid input of `mhbs surrogate`. The fits' quality on
+  // such a small campaign is not asserted.
+  const auto d = fresh_output_dir("campaign");
+  const auto r = run_mhbs("campaign --set sample/particles=300 --set test/max_strain=0.03 "
+                          "--set campaign/S_MH_values=0.3,0.5 --set campaign/sigma_w_values=5e6,20e6 "
+                          "--set campaign/sigma3_values=1e6,2e6 --json --output " + d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["tests"], 8);
+  for (const auto &s : j["samples"])
+    {
+      ASSERT_EQ(s["peak_fits"].size(), 2u);
+      EXPECT_GT(s["peak_fits"][1]["c"].get<double>(), s["peak_fits"][0]["c"].get<double>()) << s.dump();
+    }
+  for (const char *law : {"eq8", "eq10a", "eq10b", "eq12", "eq14", "eq16"})
+    EXPECT_TRUE(j["laws"].contains(law)) << law;
+  EXPECT_TRUE(std::filesystem::exists(d + "/campaign.csv"));
+  EXPECT_TRUE(std::filesystem::exists(d + "/S_MH_0.3/curve.csv"));
+  const auto s = run_mhbs("surrogate " + d + "/surrogate.prm --json --output " + fresh_output_dir("campaign_s"));
+  EXPECT_EQ(s.code, 0) << s.err;
+  const auto bad = run_mhbs("campaign --set campaign/sigma3_values=1e6 --output " + fresh_output_dir("campaign_bad"));
+  EXPECT_EQ(bad.code, 2);
+}
