@@ -9,7 +9,7 @@
 // solved by Newton–Raphson with the consistent tangent of each MaterialPoint.
 // Sign convention inside: tension positive; reports are compression positive.
 #include "macro/analytic_solutions.h"
-#include "macro/hdf5_file.h"
+#include "micro/hdf5_file.h"
 #include "macro/wellbore.h"
 #include "micro/input_error.h"
 

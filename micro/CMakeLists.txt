@@ -1,4 +1,4 @@
-# Bonded DEM and hydrate laws. Eigen only: no deal.II here.
+# Bonded DEM and hydrate laws. Eigen (and HDF5 for state files) only: no deal.II here.
 add_library(mhbs_micro STATIC
   hydrate_properties.cpp
   bond_geometry.cpp
@@ -8,8 +8,12 @@ add_library(mhbs_micro STATIC
   dem/sample.cpp
   dem/vtk.cpp
   biaxial_test.cpp
+  hdf5_file.cpp
+  rve.cpp
 )
-target_link_libraries(mhbs_micro PUBLIC mhbs_flags Eigen3::Eigen)
+# HDF5 state files (RVE, wellbore checkpoints). Debian's parallel hdf5.h includes mpi.h, hence MPI::MPI_C.
+target_link_libraries(mhbs_micro PUBLIC mhbs_flags Eigen3::Eigen ${HDF5_C_LIBRARIES} MPI::MPI_C)
+target_include_directories(mhbs_micro PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 # OpenMP is optional: the force loops are parallel when it is there, and their
 # results do not depend on the thread count either way.
 if(TARGET OpenMP::OpenMP_CXX)

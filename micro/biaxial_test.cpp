@@ -79,6 +79,66 @@ namespace mhbs::micro
     return n;
   }
 
+  template <class Sys>
+  BondingResult bond_sample(Sys &sys, double t0_th, double S_MH, double S_MH0, double area, double e_p,
+                            const HydrateState &state)
+  {
+    // Candidate pairs within the bonding gap: widen the skin for the search.
+    const double skin = sys.skin;
+    sys.skin          = std::max(skin, 1.01 * t0_th);
+    sys.refresh();
+    std::vector<BondedPair>    pairs;
+    std::vector<std::uint32_t> bi, bj;
+    std::vector<double>        gaps;
+    for (std::size_t k = 0; k < sys.pairs.size(); ++k)
+      {
+        const auto   i = sys.pairs.i[k], j = sys.pairs.j[k];
+        const double u = sys.overlap(i, j);
+        if (-u < t0_th)
+          {
+            const double Rb = equivalent_radius(sys.particles.r[i], sys.particles.r[j]);
+            pairs.push_back({Rb, std::max(-u, 0.0)});
+            bi.push_back(i), bj.push_back(j), gaps.push_back(std::max(-u, 0.0));
+          }
+      }
+    SaturationSample sample;
+    sample.area  = area;
+    sample.e_p   = e_p;
+    sample.S_MH0 = S_MH0;
+    BondingResult res;
+    res.beta = beta_for_saturation(pairs, S_MH, sample);
+    res.S_MH = saturation(pairs, res.beta, sample);
+    const HydrateProperties h = checked_hydrate_properties(state);
+    for (std::size_t k = 0; k < bi.size(); ++k)
+      {
+        const auto g = bond_geometry(sys.particles.r[bi[k]], sys.particles.r[bj[k]], res.beta, gaps[k]);
+        sys.add_bond(bi[k], bj[k], bond_parameters(g, h), pairs[k].R_bar, gaps[k]);
+      }
+    res.bonds = bi.size();
+    sys.skin  = skin;
+    sys.refresh();
+    return res;
+  }
+
+  template <class Sys>
+  void switch_bond_state(Sys &sys, double beta, const HydrateState &state)
+  {
+    const HydrateProperties h = checked_hydrate_properties(state);
+    for (std::size_t k = 0; k < sys.bonds.size(); ++k)
+      {
+        const auto g = bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]], beta,
+                                     sys.bonds.t0[k]);
+        sys.bonds.params[k] = bond_parameters(g, h);
+      }
+  }
+
+  template BondingResult bond_sample(dem::DemSystem &, double, double, double, double, double,
+                                     const HydrateState &);
+  template BondingResult bond_sample(dem::PeriodicSystem &, double, double, double, double, double,
+                                     const HydrateState &);
+  template void switch_bond_state(dem::DemSystem &, double, const HydrateState &);
+  template void switch_bond_state(dem::PeriodicSystem &, double, const HydrateState &);
+
   BiaxialTest::BiaxialTest(BiaxialSpec s) : spec_(std::move(s))
   {
     const auto &c = spec_.contact;
@@ -151,39 +211,9 @@ namespace mhbs::micro
       {
         if (progress)
           progress("bond", 0.0, 0.0);
-        // Candidate pairs within the bonding gap: widen the skin for the search.
-        const double t0_th = spec_.t0_ratio * d50_;
-        const double skin  = sys.skin;
-        sys.skin           = std::max(skin, 1.01 * t0_th);
-        sys.refresh();
-        std::vector<BondedPair>    pairs;
-        std::vector<std::uint32_t> bi, bj;
-        std::vector<double>        gaps;
-        for (std::size_t k = 0; k < sys.pairs.size(); ++k)
-          {
-            const auto   i = sys.pairs.i[k], j = sys.pairs.j[k];
-            const double u = sys.overlap(i, j);
-            if (-u < t0_th)
-              {
-                const double Rb = equivalent_radius(sys.particles.r[i], sys.particles.r[j]);
-                pairs.push_back({Rb, std::max(-u, 0.0)});
-                bi.push_back(i), bj.push_back(j), gaps.push_back(std::max(-u, 0.0));
-              }
-          }
-        SaturationSample sample;
-        sample.area  = A;
-        sample.e_p   = e_p_;
-        sample.S_MH0 = spec_.S_MH0;
-        beta_        = beta_for_saturation(pairs, spec_.S_MH, sample);
-        S_MH_        = saturation(pairs, beta_, sample);
-        const HydrateProperties h = checked_hydrate_properties(spec_.bond_state);
-        for (std::size_t k = 0; k < bi.size(); ++k)
-          {
-            const auto g = bond_geometry(sys.particles.r[bi[k]], sys.particles.r[bj[k]], beta_, gaps[k]);
-            sys.add_bond(bi[k], bj[k], bond_parameters(g, h), pairs[k].R_bar, gaps[k]);
-          }
-        sys.skin = skin;
-        sys.refresh();
+        const BondingResult b = bond_sample(sys, spec_.t0_ratio * d50_, spec_.S_MH, spec_.S_MH0, A, e_p_,
+                                            spec_.bond_state);
+        beta_ = b.beta, S_MH_ = b.S_MH;
       }
     prep_steps_   = sys.steps;
     prep_updates_ = sys.contact_updates;
@@ -206,15 +236,7 @@ namespace mhbs::micro
 
     // 4. σw switch: stiffness and strength from Eq 5 at the test state, forces kept.
     if (spec_.bonded)
-      {
-        const HydrateProperties h = checked_hydrate_properties(test_state);
-        for (std::size_t k = 0; k < sys.bonds.size(); ++k)
-          {
-            const auto g = bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]],
-                                         beta_, sys.bonds.t0[k]);
-            sys.bonds.params[k] = bond_parameters(g, h);
-          }
-      }
+      switch_bond_state(sys, beta_, test_state);
     res.bonds_formed = sys.bonds.size();
     sys.dt = sys.critical_time_step(spec_.dt_safety);
     res.dt = sys.dt;

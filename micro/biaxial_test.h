@@ -121,6 +121,25 @@ namespace mhbs::micro
   /// Sets the lateral (or all four) wall velocities of one servo step.
   void servo_walls(dem::DemSystem &sys, bool lateral, double sigma_target, double gain);
 
+  struct BondingResult
+  {
+    double      beta = 0, S_MH = 0; ///< Eq 6 inverse, and the saturation it gives
+    std::size_t bonds = 0;
+  };
+
+  /// Stage 3 on any engine (walled or periodic): bonds every pair in contact or
+  /// with a gap below t0_th at the hydrate state `state`, β from the Eq 6
+  /// inverse for `S_MH` in a sample of total `area` and planar void ratio `e_p`.
+  /// Throws InputError when S_MH cannot be reached.
+  template <class Sys>
+  BondingResult bond_sample(Sys &sys, double t0_th, double S_MH, double S_MH0, double area, double e_p,
+                            const HydrateState &state);
+
+  /// Stage 4, the σw switch: bond stiffness and strength from Eq 5 at `state`,
+  /// stored bond forces kept.
+  template <class Sys>
+  void switch_bond_state(Sys &sys, double beta, const HydrateState &state);
+
   /// Post-processing shared by the test and its checks: peak, E50 (secant of
   /// σyy − σxx at half its peak), residual t (mean over the last 10 % of strain),
   /// max dilation and max dilation rate (dε_v/dε_a over 1 % strain windows).

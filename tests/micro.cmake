@@ -7,3 +7,6 @@ mhbs_add_test(test_biaxial_cli LABELS integration SOURCES test_biaxial_cli.cpp
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_biaxial_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
 add_dependencies(test_biaxial_cli mhbs)
+
+# Periodic cell and the periodic bonded RVE (material point).
+mhbs_add_test(test_rve LABELS unit SOURCES test_rve.cpp LIBS mhbs_micro)

@@ -74,7 +74,13 @@ namespace mhbs::micro::dem
     return a;
   }
 
-  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)
+  namespace
+  {
+  /// The shared generation of generate_sample() and generate_periodic_sample():
+  /// `fresh` carries the engine settings and the boundary (walls or cell) of the
+  /// W × H box that place(W, H) sets up.
+  template <class Sys, class Place>
+  void expand_radii(Sys &sys, const SampleSpec &spec, std::uint64_t growth_steps, Place &&place)
   {
     Rng                 rng(spec.seed);
     const std::size_t   N = spec.particles;
@@ -113,11 +119,11 @@ namespace mhbs::micro::dem
     const double sx = W / nx, sy = H / ny;
     const double r0 = std::min(1.0, 0.98 * 0.5 * std::min(sx, sy) / rmax); // initial radius scale
 
-    DemSystem fresh;
+    Sys fresh;
     fresh.contact = sys.contact, fresh.damping = sys.damping, fresh.threads = sys.threads;
     fresh.parallel_min_items = sys.parallel_min_items;
     fresh.walls.kn = sys.walls.kn;
-    fresh.walls.pos = {0.0, W, 0.0, H};
+    place(fresh, W, H);
     for (std::size_t k = 0; k < N; ++k)
       {
         const long   cx = static_cast<long>(k) % nx, cy = static_cast<long>(k) / nx;
@@ -151,5 +157,19 @@ namespace mhbs::micro::dem
     for (std::size_t k = 0; k < N; ++k)
       p.r[k] = radii[k];
     sys.refresh();
+  }
+  } // namespace
+
+  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)
+  {
+    expand_radii(sys, spec, growth_steps, [](DemSystem &s, double W, double H) { s.walls.pos = {0.0, W, 0.0, H}; });
+  }
+
+  void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)
+  {
+    expand_radii(sys, spec, growth_steps, [](PeriodicSystem &s, double W, double H) {
+      s.cell.set_cell(W, 0.0, 0.0, H);
+      s.cell.L[0][0] = s.cell.L[0][1] = s.cell.L[1][0] = s.cell.L[1][1] = 0.0;
+    });
   }
 } // namespace mhbs::micro::dem

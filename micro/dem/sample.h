@@ -50,6 +50,10 @@ namespace mhbs::micro::dem
   /// must be set in `sys` before the call; `sys` is replaced by the sample.
   void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000);
 
+  /// The same radius expansion in a W × H periodic cell (no walls: the images
+  /// hold the packing); the cell is at rest (L = 0) afterwards.
+  void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000);
+
   /// Area of the disks [m²].
   double solid_area(const Particles &p);
 } // namespace mhbs::micro::dem

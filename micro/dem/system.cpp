@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace mhbs::micro::dem
 {
@@ -34,7 +35,8 @@ namespace mhbs::micro::dem
     };
   } // namespace
 
-  double DemSystem::overlap(std::uint32_t i, std::uint32_t j) const
+  template <class Cell>
+  double System<Cell>::overlap(std::uint32_t i, std::uint32_t j) const
   {
     const Particles &p  = particles;
     double           dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
@@ -42,7 +44,8 @@ namespace mhbs::micro::dem
     return p.r[i] + p.r[j] - std::sqrt(dx * dx + dy * dy);
   }
 
-  void DemSystem::add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &bp, double R_bar,
+  template <class Cell>
+  void System<Cell>::add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &bp, double R_bar,
                            double t0)
   {
     Bonds &b = bonds;
@@ -81,39 +84,108 @@ namespace mhbs::micro::dem
           ref[fill[J[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
         }
     }
+
+    /// Linked-cell grid of the neighbour search: cell index per particle, and
+    /// the neighbouring rows/columns (clamped in a box, wrapped round periodically;
+    /// a periodic grid of 1 or 2 columns visits each column once).
+    struct LinkedCells
+    {
+      long              nx = 1, ny = 1;
+      bool              wraps = false;
+      std::vector<long> cell;
+
+      void box(const std::vector<double> &x, const std::vector<double> &y, double h)
+      {
+        const std::size_t n = x.size();
+        double xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin;
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            xmin = std::min(xmin, x[k]), xmax = std::max(xmax, x[k]);
+            ymin = std::min(ymin, y[k]), ymax = std::max(ymax, y[k]);
+          }
+        nx = std::max(1L, std::min(100000L, static_cast<long>((xmax - xmin) / h) + 1));
+        ny = std::max(1L, std::min(100000L, static_cast<long>((ymax - ymin) / h) + 1));
+        cell.resize(n);
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            const long cx = std::min(nx - 1, static_cast<long>((x[k] - xmin) / h));
+            const long cy = std::min(ny - 1, static_cast<long>((y[k] - ymin) / h));
+            cell[k]       = cy * nx + cx;
+          }
+      }
+
+      /// w0, w1: the cell widths across the fractional directions s0, s1.
+      void periodic(const PeriodicCell &c, const std::vector<double> &x, const std::vector<double> &y,
+                    double h, double w0, double w1)
+      {
+        wraps = true;
+        nx    = std::max(1L, std::min(100000L, static_cast<long>(w0 / h)));
+        ny    = std::max(1L, std::min(100000L, static_cast<long>(w1 / h)));
+        cell.resize(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k)
+          {
+            double s0, s1;
+            c.fractional(x[k], y[k], s0, s1);
+            const long cx = std::clamp(static_cast<long>(std::floor(s0 * nx)), 0L, nx - 1);
+            const long cy = std::clamp(static_cast<long>(std::floor(s1 * ny)), 0L, ny - 1);
+            cell[k]       = cy * nx + cx;
+          }
+      }
+
+      void range(long c, long count, long &lo, long &hi) const
+      {
+        if (!wraps)
+          lo = std::max(0L, c - 1), hi = std::min(count - 1, c + 1);
+        else if (count >= 3)
+          lo = c - 1, hi = c + 1;
+        else
+          lo = 0, hi = count - 1;
+      }
+      static long wrapped(long c, long count) { return c < 0 ? c + count : (c >= count ? c - count : c); }
+    };
   } // namespace
 
-  void DemSystem::build_bond_csr()
+  template <class Cell>
+  void System<Cell>::build_bond_csr()
   {
     build_csr(particles.size(), bonds.i, bonds.j, bp_start_, bp_ref_);
     bond_csr_size_ = bonds.size();
   }
 
-  void DemSystem::rebuild_neighbours()
+  template <class Cell>
+  void System<Cell>::rebuild_neighbours()
   {
     const Particles  &p = particles;
     const std::size_t n = p.size();
     ++rebuilds;
     if (skin <= 0)
       skin = 0.1 * *std::min_element(p.r.begin(), p.r.end());
-    x_ref_ = p.x, y_ref_ = p.y, wall_ref_ = walls.pos;
-
-    // Linked cells over the particles' bounding box.
-    double xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin, rmax = 0;
+    double rmax = 0;
     for (std::size_t k = 0; k < n; ++k)
+      rmax = std::max(rmax, p.r[k]);
+    const double h = 2 * rmax + skin;
+    reach_         = h;
+
+    // Linked cells: over the particles' bounding box (walls), or over the
+    // fractional coordinates of the periodic cell, wrapping round.
+    LinkedCells grid;
+    if constexpr (Cell::periodic)
       {
-        xmin = std::min(xmin, p.x[k]), xmax = std::max(xmax, p.x[k]);
-        ymin = std::min(ymin, p.y[k]), ymax = std::max(ymax, p.y[k]);
-        rmax = std::max(rmax, p.r[k]);
+        for (std::size_t k = 0; k < n; ++k)
+          cell.wrap(particles.x[k], particles.y[k]);
+        const double w0 = cell.width_across(1), w1 = cell.width_across(0);
+        if (!(2 * h < std::min(w0, w1)))
+          throw std::runtime_error("periodic cell narrower than twice the interaction reach");
+        grid.periodic(cell, p.x, p.y, h, w0, w1);
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b)
+            H_ref_[a][b] = cell.Hinv[a][b];
       }
-    const double h  = 2 * rmax + skin;
-    const long   nx = std::max(1L, std::min(100000L, static_cast<long>((xmax - xmin) / h) + 1));
-    const long   ny = std::max(1L, std::min(100000L, static_cast<long>((ymax - ymin) / h) + 1));
-    auto cell_of = [&](std::size_t k) {
-      const long cx = std::min(nx - 1, static_cast<long>((p.x[k] - xmin) / h));
-      const long cy = std::min(ny - 1, static_cast<long>((p.y[k] - ymin) / h));
-      return cy * nx + cx;
-    };
+    else
+      grid.box(p.x, p.y, h);
+    x_ref_ = p.x, y_ref_ = p.y, wall_ref_ = walls.pos;
+    const long nx = grid.nx, ny = grid.ny;
+    auto cell_of = [&](std::size_t k) { return grid.cell[k]; };
     cell_start_.assign(nx * ny + 1, 0);
     for (std::size_t k = 0; k < n; ++k)
       ++cell_start_[cell_of(k) + 1];
@@ -133,10 +205,12 @@ namespace mhbs::micro::dem
         const long        c  = cell_of(a);
         const long        cx = c % nx, cy = c / nx;
         const std::size_t first = new_j_.size();
-        for (long oy = std::max(0L, cy - 1); oy <= std::min(ny - 1, cy + 1); ++oy)
-          for (long ox = std::max(0L, cx - 1); ox <= std::min(nx - 1, cx + 1); ++ox)
+        long              ylo, yhi, xlo, xhi;
+        grid.range(cy, ny, ylo, yhi), grid.range(cx, nx, xlo, xhi);
+        for (long oy = ylo; oy <= yhi; ++oy)
+          for (long ox = xlo; ox <= xhi; ++ox)
             {
-              const long cc = oy * nx + ox;
+              const long cc = grid.wrapped(oy, ny) * nx + grid.wrapped(ox, nx);
               for (std::uint32_t s = cell_start_[cc]; s < cell_start_[cc + 1]; ++s)
                 {
                   const std::uint32_t b = cell_items_[s];
@@ -173,28 +247,60 @@ namespace mhbs::micro::dem
     for (auto *v : {&pairs.fn, &pairs.fx, &pairs.fy, &pairs.ti, &pairs.tj})
       v->assign(m, 0.0);
 
+    build_lists();
+  }
+
+  template <class Cell>
+  void System<Cell>::build_lists()
+  {
+    const Particles  &p = particles;
+    const std::size_t n = p.size();
     build_csr(n, pairs.i, pairs.j, pp_start_, pp_ref_);
     build_bond_csr();
 
     // Particles that may touch a wall before the next rebuild.
     for (auto &l : near_wall_)
       l.clear();
-    for (std::size_t k = 0; k < n; ++k)
-      {
-        const double reach = p.r[k] + skin;
-        const auto   u     = static_cast<std::uint32_t>(k);
-        if (p.x[k] - walls.pos[wall_left] < reach)
-          near_wall_[wall_left].push_back(u);
-        if (walls.pos[wall_right] - p.x[k] < reach)
-          near_wall_[wall_right].push_back(u);
-        if (p.y[k] - walls.pos[wall_bottom] < reach)
-          near_wall_[wall_bottom].push_back(u);
-        if (walls.pos[wall_top] - p.y[k] < reach)
-          near_wall_[wall_top].push_back(u);
-      }
+    if constexpr (!Cell::periodic)
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          const double reach = p.r[k] + skin;
+          const auto   u     = static_cast<std::uint32_t>(k);
+          const double x = x_ref_[k], y = y_ref_[k];
+          if (x - wall_ref_[wall_left] < reach)
+            near_wall_[wall_left].push_back(u);
+          if (wall_ref_[wall_right] - x < reach)
+            near_wall_[wall_right].push_back(u);
+          if (y - wall_ref_[wall_bottom] < reach)
+            near_wall_[wall_bottom].push_back(u);
+          if (wall_ref_[wall_top] - y < reach)
+            near_wall_[wall_top].push_back(u);
+        }
   }
 
-  void DemSystem::compute_forces(double h)
+  template <class Cell>
+  typename System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const
+  {
+    NeighbourReference r;
+    r.x = x_ref_, r.y = y_ref_, r.reach = reach_, r.walls = wall_ref_;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        r.H_inv[a][b] = H_ref_[a][b];
+    return r;
+  }
+
+  template <class Cell>
+  void System<Cell>::set_neighbour_reference(const NeighbourReference &r)
+  {
+    x_ref_ = r.x, y_ref_ = r.y, reach_ = r.reach, wall_ref_ = r.walls;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        H_ref_[a][b] = r.H_inv[a][b];
+    build_lists();
+  }
+
+  template <class Cell>
+  void System<Cell>::compute_forces(double h)
   {
     Particles        &p  = particles;
     const std::size_t n  = p.size();
@@ -202,7 +308,16 @@ namespace mhbs::micro::dem
                  *om = p.omega.data(), *r = p.r.data();
     const ContactLaw   law          = contact;
     const std::int64_t parallel_min = parallel_min_items;
-    const WalledCell cl  = cell;
+    const Cell         cl           = cell;
+    // Tangential velocity of the contact: the mean spin of a periodic cell is
+    // added to each disk's stored (fluctuating) spin.
+    const double sp = cl.spin();
+    auto         spun = [sp](double o) {
+      if constexpr (Cell::periodic)
+        return o + sp;
+      else
+        return (void)sp, o;
+    };
 
     // Grain contacts.
     const std::int64_t m = static_cast<std::int64_t>(pairs.size());
@@ -228,7 +343,7 @@ namespace mhbs::micro::dem
           const double nx = dx * inv, ny = dy * inv; // normal from a to b
           double       dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
           cl.image_velocity(dx, dy, dvx, dvy);
-          const double vt = -dvx * ny + dvy * nx - om[a] * r[a] - om[b] * r[b];
+          const double vt = -dvx * ny + dvy * nx - spun(om[a]) * r[a] - spun(om[b]) * r[b];
           const double f  = contact_force(law, rs - d, vt * h, fs[k]);
           const double s  = fs[k];
           fn[k]           = f;
@@ -261,7 +376,7 @@ namespace mhbs::micro::dem
             const double nx = dx * inv, ny = dy * inv;
             double       dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
             cl.image_velocity(dx, dy, dvx, dvy);
-            const double vt = -dvx * ny + dvy * nx - om[a] * r[a] - om[b] * r[b];
+            const double vt = -dvx * ny + dvy * nx - spun(om[a]) * r[a] - spun(om[b]) * r[b];
             const double un = r[a] + r[b] - d;
             const BreakMode mode =
               update_bond(B.params[k], s, un - B.overlap[k], -vt * h, (om[b] - om[a]) * h);
@@ -284,8 +399,14 @@ namespace mhbs::micro::dem
               {
                 B.fresh_break[k]      = 0;
                 const std::uint32_t a = B.i[k], b = B.j[k];
-                B.breaks.push_back({steps, time, 0.5 * (x[a] + x[b]), 0.5 * (y[a] + y[b]),
-                                    static_cast<std::uint32_t>(k), B.mode[k]});
+                double              cx = 0.5 * (x[a] + x[b]), cy = 0.5 * (y[a] + y[b]);
+                if constexpr (Cell::periodic)
+                  {
+                    double dx = x[b] - x[a], dy = y[b] - y[a];
+                    cl.branch(dx, dy);
+                    cx = x[a] + 0.5 * dx, cy = y[a] + 0.5 * dy;
+                  }
+                B.breaks.push_back({steps, time, cx, cy, static_cast<std::uint32_t>(k), B.mode[k]});
                 B.fx[k] = B.fy[k] = B.ti[k] = B.tj[k] = 0.0;
                 --B.intact;
               }
@@ -332,6 +453,7 @@ namespace mhbs::micro::dem
       }
 
     // Walls: frictionless linear springs.
+    if constexpr (!Cell::periodic)
     for (int w = 0; w < 4; ++w)
       {
         double       F  = 0;
@@ -365,7 +487,8 @@ namespace mhbs::micro::dem
     (void)n;
   }
 
-  void DemSystem::kick(double half_dt)
+  template <class Cell>
+  void System<Cell>::kick(double half_dt)
   {
     const HalfKick     kick_k(particles, damping, half_dt);
     const std::int64_t parallel_min = parallel_min_items;
@@ -375,13 +498,15 @@ namespace mhbs::micro::dem
       kick_k(k);
   }
 
-  void DemSystem::refresh()
+  template <class Cell>
+  void System<Cell>::refresh()
   {
     rebuild_neighbours();
     compute_forces(0.0); // no velocity increments: refresh() leaves histories as they are
   }
 
-  void DemSystem::step()
+  template <class Cell>
+  void System<Cell>::step()
   {
     if (x_ref_.size() != particles.size())
       refresh();
@@ -396,6 +521,42 @@ namespace mhbs::micro::dem
     // First half kick (damped with the current velocity's sign) and drift, fused;
     // the largest displacement since the last rebuild comes out of the same pass.
     const std::int64_t nn = static_cast<std::int64_t>(n);
+    if constexpr (Cell::periodic)
+      {
+        // Drift with v' + L x; the cell follows Ḣ = L H with the same map, so a
+        // particle's displacement relative to the affine map M = H H_ref⁻¹ is
+        // what moves it against its neighbours.
+        const PeriodicCell &c = cell;
+        const double        L00 = c.L[0][0], L01 = c.L[0][1], L10 = c.L[1][0], L11 = c.L[1][1];
+        const double        sp  = c.spin();
+        cell.advance(dt);
+        double M[2][2];
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b)
+            M[a][b] = cell.H[a][0] * H_ref_[0][b] + cell.H[a][1] * H_ref_[1][b];
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (threads > 1 && nn >= parallel_min)
+        for (std::int64_t k = 0; k < nn; ++k)
+          {
+            kick_k(k);
+            const double x0 = x[k], y0 = y[k];
+            x[k] += dt * (vx[k] + L00 * x0 + L01 * y0);
+            y[k] += dt * (vy[k] + L10 * x0 + L11 * y0);
+            th[k] += dt * (om[k] + sp);
+            const double dx = x[k] - (M[0][0] * xr[k] + M[0][1] * yr[k]);
+            const double dy = y[k] - (M[1][0] * xr[k] + M[1][1] * yr[k]);
+            moved2          = std::max(moved2, dx * dx + dy * dy);
+          }
+        // Two disks approach by at most 2 max|d| + |M − I| · reach before the next rebuild.
+        const double strain = std::sqrt((M[0][0] - 1) * (M[0][0] - 1) + M[0][1] * M[0][1] +
+                                        M[1][0] * M[1][0] + (M[1][1] - 1) * (M[1][1] - 1));
+        time += dt;
+        ++steps;
+        if (2 * std::sqrt(moved2) + strain * reach_ > skin)
+          rebuild_neighbours();
+        compute_forces(dt);
+        kick(0.5 * dt);
+        return;
+      }
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (threads > 1 && nn >= parallel_min)
     for (std::int64_t k = 0; k < nn; ++k)
       {
@@ -420,13 +581,15 @@ namespace mhbs::micro::dem
     kick(0.5 * dt);
   }
 
-  void DemSystem::run(std::uint64_t n)
+  template <class Cell>
+  void System<Cell>::run(std::uint64_t n)
   {
     for (std::uint64_t k = 0; k < n; ++k)
       step();
   }
 
-  double DemSystem::critical_time_step(double safety) const
+  template <class Cell>
+  double System<Cell>::critical_time_step(double safety) const
   {
     const Particles  &p = particles;
     const std::size_t n = p.size();
@@ -446,13 +609,15 @@ namespace mhbs::micro::dem
           k_sum[c] += b.kn + b.ks + b.kr / (p.r[c] * p.r[c]);
         }
     double dt_min = std::numeric_limits<double>::max();
-    const double floor_k = 4 * (contact.kn + contact.ks) + 2 * walls.kn;
+    const double wall_k  = Cell::periodic ? 0.0 : 2 * walls.kn;
+    const double floor_k = 4 * (contact.kn + contact.ks) + wall_k;
     for (std::size_t k = 0; k < n; ++k)
-      dt_min = std::min(dt_min, std::sqrt(p.mass[k] / std::max(k_sum[k] + 2 * walls.kn, floor_k)));
+      dt_min = std::min(dt_min, std::sqrt(p.mass[k] / std::max(k_sum[k] + wall_k, floor_k)));
     return safety * dt_min;
   }
 
-  Stress DemSystem::love_weber_stress() const
+  template <class Cell>
+  Stress System<Cell>::love_weber_stress() const
   {
     const Particles &p = particles;
     double           sxx = 0, syy = 0, sxy = 0, syx = 0;
@@ -467,6 +632,11 @@ namespace mhbs::micro::dem
     for (std::size_t k = 0; k < bonds.size(); ++k)
       if (bonds.state[k].intact)
         add(bonds.i[k], bonds.j[k], bonds.fx[k], bonds.fy[k]);
+    if constexpr (Cell::periodic)
+      {
+        const double A = cell.area();
+        return {sxx / A, syy / A, 0.5 * (sxy + syx) / A};
+      }
     // Wall contacts: force on the particle ⊗ (centre − contact point).
     for (std::size_t k = 0; k < p.size(); ++k)
       {
@@ -487,13 +657,15 @@ namespace mhbs::micro::dem
     return {sxx / A, syy / A, 0.5 * (sxy + syx) / A};
   }
 
-  Stress DemSystem::wall_stress() const
+  template <class Cell>
+  Stress System<Cell>::wall_stress() const
   {
     return {(walls.force[wall_left] + walls.force[wall_right]) / (2 * walls.height()),
             (walls.force[wall_bottom] + walls.force[wall_top]) / (2 * walls.width()), 0.0};
   }
 
-  double DemSystem::unbalanced_force_ratio() const
+  template <class Cell>
+  double System<Cell>::unbalanced_force_ratio() const
   {
     const Particles &p = particles;
     double           sum_f = 0, sum_c = 0;
@@ -511,7 +683,8 @@ namespace mhbs::micro::dem
     return (sum_f / p.size()) / (sum_c / nc);
   }
 
-  std::size_t DemSystem::touching_pairs() const
+  template <class Cell>
+  std::size_t System<Cell>::touching_pairs() const
   {
     std::size_t c = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k)
@@ -519,7 +692,8 @@ namespace mhbs::micro::dem
     return c;
   }
 
-  double DemSystem::coordination_number() const
+  template <class Cell>
+  double System<Cell>::coordination_number() const
   {
     std::size_t c = touching_pairs();
     for (std::size_t k = 0; k < bonds.size(); ++k)
@@ -527,7 +701,8 @@ namespace mhbs::micro::dem
     return particles.size() ? 2.0 * c / particles.size() : 0.0;
   }
 
-  double DemSystem::kinetic_energy() const
+  template <class Cell>
+  double System<Cell>::kinetic_energy() const
   {
     const Particles &p = particles;
     double           e = 0;
@@ -536,4 +711,7 @@ namespace mhbs::micro::dem
            0.5 * p.omega[k] * p.omega[k] / p.inv_inertia[k];
     return e;
   }
+
+  template class System<WalledCell>;
+  template class System<PeriodicCell>;
 } // namespace mhbs::micro::dem

@@ -1,10 +1,14 @@
 // The bonded 2D DEM engine: disks (SoA), a Verlet pair list built by linked
 // cells, grain contacts (contact_law.h) and hydrate bonds (micro/bond_law.h) in
-// parallel, four axis-aligned rigid walls, velocity-Verlet time stepping with
-// PFC local non-viscous damping, Love–Weber stress.
+// parallel, velocity-Verlet time stepping with PFC local non-viscous damping,
+// Love–Weber stress. The boundary is the compile-time policy `Cell` (cell.h):
+// DemSystem = System<WalledCell> has four axis-aligned rigid walls;
+// PeriodicSystem = System<PeriodicCell> a periodic cell deforming with an
+// imposed velocity gradient (walls unused; velocities are fluctuations about
+// the affine field, see PeriodicCell).
 //
-// Everything is plain vectors: copying a DemSystem copies the whole state
-// (positions, velocities, contact and bond histories, walls, clocks).
+// Everything is plain vectors: copying a system copies the whole state
+// (positions, velocities, contact and bond histories, walls or cell, clocks).
 //
 // Determinism: per-pair forces are computed (possibly by several OpenMP threads)
 // into per-pair storage, then each particle gathers its pairs in pair order and
@@ -88,7 +92,8 @@ namespace mhbs::micro::dem
     double xx = 0, yy = 0, xy = 0;
   };
 
-  class DemSystem
+  template <class Cell>
+  class System
   {
   public:
     Particles  particles;
@@ -96,7 +101,7 @@ namespace mhbs::micro::dem
     Bonds      bonds;
     Walls      walls;
     ContactLaw contact;
-    WalledCell cell;
+    Cell       cell;
 
     double damping = 0.7;  ///< PFC local damping coefficient α [-]
     double skin    = 0;    ///< Verlet skin [m]; 0: 0.1 × smallest radius
@@ -111,7 +116,8 @@ namespace mhbs::micro::dem
     std::uint64_t contact_updates = 0; ///< pair and bond law evaluations of interacting pairs
     std::uint64_t rebuilds        = 0;
 
-    /// Advances one velocity-Verlet step (walls move with walls.vel).
+    /// Advances one velocity-Verlet step (walls move with walls.vel; a periodic
+    /// cell deforms with cell.L, the particles drift with v' + L x).
     void step();
     /// Runs `n` steps.
     void run(std::uint64_t n);
@@ -127,7 +133,8 @@ namespace mhbs::micro::dem
     /// mode (coupled translation and rotation) for velocity Verlet.
     double critical_time_step(double safety) const;
 
-    /// Love–Weber: σ = (1/A) [Σ_pairs f⊗l + Σ_walls f⊗(x_p − x_c)], A the wall box.
+    /// Love–Weber: σ = (1/A) [Σ_pairs f⊗l + Σ_walls f⊗(x_p − x_c)], A the wall box
+    /// (periodic: the pair sum over the minimum-image branch vectors, A the cell).
     Stress love_weber_stress() const;
     /// From the wall forces: σxx = (F_left + F_right)/(2H), σyy = (F_bottom + F_top)/(2W).
     Stress wall_stress() const;
@@ -140,6 +147,19 @@ namespace mhbs::micro::dem
     /// Touching pairs in the current configuration.
     std::size_t touching_pairs() const;
 
+    /// The neighbour-search reference: positions, cell (inverse) and walls at the
+    /// last rebuild. With the pair list it is all a state file needs to continue
+    /// bitwise; set_neighbour_reference() rebuilds the per-particle lists.
+    struct NeighbourReference
+    {
+      std::vector<double>   x, y;
+      double                H_inv[2][2] = {{1, 0}, {0, 1}};
+      double                reach       = 0;
+      std::array<double, 4> walls{};
+    };
+    NeighbourReference neighbour_reference() const;
+    void               set_neighbour_reference(const NeighbourReference &ref);
+
     /// Adds a bond between i and j with the given parameters (u0 = current overlap).
     void add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &p, double R_bar, double t0);
     /// Overlap (positive) or minus the gap between disks i and j [m].
@@ -147,6 +167,8 @@ namespace mhbs::micro::dem
 
   private:
     std::vector<double> x_ref_, y_ref_; // positions at the last rebuild
+    double              H_ref_[2][2] = {{1, 0}, {0, 1}}; // periodic cell at the last rebuild (inverse)
+    double              reach_ = 0;                       // 2 r_max + skin at the last rebuild
     std::array<double, 4> wall_ref_{};
     std::array<std::vector<std::uint32_t>, 4> near_wall_;
     // Scratch of the rebuild, kept to avoid allocations.
@@ -157,10 +179,16 @@ namespace mhbs::micro::dem
     std::size_t                bond_csr_size_ = 0;
 
     void rebuild_neighbours();
+    void build_lists(); // per-particle pair, bond and wall lists from the pairs and x_ref_
     void build_bond_csr();
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
     void compute_forces(double h);
     void kick(double half_dt);
   };
+
+  using DemSystem      = System<WalledCell>;
+  using PeriodicSystem = System<PeriodicCell>;
+  extern template class System<WalledCell>;
+  extern template class System<PeriodicCell>;
 } // namespace mhbs::micro::dem

@@ -1,10 +1,10 @@
-#include "macro/hdf5_file.h"
+#include "micro/hdf5_file.h"
 
 #include "micro/input_error.h"
 
 #include <hdf5.h>
 
-namespace mhbs::macro
+namespace mhbs
 {
   Hdf5File::Hdf5File(const std::string &path, Mode mode)
     : path_(path)
@@ -79,4 +79,4 @@ namespace mhbs::macro
     H5Aclose(attr);
     return v;
   }
-} // namespace mhbs::macro
+} // namespace mhbs

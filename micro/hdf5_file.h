@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace mhbs::macro
+namespace mhbs
 {
   class Hdf5File
   {
@@ -27,4 +27,4 @@ namespace mhbs::macro
     long long   id_ = -1; // hid_t, kept out of the header
     std::string path_;
   };
-} // namespace mhbs::macro
+} // namespace mhbs

@@ -1,0 +1,368 @@
+#include "micro/rve.h"
+
+#include "micro/dem/sample.h"
+#include "micro/hdf5_file.h"
+#include "micro/input_error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mhbs::micro
+{
+  using dem::PeriodicSystem;
+
+  namespace
+  {
+    void require(bool ok, const char *name, double v, const char *allowed)
+    {
+      if (!ok)
+        throw InputError(name, to_string_exact(v), allowed);
+    }
+
+    /// Affine stiffness of the cell along x and y: (1/A) Σ k d² n_i⁴ over the
+    /// touching pairs and the intact bonds — an upper bound of dσii/dεii.
+    void affine_stiffness(const PeriodicSystem &sys, double &Exx, double &Eyy)
+    {
+      const auto &p = sys.particles;
+      Exx = Eyy = 0;
+      auto add = [&](std::uint32_t a, std::uint32_t b, double k) {
+        double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
+        sys.cell.branch(lx, ly);
+        const double d2 = lx * lx + ly * ly;
+        Exx += k * lx * lx * lx * lx / d2, Eyy += k * ly * ly * ly * ly / d2;
+      };
+      for (std::size_t k = 0; k < sys.pairs.size(); ++k)
+        if (sys.pairs.fn[k] > 0)
+          add(sys.pairs.i[k], sys.pairs.j[k], sys.contact.kn);
+      for (std::size_t k = 0; k < sys.bonds.size(); ++k)
+        if (sys.bonds.state[k].intact)
+          add(sys.bonds.i[k], sys.bonds.j[k], sys.bonds.params[k].kn);
+      const double A = sys.cell.area();
+      Exx /= A, Eyy /= A;
+    }
+
+    void set_L(PeriodicSystem &sys, double l00, double l01, double l10, double l11)
+    {
+      sys.cell.L[0][0] = l00, sys.cell.L[0][1] = l01, sys.cell.L[1][0] = l10, sys.cell.L[1][1] = l11;
+    }
+
+    Eigen::Vector3d mandel(const Matrix2 &s)
+    {
+      return {s(0, 0), s(1, 1), std::sqrt(2.0) * s(0, 1)};
+    }
+  } // namespace
+
+  Matrix2 stress_matrix(const PeriodicSystem &sys)
+  {
+    const dem::Stress s = sys.love_weber_stress();
+    Matrix2           m;
+    m << s.xx, s.xy, s.xy, s.yy;
+    return m;
+  }
+
+  std::uint64_t consolidate_cell(PeriodicSystem &sys, double sigma, double gain, double max_rate, double tol,
+                                 double ufr_tol, std::uint64_t max_steps)
+  {
+    std::uint64_t n = 0;
+    auto rate = [&](double s, double E) {
+      // Compression positive: σ below target → shorten (negative L).
+      const double r = E > 0 ? gain * (s - sigma) / (E * sys.dt) : (s < sigma ? -max_rate : 0.0);
+      return std::clamp(r, -max_rate, max_rate);
+    };
+    for (; n < max_steps; ++n)
+      {
+        const dem::Stress s = sys.love_weber_stress();
+        double            Exx, Eyy;
+        affine_stiffness(sys, Exx, Eyy);
+        set_L(sys, rate(s.xx, Exx), 0.0, 0.0, rate(s.yy, Eyy));
+        sys.step();
+        if (n % 200 == 199)
+          {
+            const dem::Stress w = sys.love_weber_stress();
+            if (std::abs(w.xx / sigma - 1) < tol && std::abs(w.yy / sigma - 1) < tol &&
+                sys.unbalanced_force_ratio() < ufr_tol)
+              {
+                ++n;
+                break;
+              }
+          }
+      }
+    set_L(sys, 0, 0, 0, 0);
+    return n;
+  }
+
+  PeriodicRve::PeriodicRve(RveSpec s) : spec_(std::move(s))
+  {
+    BiaxialTest check(spec_.base); // the shared fields: sample, contact, bonding state
+    require(spec_.sigma > 0, "rve/sigma", spec_.sigma, "allowed: > 0");
+    require(spec_.strain_rate > 0, "rve/strain_rate", spec_.strain_rate, "allowed: > 0");
+    require(spec_.servo_gain > 0 && spec_.servo_gain <= 1, "rve/servo_gain", spec_.servo_gain, "allowed: (0, 1]");
+    require(spec_.ufr_tolerance > 0, "rve/ufr_tolerance", spec_.ufr_tolerance, "allowed: > 0");
+    require(spec_.probe_strain > 0 && spec_.probe_strain < 0.01, "rve/probe_strain", spec_.probe_strain,
+            "allowed: (0, 0.01)");
+    if (spec_.base.bonded)
+      checked_hydrate_properties(spec_.test_state);
+  }
+
+  void PeriodicRve::prepare()
+  {
+    using namespace dem;
+    const BiaxialSpec &b   = spec_.base;
+    PeriodicSystem    &sys = sys_;
+    sys                    = PeriodicSystem{};
+    sys.contact            = b.contact;
+    sys.contact.mu         = b.mu_generation;
+    sys.damping            = b.damping;
+    sys.threads            = b.threads;
+    sys.parallel_min_items = b.parallel_min_items;
+    SampleSpec ss          = b.sample;
+    ss.density *= b.density_scaling;
+    {
+      PeriodicSystem probe;
+      probe.contact = sys.contact;
+      probe.particles.add(0, 0, 0.5 * ss.psd.diameters.front(), ss.density);
+      sys.dt = probe.critical_time_step(b.dt_safety);
+    }
+    generate_periodic_sample(sys, ss);
+    d50_ = size_statistics(sys.particles.r).d50;
+    const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
+    const double        p0 = b.sigma_consolidation;
+    auto consolidate_to = [&](double s) {
+      consolidate_cell(sys, s, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance,
+                       spec_.ufr_tolerance * 10, spec_.max_relax_steps);
+    };
+    consolidate_to(p0);
+    sys.contact.mu = b.contact.mu;
+    consolidate_to(p0);
+    if (b.bonded)
+      {
+        const double A = sys.cell.area(), As = solid_area(sys.particles);
+        const BondingResult r = bond_sample(sys, b.t0_ratio * d50_, b.S_MH, b.S_MH0, A, (A - As) / As, b.bond_state);
+        beta_ = r.beta, S_MH_ = r.S_MH;
+        switch_bond_state(sys, beta_, spec_.test_state);
+        sys.dt = sys.critical_time_step(b.dt_safety);
+      }
+    consolidate_to(spec_.sigma);
+    last_                 = {};
+    last_.relax_steps     = relax(spec_.max_relax_steps);
+    last_.loading_steps   = sys.steps - steps0 - last_.relax_steps;
+    last_.contact_updates = sys.contact_updates - updates0;
+    last_.ufr             = sys.unbalanced_force_ratio();
+    last_.converged       = last_.ufr < spec_.ufr_tolerance;
+    commit();
+  }
+
+  std::uint64_t PeriodicRve::relax(std::uint64_t max_steps)
+  {
+    set_L(sys_, 0, 0, 0, 0);
+    std::uint64_t n = 0;
+    while (n < max_steps && sys_.unbalanced_force_ratio() >= spec_.ufr_tolerance)
+      {
+        sys_.run(50);
+        n += 50;
+      }
+    return n;
+  }
+
+  Matrix2 PeriodicRve::stress() const { return stress_matrix(sys_); }
+
+  Matrix2 PeriodicRve::apply_strain_increment(const Matrix2 &d_eps)
+  {
+    const Matrix2       E = 0.5 * (d_eps + d_eps.transpose());
+    const double        norm = E.norm();
+    const std::uint64_t updates0 = sys_.contact_updates, rebuilds0 = sys_.rebuilds;
+    last_ = {};
+    if (norm > 0)
+      {
+        const std::uint64_t n = std::max<std::uint64_t>(1, std::ceil(norm / (spec_.strain_rate * sys_.dt)));
+        const double        T = n * sys_.dt;
+        // Tension-positive velocity gradient of the compression-positive increment.
+        set_L(sys_, -E(0, 0) / T, -E(0, 1) / T, -E(1, 0) / T, -E(1, 1) / T);
+        const Matrix2 s0 = stress();
+        const double  p  = std::max(0.5 * (s0(0, 0) + s0(1, 1)), 1e-3 * spec_.sigma);
+        last_.inertial_number = (norm / T) * d50_ *
+                                std::sqrt(spec_.base.sample.density * spec_.base.density_scaling / p);
+        sys_.run(n);
+        last_.loading_steps = n;
+      }
+    last_.relax_steps     = relax(spec_.max_relax_steps);
+    last_.contact_updates = sys_.contact_updates - updates0;
+    last_.rebuilds        = sys_.rebuilds - rebuilds0;
+    last_.ufr             = sys_.unbalanced_force_ratio();
+    last_.converged       = last_.ufr < spec_.ufr_tolerance;
+    return stress();
+  }
+
+  Tangent3 PeriodicRve::tangent()
+  {
+    const State             saved = save();
+    const RveIncrementStats stats = last_;
+    const Eigen::Vector3d   s0    = mandel(stress());
+    const double            d     = spec_.probe_strain;
+    Tangent3                C;
+    for (int c = 0; c < 3; ++c)
+      {
+        Matrix2 e = Matrix2::Zero();
+        if (c < 2)
+          e(c, c) = d;
+        else
+          e(0, 1) = e(1, 0) = d / std::sqrt(2.0); // Mandel component √2 εxy = d
+        C.col(c) = (mandel(apply_strain_increment(e)) - s0) / d;
+        restore(saved);
+      }
+    last_ = stats;
+    return C;
+  }
+
+  // ---------------------------------------------------------------- state file
+
+  namespace
+  {
+    template <class T>
+    std::vector<double> as_doubles(const std::vector<T> &v)
+    {
+      return std::vector<double>(v.begin(), v.end());
+    }
+    template <class T>
+    void from_doubles(const std::vector<double> &d, std::vector<T> &v)
+    {
+      v.resize(d.size());
+      for (std::size_t k = 0; k < d.size(); ++k)
+        v[k] = static_cast<T>(d[k]);
+    }
+    template <class Obj, class F>
+    std::vector<double> field(const std::vector<Obj> &v, F f)
+    {
+      std::vector<double> d(v.size());
+      for (std::size_t k = 0; k < v.size(); ++k)
+        d[k] = f(v[k]);
+      return d;
+    }
+    std::vector<double> matrix(const double (&m)[2][2]) { return {m[0][0], m[0][1], m[1][0], m[1][1]}; }
+    void                matrix(const std::vector<double> &d, double (&m)[2][2])
+    {
+      if (d.size() != 4)
+        throw InputError("state file: a 2x2 matrix needs 4 values");
+      m[0][0] = d[0], m[0][1] = d[1], m[1][0] = d[2], m[1][1] = d[3];
+    }
+
+    // The per-particle, per-pair and per-bond arrays of plain doubles, by name.
+    template <class Sys, class F>
+    void for_each_array(Sys &s, F f)
+    {
+      auto &p = s.particles;
+      f("particles_x", p.x), f("particles_y", p.y), f("particles_vx", p.vx), f("particles_vy", p.vy);
+      f("particles_theta", p.theta), f("particles_omega", p.omega), f("particles_fx", p.fx);
+      f("particles_fy", p.fy), f("particles_torque", p.torque), f("particles_r", p.r);
+      f("particles_mass", p.mass), f("particles_inv_mass", p.inv_mass), f("particles_inv_inertia", p.inv_inertia);
+      auto &q = s.pairs;
+      f("pairs_fs", q.fs), f("pairs_fn", q.fn), f("pairs_fx", q.fx), f("pairs_fy", q.fy);
+      f("pairs_ti", q.ti), f("pairs_tj", q.tj);
+      auto &b = s.bonds;
+      f("bonds_overlap", b.overlap), f("bonds_u0", b.u0), f("bonds_R_bar", b.R_bar), f("bonds_t0", b.t0);
+      f("bonds_fx", b.fx), f("bonds_fy", b.fy), f("bonds_ti", b.ti), f("bonds_tj", b.tj);
+    }
+  } // namespace
+
+  void write_state(Hdf5File &f, const PeriodicSystem &s)
+  {
+    for_each_array(s, [&](const char *name, const std::vector<double> &v) { f.write(name, v); });
+    f.write("pairs_i", as_doubles(s.pairs.i)), f.write("pairs_j", as_doubles(s.pairs.j));
+    const auto &b = s.bonds;
+    f.write("bonds_i", as_doubles(b.i)), f.write("bonds_j", as_doubles(b.j));
+    f.write("bonds_kn", field(b.params, [](auto &x) { return x.kn; }));
+    f.write("bonds_ks", field(b.params, [](auto &x) { return x.ks; }));
+    f.write("bonds_kr", field(b.params, [](auto &x) { return x.kr; }));
+    f.write("bonds_R_tb", field(b.params, [](auto &x) { return x.R_tb; }));
+    f.write("bonds_R_cb", field(b.params, [](auto &x) { return x.R_cb; }));
+    f.write("bonds_width", field(b.params, [](auto &x) { return x.width; }));
+    f.write("bonds_Fn", field(b.state, [](auto &x) { return x.Fn; }));
+    f.write("bonds_Fs", field(b.state, [](auto &x) { return x.Fs; }));
+    f.write("bonds_M", field(b.state, [](auto &x) { return x.M; }));
+    f.write("bonds_intact", field(b.state, [](auto &x) { return x.intact ? 1.0 : 0.0; }));
+    f.write("bonds_mode", field(b.mode, [](auto x) { return double(static_cast<int>(x)); }));
+    f.write("bonds_fresh_break", as_doubles(b.fresh_break));
+    f.write("breaks_step", field(b.breaks, [](auto &x) { return double(x.step); }));
+    f.write("breaks_time", field(b.breaks, [](auto &x) { return x.time; }));
+    f.write("breaks_x", field(b.breaks, [](auto &x) { return x.x; }));
+    f.write("breaks_y", field(b.breaks, [](auto &x) { return x.y; }));
+    f.write("breaks_bond", field(b.breaks, [](auto &x) { return double(x.bond); }));
+    f.write("breaks_mode", field(b.breaks, [](auto &x) { return double(static_cast<int>(x.mode)); }));
+    f.write("cell_H", matrix(s.cell.H)), f.write("cell_L", matrix(s.cell.L));
+    const auto ref = s.neighbour_reference();
+    f.write("reference_x", ref.x), f.write("reference_y", ref.y), f.write("reference_H_inv", matrix(ref.H_inv));
+    f.write("reference_walls", std::vector<double>(ref.walls.begin(), ref.walls.end()));
+    f.set_attribute("reference_reach", ref.reach);
+    f.set_attribute("bonds_intact", double(b.intact));
+    f.set_attribute("contact_kn", s.contact.kn), f.set_attribute("contact_ks", s.contact.ks);
+    f.set_attribute("contact_mu", s.contact.mu), f.set_attribute("damping", s.damping);
+    f.set_attribute("skin", s.skin), f.set_attribute("dt", s.dt), f.set_attribute("time", s.time);
+    f.set_attribute("steps", double(s.steps)), f.set_attribute("contact_updates", double(s.contact_updates));
+    f.set_attribute("rebuilds", double(s.rebuilds));
+  }
+
+  void read_state(const Hdf5File &f, PeriodicSystem &out)
+  {
+    PeriodicSystem s;
+    s.threads = out.threads, s.parallel_min_items = out.parallel_min_items; // run settings, not state
+    for_each_array(s, [&](const char *name, std::vector<double> &v) { v = f.read(name); });
+    from_doubles(f.read("pairs_i"), s.pairs.i), from_doubles(f.read("pairs_j"), s.pairs.j);
+    auto &b = s.bonds;
+    from_doubles(f.read("bonds_i"), b.i), from_doubles(f.read("bonds_j"), b.j);
+    const std::size_t nb = b.i.size();
+    b.params.resize(nb), b.state.resize(nb), b.mode.resize(nb);
+    const auto kn = f.read("bonds_kn"), ks = f.read("bonds_ks"), kr = f.read("bonds_kr"), Rt = f.read("bonds_R_tb"),
+               Rc = f.read("bonds_R_cb"), w = f.read("bonds_width"), Fn = f.read("bonds_Fn"), Fs = f.read("bonds_Fs"),
+               M = f.read("bonds_M"), in = f.read("bonds_intact"), mode = f.read("bonds_mode");
+    for (std::size_t k = 0; k < nb; ++k)
+      {
+        b.params[k] = {kn[k], ks[k], kr[k], Rt[k], Rc[k], w[k]};
+        b.state[k]  = {Fn[k], Fs[k], M[k], in[k] != 0};
+        b.mode[k]   = static_cast<BreakMode>(static_cast<int>(mode[k]));
+      }
+    from_doubles(f.read("bonds_fresh_break"), b.fresh_break);
+    const auto bs = f.read("breaks_step"), bt = f.read("breaks_time"), bx = f.read("breaks_x"),
+               by = f.read("breaks_y"), bb = f.read("breaks_bond"), bm = f.read("breaks_mode");
+    for (std::size_t k = 0; k < bs.size(); ++k)
+      b.breaks.push_back({static_cast<std::uint64_t>(bs[k]), bt[k], bx[k], by[k], static_cast<std::uint32_t>(bb[k]),
+                          static_cast<BreakMode>(static_cast<int>(bm[k]))});
+    b.intact = static_cast<std::size_t>(f.attribute("bonds_intact"));
+    double H[2][2];
+    matrix(f.read("cell_H"), H);
+    s.cell.set_cell(H[0][0], H[0][1], H[1][0], H[1][1]);
+    matrix(f.read("cell_L"), s.cell.L);
+    s.contact.kn = f.attribute("contact_kn"), s.contact.ks = f.attribute("contact_ks");
+    s.contact.mu = f.attribute("contact_mu"), s.damping = f.attribute("damping");
+    s.skin = f.attribute("skin"), s.dt = f.attribute("dt"), s.time = f.attribute("time");
+    s.steps           = static_cast<std::uint64_t>(f.attribute("steps"));
+    s.contact_updates = static_cast<std::uint64_t>(f.attribute("contact_updates"));
+    s.rebuilds        = static_cast<std::uint64_t>(f.attribute("rebuilds"));
+    PeriodicSystem::NeighbourReference ref;
+    ref.x = f.read("reference_x"), ref.y = f.read("reference_y");
+    matrix(f.read("reference_H_inv"), ref.H_inv);
+    const auto wr = f.read("reference_walls");
+    std::copy(wr.begin(), wr.end(), ref.walls.begin());
+    ref.reach = f.attribute("reference_reach");
+    const std::size_t n = s.particles.size();
+    if (s.particles.y.size() != n || s.particles.inv_inertia.size() != n || ref.x.size() != n ||
+        s.pairs.j.size() != s.pairs.i.size() || s.pairs.fs.size() != s.pairs.i.size() || b.u0.size() != nb)
+      throw InputError("RVE state file with inconsistent array sizes");
+    s.set_neighbour_reference(ref);
+    out = std::move(s);
+  }
+
+  void PeriodicRve::write(const std::string &path) const
+  {
+    Hdf5File f(path, Hdf5File::Mode::write);
+    write_state(f, sys_);
+    f.set_attribute("beta", beta_), f.set_attribute("S_MH", S_MH_), f.set_attribute("d50", d50_);
+  }
+
+  void PeriodicRve::read(const std::string &path)
+  {
+    const Hdf5File f(path, Hdf5File::Mode::read);
+    read_state(f, sys_);
+    beta_ = f.attribute("beta"), S_MH_ = f.attribute("S_MH"), d50_ = f.attribute("d50");
+    committed_ = sys_;
+  }
+} // namespace mhbs::micro

@@ -1,0 +1,319 @@
+// The periodic cell and the periodic bonded RVE as a material point (SPEC §6):
+// minimum image and wrap in a sheared cell, the neighbour search through the
+// images, affine and rigid motions without spurious stress, Love–Weber against
+// the imposed pressure, the probed tangent, reversibility, save/restore/HDF5
+// continuation and determinism. Small RVEs (300 disks): seconds per test.
+#include "micro/dem/rng.h"
+#include "micro/dem/sample.h"
+#include "micro/rve.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+using namespace mhbs::micro;
+using namespace mhbs::micro::dem;
+
+namespace
+{
+  constexpr double rho = 2650.0;
+
+  PeriodicCell sheared_cell()
+  {
+    PeriodicCell c;
+    c.set_cell(1.0, 0.35, -0.1, 0.8); // a1 = (1, −0.1), a2 = (0.35, 0.8)
+    return c;
+  }
+
+  /// Brute-force minimum image over the 11 × 11 nearest lattice shifts.
+  void brute_branch(const PeriodicCell &c, double &dx, double &dy)
+  {
+    double bx = dx, by = dy, best = dx * dx + dy * dy;
+    for (int k0 = -5; k0 <= 5; ++k0)
+      for (int k1 = -5; k1 <= 5; ++k1)
+        {
+          const double x = dx - c.H[0][0] * k0 - c.H[0][1] * k1, y = dy - c.H[1][0] * k0 - c.H[1][1] * k1;
+          if (x * x + y * y < best)
+            best = x * x + y * y, bx = x, by = y;
+        }
+    dx = bx, dy = by;
+  }
+
+  RveSpec small_rve(bool bonded, std::uint64_t seed = 3)
+  {
+    RveSpec s;
+    s.base.sample.particles = 300;
+    s.base.sample.seed      = seed;
+    s.base.bonded           = bonded;
+    s.sigma                 = 1e6;
+    return s;
+  }
+
+  /// The prepared RVEs, once per test process.
+  const PeriodicRve &prepared(bool bonded)
+  {
+    static PeriodicRve *rve[2] = {nullptr, nullptr};
+    if (!rve[bonded])
+      {
+        rve[bonded] = new PeriodicRve(small_rve(bonded));
+        rve[bonded]->prepare();
+      }
+    return *rve[bonded];
+  }
+
+  bool same_state(const PeriodicSystem &a, const PeriodicSystem &b)
+  {
+    auto eq = [](const std::vector<double> &u, const std::vector<double> &v) {
+      return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(double)) == 0;
+    };
+    return eq(a.particles.x, b.particles.x) && eq(a.particles.y, b.particles.y) &&
+           eq(a.particles.vx, b.particles.vx) && eq(a.particles.omega, b.particles.omega) &&
+           eq(a.pairs.fs, b.pairs.fs) && eq(a.bonds.u0, b.bonds.u0) && a.steps == b.steps &&
+           std::memcmp(a.cell.H, b.cell.H, sizeof(a.cell.H)) == 0;
+  }
+
+  bool bitwise(const Matrix2 &a, const Matrix2 &b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 4) == 0; }
+
+  Matrix2 small_increment()
+  {
+    Matrix2 e;
+    e << 1.0e-4, 0.4e-4, 0.4e-4, -0.5e-4;
+    return e;
+  }
+} // namespace
+
+// Minimum image against brute force over lattice shifts, in a sheared and
+// stretched cell: exact (1e-12 of the cell size, round-off of H⁻¹) for every
+// separation below half the smaller perpendicular width (the guaranteed range;
+// the engine checks reach < that at every rebuild); wrap lands in [0, 1)² in
+// fractional coordinates and moves a point by a lattice vector only.
+TEST(PeriodicCell, MinimumImageAndWrapInAShearedCell)
+{
+  const PeriodicCell c = sheared_cell();
+  const double       half = 0.5 * std::min(c.width_across(0), c.width_across(1));
+  Rng                rng(11);
+  int                checked = 0;
+  for (int t = 0; t < 20000; ++t)
+    {
+      const double x0 = rng.uniform(-3, 3), y0 = rng.uniform(-3, 3);
+      double       dx = x0, dy = y0, bx = x0, by = y0;
+      c.branch(dx, dy);
+      brute_branch(c, bx, by);
+      if (std::hypot(bx, by) < half)
+        {
+          ++checked;
+          EXPECT_NEAR(dx, bx, 1e-12);
+          EXPECT_NEAR(dy, by, 1e-12);
+        }
+      double wx = x0, wy = y0;
+      c.wrap(wx, wy);
+      double s0, s1;
+      c.fractional(wx, wy, s0, s1);
+      EXPECT_GE(s0, -1e-15);
+      EXPECT_LT(s0, 1.0 + 1e-15);
+      EXPECT_GE(s1, -1e-15);
+      EXPECT_LT(s1, 1.0 + 1e-15);
+      double k0, k1;
+      c.fractional(x0 - wx, y0 - wy, k0, k1);
+      EXPECT_NEAR(k0, std::round(k0), 1e-12);
+      EXPECT_NEAR(k1, std::round(k1), 1e-12);
+    }
+  EXPECT_GT(checked, 2000);
+}
+
+// The linked-cell search through the images of a sheared cell finds exactly the
+// pairs a brute-force minimum-image search finds (reach r_i + r_j + skin).
+TEST(PeriodicEngine, NeighbourSearchThroughShearedImagesFindsEveryPair)
+{
+  PeriodicSystem s;
+  s.cell.set_cell(0.2, 0.06, 0.0, 0.15);
+  Rng rng(5);
+  for (int k = 0; k < 400; ++k)
+    s.particles.add(rng.uniform(0, 0.26), rng.uniform(0, 0.15), rng.uniform(3e-3, 4.5e-3), rho);
+  s.skin = 1e-3;
+  s.dt   = 1e-6;
+  s.refresh();
+  std::size_t expected = 0;
+  for (std::uint32_t a = 0; a < s.particles.size(); ++a)
+    for (std::uint32_t b = a + 1; b < s.particles.size(); ++b)
+      {
+        double dx = s.particles.x[b] - s.particles.x[a], dy = s.particles.y[b] - s.particles.y[a];
+        brute_branch(s.cell, dx, dy);
+        const double reach = s.particles.r[a] + s.particles.r[b] + s.skin;
+        if (dx * dx + dy * dy < reach * reach)
+          {
+            ++expected;
+            bool found = false;
+            for (std::size_t k = 0; k < s.pairs.size() && !found; ++k)
+              found = s.pairs.i[k] == a && s.pairs.j[k] == b;
+            EXPECT_TRUE(found) << a << " " << b;
+          }
+      }
+  EXPECT_EQ(s.pairs.size(), expected);
+  EXPECT_GT(expected, 100u);
+}
+
+// A dilute gas (no contacts) under a uniform velocity gradient (stretch and
+// shear): the particles follow the affine map exactly (fractional coordinates
+// fixed to round-off, 1e-12), their fluctuating velocities stay zero and the
+// stress is exactly zero — no image contact appears from the deformation.
+TEST(PeriodicEngine, AffineDeformationOfADiluteGasGivesZeroStress)
+{
+  PeriodicSystem s;
+  s.cell.set_cell(0.3, 0.0, 0.0, 0.3);
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      s.particles.add(0.015 + 0.03 * i, 0.015 + 0.03 * j, 4e-3, rho);
+  s.dt = 1e-5;
+  s.refresh();
+  std::vector<double> s0(s.particles.size()), s1(s.particles.size());
+  for (std::size_t k = 0; k < s.particles.size(); ++k)
+    s.cell.fractional(s.particles.x[k], s.particles.y[k], s0[k], s1[k]);
+  s.cell.L[0][0] = 2.0, s.cell.L[0][1] = 5.0, s.cell.L[1][0] = -1.0, s.cell.L[1][1] = -1.5;
+  s.run(2000); // 2 % stretch, 10 % shear
+  EXPECT_GT(s.rebuilds, 1u);
+  for (std::size_t k = 0; k < s.particles.size(); ++k)
+    {
+      double a, b;
+      s.cell.fractional(s.particles.x[k], s.particles.y[k], a, b);
+      EXPECT_NEAR(a - std::floor(a), s0[k], 1e-12);
+      EXPECT_NEAR(b - std::floor(b), s1[k], 1e-12);
+      EXPECT_EQ(s.particles.vx[k], 0.0);
+      EXPECT_EQ(s.particles.vy[k], 0.0);
+    }
+  const Stress st = s.love_weber_stress();
+  EXPECT_EQ(st.xx, 0.0);
+  EXPECT_EQ(st.yy, 0.0);
+  EXPECT_EQ(st.xy, 0.0);
+}
+
+// Rigid rotation of an unbonded packing at 1 MPa by 0.02 rad (L = W): the
+// stress must rotate with it, σ = R σ0 Rᵀ, with no change of the invariants.
+// Tolerance 1 % of σ': the only spurious slip is the contact law's w·overlap
+// (overlap/d ≈ 1e-3) and the explicit map's O(θ²/N) stretch; relaxation to
+// ufr < 2e-4 leaves < 0.1 % noise.
+TEST(PeriodicRve, RigidRotationOfAnUnbondedPackingChangesNoStress)
+{
+  PeriodicRve   rve = prepared(false);
+  const Matrix2 s0  = rve.stress();
+  auto         &sys = rve.system();
+  const double  theta = 0.02, w = 2.0; // rad, rad/s
+  const auto    n     = static_cast<std::uint64_t>(std::ceil(theta / (w * sys.dt)));
+  sys.cell.L[0][1] = -theta / (n * sys.dt), sys.cell.L[1][0] = theta / (n * sys.dt);
+  sys.run(n);
+  const Matrix2 s1 = rve.apply_strain_increment(Matrix2::Zero()); // relax at rest
+  Eigen::Matrix2d R;
+  R << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+  const Matrix2 expected = R * s0 * R.transpose();
+  EXPECT_LT((s1 - expected).cwiseAbs().maxCoeff(), 0.01 * 1e6) << s0 << "\n" << s1;
+}
+
+// The periodic cell consolidated to σ' = 1 MPa: Love–Weber within 2 % of the
+// imposed pressure on both axes (the servo tolerance is 0.2 %, ufr < 2e-4), shear
+// stress below 2 % of it. Then an isotropic compression of the bonded RVE gives
+// a symmetric stress increment with Δσxx ≈ Δσyy (15 %: the fabric of 300 disks
+// is not exactly isotropic).
+TEST(PeriodicRve, LoveWeberEqualsImposedPressureAndIsotropicCompressionIsIsotropic)
+{
+  PeriodicRve   rve = prepared(true);
+  const Matrix2 s0  = rve.stress();
+  EXPECT_NEAR(s0(0, 0), 1e6, 2e4);
+  EXPECT_NEAR(s0(1, 1), 1e6, 2e4);
+  EXPECT_LT(std::abs(s0(0, 1)), 2e4);
+  EXPECT_GT(rve.system().bonds.size(), 100u);
+  const Matrix2 s1 = rve.apply_strain_increment(Matrix2::Identity() * 2e-4);
+  const Matrix2 ds = s1 - s0;
+  EXPECT_GT(ds(0, 0), 0);
+  EXPECT_GT(ds(1, 1), 0);
+  EXPECT_NEAR(ds(0, 0), ds(1, 1), 0.15 * 0.5 * (ds(0, 0) + ds(1, 1))) << ds;
+  EXPECT_LT(std::abs(ds(0, 1)), 0.1 * ds(0, 0));
+  EXPECT_EQ(s1(0, 1), s1(1, 0));
+}
+
+// The probed tangent of the bonded RVE (three Mandel probes of 1e-4): symmetric
+// within 5 % of its largest entry (an elastic bonded network has a symmetric
+// stiffness; the rest is the relaxation tolerance and frictional contacts),
+// positive definite, and the state is left exactly as it was.
+TEST(PeriodicRve, ProbedTangentIsSymmetricAndPositiveDefinite)
+{
+  PeriodicRve    rve = prepared(true);
+  const auto     before = rve.save();
+  const Tangent3 C = rve.tangent();
+  EXPECT_TRUE(same_state(before.sys, rve.system()));
+  const double asym = (C - C.transpose()).cwiseAbs().maxCoeff() / C.cwiseAbs().maxCoeff();
+  EXPECT_LT(asym, 0.05) << C;
+  const Eigen::SelfAdjointEigenSolver<Tangent3> eig(0.5 * (C + C.transpose()));
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << C;
+  std::printf("tangent [Pa]:\n%.4e %.4e %.4e\n%.4e %.4e %.4e\n%.4e %.4e %.4e\nasymmetry %.3f\n", C(0, 0), C(0, 1),
+              C(0, 2), C(1, 0), C(1, 1), C(1, 2), C(2, 0), C(2, 1), C(2, 2), asym);
+}
+
+// A small strain increment and its reverse return the stress: bonded, no bond
+// breaks, elastic. Tolerance 3 % of the stress change of the increment
+// (frictional slip at the few unbonded contacts and the relaxation tolerance).
+TEST(PeriodicRve, SmallIncrementAndItsReverseReturnTheStress)
+{
+  PeriodicRve       rve = prepared(true);
+  const Matrix2     s0  = rve.stress();
+  const std::size_t intact = rve.system().bonds.intact;
+  const Matrix2     s1  = rve.apply_strain_increment(small_increment());
+  const auto        cost = rve.last_increment();
+  const Matrix2     s2  = rve.apply_strain_increment(-small_increment());
+  EXPECT_EQ(rve.system().bonds.intact, intact);
+  const double change = (s1 - s0).cwiseAbs().maxCoeff();
+  EXPECT_GT(change, 1e4);
+  EXPECT_LT((s2 - s0).cwiseAbs().maxCoeff(), 0.03 * change) << s0 << "\n" << s1 << "\n" << s2;
+  EXPECT_TRUE(cost.converged);
+  EXPECT_LT(cost.inertial_number, 1e-2);
+  std::printf("increment: %llu loading + %llu relaxation steps, %llu contact updates, %llu rebuilds, I = %.2e\n",
+              (unsigned long long)cost.loading_steps, (unsigned long long)cost.relax_steps,
+              (unsigned long long)cost.contact_updates, (unsigned long long)cost.rebuilds, cost.inertial_number);
+}
+
+// save()/restore() and commit()/rollback() continue bitwise identically.
+TEST(PeriodicRve, SaveRestoreAndRollbackContinueBitwise)
+{
+  PeriodicRve   rve   = prepared(true);
+  const auto    saved = rve.save();
+  rve.commit();
+  const Matrix2 a = rve.apply_strain_increment(small_increment());
+  const auto    after_a = rve.save();
+  rve.restore(saved);
+  const Matrix2 b = rve.apply_strain_increment(small_increment());
+  EXPECT_TRUE(bitwise(a, b));
+  EXPECT_TRUE(same_state(after_a.sys, rve.system()));
+  rve.rollback();
+  EXPECT_TRUE(same_state(saved.sys, rve.system()));
+  const Matrix2 c = rve.apply_strain_increment(small_increment());
+  EXPECT_TRUE(bitwise(a, c));
+}
+
+// The HDF5 state file round trip: a read state continues bitwise like the
+// original (after some steps, so the neighbour reference is not trivial).
+TEST(PeriodicRve, Hdf5RoundTripContinuesBitwise)
+{
+  PeriodicRve rve = prepared(true);
+  rve.apply_strain_increment(small_increment());
+  const std::string path = ::testing::TempDir() + "rve_state.h5";
+  rve.write(path);
+  PeriodicRve copy(small_rve(true));
+  copy.read(path);
+  EXPECT_TRUE(same_state(rve.system(), copy.system()));
+  EXPECT_EQ(rve.beta(), copy.beta());
+  const Matrix2 a = rve.apply_strain_increment(small_increment());
+  const Matrix2 b = copy.apply_strain_increment(small_increment());
+  EXPECT_TRUE(bitwise(a, b));
+  EXPECT_TRUE(same_state(rve.system(), copy.system()));
+  std::remove(path.c_str());
+}
+
+// Same seed twice → bitwise the same prepared stress and increment.
+TEST(PeriodicRve, SameSeedTwiceGivesBitwiseSameStress)
+{
+  PeriodicRve a(small_rve(true, 9)), b(small_rve(true, 9));
+  a.prepare(), b.prepare();
+  EXPECT_TRUE(bitwise(a.stress(), b.stress()));
+  EXPECT_TRUE(bitwise(a.apply_strain_increment(small_increment()), b.apply_strain_increment(small_increment())));
+}
