@@ -657,7 +657,9 @@ namespace mhbs::macro
 
   void WellboreProblem::compute_reference_error(WellboreResult &res) const
   {
-    ReferenceError &ref       = res.reference;
+    ReferenceError &ref = res.reference;
+    if (!res.complete) // the closed forms describe the end of the drawdown
+      return;
     const bool      isotropic = std::abs(prm.sigma_H - prm.sigma_h) <= 1e-12 * std::abs(prm.sigma_H);
     const double    SH = -sigma0[0], Sh = -sigma0[1], pw = effective_wall_pressure(res.steps.back().lambda);
     const double    a = prm.inner_radius;
