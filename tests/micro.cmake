@@ -10,3 +10,6 @@ add_dependencies(test_biaxial_cli mhbs)
 
 # Periodic cell and the periodic bonded RVE (material point).
 mhbs_add_test(test_rve LABELS unit SOURCES test_rve.cpp LIBS mhbs_micro)
+
+# The RVE as a macro material point (FE² plug-in).
+mhbs_add_test(test_dem_rve_point LABELS unit SOURCES test_dem_rve_point.cpp LIBS mhbs_macro_core)

@@ -1,0 +1,80 @@
+// The DEM RVE behind the MaterialPoint interface: in-situ stress reproduced,
+// signs and Mandel conversion against the RVE's own tangent, MFront-like
+// commit/rollback semantics (every update starts from the committed state).
+#include "macro/dem_rve_point.h"
+#include "micro/input_error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace mhbs;
+
+namespace
+{
+  const micro::PeriodicRve &prepared()
+  {
+    // 200 bonded disks at 1 MPa (σw = 10 MPa): ~1 s to prepare, shared by the tests.
+    static const micro::PeriodicRve rve = [] {
+      micro::RveSpec spec;
+      spec.base.sample.particles = 200;
+      spec.test_state            = {10e6, 1.0, 900.0};
+      spec.sigma                 = 1e6;
+      micro::PeriodicRve r(spec);
+      r.prepare();
+      return r;
+    }();
+    return rve;
+  }
+
+  macro::Mandel6 insitu() // tension positive: −1 MPa in plane, −0.6 MPa out of plane
+  {
+    macro::Mandel6 s = macro::Mandel6::Zero();
+    s[0] = s[1] = -1e6;
+    s[2]        = -0.6e6;
+    return s;
+  }
+} // namespace
+
+TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
+{
+  macro::DemRvePoint p(prepared(), insitu());
+  EXPECT_EQ(p.committed_stress(), insitu());
+  EXPECT_STREQ(p.model_name(), "dem_rve");
+  // Zero increment: only the relaxation noise of the RVE (< 1 % of the stress).
+  const auto r0 = p.update(macro::Mandel6::Zero());
+  EXPECT_NEAR(r0.stress[0], -1e6, 1e4);
+  EXPECT_NEAR(r0.stress[1], -1e6, 1e4);
+  // Compression along x (tension-positive ε_xx < 0) raises the compression σxx; the
+  // change agrees with C·Δε of the probed tangent within 10 % (same probe size).
+  macro::Mandel6 de = macro::Mandel6::Zero();
+  de[0]             = -1e-4;
+  const auto r      = p.update(de);
+  const double dsxx = r.stress[0] - r0.stress[0], predicted = r.tangent(0, 0) * de[0];
+  EXPECT_LT(dsxx, 0.0);
+  EXPECT_NEAR(dsxx, predicted, 0.1 * std::abs(predicted));
+  EXPECT_GT(r.tangent(0, 0), 0.0);
+  EXPECT_NEAR(r.tangent(0, 1), r.tangent(1, 0), 0.05 * r.tangent(0, 0)) << "symmetric";
+  EXPECT_GT(p.contact_updates(), 0u);
+}
+
+TEST(DemRvePoint, UpdatesStartFromTheCommittedState)
+{
+  macro::DemRvePoint p(prepared(), insitu());
+  macro::Mandel6     de = macro::Mandel6::Zero();
+  de[5]                 = 2e-4; // shear
+  const auto a = p.update(de), b = p.update(de);
+  EXPECT_EQ(a.stress, b.stress) << "bitwise: the second update rolled back first";
+  p.commit();
+  EXPECT_EQ(p.committed_stress(), a.stress);
+  const auto c = p.update(macro::Mandel6::Zero()); // from the new committed state
+  EXPECT_NEAR(c.stress[5], a.stress[5], 0.05 * std::abs(a.stress[5] - insitu()[5]) + 1e3);
+  p.rollback();
+  EXPECT_EQ(p.committed_stress(), a.stress);
+  auto       copy = p.clone();
+  const auto d    = copy->update(de);
+  const auto e    = p.update(de);
+  EXPECT_EQ(d.stress, e.stress) << "a clone continues like the original";
+  std::vector<double> buf;
+  EXPECT_THROW(p.save_state(buf), InputError);
+}
