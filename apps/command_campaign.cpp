@@ -5,6 +5,7 @@
 #include "apps/command_campaign.h"
 
 #include "apps/command_biaxial.h"
+#include "apps/command_fit.h"
 #include "fit/law_fits.h"
 #include "micro/input_error.h"
 
@@ -81,15 +82,6 @@ namespace mhbs::app
     fit::MacroLawConstants k;
     k.S_MH0          = prm.real("bond/S_MH0");
     const auto fits  = fit::fit_laws(records, k);
-    nlohmann::json laws = nlohmann::json::object();
-    for (const auto &f : fits)
-      {
-        nlohmann::json c = nlohmann::json::object();
-        for (std::size_t j = 0; j < f.names.size(); ++j)
-          c[f.names[j]] = f.values[j];
-        laws[f.law] = {{"quantity", f.quantity}, {"constants", c}, {"r2", f.r2}, {"rmse", f.rmse},
-                       {"points", f.points}, {"converged", f.converged}};
-      }
     if (ctx.mpi_rank == 0)
       {
         std::ostringstream table;
@@ -106,7 +98,7 @@ namespace mhbs::app
       }
     return {{"tests", records.size()},
             {"samples", samples},
-            {"laws", laws},
+            {"laws", fits_json(fits)},
             {"contact_updates", updates},
             {"wall_time_s", wall},
             {"files", {"campaign.csv", "surrogate.prm"}}};

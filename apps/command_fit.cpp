@@ -18,15 +18,9 @@ namespace mhbs::app
                        "campaign CSV: sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]");
   }
 
-  nlohmann::json run_fit(const ParameterSet &prm, RunContext &ctx)
+  nlohmann::json fits_json(const std::vector<fit::LawFit> &fits)
   {
-    const std::string table = prm.string("fit/table");
-    if (table.empty())
-      throw InputError("fit/table", "''", "allowed: the path of a campaign CSV (see mhbs fit --print-parameters)");
-    const auto             records = fit::read_campaign_table(table);
-    fit::MacroLawConstants k       = read_law_constants(prm);
-    const auto             fits    = fit::fit_laws(records, k);
-    nlohmann::json         laws    = nlohmann::json::object();
+    nlohmann::json laws = nlohmann::json::object();
     for (const auto &f : fits)
       {
         nlohmann::json c = nlohmann::json::object(), se = nlohmann::json::object();
@@ -35,6 +29,17 @@ namespace mhbs::app
         laws[f.law] = {{"quantity", f.quantity}, {"constants", c}, {"standard_errors", se}, {"r2", f.r2},
                        {"rmse", f.rmse}, {"points", f.points}, {"converged", f.converged}};
       }
+    return laws;
+  }
+
+  nlohmann::json run_fit(const ParameterSet &prm, RunContext &ctx)
+  {
+    const std::string table = prm.string("fit/table");
+    if (table.empty())
+      throw InputError("fit/table", "''", "allowed: the path of a campaign CSV (see mhbs fit --print-parameters)");
+    const auto             records = fit::read_campaign_table(table);
+    fit::MacroLawConstants k       = read_law_constants(prm);
+    const auto             fits    = fit::fit_laws(records, k);
     if (ctx.mpi_rank == 0)
       {
         std::ofstream(ctx.output->file("surrogate.prm")) << fit::surrogate_prm(k, fits, table);
@@ -43,6 +48,6 @@ namespace mhbs::app
             std::cerr << "fit: " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
                       << ", RMSE = " << f.rmse << "\n";
       }
-    return {{"table", table}, {"records", records.size()}, {"laws", laws}, {"files", {"surrogate.prm"}}};
+    return {{"table", table}, {"records", records.size()}, {"laws", fits_json(fits)}, {"files", {"surrogate.prm"}}};
   }
 } // namespace mhbs::app

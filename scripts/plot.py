@@ -40,6 +40,13 @@ def read_table(path):
     return [dict(zip(header, map(float, r))) for r in reader if r]
 
 
+def save(fig, plt, out, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=120)
+    plt.close(fig)
+    print("plot.py: wrote", os.path.join(out, name), file=sys.stderr)
+
+
 def plot_wellbore(path, plt):
     rows = read_table(path)
     out = os.path.dirname(os.path.abspath(path))
@@ -65,10 +72,7 @@ def plot_wellbore(path, plt):
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, name), dpi=120)
-    plt.close(fig)
-    print("plot.py: wrote", os.path.join(out, name), file=sys.stderr)
+    save(fig, plt, out, name)
     return 0
 
 
@@ -101,10 +105,7 @@ def main():
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, name), dpi=120)
-        plt.close(fig)
-        print("plot.py: wrote", os.path.join(out, name), file=sys.stderr)
+        save(fig, plt, out, name)
     return 0
 
 
