@@ -49,8 +49,8 @@ namespace mhbs::app
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
     prm.declare_integer("solver/max_cutbacks", 6, 0, 50, "load-step halvings before giving up");
-    prm.declare_choice("solver/linear_solver", "direct", "direct|cg_amg",
-                       "direct (Amesos KLU, rank-count independent) or CG + AMG (large meshes)");
+    prm.declare_choice("solver/linear_solver", "direct", "direct|gmres_amg",
+                       "direct (Amesos KLU, rank-count independent) or GMRES + AMG (large meshes)");
     prm.declare_integer("output/vtu_interval", 1, 0, 100000, "VTU every n-th step (0: last only)");
     prm.declare_integer("output/checkpoint_interval", 5, 0, 100000,
                         "HDF5 checkpoint.<rank>.h5 every n-th step and at the end (0: none)");

@@ -42,7 +42,7 @@ namespace mhbs::macro
     // Newton–Raphson.
     double   newton_tolerance = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
     unsigned max_newton_iterations = 25;
-    std::string linear_solver      = "direct"; ///< direct | cg_amg
+    std::string linear_solver      = "direct"; ///< direct | gmres_amg
 
     // Output (all written into output_directory; empty: no files).
     std::string output_directory;

@@ -31,7 +31,7 @@
 #include <deal.II/grid/manifold.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
@@ -414,15 +414,19 @@ namespace mhbs::macro
       }
     else
       {
-        SolverControl control(5000, 1e-12 * system_rhs.l2_norm());
+        // GMRES, since the tangent is unsymmetric for non-associated flow; AMG on
+        // the (elliptic) displacement block. The tolerance keeps Newton's quadratic
+        // convergence down to the Newton tolerance.
+        SolverControl control(2000, 1e-3 * prm.newton_tolerance * force_scale);
         TrilinosWrappers::PreconditionAMG                 amg;
         TrilinosWrappers::PreconditionAMG::AdditionalData data;
-        data.elliptic = true;
+        data.elliptic              = true;
+        data.higher_order_elements = prm.fe_degree > 1;
         amg.initialize(system_matrix, data);
-        // The tangent is symmetric for associated flow; GMRES would be needed
-        // otherwise, so non-associated runs should use the direct solver.
-        SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
-        cg.solve(system_matrix, du, system_rhs, amg);
+        // Right preconditioning: the stopping test then sees the true residual.
+        SolverGMRES<TrilinosWrappers::MPI::Vector>::AdditionalData gmres_data(100, true);
+        SolverGMRES<TrilinosWrappers::MPI::Vector>                 gmres(control, gmres_data);
+        gmres.solve(system_matrix, du, system_rhs, amg);
       }
     constraints.distribute(du);
   }
