@@ -19,6 +19,8 @@ namespace mhbs::app
     bool             json      = false;   ///< --json given
     int              mpi_rank  = 0;
     int              mpi_size  = 1;
+    /// --resume: the directory with the checkpoint to continue from ("" otherwise).
+    std::string      resume_from;
   };
 
   struct Command
@@ -28,6 +30,8 @@ namespace mhbs::app
     void (*declare_parameters)(ParameterSet &);
     /// Returns the summary.json object. Throws InputError on bad input.
     nlohmann::json (*run)(const ParameterSet &, RunContext &);
+    /// Writes checkpoints that --resume can continue from.
+    bool checkpoints = false;
   };
 
   /// Every command, in the order `mhbs --help` lists them.

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <filesystem>
 #include <sstream>
 
 namespace mhbs::app
@@ -50,16 +51,16 @@ namespace mhbs::app
         sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
         sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
         sub.set("output/snapshot_strains", "");
-        OutputDirectory dir(ctx.output->file(name.str()), "part", ctx.mpi_rank == 0);
+        // A plain sub-directory of the campaign's working directory, which is
+        // swapped into place as a whole when the campaign succeeds.
+        OutputDirectory dir(ctx.output->file(name.str()), "biaxial", {}, false);
+        dir.set_work_path(ctx.output->file(name.str()), "");
         if (ctx.mpi_rank == 0)
-          dir.open();
+          std::filesystem::create_directories(dir.work_path());
         RunContext     sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size};
         nlohmann::json s = run_biaxial(sub, sub_ctx);
         if (ctx.mpi_rank == 0)
-          {
-            write_file_atomically(dir.file("summary.json"), s.dump(2) + "\n");
-            dir.commit();
-          }
+          write_file_atomically(dir.file("summary.json"), s.dump(2) + "\n");
         updates += s["contact_updates"].get<std::uint64_t>();
         wall += s["wall_time_s"].get<double>();
         for (const auto &run : s["runs"])

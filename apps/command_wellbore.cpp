@@ -55,7 +55,8 @@ namespace mhbs::app
     prm.declare_integer("output/checkpoint_interval", 5, 0, 100000,
                         "HDF5 checkpoint.<rank>.h5 every n-th step and at the end (0: none)");
     prm.declare_string("restart/directory", "",
-                       "continue from the checkpoint in this earlier output directory (same mesh, same -np)");
+                       "continue from the newest checkpoint in this earlier output directory (same problem, "
+                       "same -np; --resume finds it by itself)");
     prm.declare_integer("loading/stop_after_steps", 0, 0, 100000,
                         "stop after this many load steps of this run, to restart later (0: run to the end)");
   }
@@ -161,10 +162,33 @@ namespace mhbs::app
     return j;
   }
 
+  namespace
+  {
+    /// Parameters a restart may change: they do not define the problem.
+    bool may_change_on_restart(const std::string &path)
+    {
+      return path.rfind("output/", 0) == 0 || path == "restart/directory" || path == "loading/stop_after_steps" ||
+             path == "solver/max_cutbacks" || path == "solver/max_newton_iterations" ||
+             path == "solver/linear_solver";
+    }
+  } // namespace
+
   nlohmann::json run_wellbore_command(const ParameterSet &prm, RunContext &ctx)
   {
     nlohmann::json            material;
     macro::WellboreParameters p = read_wellbore(prm, &material);
+    for (const auto &[path, value] : prm.values())
+      if (!may_change_on_restart(path))
+        p.problem_parameters.emplace_back(path, value);
+    p.restart_may_change = "output/*, loading/stop_after_steps, solver/max_cutbacks, "
+                           "solver/max_newton_iterations, solver/linear_solver";
+    if (!ctx.resume_from.empty())
+      {
+        if (!p.restart_directory.empty())
+          throw InputError("restart/directory", p.restart_directory,
+                           "--resume finds the checkpoint itself; allowed: one of --resume and restart/directory");
+        p.restart_directory = ctx.resume_from;
+      }
     p.output_directory          = ctx.output->work_path();
     p.verbose                   = true;
     const auto     r            = macro::run_wellbore(p);

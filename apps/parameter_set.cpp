@@ -334,6 +334,15 @@ namespace mhbs::app
         set(path, other.impl_->raw(path));
   }
 
+  std::vector<std::pair<std::string, std::string>> ParameterSet::values(bool strings_only) const
+  {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const auto &path : impl_->order)
+      if (!strings_only || impl_->entries.at(path).kind == Impl::Kind::string)
+        v.emplace_back(path, impl_->raw(path));
+    return v;
+  }
+
   bool        ParameterSet::empty() const { return impl_->entries.empty(); }
 
   void ParameterSet::print(std::ostream &out) const

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mhbs::app
@@ -65,6 +66,10 @@ namespace mhbs::app
     /// Takes the value of every parameter that `other` declares too (commands that
     /// run another command with a few parameters changed).
     void copy_values_from(const ParameterSet &other);
+
+    /// Every parameter as (path, value) in declaration order; `strings_only`: only
+    /// the free-text ones (file and directory names among them).
+    std::vector<std::pair<std::string, std::string>> values(bool strings_only = false) const;
 
     /// Prints every parameter as a valid .prm file, with default, unit, range, doc.
     void print(std::ostream &out) const;

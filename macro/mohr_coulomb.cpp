@@ -427,6 +427,7 @@ namespace mhbs::macro
     sigma_n_       = sigma_;
     eps_p_n_       = eps_p_;
     eps_plastic_n_ = eps_plastic_;
+    type_n_        = type_;
   }
 
   void MohrCoulombPoint::rollback()
@@ -434,7 +435,7 @@ namespace mhbs::macro
     sigma_       = sigma_n_;
     eps_p_       = eps_p_n_;
     eps_plastic_ = eps_plastic_n_;
-    type_        = ReturnType::elastic;
+    type_        = type_n_;
   }
 
   std::unique_ptr<MaterialPoint> MohrCoulombPoint::clone() const
@@ -446,6 +447,7 @@ namespace mhbs::macro
     out.insert(out.end(), sigma_n_.data(), sigma_n_.data() + 6);
     out.insert(out.end(), eps_plastic_n_.data(), eps_plastic_n_.data() + 6);
     out.push_back(eps_p_n_);
+    out.push_back(double(type_n_)); // post-processing reads yielding() of a restored point
   }
 
   const double *MohrCoulombPoint::restore_state(const double *in)
@@ -453,7 +455,8 @@ namespace mhbs::macro
     sigma_n_       = Eigen::Map<const Mandel6>(in);
     eps_plastic_n_ = Eigen::Map<const Mandel6>(in + 6);
     eps_p_n_       = in[12];
+    type_n_        = ReturnType(int(in[13]));
     rollback(); // trial := committed
-    return in + 13;
+    return in + 14;
   }
 } // namespace mhbs::macro

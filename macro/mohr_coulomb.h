@@ -105,7 +105,7 @@ namespace mhbs::macro
     /// σ_tr = σ_n + C:Δε with Δε the total strain increment since the last commit().
     MaterialResponse update(const Mandel6 &d_strain) override;
     void             commit() override;
-    /// Trial state := committed state; yielding() becomes false.
+    /// Trial state := committed state; yielding() tells whether the committed step yielded.
     void             rollback() override;
 
     Mandel6 committed_stress() const override { return sigma_n_; }
@@ -114,7 +114,7 @@ namespace mhbs::macro
     bool    yielding() const override { return type_ != ReturnType::elastic; }
     const char *model_name() const override { return "mohr_coulomb"; }
     std::unique_ptr<MaterialPoint> clone() const override;
-    /// Committed σ, ε^p and ε̄p: 13 numbers.
+    /// Committed σ, ε^p, ε̄p and return type: 14 numbers.
     void          save_state(std::vector<double> &out) const override;
     const double *restore_state(const double *in) override;
 
@@ -131,6 +131,6 @@ namespace mhbs::macro
     Mandel6             sigma_n_, sigma_;
     Mandel6             eps_plastic_n_ = Mandel6::Zero(), eps_plastic_ = Mandel6::Zero();
     double              eps_p_n_ = 0, eps_p_ = 0;
-    ReturnType          type_    = ReturnType::elastic;
+    ReturnType          type_n_ = ReturnType::elastic, type_ = ReturnType::elastic;
   };
 } // namespace mhbs::macro

@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mhbs::macro
@@ -47,13 +48,19 @@ namespace mhbs::macro
     // Output (all written into output_directory; empty: no files).
     std::string output_directory;
     unsigned    vtu_interval = 1; ///< write VTU every n-th load step (0: only the last)
-    /// Write checkpoint.<rank>.h5 every n-th load step and at the end (0: never).
+    /// Write checkpoint.<step>.<rank>.h5 every n-th load step and at the end (0:
+    /// never); only the newest complete set of all ranks is kept.
     unsigned    checkpoint_interval = 5;
     /// Continue from the checkpoint in this directory (a previous output directory).
     std::string restart_directory;
     /// Stop after this many load steps of this run (0: run to the end); with a
     /// checkpoint this splits a long run into pieces.
     unsigned    stop_after_steps = 0;
+    /// The parameters that define the problem, (name, value): stored in every
+    /// checkpoint; a restart whose values differ is refused, naming the first one.
+    std::vector<std::pair<std::string, std::string>> problem_parameters;
+    /// What the restart refusal tells the user may change (one phrase).
+    std::string restart_may_change = "output options and loading/stop_after_steps";
     bool        verbose      = true;
   };
 

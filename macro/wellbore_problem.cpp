@@ -12,6 +12,7 @@
 #include "micro/hdf5_file.h"
 #include "macro/wellbore.h"
 #include "micro/input_error.h"
+#include "micro/interrupt.h"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
@@ -41,9 +42,15 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
 #include <iomanip>
 #include <sstream>
 
@@ -138,6 +145,33 @@ namespace mhbs::macro
       int    yielding;
       double cell_key; ///< the radius of the cell centre: equal for points of one cell
     };
+
+    /// Runs a rank-local action (file I/O); an InputError on any rank becomes the
+    /// same one-line error on every rank (the lowest failing rank's), so that no
+    /// rank is left waiting in the next collective call.
+    template <class F>
+    void collectively(MPI_Comm comm, F &&action)
+    {
+      std::string error;
+      try
+        {
+          action();
+        }
+      catch (const InputError &e)
+        {
+          error = *e.what() ? e.what() : "error";
+        }
+      for (const auto &e : Utilities::MPI::all_gather(comm, error))
+        if (!e.empty())
+          throw InputError(e);
+    }
+
+    /// A termination signal on any rank stops every rank at the same point.
+    void throw_if_interrupted(MPI_Comm comm)
+    {
+      if (const int s = Utilities::MPI::max(interrupt_signal(), comm))
+        throw Interrupted(s);
+    }
   } // namespace
 
   class WellboreProblem
@@ -170,7 +204,9 @@ namespace mhbs::macro
     void   write_vtu(unsigned step, double lambda, WellboreResult &res);
     void   write_csv(const WellboreResult &res) const;
     void   write_checkpoint(double lambda, double d_lambda, unsigned step, const WellboreResult &res) const;
+    unsigned newest_complete_checkpoint() const;
     void   read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res);
+    void   write_pvd() const;
 
     const WellboreParameters &prm;
     MPI_Comm                  comm;
@@ -197,6 +233,8 @@ namespace mhbs::macro
     Mandel6 sigma0;      // in-situ effective stress, tension positive
     double  force_scale; // ‖F‖ of the in-situ wall traction, for the Newton test
     std::vector<std::pair<double, std::string>> pvd_records;
+    std::vector<double> vtu_steps; // (step, λ) of every VTU written, for checkpoints
+    std::string run_id;            // one per process run: a checkpoint set shares it
     std::vector<double> residual_history; // of the last load step
   };
 
@@ -217,6 +255,9 @@ namespace mhbs::macro
     sigma0[0] = -(p.sigma_H - p.pore_pressure);
     sigma0[1] = -(p.sigma_h - p.pore_pressure);
     sigma0[2] = p.material.nu * (sigma0[0] + sigma0[1]);
+    std::ostringstream id;
+    id << std::hex << std::random_device{}() << '-' << std::chrono::system_clock::now().time_since_epoch().count();
+    run_id = Utilities::MPI::broadcast(comm, id.str(), 0);
   }
 
   // ----- mesh -----------------------------------------------------------------
@@ -458,6 +499,7 @@ namespace mhbs::macro
           return true;
         if (iterations == prm.max_newton_iterations)
           return false;
+        throw_if_interrupted(comm);
         du = 0;
         // A singular tangent (e.g. many apex returns) counts as a failed step:
         // the load step is cut back rather than aborting the run.
@@ -775,12 +817,20 @@ namespace mhbs::macro
     data_out.build_patches(mapping, prm.fe_degree, DataOut<dim>::curved_inner_cells);
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(prm.output_directory + "/", "wellbore", step, comm, 4);
     pvd_records.emplace_back(lambda, pvtu);
+    vtu_steps.insert(vtu_steps.end(), {double(step), lambda});
+    write_pvd();
     if (rank == 0)
-      {
-        std::ofstream pvd(prm.output_directory + "/wellbore.pvd");
-        DataOutBase::write_pvd_record(pvd, pvd_records);
-        res.files.push_back(pvtu);
-      }
+      res.files.push_back(pvtu);
+  }
+
+  void WellboreProblem::write_pvd() const
+  {
+    if (rank != 0 || prm.output_directory.empty())
+      return;
+    std::ofstream pvd(prm.output_directory + "/wellbore.pvd.part");
+    DataOutBase::write_pvd_record(pvd, pvd_records);
+    pvd.close();
+    std::filesystem::rename(prm.output_directory + "/wellbore.pvd.part", prm.output_directory + "/wellbore.pvd");
   }
 
   void WellboreProblem::write_csv(const WellboreResult &res) const
@@ -813,23 +863,50 @@ namespace mhbs::macro
   }
 
   // ----- checkpoint / restart -----------------------------------------------
+  //
+  // A checkpoint is a set of files checkpoint.<step>.<rank>.h5, one per rank:
+  // its displacement entries (in the order of its locally owned dofs), the
+  // committed state of its Gauss points (in cell order), the load-step history,
+  // the VTU steps written, and the run's identity and problem parameters. Each
+  // file is written under a temporary name and renamed; the previous set is
+  // removed only once every rank holds the new one, so that a crash at any
+  // moment leaves at least one complete set.
 
   namespace
   {
-    constexpr int record_size = 7; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding
+    constexpr int    record_size       = 7; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding
+    constexpr double checkpoint_format = 2; // 2: step-numbered sets, run id, parameters, VTU steps
 
-    std::string checkpoint_name(const std::string &dir, unsigned rank)
+    std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {
-      return dir + "/checkpoint." + std::to_string(rank) + ".h5";
+      return dir + "/checkpoint." + Utilities::int_to_string(step, 6) + "." + std::to_string(rank) + ".h5";
+    }
+
+    /// (step, rank) of a file name checkpoint.<step>.<rank>.h5; false for other names.
+    bool parse_checkpoint_name(const std::string &name, unsigned &step, unsigned &rank)
+    {
+      unsigned long s = 0, r = 0;
+      int           n = 0;
+      if (std::sscanf(name.c_str(), "checkpoint.%lu.%lu.h5%n", &s, &r, &n) != 2 || std::size_t(n) != name.size())
+        return false;
+      step = unsigned(s), rank = unsigned(r);
+      return true;
+    }
+
+    std::string vtu_stem(unsigned step) { return "wellbore_" + Utilities::int_to_string(step, 4); }
+
+    std::string join_parameters(const std::vector<std::pair<std::string, std::string>> &p)
+    {
+      std::string s;
+      for (const auto &[k, v] : p)
+        s += k + "=" + v + "\n";
+      return s;
     }
   } // namespace
 
   void WellboreProblem::write_checkpoint(double lambda, double d_lambda, unsigned step,
                                          const WellboreResult &res) const
   {
-    // One file per rank: this rank's displacement entries (in the order of its
-    // locally owned dofs) and the committed state of its Gauss points (in cell
-    // order). A restart needs the same mesh and rank count, which it checks.
     if (prm.output_directory.empty())
       return;
     std::vector<double> u, gp, steps;
@@ -842,61 +919,180 @@ namespace mhbs::macro
     for (const auto &r : res.steps)
       steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y,
                                  double(r.newton_iterations), double(r.yielding_points)});
-    const std::string name = checkpoint_name(prm.output_directory, rank);
-    {
-      Hdf5File f(name + ".part", Hdf5File::Mode::write);
-      f.set_attribute("ranks", Utilities::MPI::n_mpi_processes(comm));
-      f.set_attribute("dofs", dof_handler.n_dofs());
-      f.set_attribute("cells", triangulation.n_global_active_cells());
-      f.set_attribute("step", step);
-      f.set_attribute("lambda", lambda);
-      f.set_attribute("d_lambda", d_lambda);
-      f.set_attribute("cutbacks", res.cutbacks);
-      f.set_attribute("newton_iterations", res.total_newton_iterations);
-      f.write("displacement", u);
-      f.write("gauss_point_states", gp);
-      f.write("load_steps", steps);
-    }
-    std::rename((name + ".part").c_str(), name.c_str());
+    const std::string name = checkpoint_name(prm.output_directory, step, rank);
+    collectively(comm, [&] {
+      {
+        Hdf5File f(name + ".part", Hdf5File::Mode::write);
+        f.set_attribute("format", checkpoint_format);
+        f.set_text_attribute("run_id", run_id);
+        f.set_text_attribute("parameters", join_parameters(prm.problem_parameters));
+        f.set_attribute("ranks", Utilities::MPI::n_mpi_processes(comm));
+        f.set_attribute("dofs", dof_handler.n_dofs());
+        f.set_attribute("cells", triangulation.n_global_active_cells());
+        f.set_attribute("step", step);
+        f.set_attribute("lambda", lambda);
+        f.set_attribute("d_lambda", d_lambda);
+        f.set_attribute("cutbacks", res.cutbacks);
+        f.set_attribute("newton_iterations", res.total_newton_iterations);
+        f.write("displacement", u);
+        f.write("gauss_point_states", gp);
+        f.write("load_steps", steps);
+        f.write("vtu_steps", vtu_steps);
+      }
+      if (std::rename((name + ".part").c_str(), name.c_str()) != 0)
+        throw InputError("cannot write the checkpoint '" + name + "': " + std::strerror(errno));
+    });
+    // Every rank holds the new set (collectively() synchronised): drop this rank's older ones.
+    std::error_code ec;
+    for (const auto &e : std::filesystem::directory_iterator(prm.output_directory, ec))
+      {
+        unsigned s = 0, r = 0;
+        if (parse_checkpoint_name(e.path().filename().string(), s, r) && r == rank && s != step)
+          std::filesystem::remove(e.path(), ec);
+      }
+  }
+
+  unsigned WellboreProblem::newest_complete_checkpoint() const
+  {
+    // Rank 0 lists the directory: the newest step for which every rank's file exists.
+    const unsigned n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    long           chosen  = -1;
+    collectively(comm, [&] {
+      if (rank != 0)
+        return;
+      std::error_code ec;
+      if (!std::filesystem::is_directory(prm.restart_directory, ec))
+        throw InputError("restart/directory", prm.restart_directory, "is not a directory; allowed: an earlier wellbore output");
+      std::map<unsigned, std::vector<unsigned>> ranks_of_step;
+      for (const auto &e : std::filesystem::directory_iterator(prm.restart_directory, ec))
+        {
+          unsigned s = 0, r = 0;
+          if (parse_checkpoint_name(e.path().filename().string(), s, r))
+            ranks_of_step[s].push_back(r);
+        }
+      for (auto it = ranks_of_step.rbegin(); it != ranks_of_step.rend() && chosen < 0; ++it)
+        {
+          std::vector<unsigned> &r = it->second;
+          std::sort(r.begin(), r.end());
+          const bool complete = r.size() == n_ranks && r.back() == n_ranks - 1;
+          if (complete)
+            chosen = it->first;
+          else if (!r.empty() && r.back() >= n_ranks)
+            throw InputError("restart/directory", prm.restart_directory,
+                             "its checkpoint was written by " + std::to_string(r.back() + 1) +
+                               " or more ranks; allowed: the same mpirun -np as the run that wrote it (" +
+                               std::to_string(n_ranks) + " now)");
+        }
+      if (chosen < 0)
+        throw InputError("restart/directory", prm.restart_directory,
+                         ranks_of_step.empty() ? "holds no checkpoint; allowed: an output written with output/checkpoint_interval > 0"
+                                               : "holds no complete checkpoint set for " + std::to_string(n_ranks) +
+                                                   " rank(s); allowed: the same mpirun -np as the run that wrote it");
+    });
+    return unsigned(Utilities::MPI::broadcast(comm, chosen, 0));
   }
 
   void WellboreProblem::read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res)
   {
-    const Hdf5File f(checkpoint_name(prm.restart_directory, rank), Hdf5File::Mode::read);
-    const double   ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
-    if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
-      throw InputError("restart/directory", prm.restart_directory,
-                       "its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
-                         " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
-    step     = unsigned(f.attribute("step"));
-    lambda   = f.attribute("lambda");
-    d_lambda = f.attribute("d_lambda");
-    res.cutbacks                = unsigned(f.attribute("cutbacks"));
-    res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
-    const auto u = f.read("displacement"), gp = f.read("gauss_point_states"), steps = f.read("load_steps");
-    if (u.size() != locally_owned.n_elements())
-      throw InputError("restart/directory", prm.restart_directory, "checkpoint does not match this rank's mesh part");
-    std::size_t k = 0;
-    for (const auto i : locally_owned)
-      u_owned[i] = u[k++];
+    const unsigned    chosen = newest_complete_checkpoint();
+    const std::string dir    = prm.restart_directory;
+    std::string       their_run;
+    auto refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
+    collectively(comm, [&] {
+      const std::string name = checkpoint_name(dir, chosen, rank);
+      const Hdf5File    f(name, Hdf5File::Mode::read);
+      if (!f.has_attribute("format") || f.attribute("format") != checkpoint_format)
+        refuse("its checkpoint is of an older format; allowed: a checkpoint of this mhbs version");
+      const double ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
+      if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
+        refuse("its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
+               " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
+      if (f.attribute("step") != chosen)
+        refuse("the checkpoint file " + name + " holds another step; allowed: files written by mhbs");
+      // The problem must be the one the checkpoint belongs to.
+      std::map<std::string, std::string> theirs;
+      std::istringstream                 lines(f.text_attribute("parameters"));
+      for (std::string line; std::getline(lines, line);)
+        if (const auto eq = line.find('='); eq != std::string::npos)
+          theirs[line.substr(0, eq)] = line.substr(eq + 1);
+      for (const auto &[key, value] : prm.problem_parameters)
+        {
+          const auto it = theirs.find(key);
+          if (it == theirs.end() || it->second != value)
+            throw InputError(key, value,
+                             "the checkpoint in " + dir + " was written with " + key + " = " +
+                               (it == theirs.end() ? "(not set)" : it->second) +
+                               "; a restart continues the same problem: allowed to change are " +
+                               prm.restart_may_change);
+        }
+      their_run = f.text_attribute("run_id");
+      step      = unsigned(f.attribute("step"));
+      lambda    = f.attribute("lambda");
+      d_lambda  = f.attribute("d_lambda");
+      res.cutbacks                = unsigned(f.attribute("cutbacks"));
+      res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
+      const auto u = f.read("displacement"), gp = f.read("gauss_point_states"), steps = f.read("load_steps");
+      vtu_steps    = f.read("vtu_steps");
+      if (u.size() != locally_owned.n_elements())
+        refuse("its checkpoint does not match this rank's mesh part; allowed: the same mesh and -np");
+      std::size_t k = 0;
+      for (const auto i : locally_owned)
+        u_owned[i] = u[k++];
+      const double *in  = gp.data();
+      const double *end = gp.data() + gp.size();
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (auto &g : gauss_points.get_data(cell))
+            {
+              if (in >= end)
+                refuse("its Gauss-point states do not match material/model; allowed: the same model");
+              in = g->model->restore_state(in);
+            }
+      if (in != end)
+        refuse("its Gauss-point states do not match material/model; allowed: the same model");
+      for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
+        {
+          LoadStepRecord r;
+          r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
+          r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
+          r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
+          res.steps.push_back(r);
+        }
+    });
+    // A set is one run's: every rank's file must carry the same run identity.
+    for (const auto &id : Utilities::MPI::all_gather(comm, their_run))
+      if (id != their_run)
+        refuse("its checkpoint files of step " + std::to_string(chosen) +
+               " come from different runs; allowed: one run's complete set");
     u_owned.compress(VectorOperation::insert);
     u_committed_owned = u_owned;
-    const double *in  = gp.data();
-    for (const auto &cell : triangulation.active_cell_iterators())
-      if (cell->is_locally_owned())
-        for (auto &g : gauss_points.get_data(cell))
-          in = g->model->restore_state(in);
-    if (in != gp.data() + gp.size())
-      throw InputError("restart/directory", prm.restart_directory,
-                       "checkpoint Gauss-point states do not match material/model; allowed: the same model");
-    for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
-      {
-        LoadStepRecord r;
-        r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
-        r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
-        r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
-        res.steps.push_back(r);
-      }
+
+    // The output is whole: the restarted run lists (and, from another directory,
+    // copies) the VTU files of the steps before the checkpoint.
+    pvd_records.clear();
+    for (std::size_t i = 0; i + 1 < vtu_steps.size(); i += 2)
+      pvd_records.emplace_back(vtu_steps[i + 1], vtu_stem(unsigned(vtu_steps[i])) + ".pvtu");
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    collectively(comm, [&] {
+      if (rank != 0 || prm.output_directory.empty() || fs::equivalent(dir, prm.output_directory, ec))
+        return;
+      for (const auto &e : fs::directory_iterator(dir, ec))
+        {
+          const std::string n = e.path().filename().string();
+          for (const auto &rec : pvd_records)
+            if (n.rfind(rec.second.substr(0, rec.second.size() - 4), 0) == 0) // "wellbore_NNNN."
+              {
+                fs::copy_file(e.path(), prm.output_directory + "/" + n, fs::copy_options::overwrite_existing, ec);
+                if (ec)
+                  throw InputError("cannot copy " + e.path().string() + " into the output: " + ec.message());
+              }
+        }
+    });
+    write_pvd();
+    if (rank == 0)
+      for (const auto &rec : pvd_records)
+        res.files.push_back(rec.second);
   }
 
   // ----- driver ---------------------------------------------------------------
@@ -918,25 +1114,25 @@ namespace mhbs::macro
     force_scale = assemble(1.0, false);
     rollback_gauss_points();
     force_scale = std::max(force_scale, 1e-12 * std::abs(sigma0[0]) * prm.inner_radius);
-    pcerr << "wellbore: " << res.n_cells << " cells, " << res.n_dofs << " dofs, "
-          << Utilities::MPI::n_mpi_processes(comm) << " rank(s), model " << prm.material.model << "\n";
-
     double   lambda = 0, d_lambda = 1.0 / prm.load_steps;
     unsigned step   = 0;
+    if (!prm.restart_directory.empty())
+      read_checkpoint(lambda, d_lambda, step, res); // before any output: a refusal is the only line
+    pcerr << "wellbore: " << res.n_cells << " cells, " << res.n_dofs << " dofs, "
+          << Utilities::MPI::n_mpi_processes(comm) << " rank(s), model " << prm.material.model << "\n";
     if (prm.restart_directory.empty())
       {
         res.steps.push_back(measure_wall(0.0));
         write_vtu(step, 0.0, res);
       }
     else
-      {
-        read_checkpoint(lambda, d_lambda, step, res);
-        pcerr << "wellbore: restarted from " << prm.restart_directory << " at step " << step << ", lambda "
-              << lambda << "\n";
-      }
+      pcerr << "wellbore: restarted from " << prm.restart_directory << " at step " << step << ", lambda "
+            << lambda << "\n";
     unsigned steps_this_run = 0;
+    long     checkpointed_step = -1; // by this run, into its own output
     while (lambda < 1.0 - 1e-12)
       {
+        throw_if_interrupted(comm);
         if (prm.stop_after_steps > 0 && steps_this_run == prm.stop_after_steps)
           {
             res.complete = false;
@@ -962,7 +1158,7 @@ namespace mhbs::macro
               write_vtu(step, lambda, res);
             if (prm.checkpoint_interval > 0 &&
                 (step % prm.checkpoint_interval == 0 || last || steps_this_run == prm.stop_after_steps))
-              write_checkpoint(lambda, d_lambda, step, res);
+              write_checkpoint(lambda, d_lambda, step, res), checkpointed_step = step;
             const double t = timer.wall_time();
             pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda
                   << "  mud pressure " << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3
@@ -976,12 +1172,15 @@ namespace mhbs::macro
             if (++res.cutbacks > prm.max_cutbacks)
               throw InputError("wellbore: Newton did not converge at load factor " + to_string_exact(target) +
                                " after " + std::to_string(prm.max_cutbacks) +
-                               " cutbacks; allowed: a gentler drawdown (more solver/load_steps), more "
+                               " cutbacks; allowed: a gentler drawdown (more loading/load_steps), more "
                                "solver/max_cutbacks, or a mud pressure nearer the in-situ stress");
             d_lambda *= 0.5;
             pcerr << "wellbore: no convergence at lambda " << target << ", cutting the step to " << d_lambda << "\n";
           }
       }
+    // Every output with checkpoints ends with one, so that it can be continued.
+    if (prm.checkpoint_interval > 0 && checkpointed_step != long(step))
+      write_checkpoint(lambda, d_lambda, step, res);
     const auto prof0  = gather_profile(theta0_id);
     const auto prof90 = gather_profile(theta90_id);
     res.plastic_radius   = prm.material.model == "elastic" ? prm.inner_radius : plastic_radius_from_profile(prof0);
@@ -991,7 +1190,7 @@ namespace mhbs::macro
     if (!prm.output_directory.empty())
       res.files.insert(res.files.end(), {"wellbore.pvd", "wall.csv", "profile.csv"});
     if (!prm.output_directory.empty() && prm.checkpoint_interval > 0)
-      res.files.push_back("checkpoint.<rank>.h5");
+      res.files.push_back("checkpoint.<step>.<rank>.h5");
     res.wall_time_s = timer.wall_time();
     return res;
   }

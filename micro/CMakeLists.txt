@@ -4,6 +4,7 @@ add_library(mhbs_micro STATIC
   bond_geometry.cpp
   bond_law.cpp
   saturation.cpp
+  interrupt.cpp
   dem/system.cpp
   dem/sample.cpp
   dem/vtk.cpp

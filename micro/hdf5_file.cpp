@@ -4,6 +4,8 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+
 namespace mhbs
 {
   Hdf5File::Hdf5File(const std::string &path, Mode mode)
@@ -78,5 +80,44 @@ namespace mhbs
       }
     H5Aclose(attr);
     return v;
+  }
+
+  void Hdf5File::set_text_attribute(const std::string &name, const std::string &value)
+  {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    const hid_t  space = H5Screate(H5S_SCALAR);
+    const hid_t  attr  = H5Acreate2(hid_t(id_), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+    std::string  buf   = value.empty() ? std::string(1, '\0') : value;
+    const herr_t err   = attr < 0 ? -1 : H5Awrite(attr, type, buf.data());
+    if (attr >= 0)
+      H5Aclose(attr);
+    H5Sclose(space);
+    H5Tclose(type);
+    if (err < 0)
+      throw InputError("cannot write attribute '" + name + "' to '" + path_ + "'");
+  }
+
+  std::string Hdf5File::text_attribute(const std::string &name) const
+  {
+    const hid_t attr = H5Aopen(hid_t(id_), name.c_str(), H5P_DEFAULT);
+    if (attr < 0)
+      throw InputError("checkpoint '" + path_ + "' has no attribute '" + name + "'");
+    const hid_t  type = H5Aget_type(attr);
+    const size_t n    = H5Tget_class(type) == H5T_STRING ? H5Tget_size(type) : 0;
+    std::string  v(n, '\0');
+    const herr_t err = n == 0 ? -1 : H5Aread(attr, type, v.data());
+    H5Tclose(type);
+    H5Aclose(attr);
+    if (err < 0)
+      throw InputError("checkpoint '" + path_ + "' attribute '" + name + "' is not text");
+    v.erase(std::find(v.begin(), v.end(), '\0'), v.end());
+    return v;
+  }
+
+  bool Hdf5File::has_attribute(const std::string &name) const
+  {
+    return H5Aexists(hid_t(id_), name.c_str()) > 0;
   }
 } // namespace mhbs

@@ -30,6 +30,10 @@ mhbs_add_test(test_cli LABELS integration SOURCES test_cli.cpp LIBS nlohmann_jso
 target_compile_definitions(test_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
 add_dependencies(test_cli mhbs)
 
+mhbs_add_test(test_output_policy LABELS integration SOURCES test_output_policy.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_output_policy PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
+add_dependencies(test_output_policy mhbs)
+
 # Later topics add their own files here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/micro.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/macro.cmake OPTIONAL)

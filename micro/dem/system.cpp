@@ -1,4 +1,5 @@
 #include "micro/dem/system.h"
+#include "micro/interrupt.h"
 
 #include <algorithm>
 #include <cmath>
@@ -508,6 +509,7 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::step()
   {
+    throw_if_interrupted(); // a consistent state: between two steps
     if (x_ref_.size() != particles.size())
       refresh();
     Particles        &p = particles;
