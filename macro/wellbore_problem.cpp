@@ -157,9 +157,15 @@ namespace mhbs::macro
         {
           action();
         }
-      catch (const InputError &e)
+      catch (const Interrupted &)
         {
-          error = *e.what() ? e.what() : "error";
+          throw;
+        }
+      catch (const std::exception &e) // InputError, or a library's I/O error
+        {
+          std::string what = *e.what() ? e.what() : "error";
+          std::replace(what.begin(), what.end(), '\n', ' ');
+          error = what;
         }
       for (const auto &e : Utilities::MPI::all_gather(comm, error))
         if (!e.empty())
@@ -836,30 +842,38 @@ namespace mhbs::macro
   void WellboreProblem::write_csv(const WellboreResult &res) const
   {
     const auto p0 = gather_profile(theta0_id), p90 = gather_profile(theta90_id);
-    if (rank != 0 || prm.output_directory.empty())
-      return;
-    {
-      std::ofstream f(prm.output_directory + "/wall.csv");
-      f << "# wall displacement vs mud pressure; closure = inward radial displacement (positive toward the axis)\n"
+    // Rank 0 writes; a write error becomes every rank's error (no rank left waiting).
+    collectively(comm, [&] {
+      if (rank != 0 || prm.output_directory.empty())
+        return;
+      auto check = [](std::ofstream &f, const std::string &name) {
+        f.close();
+        if (!f)
+          throw InputError("cannot write " + name + " (disk full or not writable?)");
+      };
+      std::ofstream w(prm.output_directory + "/wall.csv");
+      w << "# wall displacement vs mud pressure; closure = inward radial displacement (positive toward the axis)\n"
         << "load_factor[-],mud_pressure[Pa],effective_wall_pressure[Pa],closure_mean[m],closure_theta0[m],"
            "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-]\n";
-      f << std::setprecision(10);
+      w << std::setprecision(10);
       for (const auto &s : res.steps)
-        f << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ','
+        w << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ','
           << s.wall_closure << ',' << s.wall_closure_x << ',' << s.wall_closure_y << ','
           << s.newton_iterations << ',' << s.yielding_points << '\n';
-    }
-    std::ofstream f(prm.output_directory + "/profile.csv");
-    f << "# radial profiles at the final load step, Gauss points next to the symmetry lines;"
-         " effective stresses, compression positive\n"
-      << "line[deg],r[m],theta[rad],sigma_r[Pa],sigma_theta[Pa],tau_r_theta[Pa],sigma_z[Pa],"
-         "equivalent_plastic_strain[-],yield_margin[-],yielding[-]\n";
-    f << std::setprecision(10);
-    for (const auto *prof : {&p0, &p90})
-      for (const auto &p : *prof)
-        f << (prof == &p0 ? 0 : 90) << ',' << p.r << ',' << p.theta << ',' << p.sigma_r << ','
-          << p.sigma_theta << ',' << p.tau << ',' << p.sigma_z << ',' << p.eps_p << ','
-          << p.yield_value << ',' << p.yielding << '\n';
+      check(w, prm.output_directory + "/wall.csv");
+      std::ofstream f(prm.output_directory + "/profile.csv");
+      f << "# radial profiles at the final load step, Gauss points next to the symmetry lines;"
+           " effective stresses, compression positive\n"
+        << "line[deg],r[m],theta[rad],sigma_r[Pa],sigma_theta[Pa],tau_r_theta[Pa],sigma_z[Pa],"
+           "equivalent_plastic_strain[-],yield_margin[-],yielding[-]\n";
+      f << std::setprecision(10);
+      for (const auto *prof : {&p0, &p90})
+        for (const auto &p : *prof)
+          f << (prof == &p0 ? 0 : 90) << ',' << p.r << ',' << p.theta << ',' << p.sigma_r << ','
+            << p.sigma_theta << ',' << p.tau << ',' << p.sigma_z << ',' << p.eps_p << ','
+            << p.yield_value << ',' << p.yielding << '\n';
+      check(f, prm.output_directory + "/profile.csv");
+    });
   }
 
   // ----- checkpoint / restart -----------------------------------------------
