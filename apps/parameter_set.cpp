@@ -1,12 +1,11 @@
 #include "apps/parameter_set.h"
 
 #include "micro/input_error.h"
+#include "micro/input_text.h"
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
-#include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -37,12 +36,7 @@ namespace mhbs::app
       return s.substr(b, e - b + 1);
     }
 
-    std::string format_number(double v)
-    {
-      std::ostringstream s;
-      s << std::setprecision(12) << v;
-      return s.str();
-    }
+    std::string format_number(double v) { return to_string_exact(v); }
   } // namespace
 
   std::string RealRange::describe() const
@@ -97,12 +91,13 @@ namespace mhbs::app
     std::map<std::string, Entry> entries; // ordered by path for printing; not used in hot code
     std::vector<std::string>     order;
 
-    void declare(const std::string &path, const Entry &e, const dealii::Patterns::PatternBase &pattern)
+    /// validate() is the one syntax of a value: deal.II only stores the text.
+    void declare(const std::string &path, const Entry &e)
     {
       const auto parts = split_path(path);
       for (std::size_t i = 0; i + 1 < parts.size(); ++i)
         prm.enter_subsection(parts[i]);
-      prm.declare_entry(parts.back(), e.default_value, pattern, e.doc);
+      prm.declare_entry(parts.back(), e.default_value, dealii::Patterns::Anything(), e.doc);
       for (std::size_t i = 0; i + 1 < parts.size(); ++i)
         prm.leave_subsection();
       if (!entries.count(path))
@@ -148,16 +143,17 @@ namespace mhbs::app
         {
           case Kind::real:
             {
-              char  *end = nullptr;
-              double x   = std::strtod(v.c_str(), &end);
-              ok         = !v.empty() && end && *end == '\0' && e.range.contains(x);
+              double x = 0;
+              if (!parse_decimal(v, x))
+                throw InputError(path, "'" + v + "'",
+                                 "not a decimal number (digits, '.', exponent; no hex, inf or nan); " + e.allowed());
+              ok = e.range.contains(x);
               break;
             }
           case Kind::integer:
             {
-              char *end = nullptr;
-              long  n   = std::strtol(v.c_str(), &end, 10);
-              ok        = !v.empty() && end && *end == '\0' && n >= e.imin && n <= e.imax;
+              long n = 0;
+              ok     = parse_integer(v, n) && n >= e.imin && n <= e.imax;
               break;
             }
           case Kind::boolean: ok = (v == "true" || v == "false"); break;
@@ -172,6 +168,8 @@ namespace mhbs::app
             }
           case Kind::string: break;
         }
+      if (v.find('\0') != std::string::npos)
+        throw InputError(path, "'" + v + "'", "a NUL byte in the value; " + e.allowed());
       if (!ok)
         throw InputError(path, "'" + v + "'", e.allowed());
     }
@@ -186,7 +184,7 @@ namespace mhbs::app
                                   const RealRange &range, const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::real, format_number(def), unit, doc, "", range};
-    impl_->declare(path, e, dealii::Patterns::Double());
+    impl_->declare(path, e);
   }
 
   void ParameterSet::declare_integer(const std::string &path, long def, long min, long max,
@@ -194,27 +192,27 @@ namespace mhbs::app
   {
     Impl::Entry e{Impl::Kind::integer, std::to_string(def), "", doc, "", {}};
     e.imin = min, e.imax = max;
-    impl_->declare(path, e, dealii::Patterns::Integer());
+    impl_->declare(path, e);
   }
 
   void ParameterSet::declare_bool(const std::string &path, bool def, const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::boolean, def ? "true" : "false", "", doc, "", {}};
-    impl_->declare(path, e, dealii::Patterns::Bool());
+    impl_->declare(path, e);
   }
 
   void ParameterSet::declare_choice(const std::string &path, const std::string &def,
                                     const std::string &options, const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::choice, def, "", doc, options, {}};
-    impl_->declare(path, e, dealii::Patterns::Selection(options));
+    impl_->declare(path, e);
   }
 
   void ParameterSet::declare_string(const std::string &path, const std::string &def,
                                     const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::string, def, "", doc, "", {}};
-    impl_->declare(path, e, dealii::Patterns::Anything());
+    impl_->declare(path, e);
   }
 
   void ParameterSet::set(const std::string &path, const std::string &value_in)
@@ -240,14 +238,11 @@ namespace mhbs::app
 
   void ParameterSet::parse_file(const std::string &filename)
   {
-    std::ifstream in(filename);
-    if (!in)
-      throw InputError("parameter file '" + filename + "' cannot be opened (missing or unreadable)");
-    std::vector<std::string> sections;
-    std::string              line;
-    int                      lineno = 0;
+    std::vector<std::string>   sections;
+    std::map<std::string, int> first_line; // of each key set in this file
+    int                        lineno = 0;
     auto where = [&]() { return filename + ":" + std::to_string(lineno) + ": "; };
-    while (std::getline(in, line))
+    for (std::string line : read_text_lines(filename, "parameter file"))
       {
         ++lineno;
         const auto hash = line.find('#');
@@ -285,6 +280,10 @@ namespace mhbs::app
             for (const auto &s : sections)
               path += s + "/";
             path += trim(rest.substr(0, eq));
+            // Later files and --set may override; one file sets a key once.
+            if (const auto [it, fresh] = first_line.emplace(path, lineno); !fresh)
+              throw InputError(where() + "'" + path + "' is set again (first at line " + std::to_string(it->second) +
+                               "); allowed: each key once per file");
             try
               {
                 set(path, rest.substr(eq + 1));
@@ -301,8 +300,18 @@ namespace mhbs::app
       throw InputError(filename + ": subsection '" + sections.back() + "' is never closed with 'end'");
   }
 
-  double ParameterSet::real(const std::string &path) const { return std::stod(impl_->raw(path)); }
-  long   ParameterSet::integer(const std::string &path) const { return std::stol(impl_->raw(path)); }
+  double ParameterSet::real(const std::string &path) const
+  {
+    double v = 0;
+    parse_decimal(impl_->raw(path), v); // validated by set()
+    return v;
+  }
+  long ParameterSet::integer(const std::string &path) const
+  {
+    long n = 0;
+    parse_integer(impl_->raw(path), n); // validated by set()
+    return n;
+  }
   bool   ParameterSet::boolean(const std::string &path) const { return impl_->raw(path) == "true"; }
   std::string ParameterSet::string(const std::string &path) const { return impl_->raw(path); }
   std::vector<double> ParameterSet::real_list(const std::string &path, const RealRange &range) const
@@ -317,9 +326,8 @@ namespace mhbs::app
     std::string         word;
     while (in >> word)
       {
-        char        *end = nullptr;
-        const double x   = std::strtod(word.c_str(), &end);
-        if (end == word.c_str() || *end != '\0' || !range.contains(x))
+        double x = 0;
+        if (!parse_decimal(word, x) || !range.contains(x))
           throw InputError(path, "'" + raw + "'",
                            "allowed: a comma-separated list of numbers with " + range.describe());
         v.push_back(x);

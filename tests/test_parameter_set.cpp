@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sys/stat.h>
 #include <fstream>
 #include <sstream>
 
@@ -121,4 +124,119 @@ TEST(ParameterSet, PrintedParametersParseBack)
   declare(other);
   other.parse_file(write_prm(out.str()));
   EXPECT_EQ(other.real("state/sigma_w"), 3.5e6);
+}
+
+TEST(ParameterSet, OneDecimalNumberSyntax)
+{
+  // Issue 7, item 8: hex, inf and nan are no numbers, in a value as in a list.
+  ParameterSet prm;
+  declare(prm);
+  prm.declare_string("test/values", "", "a list");
+  for (const char *bad : {"0x989680", "0X10", "inf", "-inf", "nan", "infinity", "1e400", "0x1p3", "1e", ".", "+"})
+    {
+      const auto msg = error_of([&] { prm.set("state/sigma_w", bad); });
+      EXPECT_NE(msg.find("state/sigma_w"), std::string::npos) << bad << ": " << msg;
+    }
+  for (const char *bad : {"0x10,2e6", "2e6, inf", "nan", "1;0x1"})
+    {
+      prm.set("test/values", bad);
+      const auto msg = error_of([&] { prm.real_list("test/values", RealRange::positive()); });
+      EXPECT_NE(msg.find("test/values"), std::string::npos) << bad << ": " << msg;
+    }
+  for (const char *bad : {"0x10", "1e2", "+", "12abc"})
+    EXPECT_FALSE(error_of([&] { prm.set("dem/particles", bad); }).empty()) << bad;
+  // The decimal forms all pass.
+  for (const char *good : {"5e6", "+5e6", "5E+6", "5000000.", ".5e7", "5000000.0e0"})
+    {
+      EXPECT_TRUE(error_of([&] { prm.set("state/sigma_w", good); }).empty()) << good;
+      EXPECT_EQ(prm.real("state/sigma_w"), 5e6) << good;
+    }
+  prm.set("test/values", "1e6, 2.5e6;3e6");
+  EXPECT_EQ(prm.real_list("test/values", RealRange::positive()), (std::vector<double>{1e6, 2.5e6, 3e6}));
+}
+
+TEST(ParameterSet, NulBytesAreOneLineErrors)
+{
+  ParameterSet prm;
+  declare(prm);
+  const std::string text = std::string("subsection state\nset sigma_w = 5e6") + '\0' + "x\nend\n";
+  const auto        msg  = error_of([&] { prm.parse_file(write_prm(text)); });
+  EXPECT_NE(msg.find(":2:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("NUL"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\0'), std::string::npos);
+  EXPECT_FALSE(error_of([&] { prm.set("macro/model", std::string("elastic\0", 8)); }).empty());
+}
+
+TEST(ParameterSet, UnreadableFilesAreErrorsNotEmptyFiles)
+{
+  // Issue 7, item 9: a directory, a device, a FIFO, a huge file or line.
+  ParameterSet prm;
+  declare(prm);
+  const std::string dir = testing::TempDir() + "mhbs_prm_is_a_directory";
+  std::filesystem::create_directories(dir);
+  auto msg = error_of([&] { prm.parse_file(dir); });
+  EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+  msg = error_of([&] { prm.parse_file("/dev/zero"); });
+  EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+  const std::string fifo = testing::TempDir() + "mhbs_prm_fifo";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  msg = error_of([&] { prm.parse_file(fifo); }); // must not block on open
+  EXPECT_NE(msg.find("not a regular file"), std::string::npos) << msg;
+  std::filesystem::remove(fifo);
+  msg = error_of([&] { prm.parse_file(write_prm("# " + std::string(100000, 'x') + "\n")); });
+  EXPECT_NE(msg.find(":1:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line longer than"), std::string::npos) << msg;
+  const std::string big = write_prm("");
+  std::filesystem::resize_file(big, 17u << 20);
+  msg = error_of([&] { prm.parse_file(big); });
+  EXPECT_NE(msg.find("larger than"), std::string::npos) << msg;
+  std::filesystem::remove(big);
+}
+
+TEST(ParameterSet, DuplicateKeyInOneFileIsAnError)
+{
+  ParameterSet prm;
+  declare(prm);
+  const auto msg = error_of([&] {
+    prm.parse_file(write_prm("subsection state\nset sigma_w = 5e6\nend\n\nsubsection state\n set sigma_w = 6e6\nend\n"));
+  });
+  EXPECT_NE(msg.find(":6:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("state/sigma_w"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line 2"), std::string::npos) << msg;
+  // A later file (or --set) may still override.
+  ParameterSet two;
+  declare(two);
+  two.parse_file(write_prm("subsection state\nset sigma_w = 5e6\nend\n"));
+  two.parse_file(write_prm("subsection state\nset sigma_w = 6e6\nend\n"));
+  EXPECT_EQ(two.real("state/sigma_w"), 6e6);
+}
+
+TEST(ParameterSet, BomAndCrlfAreAcceptedControlBytesEscaped)
+{
+  ParameterSet prm;
+  declare(prm);
+  prm.parse_file(write_prm("\xEF\xBB\xBFsubsection state\r\nset sigma_w = 7e6\r\nend\r\n"));
+  EXPECT_EQ(prm.real("state/sigma_w"), 7e6);
+  const auto msg = error_of([&] { prm.parse_file(write_prm("subsection macro\nset model = el\x07\x1b[2Jastic\nend\n")); });
+  EXPECT_NE(msg.find("\\x07"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("\\x1b"), std::string::npos) << msg;
+  for (char ch : msg)
+    EXPECT_FALSE(static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) << "raw control byte in: " << msg;
+}
+
+TEST(ParameterSet, ValuesAndBoundsInMessagesAreExact)
+{
+  // "2899999.9999: allowed > 2900000", not "2900000: allowed > 2900000".
+  ParameterSet prm;
+  prm.declare_real("state/sigma_w", 10e6, "Pa", RealRange{2900000, 1e300, false, true}, "backpressure");
+  const auto msg = error_of([&] { prm.set("state/sigma_w", "2899999.9999"); });
+  EXPECT_NE(msg.find("2899999.9999"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(": allowed: 2900000 < x"), std::string::npos) << msg;
+  EXPECT_EQ(mhbs::to_string_exact(2899999.9999), "2899999.9999");
+  EXPECT_EQ(mhbs::to_string_exact(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(mhbs::to_string_exact(2.9e6), "2900000");
+  EXPECT_EQ(mhbs::to_string_exact(1e-300), "1e-300");
+  for (double v : {0.2000001, 1.0 / 3, 6.02214076e23, -4.5e-300, 123456.789})
+    EXPECT_EQ(std::stod(mhbs::to_string_exact(v)), v) << mhbs::to_string_exact(v);
 }
