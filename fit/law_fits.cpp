@@ -2,9 +2,9 @@
 
 #include "fit/least_squares.h"
 #include "micro/input_error.h"
+#include "micro/input_text.h"
 
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -13,29 +13,6 @@ namespace mhbs::fit
 {
   namespace
   {
-    using Law = double (*)(const MacroState &, const MacroLawConstants &);
-
-    struct LawSpec
-    {
-      const char *name, *quantity;
-      Law         law;
-      std::vector<std::pair<const char *, double MacroLawConstants::*>> constants;
-    };
-
-    const std::vector<LawSpec> &law_specs()
-    {
-      using K = MacroLawConstants;
-      static const std::vector<LawSpec> specs = {
-        {"eq8", "E50", E50_eq8, {{"A1", &K::A1}, {"A2", &K::A2}, {"A3", &K::A3}, {"A4", &K::A4}}},
-        {"eq10a", "c", cohesion_eq10a, {{"B1", &K::B1}, {"B2", &K::B2}, {"B3", &K::B3}}},
-        {"eq10b", "phi", friction_angle_eq10b, {{"C0", &K::C0}, {"C1", &K::C1}, {"C2", &K::C2}}},
-        {"eq12", "E50", E50_eq12, {{"a1", &K::a1}, {"a2", &K::a2}, {"a3", &K::a3}}},
-        {"eq14", "c", cohesion_eq14, {{"b1", &K::b1}, {"b2", &K::b2}}},
-        {"eq16", "phi", friction_angle_eq16, {{"phi_host", &K::phi_host}, {"c1", &K::c1}, {"c2", &K::c2}}},
-      };
-      return specs;
-    }
-
     double quantity_of(const CampaignRecord &r, const std::string &q)
     {
       return q == "E50" ? r.E50 : q == "c" ? r.c : r.phi;
@@ -49,7 +26,7 @@ namespace mhbs::fit
         throw InputError("campaign S_MH", to_string_exact(r.state.S_MH),
                          "allowed: S_MH > S_MH0 = " + to_string_exact(k.S_MH0) + " on every row");
     std::vector<LawFit> fits;
-    for (const auto &spec : law_specs())
+    for (const auto &spec : laws())
       {
         std::vector<const CampaignRecord *> rows;
         for (const auto &r : records)
@@ -68,7 +45,7 @@ namespace mhbs::fit
           MacroLawConstants kk = k;
           for (int j = 0; j < np; ++j)
             kk.*(spec.constants[j].second) = p[j];
-          return spec.law(r.state, kk);
+          return spec.value(r.state, kk);
         };
         Eigen::VectorXd p0(np);
         for (int j = 0; j < np; ++j)
@@ -80,7 +57,7 @@ namespace mhbs::fit
           int(rows.size()), p0);
 
         LawFit f;
-        f.law = spec.name, f.quantity = spec.quantity, f.points = int(rows.size()), f.converged = res.converged;
+        f.law = spec.key, f.quantity = spec.quantity, f.points = int(rows.size()), f.converged = res.converged;
         double mean = 0, ss_res = 0, ss_tot = 0;
         for (const auto *r : rows)
           mean += quantity_of(*r, spec.quantity) / rows.size();
@@ -128,14 +105,11 @@ namespace mhbs::fit
 
   std::vector<CampaignRecord> read_campaign_table(const std::string &path)
   {
-    std::ifstream in(path);
-    if (!in)
-      throw InputError("campaign table '" + path + "' cannot be opened (missing or unreadable)");
-    std::string line;
-    int         lineno = 0;
-    std::map<std::string, int> col;
+    int                         lineno = 0;
+    std::map<std::string, int>  col;
     std::vector<CampaignRecord> out;
-    while (std::getline(in, line))
+    auto where = [&]() { return path + ":" + std::to_string(lineno) + ": "; };
+    for (const std::string &line : read_text_lines(path, "campaign table"))
       {
         ++lineno;
         if (line.empty() || line[0] == '#')
@@ -151,25 +125,39 @@ namespace mhbs::fit
               col[cells[i].substr(0, cells[i].find('['))] = int(i);
             for (const char *c : columns)
               if (!col.count(c))
-                throw InputError(path + ":" + std::to_string(lineno) + ": missing column '" + c +
-                                 "'; allowed header: " + campaign_table_header().substr(0, 80) + "...");
+                {
+                  const std::string header = campaign_table_header();
+                  throw InputError(where() + "missing column '" + c + "'; allowed header: " +
+                                   header.substr(0, header.size() - 1));
+                }
             continue;
           }
+        // State columns: numbers; measured quantities: numbers, or nan/empty where
+        // the row does not carry them (c, phi of a single test).
         double v[8];
         for (int i = 0; i < 8; ++i)
           {
-            const std::string &s   = cells.size() > std::size_t(col[columns[i]]) ? cells[col[columns[i]]] : "";
-            char              *end = nullptr;
-            v[i]                   = s.empty() ? NAN : std::strtod(s.c_str(), &end);
-            if (!s.empty() && (end == s.c_str() || *end != '\0'))
-              throw InputError(path + ":" + std::to_string(lineno) + ": column " + columns[i] + " = '" + s +
-                               "': allowed: a number, nan or empty");
+            const std::size_t  k       = std::size_t(col[columns[i]]);
+            const std::string &s       = k < cells.size() ? cells[k] : std::string();
+            const bool         state   = i < 5;
+            const bool         missing = s.empty() || s == "nan" || s == "NaN";
+            if (missing && !state)
+              v[i] = NAN;
+            else if (missing || !parse_decimal(s, v[i]))
+              throw InputError(where() + "column " + columns[i] + " = '" + s + "': allowed: a decimal number" +
+                               (state ? "" : ", nan or empty"));
           }
         CampaignRecord r;
         r.state.hydrate = {v[0], v[1], v[2]};
         r.state.S_MH    = v[3];
         r.state.sigma3  = v[4];
         r.E50 = v[5], r.c = v[6], r.phi = v[7];
+        micro::checked_hydrate_properties(r.state.hydrate,
+                                          {where() + "column sigma_w", where() + "column T", where() + "column rho"});
+        if (!(r.state.S_MH > 0 && r.state.S_MH < 1))
+          throw InputError(where() + "column S_MH", to_string_exact(r.state.S_MH), "allowed: 0 < S_MH < 1");
+        if (!(r.state.sigma3 >= 0))
+          throw InputError(where() + "column sigma3", to_string_exact(r.state.sigma3), "allowed: sigma3 >= 0 Pa");
         out.push_back(r);
       }
     if (out.empty())

@@ -5,6 +5,10 @@
 
 #include "micro/hydrate_properties.h"
 
+#include <string>
+#include <utility>
+#include <vector>
+
 namespace mhbs::fit
 {
   /// State of a sample or a Gauss point, as the laws see it.
@@ -49,8 +53,28 @@ namespace mhbs::fit
   double cohesion_eq14(const MacroState &s, const MacroLawConstants &k = {});
   double friction_angle_eq16(const MacroState &s, const MacroLawConstants &k = {});
 
-  /// Eqs 12, 14, 16 (the general T-, ρ-dependent forms) after checking the state:
-  /// hydrate stable, S_MH > S_MH0, σ3' ≥ 0. Throws InputError otherwise.
+  /// One law as a table row: the fits choose its free constants from it, the
+  /// checks name them.
+  struct Law
+  {
+    const char *key;      ///< "eq8", "eq10a", ... (summary keys)
+    const char *equation; ///< "Eq 8", ... (messages)
+    const char *quantity; ///< "E50" [Pa], "c" [Pa] or "phi" [deg]
+    double (*value)(const MacroState &, const MacroLawConstants &);
+    std::vector<std::pair<const char *, double MacroLawConstants::*>> constants;
+  };
+
+  /// Eqs 8, 10a, 10b, 12, 14, 16, in that order.
+  const std::vector<Law> &laws();
+  const Law              &law(const std::string &key);
+
+  /// The law at `s`, checked: finite and in range (E50 > 0, c >= 0, 0 < φ < 90°),
+  /// else InputError naming the law and its constants (laws/a1, ...).
+  double checked_law(const Law &law, const MacroState &s, const MacroLawConstants &k);
+
+  /// Eqs 12, 14, 16 (the general T-, ρ-dependent forms) after checking the state
+  /// (hydrate stable, S_MH > S_MH0, σ3' ≥ 0) and the results (checked_law).
+  /// Throws InputError otherwise.
   MohrCoulombParameters surrogate_parameters(const MacroState        &s,
                                              const MacroLawConstants &k = {});
 } // namespace mhbs::fit

@@ -2,14 +2,16 @@
 
 #include "micro/input_error.h"
 
+#include <cmath>
+
 namespace mhbs::macro
 {
   LinearElasticPoint::LinearElasticPoint(double E, double nu, const Mandel6 &initial_stress)
     : sigma_n_(initial_stress)
     , sigma_(initial_stress)
   {
-    if (!(E > 0))
-      throw InputError("E", to_string_exact(E), "must be > 0");
+    if (!(E > 0) || !std::isfinite(E))
+      throw InputError("E", to_string_exact(E), "must be finite and > 0");
     if (!(nu >= 0 && nu < 0.5))
       throw InputError("nu", to_string_exact(nu), "must be in [0, 0.5)");
     C_ = isotropic_elastic_tangent(E, nu);

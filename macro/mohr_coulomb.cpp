@@ -246,12 +246,12 @@ namespace mhbs::macro
   {
     using mhbs::InputError;
     using mhbs::to_string_exact;
-    if (!(E > 0))
-      throw InputError("E", to_string_exact(E), "must be > 0");
+    if (!(E > 0) || !std::isfinite(E))
+      throw InputError("E", to_string_exact(E), "must be finite and > 0");
     if (!(nu >= 0 && nu < 0.5))
       throw InputError("nu", to_string_exact(nu), "must be in [0, 0.5)");
-    if (!(c >= 0))
-      throw InputError("c", to_string_exact(c), "must be >= 0");
+    if (!(c >= 0) || !std::isfinite(c))
+      throw InputError("c", to_string_exact(c), "must be finite and >= 0");
     if (!(phi_deg > 0 && phi_deg < 90))
       throw InputError("phi", to_string_exact(phi_deg), "must be in (0, 90) degrees");
     if (!(psi_deg >= 0 && psi_deg <= phi_deg))

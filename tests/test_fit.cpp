@@ -156,3 +156,54 @@ TEST(LawFits, TableRoundTripAndPrmOutput)
   }
   EXPECT_THROW(read_campaign_table(path), mhbs::InputError);
 }
+
+namespace
+{
+  std::string table_error(const std::string &name, const std::string &text)
+  {
+    const std::string path = testing::TempDir() + "mhbs_table_" + name + ".csv";
+    std::ofstream(path) << text;
+    try
+      {
+        read_campaign_table(path);
+      }
+    catch (const mhbs::InputError &e)
+      {
+        return e.what();
+      }
+    return "";
+  }
+  const std::string header = "sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]\n";
+} // namespace
+
+TEST(CampaignTable, NonFiniteAndUnstableRowsNameFileLineAndColumn)
+{
+  // Issue 7, item 11.
+  const std::string ok = "10e6,1,900,0.4,1e6,1e8,6e5,19\n";
+  EXPECT_EQ(table_error("ok", header + ok + "20e6,1,900,0.4,1e6,1.2e8,nan,\n"), "");
+  auto msg = table_error("inf", header + ok + "10e6,1,900,0.4,1e6,inf,6e5,19\n");
+  EXPECT_NE(msg.find(":3:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("E50"), std::string::npos) << msg;
+  msg = table_error("hex", header + "0x989680,1,900,0.4,1e6,1e8,6e5,19\n");
+  EXPECT_NE(msg.find(":2:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sigma_w"), std::string::npos) << msg;
+  msg = table_error("unstable", header + ok + ok + "2e6,1,900,0.4,1e6,1e8,6e5,19\n");
+  EXPECT_NE(msg.find(":4:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sigma_w"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("P_eq"), std::string::npos) << msg;
+  msg = table_error("missing_state", header + "10e6,1,,0.4,1e6,1e8,6e5,19\n");
+  EXPECT_NE(msg.find("rho"), std::string::npos) << msg;
+}
+
+TEST(CampaignTable, BomAndCrlfAreAcceptedMessagesAreOneLine)
+{
+  const std::string path = testing::TempDir() + "mhbs_table_bom.csv";
+  std::ofstream(path) << "\xEF\xBB\xBF# made on Windows\r\n" << header.substr(0, header.size() - 1) << "\r\n"
+                      << "10e6,1,900,0.4,1e6,1e8,6e5,19\r\n";
+  const auto rows = read_campaign_table(path);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].phi, 19);
+  const auto msg = table_error("missing_column", "sigma_w[Pa],T[degC]\n1,2\n");
+  EXPECT_NE(msg.find("missing column"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+}

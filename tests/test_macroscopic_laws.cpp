@@ -91,3 +91,31 @@ TEST(MacroscopicLaws, FittedConstantsAreUsed)
   const auto m = surrogate_parameters(reference_state(), k);
   EXPECT_NEAR(m.E50, mhbs::micro::hydrate_properties_eq5({10e6, 1.0, 900.0}).E * 0.2, 1e-3);
 }
+
+TEST(MacroscopicLaws, NonFiniteOrOutOfRangeResultsNameTheLawAndItsConstants)
+{
+  // Issue 7, item 10: a3 = -1000 makes (S - S0)^a3 overflow; b2 likewise; phi_host
+  // far off puts phi out of (0, 90).
+  auto message = [](MacroLawConstants k) {
+    try
+      {
+        surrogate_parameters(reference_state(), k);
+      }
+    catch (const mhbs::InputError &e)
+      {
+        return std::string(e.what());
+      }
+    return std::string();
+  };
+  MacroLawConstants k;
+  k.a3 = -1000;
+  EXPECT_NE(message(k).find("laws/a3"), std::string::npos) << message(k);
+  EXPECT_NE(message(k).find("Eq 12"), std::string::npos) << message(k);
+  k    = {};
+  k.b2 = -1000;
+  EXPECT_NE(message(k).find("laws/b2"), std::string::npos) << message(k);
+  k          = {};
+  k.phi_host = 200;
+  EXPECT_NE(message(k).find("laws/phi_host"), std::string::npos) << message(k);
+  EXPECT_EQ(message({}), "");
+}
