@@ -46,6 +46,9 @@ namespace mhbs::app
           std::snprintf(buf, sizeof buf, "mhbs biaxial: %s shear: axial strain %.2f %%, %3.0f %% done, ETA %.0f s",
                         label_.c_str(), 100 * strain, 100 * fraction,
                         fraction > 0 ? spent * (1 - fraction) / fraction : 0.0);
+        else if (stage == "generate") // the radius expansion: minutes for large samples
+          std::snprintf(buf, sizeof buf, "mhbs biaxial: %s generate: %3.0f %% done, ETA %.0f s", label_.c_str(),
+                        100 * fraction, fraction > 0 ? spent * (1 - fraction) / fraction : 0.0);
         else
           std::snprintf(buf, sizeof buf, "mhbs biaxial: %s %s (%.0f s)", label_.c_str(), stage.c_str(), spent);
         std::cerr << buf << std::endl;
@@ -182,6 +185,7 @@ namespace mhbs::app
     spec.snapshot_strains  = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
 
     std::vector<double> sigma_ws = prm.real_list("test/sigma_w_values", RealRange::positive());
+    const std::string   sigma_w_name = sigma_ws.empty() ? "state/sigma_w" : "test/sigma_w_values";
     if (sigma_ws.empty())
       sigma_ws.push_back(state.sigma_w);
     std::vector<double> sigma3s = prm.real_list("test/sigma3_values", RealRange::positive());
@@ -190,14 +194,7 @@ namespace mhbs::app
     // Check every test state before the (long) preparation: bad input fails fast.
     if (spec.bonded)
       for (double sw : sigma_ws)
-        try
-          {
-            micro::checked_hydrate_properties({sw, state.T, state.rho});
-          }
-        catch (const InputError &e)
-          {
-            throw InputError(std::string("test state sigma_w = ") + to_string_exact(sw) + ": " + e.what());
-          }
+        micro::checked_hydrate_properties({sw, state.T, state.rho}, {sigma_w_name, "state/T", "state/rho"});
     for (double s3 : sigma3s)
       if (!(s3 > 0))
         throw InputError("state/sigma3", to_string_exact(s3), "allowed: > 0 for a biaxial test");

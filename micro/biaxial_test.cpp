@@ -144,6 +144,8 @@ namespace mhbs::micro
     const auto &c = spec_.contact;
     require(spec_.sample.particles >= 4 && spec_.sample.particles <= 5000000, "sample/particles",
             double(spec_.sample.particles), "allowed: 4 ... 5e6");
+    // The prepared sample and the copy each run shears.
+    dem::check_sample_memory(spec_.sample.particles, 2, "sample/particles");
     require(c.kn > 0, "contact/kn", c.kn, "allowed: > 0");
     require(c.ks >= 0, "contact/ks", c.ks, "allowed: >= 0");
     require(c.mu >= 0, "contact/mu", c.mu, "allowed: >= 0");
@@ -160,7 +162,7 @@ namespace mhbs::micro
       {
         require(spec_.S_MH > spec_.S_MH0 && spec_.S_MH < 1, "state/S_MH", spec_.S_MH,
                 ("allowed: S_MH0 = " + to_string_exact(spec_.S_MH0) + " < S_MH < 1").c_str());
-        checked_hydrate_properties(spec_.bond_state); // throws if unstable
+        checked_hydrate_properties(spec_.bond_state, {"bond/sigma_w", "bond/T", "state/rho"});
       }
   }
 
@@ -186,15 +188,16 @@ namespace mhbs::micro
       probe.particles.add(0, 0, rmin, ss.density);
       sys.dt = probe.critical_time_step(spec_.dt_safety);
     }
-    if (progress)
-      progress("generate", 0.0, 0.0);
-    generate_sample(sys, ss);
+    generate_sample(sys, ss, 4000, [&](double f) {
+      if (progress)
+        progress("generate", f, 0.0);
+    });
     d50_ = size_statistics(sys.particles.r).d50;
     const double p0 = spec_.sigma_consolidation;
     consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
                 spec_.max_equilibrium_steps, [&](double f) {
                   if (progress)
-                    progress("generate", f, 0.0);
+                    progress("settle at 0.2 MPa", f, 0.0);
                 });
     // Test friction, re-equilibrated at 0.2 MPa.
     sys.contact.mu = spec_.contact.mu;

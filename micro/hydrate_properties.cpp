@@ -8,8 +8,8 @@ namespace mhbs::micro
 {
   namespace
   {
-    // ln(2.9e6) + 9459/274.15: makes P_eq(1 °C) equal the paper's σw,cr = 2.9 MPa.
-    const double clausius_clapeyron_a = std::log(2.9e6) + 9459.0 / 274.15;
+    // P_eq(1 °C) = the paper's σw,cr = 2.9 MPa, exactly (a = ln(2.9e6) + 9459/274.15).
+    constexpr double p_cr = 2.9e6, T_cr = 274.15;
   } // namespace
 
   HydrateProperties hydrate_properties_eq5(const HydrateState &s)
@@ -25,29 +25,29 @@ namespace mhbs::micro
 
   double phase_equilibrium_pressure(double T_celsius)
   {
-    return std::exp(clausius_clapeyron_a - 9459.0 / (T_celsius + 273.15));
+    return p_cr * std::exp(9459.0 / T_cr - 9459.0 / (T_celsius + 273.15));
   }
 
-  HydrateProperties checked_hydrate_properties(const HydrateState &s)
+  HydrateProperties checked_hydrate_properties(const HydrateState &s, const HydrateStateNames &names)
   {
     if (!(s.T > -273.15) || !std::isfinite(s.T))
-      throw InputError("state/T", to_string_exact(s.T), "allowed: T > -273.15 °C");
+      throw InputError(names.T, to_string_exact(s.T), "allowed: T > -273.15 °C");
     const double p_eq = phase_equilibrium_pressure(s.T);
     if (!(s.sigma_w > p_eq))
-      throw InputError("state/sigma_w",
+      throw InputError(names.sigma_w,
                        to_string_exact(s.sigma_w),
                        "hydrate is unstable: allowed sigma_w > P_eq(T = " +
                          to_string_exact(s.T) + " °C) = " + to_string_exact(p_eq) +
                          " Pa (Eq 8 no longer applies)");
     const HydrateProperties p = hydrate_properties_eq5(s);
-    const char *names[3]  = {"E_MH", "sigma_cMH", "sigma_tMH"};
-    const double values[3] = {p.E, p.sigma_c, p.sigma_t};
+    const char *properties[3] = {"E_MH", "sigma_cMH", "sigma_tMH"};
+    const double values[3]    = {p.E, p.sigma_c, p.sigma_t};
     for (int i = 0; i < 3; ++i)
-      if (!(values[i] > 0))
-        throw InputError("state (sigma_w, T, rho)",
+      if (!(values[i] > 0) || !std::isfinite(values[i]))
+        throw InputError(names.sigma_w + ", " + names.T + ", " + names.rho,
                          to_string_exact(s.sigma_w) + ", " + to_string_exact(s.T) + ", " +
                            to_string_exact(s.rho),
-                         std::string("Eq 5 gives non-positive ") + names[i] + " = " +
+                         std::string("Eq 5 gives ") + properties[i] + " = " +
                            to_string_exact(values[i]) + " Pa; allowed: states where " +
                            "E_MH, sigma_cMH, sigma_tMH > 0 (raise rho or sigma_w, lower T)");
     return p;

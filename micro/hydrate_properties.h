@@ -2,6 +2,8 @@
 // (phase equilibrium, SPEC §5).
 #pragma once
 
+#include <string>
+
 namespace mhbs::micro
 {
   /// Physical constants of the paper's dimensionless forms.
@@ -36,7 +38,14 @@ namespace mhbs::micro
   /// ln(P_eq/Pa) = a − 9459/T[K], with a fixed by P_eq(1 °C) = 2.9 MPa.
   double phase_equilibrium_pressure(double T_celsius);
 
+  /// The names of the three state values in messages: the parameters they come
+  /// from (bond/sigma_w at bonding, a table column, ...).
+  struct HydrateStateNames
+  {
+    std::string sigma_w = "state/sigma_w", T = "state/T", rho = "state/rho";
+  };
+
   /// Eq 5 after checking that the hydrate exists (σw > P_eq(T)) and that all
-  /// three properties are positive; throws InputError otherwise.
-  HydrateProperties checked_hydrate_properties(const HydrateState &s);
+  /// three properties are positive; throws InputError naming `names` otherwise.
+  HydrateProperties checked_hydrate_properties(const HydrateState &s, const HydrateStateNames &names = {});
 } // namespace mhbs::micro

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,11 +17,11 @@ namespace fs = std::filesystem;
 
 namespace
 {
-  int run(const std::string &args, std::string &out, std::string &err)
+  int run(const std::string &args, std::string &out, std::string &err, const std::string &prefix = "")
   {
     // One file per test process: ctest -j runs the tests of this file concurrently.
     const std::string errfile = testing::TempDir() + "mhbs_biaxial_err_" + std::to_string(getpid()) + ".txt";
-    FILE *p = popen((std::string(MHBS_EXECUTABLE) + " biaxial " + args + " 2>" + errfile).c_str(), "r");
+    FILE *p = popen((prefix + std::string(MHBS_EXECUTABLE) + " biaxial " + args + " 2>" + errfile).c_str(), "r");
     std::array<char, 4096> buf;
     out.clear(), err.clear();
     while (fgets(buf.data(), buf.size(), p))
@@ -71,5 +73,44 @@ TEST(BiaxialCli, UnstableBackpressureIsOneLineExitTwoNoOutput)
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_EQ(run(tiny + " --set test/sigma3_values=1e6,abc --output " + dir, out, err), 2);
   EXPECT_NE(err.find("test/sigma3_values"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(BiaxialCli, UnstableBondingStateNamesBondSigmaW)
+{
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_bad_bond";
+  fs::remove_all(dir);
+  std::string out, err;
+  EXPECT_EQ(run(tiny + " --set bond/sigma_w=2e6 --output " + dir, out, err), 2);
+  EXPECT_NE(err.find("bond/sigma_w = 2000000"), std::string::npos) << err;
+  EXPECT_EQ(err.find("state/sigma_w"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(BiaxialCli, GenerationReportsProgress)
+{
+  // Issue 7, item 13: the radius expansion ran silently (minutes for large samples).
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_progress";
+  fs::remove_all(dir);
+  std::string out, err;
+  ASSERT_EQ(run(tiny + " --set bond/enabled=false --output " + dir, out, err), 0) << err;
+  EXPECT_NE(err.find("generate: 100 % done"), std::string::npos) << err;
+}
+
+TEST(BiaxialCli, SampleSizeIsBoundedByMemory)
+{
+  // 5e6 disks under a 3 GB address-space limit: refused at once with the bound,
+  // instead of minutes of preparation and a crash.
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_memory";
+  fs::remove_all(dir);
+  std::string out, err;
+  const auto  t0   = std::chrono::steady_clock::now();
+  const int   code = run(tiny + " --set sample/particles=5000000 --output " + dir, out, err, "ulimit -v 3000000;");
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_NE(err.find("sample/particles = 5000000"), std::string::npos) << err;
+  EXPECT_NE(err.find("memory"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   EXPECT_FALSE(fs::exists(dir));
 }

@@ -1,9 +1,14 @@
 #include "micro/dem/sample.h"
 
 #include "micro/dem/rng.h"
+#include "micro/input_error.h"
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <string>
 #include <numeric>
 
 namespace mhbs::micro::dem
@@ -80,7 +85,8 @@ namespace mhbs::micro::dem
   /// `fresh` carries the engine settings and the boundary (walls or cell) of the
   /// W × H box that place(W, H) sets up.
   template <class Sys, class Place>
-  void expand_radii(Sys &sys, const SampleSpec &spec, std::uint64_t growth_steps, Place &&place)
+  void expand_radii(Sys &sys, const SampleSpec &spec, std::uint64_t growth_steps, Place &&place,
+                    const std::function<void(double)> &progress = {})
   {
     Rng                 rng(spec.seed);
     const std::size_t   N = spec.particles;
@@ -142,9 +148,13 @@ namespace mhbs::micro::dem
     Particles &p = sys.particles;
     for (std::size_t k = 0; k < N; ++k)
       p.r[k] = r0 * radii[k];
-    const std::uint64_t every = 10;
+    const std::uint64_t every = 10, report_every = std::max<std::uint64_t>(1, growth_steps / 100);
+    if (progress)
+      progress(0.0);
     for (std::uint64_t s = 1; s <= growth_steps; ++s)
       {
+        if (progress && s % report_every == 0)
+          progress(double(s) / growth_steps);
         if (s % every == 0 || s == growth_steps)
           {
             const double f = r0 + (1.0 - r0) * double(s) / growth_steps;
@@ -157,12 +167,64 @@ namespace mhbs::micro::dem
     for (std::size_t k = 0; k < N; ++k)
       p.r[k] = radii[k];
     sys.refresh();
+    if (progress)
+      progress(1.0);
   }
   } // namespace
 
-  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)
+  std::size_t available_memory()
   {
-    expand_radii(sys, spec, growth_steps, [](DemSystem &s, double W, double H) { s.walls.pos = {0.0, W, 0.0, H}; });
+    std::size_t   available = 0;
+    std::ifstream meminfo("/proc/meminfo");
+    std::string   key;
+    std::size_t   kib = 0;
+    while (meminfo >> key >> kib)
+      {
+        if (key == "MemAvailable:")
+          {
+            available = kib << 10;
+            break;
+          }
+        meminfo.ignore(256, '\n');
+      }
+    rlimit limit{};
+    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+      {
+        // The limit counts what the process has mapped already (libraries, MPI).
+        std::size_t   used = 0;
+        std::ifstream status("/proc/self/status");
+        while (status >> key)
+          if (key == "VmSize:" && status >> kib)
+            {
+              used = kib << 10;
+              break;
+            }
+        const std::size_t left = limit.rlim_cur > used ? std::size_t(limit.rlim_cur - used) : 0;
+        available              = available ? std::min(available, left) : left;
+      }
+    return available;
+  }
+
+  void check_sample_memory(std::size_t particles, std::size_t copies, const char *parameter, std::size_t available)
+  {
+    if (available == 0)
+      return;
+    // Keep a fifth for the rest of the program (outputs, the OS).
+    const std::size_t usable = available / 5 * 4, per_disk = copies * bytes_per_particle;
+    if (particles > usable / per_disk)
+      throw InputError(parameter, std::to_string(particles),
+                       "needs about " + std::to_string(particles * per_disk >> 20) + " MiB (" +
+                         std::to_string(copies) + " copies x " + std::to_string(bytes_per_particle) +
+                         " bytes per disk) but only " + std::to_string(available >> 20) +
+                         " MiB of memory are available; allowed: at most " + std::to_string(usable / per_disk) +
+                         " disks on this machine");
+  }
+
+  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps,
+                       const std::function<void(double)> &progress)
+  {
+    expand_radii(
+      sys, spec, growth_steps, [](DemSystem &s, double W, double H) { s.walls.pos = {0.0, W, 0.0, H}; }, progress);
   }
 
   void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)

@@ -6,6 +6,7 @@
 #include "micro/dem/system.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace mhbs::micro::dem
@@ -48,11 +49,30 @@ namespace mhbs::micro::dem
   /// radius), so the result is homogeneous without layer-by-layer deposition and
   /// the cost is O(N) whatever the size. The engine (contact law, damping, dt)
   /// must be set in `sys` before the call; `sys` is replaced by the sample.
-  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000);
+  /// `progress` (if set) gets the fraction of the growth done, at least every 1 %.
+  void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000,
+                       const std::function<void(double)> &progress = {});
 
   /// The same radius expansion in a W × H periodic cell (no walls: the images
   /// hold the packing); the cell is at rest (L = 0) afterwards.
   void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000);
+
+  /// Upper estimate of the memory one bonded disk takes in a DemSystem [bytes]:
+  /// its arrays, ~4 candidate pairs with history and force, ~2 bonds, the
+  /// per-particle gather lists and the rebuild scratch, with vector growth slack
+  /// (measured: see memory_per_particle in sample.cpp).
+  constexpr std::size_t bytes_per_particle = 2048;
+
+  /// Memory this process may still allocate [bytes]: MemAvailable of
+  /// /proc/meminfo, less if an address-space limit (ulimit -v) leaves less.
+  /// 0 when neither is known.
+  std::size_t available_memory();
+
+  /// Refuses (InputError naming `parameter`) a sample of `particles` disks when
+  /// `copies` DemSystems of it would not fit into `available` bytes (default:
+  /// available_memory(); unknown memory is not checked).
+  void check_sample_memory(std::size_t particles, std::size_t copies, const char *parameter,
+                           std::size_t available = available_memory());
 
   /// Area of the disks [m²].
   double solid_area(const Particles &p);
