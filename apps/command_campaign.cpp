@@ -34,6 +34,19 @@ namespace mhbs::app
                        "allowed: at least two values (c and phi come from the peak t-s line)");
     if (S_values.empty())
       throw InputError("campaign/S_MH_values", "''", "allowed: at least one saturation");
+    // One sub-directory per saturation, named by its exact value: refuse repeats.
+    const double S_MH0 = prm.real("bond/S_MH0");
+    for (std::size_t a = 0; a < S_values.size(); ++a)
+      {
+        if (!(S_values[a] > S_MH0))
+          throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
+                           "allowed: saturations above bond/S_MH0 = " + to_string_exact(S_MH0) + " (" +
+                             to_string_exact(S_values[a]) + " is not)");
+        for (std::size_t b = 0; b < a; ++b)
+          if (S_values[a] == S_values[b])
+            throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
+                             "allowed: distinct saturations (" + to_string_exact(S_values[a]) + " is given twice)");
+      }
 
     std::vector<fit::CampaignRecord> records;
     nlohmann::json                   samples = nlohmann::json::array();
@@ -44,13 +57,13 @@ namespace mhbs::app
         ParameterSet sub;
         declare_biaxial(sub);
         sub.copy_values_from(prm);
-        std::ostringstream name;
-        name << "S_MH_" << S;
-        sub.set("state/S_MH", std::to_string(S));
+        // Exact in both: the shortest text that reads back as S.
+        const std::string S_text = to_string_exact(S), name = "S_MH_" + S_text;
+        sub.set("state/S_MH", S_text);
         sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
         sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
         sub.set("output/snapshot_strains", "");
-        OutputDirectory dir(ctx.output->file(name.str()), "part", ctx.mpi_rank == 0);
+        OutputDirectory dir(ctx.output->file(name), "part", ctx.mpi_rank == 0);
         if (ctx.mpi_rank == 0)
           dir.open();
         RunContext     sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size};
@@ -75,12 +88,12 @@ namespace mhbs::app
                 r.c = f["c"].get<double>(), r.phi = f["phi"].get<double>();
             records.push_back(r);
           }
-        samples.push_back({{"S_MH_target", S}, {"beta", s["beta"]}, {"directory", name.str()},
+        samples.push_back({{"S_MH_target", S}, {"beta", s["beta"]}, {"directory", name},
                            {"peak_fits", s["peak_fits"]}});
       }
 
     fit::MacroLawConstants k;
-    k.S_MH0          = prm.real("bond/S_MH0");
+    k.S_MH0          = S_MH0;
     const auto fits  = fit::fit_laws(records, k);
     if (ctx.mpi_rank == 0)
       {

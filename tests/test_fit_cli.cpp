@@ -80,3 +80,30 @@ TEST(CampaignCli, SmallCampaignFitsTheLaws)
   const auto bad = run_mhbs("campaign --set campaign/sigma3_values=1e6 --output " + fresh_output_dir("campaign_bad"));
   EXPECT_EQ(bad.code, 2);
 }
+
+TEST(CampaignCli, SaturationsPassThroughExactlyAndNeverShareADirectory)
+{
+  // Issue 7, item 12: std::to_string rounded S_MH to 6 decimals, so these two
+  // collapsed into one directory S_MH_0.3 (the second overwriting the first).
+  const auto d = fresh_output_dir("campaign_exact");
+  const auto r = run_mhbs("campaign --set sample/particles=60 --set test/max_strain=0.002 "
+                          "--set campaign/S_MH_values=0.3000001,0.3000004 --set campaign/sigma_w_values=5e6 "
+                          "--set campaign/sigma3_values=1e6,2e6 --json --output " + d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["samples"].size(), 2u);
+  EXPECT_EQ(j["samples"][0]["S_MH_target"].get<double>(), 0.3000001);
+  EXPECT_EQ(j["samples"][1]["S_MH_target"].get<double>(), 0.3000004);
+  EXPECT_NE(j["samples"][0]["directory"], j["samples"][1]["directory"]);
+  for (const auto &s : j["samples"])
+    EXPECT_TRUE(std::filesystem::exists(d + "/" + s["directory"].get<std::string>() + "/summary.json")) << s;
+  const auto dup = run_mhbs("campaign --set campaign/S_MH_values=0.3,0.30 --output " + fresh_output_dir("campaign_dup"));
+  EXPECT_EQ(dup.code, 2) << dup.err;
+  EXPECT_NE(dup.err.find("campaign/S_MH_values"), std::string::npos) << dup.err;
+  // Just above S_MH0 = 0.2 is valid; it was rejected as "state/S_MH = 0.2".
+  const auto low = run_mhbs("campaign --set campaign/S_MH_values=0.2000001 --set bond/S_MH0=0.2000001 --output " +
+                            fresh_output_dir("campaign_low"));
+  EXPECT_EQ(low.code, 2) << low.err;
+  EXPECT_NE(low.err.find("0.2000001 "), std::string::npos) << low.err;
+  EXPECT_EQ(low.err.find("= 0.2:"), std::string::npos) << low.err;
+}
