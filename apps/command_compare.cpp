@@ -7,6 +7,7 @@
 
 #include "apps/command_wellbore.h"
 #include "micro/input_error.h"
+#include "micro/input_text.h"
 
 #include <deal.II/base/mpi.h>
 
@@ -43,11 +44,12 @@ namespace mhbs::app
         {
           item.erase(0, item.find_first_not_of(" \t"));
           item.erase(item.find_last_not_of(" \t") + 1);
-          const auto at = item.find('@');
+          const auto at    = item.find('@');
           const auto model = item.substr(0, at);
-          char      *end   = nullptr;
-          const long ref   = at == std::string::npos ? -1 : std::strtol(item.c_str() + at + 1, &end, 10);
-          if ((model != "elastic" && model != "mohr_coulomb") || ref < 0 || ref > 8 || (end && *end))
+          long       ref   = -1;
+          if (at == std::string::npos || !parse_integer(item.substr(at + 1), ref))
+            ref = -1;
+          if ((model != "elastic" && model != "mohr_coulomb") || ref < 0 || ref > 8)
             throw InputError("compare/variants", "'" + item + "'",
                              "allowed: model@refinements with model elastic|mohr_coulomb and 0 <= refinements <= 8");
           v.push_back({model, unsigned(ref)});
@@ -66,7 +68,15 @@ namespace mhbs::app
     const macro::WellboreParameters base     = read_wellbore(prm, &material);
     const auto                      variants = parse_variants(prm.string("compare/variants"));
 
+    for (const auto &v : variants) // before any run: a bad in-situ state fails at once
+      if (v.model == "mohr_coulomb")
+        {
+          macro::WellboreParameters p = base;
+          p.material.model            = v.model;
+          check_in_situ_state(p, prm.string("material/parameters") == "explicit");
+        }
     std::vector<macro::WellboreResult> results;
+    std::vector<std::string>           warnings;
     for (std::size_t i = 0; i < variants.size(); ++i)
       {
         macro::WellboreParameters p = base;
@@ -82,6 +92,8 @@ namespace mhbs::app
           std::cerr << "compare: variant " << i + 1 << "/" << variants.size() << " " << variants[i].name()
                     << " ..." << std::flush;
         results.push_back(macro::run_wellbore(p));
+        for (const auto &w : validity_warnings(p, results.back()))
+          warnings.push_back(variants[i].name() + ": " + w);
         if (ctx.mpi_rank == 0)
           std::cerr << " " << std::setprecision(3) << results.back().wall_time_s << " s\n";
       }
@@ -171,7 +183,9 @@ namespace mhbs::app
             std::cout << "\n";
           }
       }
+    print_warnings(warnings, ctx);
     return {{"variants", table},
+            {"warnings", warnings},
             {"reference", analytic ? "closed_form" : variants[costliest].name()},
             {"material", material},
             {"units", {{"wall_time_s", "s"}, {"wall_displacement", "m, inward"}, {"errors", "relative"}}}};

@@ -3,9 +3,13 @@
 #include "apps/command_wellbore.h"
 
 #include "apps/state_parameters.h"
+#include "macro/analytic_solutions.h"
+#include "macro/mohr_coulomb.h"
 #include "micro/input_error.h"
 
 #include <algorithm>
+#include <cmath>
+#include <iostream>
 
 namespace mhbs::app
 {
@@ -83,6 +87,15 @@ namespace mhbs::app
     p.restart_directory     = prm.string("restart/directory");
     p.stop_after_steps      = prm.integer("loading/stop_after_steps");
 
+    // Effective in-situ stresses must be compressive: name the keys, not the
+    // sigma3' derived from them.
+    for (const auto &[key, value] : {std::pair<const char *, double>{"in_situ/sigma_H", p.sigma_H},
+                                     std::pair<const char *, double>{"in_situ/sigma_h", p.sigma_h}})
+      if (!(value > p.pore_pressure))
+        throw InputError(key, to_string_exact(value),
+                         "allowed: a total stress above the pore pressure state/sigma_w = " +
+                           to_string_exact(p.pore_pressure) + " Pa");
+
     macro::MaterialSpec &m = p.material;
     m.model                = prm.string("material/model");
     m.nu                   = prm.real("material/poisson_ratio");
@@ -111,6 +124,8 @@ namespace mhbs::app
     if (m.psi > m.phi)
       throw InputError("material/dilatancy_angle", to_string_exact(m.psi),
                        "allowed: 0 <= psi <= phi = " + to_string_exact(m.phi) + " deg");
+    if (m.model == "mohr_coulomb")
+      check_in_situ_state(p, prm.string("material/parameters") == "explicit");
     if (info)
       {
         (*info)["E"]   = m.E;
@@ -120,6 +135,72 @@ namespace mhbs::app
         (*info)["nu"]  = m.nu;
       }
     return p;
+  }
+
+  void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material)
+  {
+    const macro::MaterialSpec  &m = p.material;
+    macro::MohrCoulombMaterial mc;
+    mc.E = m.E, mc.nu = m.nu, mc.c = m.c, mc.phi_deg = m.phi, mc.psi_deg = m.psi;
+    // In-situ effective stress, tension positive; sigma_z from plane strain.
+    const double      sx = -(p.sigma_H - p.pore_pressure), sy = -(p.sigma_h - p.pore_pressure);
+    macro::Mandel6    s0 = macro::Mandel6::Zero();
+    s0[0] = sx, s0[1] = sy, s0[2] = m.nu * (sx + sy);
+    const double f = macro::mohr_coulomb_yield(mc, s0, 0.0);
+    if (!(f > 0))
+      return;
+    const std::string names = explicit_material ? "material/c, material/phi, material/poisson_ratio"
+                                                : "c, phi (surrogate Eqs 14, 16), material/poisson_ratio";
+    throw InputError(names, to_string_exact(m.c) + " Pa, " + to_string_exact(m.phi) + " deg, " + to_string_exact(m.nu),
+                     "the in-situ state is already outside the Mohr-Coulomb surface before any drawdown "
+                     "(effective sigma_x' = " + to_string_exact(-sx) + ", sigma_y' = " + to_string_exact(-sy) +
+                       ", sigma_z' = nu (sigma_x' + sigma_y') = " + to_string_exact(-s0[2]) + " Pa, f = " +
+                       to_string_exact(f) + " Pa > 0); allowed: a larger phi or c, or nu nearer 0.5");
+  }
+
+  std::vector<std::string> validity_warnings(const macro::WellboreParameters &p, macro::WellboreResult &r)
+  {
+    std::vector<std::string> w;
+    const double             a = p.inner_radius, closure = r.steps.back().wall_closure;
+    if (p.mud_pressure < p.pore_pressure)
+      w.push_back("loading/mud_pressure = " + to_string_exact(p.mud_pressure) + " Pa < state/sigma_w = " +
+                  to_string_exact(p.pore_pressure) +
+                  " Pa: negative effective wall pressure; the model keeps the pore pressure uniform and "
+                  "ignores the flow into the well");
+    if (std::abs(closure) > 0.1 * a)
+      w.push_back("wall_displacement = " + to_string_exact(closure) + " m is " +
+                  to_string_exact(std::round(1000 * closure / a) / 10) + " % of the radius geometry/inner_radius = " +
+                  to_string_exact(a) + " m: small-strain theory is not valid above 10 %");
+    if (r.reference.available && r.reference.name == "mohr_coulomb_cavity")
+      {
+        // The cavity solution is for unloading (p_i <= p0) with sigma_z the intermediate stress.
+        const double p0 = p.sigma_H - p.pore_pressure, p_i = p.mud_pressure - p.pore_pressure;
+        const macro::MohrCoulombCavity cav(a, p0, p_i, p.material.E, p.material.nu, p.material.c, p.material.phi,
+                                           p.material.psi);
+        std::string why;
+        if (p_i > p0)
+          why = "the mud pressure exceeds the in-situ stress (injection)";
+        for (const double r_check : {a, cav.plastic_radius()})
+          {
+            const auto s = cav.at(r_check);
+            if (why.empty() && s.sigma_z < std::min(s.sigma_r, s.sigma_theta))
+              why = "sigma_z is the minor principal stress at r = " + to_string_exact(r_check) + " m";
+          }
+        if (!why.empty())
+          {
+            r.reference.available = false;
+            w.push_back("reference: the Mohr-Coulomb cavity closed form does not apply (" + why +
+                        "): no reference errors reported");
+          }
+      }
+    return w;
+  }
+
+  void print_warnings(const std::vector<std::string> &warnings, const RunContext &ctx)
+  {
+    if (ctx.mpi_rank == 0)
+      for (const auto &w : warnings)
+        std::cerr << "mhbs: warning: " << escape_control_bytes(w) << "\n";
   }
 
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)
@@ -167,8 +248,11 @@ namespace mhbs::app
     macro::WellboreParameters p = read_wellbore(prm, &material);
     p.output_directory          = ctx.output->work_path();
     p.verbose                   = true;
-    const auto     r            = macro::run_wellbore(p);
+    auto           r            = macro::run_wellbore(p);
+    const auto     warnings     = validity_warnings(p, r);
+    print_warnings(warnings, ctx);
     nlohmann::json j            = wellbore_summary(p, r);
+    j["warnings"]               = warnings;
     j["material"]               = material;
     j["mpi_ranks"]              = ctx.mpi_size;
     return j;

@@ -10,6 +10,16 @@ namespace mhbs::app
   /// surrogate laws or given explicitly); `surrogate` receives the law values used.
   macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *material_info);
   nlohmann::json run_wellbore_command(const ParameterSet &prm, RunContext &ctx);
+  /// Refuses (InputError) a Mohr-Coulomb rock whose in-situ state is already
+  /// outside the yield surface: no drawdown could then converge. `explicit_material`:
+  /// c and phi are material/c, material/phi (else the surrogate laws').
+  void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material);
+  /// Where the results leave the model's validity (small strain, uniform pore
+  /// pressure) and where the closed form does not apply, one line each; clears
+  /// r.reference.available in the latter case, so no reference errors are reported.
+  std::vector<std::string> validity_warnings(const macro::WellboreParameters &p, macro::WellboreResult &r);
+  /// Prints each warning as "mhbs: warning: ..." on stderr (rank 0).
+  void print_warnings(const std::vector<std::string> &warnings, const RunContext &ctx);
   /// summary.json of one wellbore run.
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r);
 } // namespace mhbs::app

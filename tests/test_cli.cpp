@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -76,4 +77,95 @@ TEST(Cli, PrintParametersIsAValidPrmFile)
   std::ofstream(f) << r.out;
   const auto again = run("surrogate " + f + " --json --output " + tmp_out("again"));
   EXPECT_EQ(again.code, 0) << again.err;
+}
+
+namespace
+{
+  /// The bad-input contract: exit code 2, exactly one line on stderr starting
+  /// "mhbs: error: " and containing every one of `words`, nothing on stdout, no output.
+  void expect_one_line_error(const std::string &args, std::initializer_list<const char *> words)
+  {
+    const auto d = tmp_out("contract");
+    const auto r = run(args + " --output " + d);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("mhbs: error: ", 0), 0u) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    for (const char *w : words)
+      EXPECT_NE(r.err.find(w), std::string::npos) << args << ": '" << w << "' not in: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+    EXPECT_FALSE(fs::exists(d)) << args << " left output behind";
+  }
+} // namespace
+
+TEST(Cli, HexAndNonFiniteNumbersAreOneLineErrors)
+{
+  // Issue 7, item 8: was "internal error", exit 1.
+  expect_one_line_error("hydrate --set state/sigma_w=0x989680", {"state/sigma_w", "0x989680"});
+  expect_one_line_error("hydrate --set state/sigma_w=inf", {"state/sigma_w"});
+  expect_one_line_error("hydrate --set state/T=nan", {"state/T"});
+}
+
+TEST(Cli, UnreadablePrmFileIsAnError)
+{
+  // Issue 7, item 9: a directory was taken as an empty file (exit 0).
+  expect_one_line_error(std::string("hydrate ") + MHBS_SOURCE_DIR + "/examples", {"examples", "not a regular file"});
+  expect_one_line_error("hydrate /dev/zero", {"/dev/zero", "not a regular file"});
+}
+
+TEST(Cli, NonFiniteLawResultsAreOneLineErrors)
+{
+  // Issue 7, item 10: "E50": null, exit 0.
+  expect_one_line_error("surrogate --set laws/a3=-1000", {"laws/a3", "Eq 12"});
+  expect_one_line_error("surrogate --set laws/b2=-1000", {"laws/b2", "Eq 14"});
+  expect_one_line_error("surrogate --set laws/A4=-1000", {"laws/A4", "Eq 8"});
+  // The wellbore with the surrogate: an infinite c was an "elastic" success.
+  expect_one_line_error("wellbore --set laws/b2=-1000", {"laws/b2"});
+}
+
+TEST(Cli, WellboreInputsNameTheRealKeys)
+{
+  // sigma_h below the pore pressure was reported as state/sigma3 = -5000000.
+  expect_one_line_error("wellbore --set in_situ/sigma_h=5e6", {"in_situ/sigma_h", "5000000", "state/sigma_w"});
+  // An in-situ state outside the yield surface (sigma_z = nu (sigma_x + sigma_y) is the
+  // minor stress): refused up front instead of six cutbacks blaming the drawdown.
+  expect_one_line_error("wellbore --set material/parameters=explicit --set material/phi=3",
+                        {"material/phi", "in-situ"});
+  // mohr_coulomb@ was taken as refinement 0.
+  expect_one_line_error("compare --set compare/variants=mohr_coulomb@", {"compare/variants", "mohr_coulomb@"});
+  expect_one_line_error("compare --set compare/variants=mohr_coulomb@+1", {"compare/variants"});
+}
+
+TEST(Cli, WellboreFlagsResultsOutsideTheModelsValidity)
+{
+  const std::string base = "wellbore --set mesh/global_refinements=2 --set loading/load_steps=5 --json --output ";
+  auto summary = [&](const std::string &set, const char *name) {
+    const auto r = run(base + tmp_out(name) + " " + set);
+    EXPECT_EQ(r.code, 0) << set << ": " << r.err;
+    auto j   = nlohmann::json::parse(r.out);
+    j["err"] = r.err;
+    return j;
+  };
+  auto has = [](const nlohmann::json &warnings, const char *text) {
+    for (const auto &w : warnings)
+      if (w.get<std::string>().find(text) != std::string::npos)
+        return true;
+    return false;
+  };
+  const auto plain = summary("", "wb_valid");
+  EXPECT_TRUE(plain["warnings"].empty()) << plain["warnings"];
+  EXPECT_TRUE(plain.contains("reference"));
+  // Mud pressure below the pore pressure, soft rock: a closure of 65 % of a.
+  const auto drawdown = summary("--set loading/mud_pressure=5e6 --set material/model=elastic "
+                                "--set material/parameters=explicit --set material/E=20e6", "wb_negative");
+  EXPECT_TRUE(has(drawdown["warnings"], "negative effective wall pressure")) << drawdown["warnings"];
+  EXPECT_TRUE(has(drawdown["warnings"], "small-strain")) << drawdown["warnings"];
+  EXPECT_NE(drawdown["err"].get<std::string>().find("mhbs: warning: loading/mud_pressure"), std::string::npos);
+  // c = 0 with sigma_z the minor stress at the wall, and injection: no closed form.
+  for (const char *set : {"--set material/parameters=explicit --set material/c=0 --set material/phi=20",
+                          "--set loading/mud_pressure=18e6"})
+    {
+      const auto j = summary(set, "wb_noref");
+      EXPECT_FALSE(j.contains("reference")) << set;
+      EXPECT_TRUE(has(j["warnings"], "closed form does not apply")) << set << ": " << j["warnings"];
+    }
 }
