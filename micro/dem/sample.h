@@ -60,7 +60,8 @@ namespace mhbs::micro::dem
   /// Upper estimate of the memory one bonded disk takes in a DemSystem [bytes]:
   /// its arrays, ~4 candidate pairs with history and force, ~2 bonds, the
   /// per-particle gather lists and the rebuild scratch, with vector growth slack
-  /// (measured: see memory_per_particle in sample.cpp).
+  /// (measured: bench/dem_throughput with 10 000 bonded disks peaks at 25 MB RSS,
+  /// program included).
   constexpr std::size_t bytes_per_particle = 2048;
 
   /// Memory this process may still allocate [bytes]: MemAvailable of
