@@ -63,6 +63,7 @@ TEST(WellboreCli, NonConvergingDrawdownFailsCleanly)
                           "--set mesh/global_refinements=2 --output " + d);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("Newton did not converge"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("loading/load_steps"), std::string::npos) << "the advice names a real key: " << r.err;
   EXPECT_FALSE(fs::exists(d));
 }
 
