@@ -32,7 +32,8 @@ namespace mhbs::app
     prm.declare_integer("loading/load_steps", 10, 1, 10000, "load steps of the drawdown");
     prm.declare_choice("loading/outer_boundary", "in_situ", "in_situ|exact",
                        "outer traction: in-situ stress, or the infinite-medium closed form (verification)");
-    prm.declare_choice("material/model", "mohr_coulomb", "elastic|mohr_coulomb", "constitutive model");
+    prm.declare_choice("material/model", "mohr_coulomb", macro::material_model_names(),
+                       "constitutive model (the registry in macro/material_factory.cpp)");
     prm.declare_choice("material/parameters", "surrogate", "surrogate|explicit",
                        "surrogate: E = E50 (Eq 12 at the in-situ minor in-plane sigma3'), c (Eq 14), "
                        "phi (Eq 16) from the state; explicit: the values below");
@@ -55,6 +56,8 @@ namespace mhbs::app
     prm.declare_integer("solver/max_cutbacks", 6, 0, 50, "load-step halvings before giving up");
     prm.declare_choice("solver/linear_solver", "direct", "direct|gmres_amg",
                        "direct (Amesos KLU, rank-count independent) or GMRES + AMG (large meshes)");
+    prm.declare_integer("solver/threads", 1, 1, 256,
+                        "threads of the material-update pass over the Gauss points (results do not depend on it)");
     prm.declare_integer("output/vtu_interval", 1, 0, 100000, "VTU every n-th step (0: last only)");
     prm.declare_integer("output/checkpoint_interval", 5, 0, 100000,
                         "HDF5 checkpoint.<rank>.h5 every n-th step and at the end (0: none)");
@@ -83,6 +86,7 @@ namespace mhbs::app
     p.max_newton_iterations = prm.integer("solver/max_newton_iterations");
     p.max_cutbacks          = prm.integer("solver/max_cutbacks");
     p.linear_solver         = prm.string("solver/linear_solver");
+    p.threads               = prm.integer("solver/threads");
     p.vtu_interval          = prm.integer("output/vtu_interval");
     p.checkpoint_interval   = prm.integer("output/checkpoint_interval");
     p.restart_directory     = prm.string("restart/directory");
@@ -223,6 +227,10 @@ namespace mhbs::app
       {"final_load_factor", r.steps.back().lambda},
       {"dem_points", r.dem_points},
       {"contact_updates", r.contact_updates},
+      {"material_updates", r.material_updates},
+      {"failed_material_updates", r.failed_updates},
+      {"inaccurate_material_updates", r.inaccurate_updates},
+      {"timings_s", r.timings_s},
       {"wall_time_s", r.wall_time_s},
       {"cells", r.n_cells},
       {"dofs", r.n_dofs},
@@ -250,7 +258,7 @@ namespace mhbs::app
     {
       return path.rfind("output/", 0) == 0 || path == "restart/directory" || path == "loading/stop_after_steps" ||
              path == "solver/max_cutbacks" || path == "solver/max_newton_iterations" ||
-             path == "solver/linear_solver";
+             path == "solver/linear_solver" || path == "solver/threads";
     }
   } // namespace
 
@@ -262,7 +270,7 @@ namespace mhbs::app
       if (!may_change_on_restart(path))
         p.problem_parameters.emplace_back(path, value);
     p.restart_may_change = "output/*, loading/stop_after_steps, solver/max_cutbacks, "
-                           "solver/max_newton_iterations, solver/linear_solver";
+                           "solver/max_newton_iterations, solver/linear_solver, solver/threads";
     if (!ctx.resume_from.empty())
       {
         if (!p.restart_directory.empty())

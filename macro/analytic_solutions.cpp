@@ -1,5 +1,7 @@
 #include "macro/analytic_solutions.h"
 
+#include "macro/material_factory.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -68,5 +70,22 @@ namespace mhbs::macro
     const double u_Rp = -(p0_ - sigma_R) * R_p_ / (2 * G_);
     s.u_r             = (u_Rp * std::pow(R_p_, Kpsi_) - integral) / std::pow(r, Kpsi_);
     return s;
+  }
+
+  std::optional<WellboreClosedForm> wellbore_closed_form(const MaterialSpec &m, double a, double SH, double Sh,
+                                                         double pw)
+  {
+    if (m.model == "elastic")
+      return WellboreClosedForm{"kirsch", a, [=](double r, double t) {
+                                  return kirsch_solution(r, t, a, SH, Sh, pw, m.E, m.nu);
+                                }};
+    const bool isotropic = std::abs(SH - Sh) <= 1e-12 * std::abs(SH);
+    if (m.model == "mohr_coulomb" && isotropic && m.softening_modulus == 0)
+      {
+        const MohrCoulombCavity cav(a, SH, pw, m.E, m.nu, m.c, m.phi, m.psi);
+        return WellboreClosedForm{"mohr_coulomb_cavity", cav.plastic_radius(),
+                                  [cav](double r, double) { return cav.at(r); }};
+      }
+    return std::nullopt;
   }
 } // namespace mhbs::macro

@@ -3,8 +3,14 @@
 // outward-positive radial displacement, plane strain. No deal.II.
 #pragma once
 
+#include <functional>
+#include <optional>
+#include <string>
+
 namespace mhbs::macro
 {
+  struct MaterialSpec;
+
   /// Polar stress components (compression positive) and displacement (outward +).
   struct PolarSolution
   {
@@ -38,4 +44,21 @@ namespace mhbs::macro
   private:
     double a_, p0_, p_i_, G_, nu_, c_cot_, Kp_, Kpsi_, sigma_c_, p_cr_, R_p_;
   };
+
+  /// The closed form that describes a wellbore problem, where one exists: Kirsch
+  /// for the elastic model (any far field), the Mohr–Coulomb cavity for
+  /// perfectly plastic Mohr–Coulomb under an isotropic far field. The one place
+  /// that maps models to closed forms: the FE driver asks it and never tests a
+  /// model's name itself.
+  struct WellboreClosedForm
+  {
+    std::string name;           ///< "kirsch" | "mohr_coulomb_cavity"
+    double      plastic_radius; ///< [m] (= a for Kirsch)
+    std::function<PolarSolution(double r, double theta)> at;
+  };
+
+  /// `sigma_H`, `sigma_h`: effective far-field stresses, `p_w`: effective wall
+  /// pressure (compression +). std::nullopt where no closed form applies.
+  std::optional<WellboreClosedForm> wellbore_closed_form(const MaterialSpec &material, double a, double sigma_H,
+                                                         double sigma_h, double p_w);
 } // namespace mhbs::macro

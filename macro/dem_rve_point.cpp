@@ -20,12 +20,14 @@ namespace mhbs::macro
     }
   } // namespace
 
-  DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz)
+  DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz,
+                           TangentRefresh refresh)
     : rve_(prepared)
     , sigma0_(initial_stress)
     , sigma_n_(initial_stress)
     , sigma_(initial_stress)
     , nu_zz_(nu_zz)
+    , refresh_(refresh)
   {
     rve_.commit();
     rve_reference_    = rve_.stress();
@@ -49,10 +51,24 @@ namespace mhbs::macro
     C_(2, 2) = C_(3, 3) = C_(4, 4) = c(2, 2);
   }
 
-  MaterialResponse DemRvePoint::update(const Mandel6 &d_strain)
+  MaterialResponse DemRvePoint::compute(const Mandel6 &d_strain, TangentRequest tangent)
   {
+    MaterialResponse r;
     rve_.rollback();
-    const micro::Matrix2 s = rve_.apply_strain_increment(to_micro(d_strain));
+    micro::Matrix2 s;
+    try
+      {
+        s = rve_.apply_strain_increment(to_micro(d_strain));
+      }
+    catch (const std::exception &)
+      {
+        // E.g. a shear beyond the cell's minimum-image reach: a smaller step may pass.
+        rve_.rollback();
+        r.stress     = sigma_ = sigma_n_;
+        r.status     = UpdateStatus::failed;
+        r.step_ratio = 0.5;
+        return r;
+      }
     contact_updates_ += rve_.last_increment().contact_updates;
     breaks_last_ = rve_.system().bonds.breaks.size() - breaks_committed_;
     const micro::Matrix2 ds = s - rve_reference_; // compression positive
@@ -61,7 +77,12 @@ namespace mhbs::macro
     sigma_[1] -= ds(1, 1);
     sigma_[5] -= sqrt2 * 0.5 * (ds(0, 1) + ds(1, 0));
     sigma_[2] -= nu_zz_ * (ds(0, 0) + ds(1, 1));
-    return {sigma_, C_};
+    r.stress = sigma_;
+    if (tangent != TangentRequest::none)
+      r.tangent = C_;
+    if (!rve_.last_increment().converged)
+      r.status = UpdateStatus::inaccurate;
+    return r;
   }
 
   void DemRvePoint::commit()
@@ -69,6 +90,8 @@ namespace mhbs::macro
     rve_.commit();
     sigma_n_          = sigma_;
     breaks_committed_ = rve_.system().bonds.breaks.size();
+    if (refresh_ == TangentRefresh::committed)
+      refresh_tangent();
   }
 
   void DemRvePoint::rollback()
@@ -89,7 +112,7 @@ namespace mhbs::macro
     }
   } // namespace
 
-  void DemRvePoint::save_state(std::vector<double> &) const { no_checkpoint(); }
+  ModelState DemRvePoint::save_state() const { no_checkpoint(); }
 
-  const double *DemRvePoint::restore_state(const double *) { no_checkpoint(); }
+  void DemRvePoint::restore_state(const ModelState &) { no_checkpoint(); }
 } // namespace mhbs::macro

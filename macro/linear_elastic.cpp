@@ -17,25 +17,30 @@ namespace mhbs::macro
     C_ = isotropic_elastic_tangent(E, nu);
   }
 
-  MaterialResponse LinearElasticPoint::update(const Mandel6 &d_strain)
+  MaterialResponse LinearElasticPoint::compute(const Mandel6 &d_strain, TangentRequest tangent)
   {
     sigma_ = sigma_n_ + C_ * d_strain;
-    return {sigma_, C_};
+    MaterialResponse r;
+    r.stress = sigma_;
+    if (tangent != TangentRequest::none)
+      r.tangent = C_;
+    return r;
   }
 
   std::unique_ptr<MaterialPoint> LinearElasticPoint::clone() const
   {
     return std::make_unique<LinearElasticPoint>(*this);
   }
-  void LinearElasticPoint::save_state(std::vector<double> &out) const
+
+  ModelState LinearElasticPoint::save_state() const
   {
-    out.insert(out.end(), sigma_n_.data(), sigma_n_.data() + 6);
+    return {model_name(), std::vector<double>(sigma_n_.data(), sigma_n_.data() + 6), {}};
   }
 
-  const double *LinearElasticPoint::restore_state(const double *in)
+  void LinearElasticPoint::restore_state(const ModelState &state)
   {
-    sigma_n_ = Eigen::Map<const Mandel6>(in);
+    check_state(state, 6);
+    sigma_n_ = Eigen::Map<const Mandel6>(state.reals.data());
     sigma_   = sigma_n_;
-    return in + 6;
   }
 } // namespace mhbs::macro

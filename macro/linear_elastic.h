@@ -14,18 +14,21 @@ namespace mhbs::macro
     /// Throws mhbs::InputError unless E > 0 and 0 ≤ ν < 0.5.
     LinearElasticPoint(double E, double nu, const Mandel6 &initial_stress = Mandel6::Zero());
 
-    /// σ = σ_n + C:Δε, tangent C.
-    MaterialResponse update(const Mandel6 &d_strain) override;
     void             commit() override { sigma_n_ = sigma_; }
     void             rollback() override { sigma_ = sigma_n_; }
     Mandel6          committed_stress() const override { return sigma_n_; }
     const char      *model_name() const override { return "elastic"; }
     std::unique_ptr<MaterialPoint> clone() const override;
-    void          save_state(std::vector<double> &out) const override;
-    const double *restore_state(const double *in) override;
+    /// Committed σ: 6 reals.
+    ModelState save_state() const override;
+    void       restore_state(const ModelState &state) override;
 
     const Mandel6  &trial_stress() const { return sigma_; }
     const Tangent6 &stiffness() const { return C_; }
+
+  protected:
+    /// σ = σ_n + C:Δε, tangent C (elastic and consistent alike).
+    MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) override;
 
   private:
     Tangent6 C_;

@@ -1,13 +1,18 @@
 // The one interface between the FE solver and every constitutive model (linear
 // elastic, Mohr–Coulomb surrogate, DEM RVE, adaptive), in the spirit of MFront's
-// generic behaviour: (committed state, strain increment) → (stress, tangent, trial
-// state); commit() at a converged load step, rollback() otherwise. The FE code never
-// looks inside a model. No deal.II here.
+// generic behaviour and MGIS's integrate(): (committed state, strain increment,
+// tangent request) → (stress, tangent, status, trial state); commit() at a
+// converged load step, rollback() otherwise. The FE code never looks inside a
+// model: what post-processing needs (yielding, distance to strength, cost, state
+// for checkpoints) comes through this interface. No deal.II here.
 #pragma once
 
 #include <Eigen/Dense>
 
+#include <cstdint>
+#include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace mhbs::macro
@@ -25,10 +30,54 @@ namespace mhbs::macro
     return i == j ? i : (i + j == 1 ? 5 : (i + j == 2 ? 4 : 3));
   }
 
+  /// Which tangent an update must compute (MGIS's IntegrationType): a
+  /// residual-only assembly asks for none, so an expensive model (a DEM RVE,
+  /// whose tangent costs three more increments) does not compute one.
+  enum class TangentRequest
+  {
+    none,       ///< stress only; `tangent` is left zero
+    elastic,    ///< the elastic (or secant) stiffness
+    consistent, ///< dσ/dΔε of the algorithm: quadratic Newton convergence
+  };
+
+  /// How an update went (MGIS integrate(): −1 / 0 / 1).
+  enum class UpdateStatus
+  {
+    ok,         ///< the stress is as accurate as the model promises
+    inaccurate, ///< a stress is returned but the model's own tolerance was not met
+    failed,     ///< no usable stress: the caller must cut the step back
+  };
+
   struct MaterialResponse
   {
-    Mandel6  stress  = Mandel6::Zero();  ///< σ at the end of the increment [Pa]
-    Tangent6 tangent = Tangent6::Zero(); ///< consistent tangent dσ/dε [Pa]
+    Mandel6      stress  = Mandel6::Zero();  ///< σ at the end of the increment [Pa]
+    Tangent6     tangent = Tangent6::Zero(); ///< as requested [Pa]
+    UpdateStatus status  = UpdateStatus::ok;
+    /// Suggested ratio of a retried step to this one (< 1 after a failure; MGIS rdt).
+    double       step_ratio = 1.0;
+  };
+
+  /// The committed state of a model, tagged with the model's name: a checkpoint
+  /// can hold any model (an RVE's integer and real arrays included) and record a
+  /// switch between models (restore through the registry by `model`).
+  struct ModelState
+  {
+    std::string               model;
+    std::vector<double>       reals;
+    std::vector<std::int64_t> integers;
+  };
+
+  /// What a model's updates cost, accumulated since construction.
+  struct MaterialCost
+  {
+    std::uint64_t updates         = 0; ///< update() calls
+    std::uint64_t contact_updates = 0; ///< DEM contact and bond evaluations (0 for continuum models)
+
+    MaterialCost &operator+=(const MaterialCost &o)
+    {
+      updates += o.updates, contact_updates += o.contact_updates;
+      return *this;
+    }
   };
 
   class MaterialPoint
@@ -36,10 +85,16 @@ namespace mhbs::macro
   public:
     virtual ~MaterialPoint() = default;
 
-    /// Stress and consistent tangent for the total strain increment `d_strain`
-    /// accumulated since the last commit(). Sets the trial state; may be called
-    /// many times per load step (every Newton iteration) from the same committed state.
-    virtual MaterialResponse update(const Mandel6 &d_strain) = 0;
+    /// Stress (and the requested tangent) for the total strain increment
+    /// `d_strain` accumulated since the last commit(). Sets the trial state; may
+    /// be called many times per load step (every Newton iteration) from the same
+    /// committed state. Never throws for a numerical failure: it says so in
+    /// `status` (so that updates can run in parallel).
+    MaterialResponse update(const Mandel6 &d_strain, TangentRequest tangent = TangentRequest::consistent)
+    {
+      ++updates_;
+      return compute(d_strain, tangent);
+    }
     /// The trial state becomes the committed state.
     virtual void commit() = 0;
     /// Discards the trial state (load-step cutback).
@@ -48,17 +103,31 @@ namespace mhbs::macro
     virtual Mandel6 committed_stress() const = 0;
     /// Accumulated equivalent plastic strain of the trial state (0 for elastic models).
     virtual double equivalent_plastic_strain() const { return 0.0; }
-    /// Whether the last update() left the elastic domain.
+    /// Whether the last update (or, after commit/rollback, the committed step) left the elastic domain.
     virtual bool yielding() const { return false; }
-    /// A short name ("elastic", "mohr_coulomb", "dem_rve", ...) for output.
+    /// The model's own distance to its strength at the committed stress,
+    /// dimensionless: < 0 inside, 0 on the strength surface. −∞ for a model
+    /// without strength (linear elasticity).
+    virtual double yield_margin() const { return -std::numeric_limits<double>::infinity(); }
+    MaterialCost   cost() const { return {updates_, contact_updates()}; }
+    /// The registry's name of the model ("elastic", "mohr_coulomb", "dem_rve", ...).
     virtual const char *model_name() const = 0;
     virtual std::unique_ptr<MaterialPoint> clone() const = 0;
 
-    /// Appends the committed state to `out` (checkpoints).
-    virtual void save_state(std::vector<double> &out) const = 0;
+    /// The committed state, tagged with model_name().
+    virtual ModelState save_state() const = 0;
     /// Reads a state written by save_state() of the same model; trial := committed.
-    /// Returns the position after it.
-    virtual const double *restore_state(const double *in) = 0;
+    /// Throws mhbs::InputError if the state is not this model's.
+    virtual void restore_state(const ModelState &state) = 0;
+
+  protected:
+    virtual MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) = 0;
+    virtual std::uint64_t    contact_updates() const { return 0; }
+    /// For restore_state(): throws unless `state` is this model's with the given sizes.
+    void check_state(const ModelState &state, std::size_t reals, std::size_t integers = 0) const;
+
+  private:
+    std::uint64_t updates_ = 0;
   };
 
   /// Isotropic linear elasticity in Mandel notation: C = λ I⊗I + 2μ I.

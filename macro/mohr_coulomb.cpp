@@ -408,7 +408,7 @@ namespace mhbs::macro
     S_ = C_.inverse();
   }
 
-  MaterialResponse MohrCoulombPoint::update(const Mandel6 &d_strain)
+  MaterialResponse MohrCoulombPoint::compute(const Mandel6 &d_strain, TangentRequest tangent)
   {
     const Mandel6           trial = sigma_n_ + C_ * d_strain;
     const MohrCoulombReturn r     = mohr_coulomb_return(m_, trial, eps_p_n_);
@@ -419,7 +419,25 @@ namespace mhbs::macro
     eps_plastic_ = eps_plastic_n_;
     if (r.type != ReturnType::elastic)
       eps_plastic_ += S_ * (trial - r.stress);
-    return {r.stress, r.tangent};
+    MaterialResponse out;
+    out.stress = r.stress;
+    if (!r.stress.allFinite())
+      out.status = UpdateStatus::failed, out.step_ratio = 0.5;
+    if (tangent == TangentRequest::consistent)
+      out.tangent = r.tangent;
+    else if (tangent == TangentRequest::elastic)
+      out.tangent = C_;
+    return out;
+  }
+
+  double MohrCoulombPoint::yield_margin() const
+  {
+    const Mandel6 &s   = sigma_n_;
+    const double   phi = m_.phi_deg * M_PI / 180, c = m_.cohesion(eps_p_n_);
+    const double   sm  = -0.5 * (s[0] + s[1]);
+    const double   tau = std::hypot(0.5 * (s[0] - s[1]), s[5] / std::sqrt(2.0));
+    const double   ref = 2 * c * std::cos(phi) + 2 * sm * std::sin(phi);
+    return (2 * tau - 2 * sm * std::sin(phi) - 2 * c * std::cos(phi)) / (ref > 0 ? ref : 1.0);
   }
 
   void MohrCoulombPoint::commit()
@@ -442,21 +460,26 @@ namespace mhbs::macro
   {
     return std::make_unique<MohrCoulombPoint>(*this);
   }
-  void MohrCoulombPoint::save_state(std::vector<double> &out) const
+  ModelState MohrCoulombPoint::save_state() const
   {
-    out.insert(out.end(), sigma_n_.data(), sigma_n_.data() + 6);
-    out.insert(out.end(), eps_plastic_n_.data(), eps_plastic_n_.data() + 6);
-    out.push_back(eps_p_n_);
-    out.push_back(double(type_n_)); // post-processing reads yielding() of a restored point
+    ModelState st{model_name(), {}, {}};
+    st.reals.insert(st.reals.end(), sigma_n_.data(), sigma_n_.data() + 6);
+    st.reals.insert(st.reals.end(), eps_plastic_n_.data(), eps_plastic_n_.data() + 6);
+    st.reals.push_back(eps_p_n_);
+    st.reals.push_back(double(type_n_)); // post-processing reads yielding() of a restored point
+    return st;
   }
 
-  const double *MohrCoulombPoint::restore_state(const double *in)
+  void MohrCoulombPoint::restore_state(const ModelState &st)
   {
-    sigma_n_       = Eigen::Map<const Mandel6>(in);
-    eps_plastic_n_ = Eigen::Map<const Mandel6>(in + 6);
-    eps_p_n_       = in[12];
-    type_n_        = ReturnType(int(in[13]));
+    check_state(st, 14);
+    const int type = int(st.reals[13]);
+    if (!(type >= int(ReturnType::elastic) && type <= int(ReturnType::apex)) || type != st.reals[13])
+      throw InputError("checkpoint", "return type " + std::to_string(st.reals[13]), "allowed: a mohr_coulomb state");
+    sigma_n_       = Eigen::Map<const Mandel6>(st.reals.data());
+    eps_plastic_n_ = Eigen::Map<const Mandel6>(st.reals.data() + 6);
+    eps_p_n_       = st.reals[12];
+    type_n_        = ReturnType(type);
     rollback(); // trial := committed
-    return in + 14;
   }
 } // namespace mhbs::macro

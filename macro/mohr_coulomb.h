@@ -102,8 +102,6 @@ namespace mhbs::macro
     MohrCoulombPoint(const MohrCoulombMaterial &material,
                      const Mandel6             &initial_stress = Mandel6::Zero());
 
-    /// σ_tr = σ_n + C:Δε with Δε the total strain increment since the last commit().
-    MaterialResponse update(const Mandel6 &d_strain) override;
     void             commit() override;
     /// Trial state := committed state; yielding() tells whether the committed step yielded.
     void             rollback() override;
@@ -112,11 +110,17 @@ namespace mhbs::macro
     /// ε̄p of the trial state.
     double  equivalent_plastic_strain() const override { return eps_p_; }
     bool    yielding() const override { return type_ != ReturnType::elastic; }
+    /// In-plane Mohr–Coulomb margin of the committed stress, f = 2τ − 2σm sinφ −
+    /// 2c cosφ over 2c cosφ + 2σm sinφ, with σm, τ the centre (compression +) and
+    /// radius of the in-plane Mohr circle and c the committed cohesion: the yield
+    /// function of plane strain while σz is the intermediate stress, and smooth in
+    /// r across the elastic zone around a wellbore.
+    double  yield_margin() const override;
     const char *model_name() const override { return "mohr_coulomb"; }
     std::unique_ptr<MaterialPoint> clone() const override;
-    /// Committed σ, ε^p, ε̄p and return type: 14 numbers.
-    void          save_state(std::vector<double> &out) const override;
-    const double *restore_state(const double *in) override;
+    /// Committed σ, ε^p, ε̄p and return type: 14 reals.
+    ModelState save_state() const override;
+    void       restore_state(const ModelState &state) override;
 
     const Mandel6 &trial_stress() const { return sigma_; }
     /// Plastic strain tensor ε^p of the trial state (Mandel; 0 at construction).
@@ -124,6 +128,11 @@ namespace mhbs::macro
     double         committed_equivalent_plastic_strain() const { return eps_p_n_; }
     ReturnType     last_return() const { return type_; }
     const MohrCoulombMaterial &material() const { return m_; }
+
+  protected:
+    /// σ_tr = σ_n + C:Δε with Δε the total strain increment since the last
+    /// commit(), returned to the surface; the consistent tangent (C for `elastic`).
+    MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) override;
 
   private:
     MohrCoulombMaterial m_;

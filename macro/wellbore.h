@@ -1,12 +1,13 @@
 // Plane-strain wellbore: a quarter annulus around a borehole of radius a, loaded
 // from the in-situ state by reducing the mud pressure (SPEC §7). Effective-stress
 // analysis with a uniform pore pressure σw. This header is deal.II-free; the
-// solver lives in wellbore_problem.cpp.
+// solver lives in macro/wellbore/.
 #pragma once
 
 #include "macro/material_factory.h"
 
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +45,8 @@ namespace mhbs::macro
     double   newton_tolerance = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
     unsigned max_newton_iterations = 25;
     std::string linear_solver      = "direct"; ///< direct | gmres_amg
+    /// Threads of the material-update pass (results do not depend on it).
+    unsigned    threads = 1;
 
     // Output (all written into output_directory; empty: no files).
     std::string output_directory;
@@ -100,7 +103,10 @@ namespace mhbs::macro
     unsigned       total_newton_iterations = 0;
     unsigned       cutbacks                = 0;
     unsigned long  n_dofs = 0, n_cells = 0, n_gauss_points = 0;
-    unsigned long  dem_points = 0, contact_updates = 0;
+    unsigned long  dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
+    unsigned long  material_updates = 0;   ///< MaterialPoint::update() calls, all points
+    unsigned long  failed_updates = 0, inaccurate_updates = 0;
+    std::map<std::string, double> timings_s; ///< rank 0's wall time per phase (material update, assembly, ...)
     double         wall_time_s = 0;
     bool           complete    = true; ///< false when stopped by stop_after_steps
     std::vector<std::string> files; ///< written, relative to output_directory

@@ -193,13 +193,11 @@ namespace mhbs::micro
     return stress();
   }
 
-  Tangent3 PeriodicRve::tangent()
+  Tangent3 PeriodicRve::tangent() const
   {
-    const State             saved = save();
-    const RveIncrementStats stats = last_;
-    const Eigen::Vector3d   s0    = mandel(stress());
-    const double            d     = spec_.probe_strain;
-    Tangent3                C;
+    const Eigen::Vector3d s0 = mandel(stress());
+    const double          d  = spec_.probe_strain;
+    Tangent3              C;
     for (int c = 0; c < 3; ++c)
       {
         Matrix2 e = Matrix2::Zero();
@@ -207,10 +205,9 @@ namespace mhbs::micro
           e(c, c) = d;
         else
           e(0, 1) = e(1, 0) = d / std::sqrt(2.0); // Mandel component √2 εxy = d
-        C.col(c) = (mandel(apply_strain_increment(e)) - s0) / d;
-        restore(saved);
+        PeriodicRve probe(*this);
+        C.col(c) = (mandel(probe.apply_strain_increment(e)) - s0) / d;
       }
-    last_ = stats;
     return C;
   }
 

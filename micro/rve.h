@@ -80,8 +80,8 @@ namespace mhbs::micro
     Matrix2 apply_strain_increment(const Matrix2 &d_eps);
 
     /// Tangent by three forward strain probes (Mandel components, size
-    /// spec.probe_strain) from a copy of the current state, which is restored.
-    Tangent3 tangent();
+    /// spec.probe_strain), each on a copy of the current state.
+    Tangent3 tangent() const;
 
     /// Love–Weber stress of the current state (compression positive).
     Matrix2 stress() const;

@@ -55,7 +55,7 @@ TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
   EXPECT_NEAR(dsxx, predicted, 0.1 * std::abs(predicted));
   EXPECT_GT(r.tangent(0, 0), 0.0);
   EXPECT_NEAR(r.tangent(0, 1), r.tangent(1, 0), 0.05 * r.tangent(0, 0)) << "symmetric";
-  EXPECT_GT(p.contact_updates(), 0u);
+  EXPECT_GT(p.cost().contact_updates, 0u);
 }
 
 TEST(DemRvePoint, UpdatesStartFromTheCommittedState)
@@ -75,6 +75,49 @@ TEST(DemRvePoint, UpdatesStartFromTheCommittedState)
   const auto d    = copy->update(de);
   const auto e    = p.update(de);
   EXPECT_EQ(d.stress, e.stress) << "a clone continues like the original";
-  std::vector<double> buf;
-  EXPECT_THROW(p.save_state(buf), InputError);
+  EXPECT_THROW(p.save_state(), InputError);
+}
+
+TEST(DemRvePoint, TangentIsRefreshedAtCommitUnlessAskedNot)
+{
+  // A committed compression of 0.2 % changes the RVE's stiffness (contacts close,
+  // bonds break); the tangent in use follows it only with TangentRefresh::committed.
+  macro::DemRvePoint refreshed(prepared(), insitu());
+  macro::DemRvePoint frozen(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  EXPECT_EQ(refreshed.probed_tangent(), frozen.probed_tangent()) << "same RVE, same probes";
+  macro::Mandel6 de = macro::Mandel6::Zero();
+  de[1]             = -2e-3;
+  for (auto *p : {&refreshed, &frozen})
+    {
+      p->update(de, macro::TangentRequest::none);
+      p->commit();
+    }
+  const macro::Tangent6 initial = frozen.probed_tangent();
+  EXPECT_GT((refreshed.probed_tangent() - initial).norm(), 1e-3 * initial.norm());
+  EXPECT_EQ(refreshed.update(de).tangent, refreshed.probed_tangent());
+  EXPECT_EQ(frozen.update(de).tangent, initial);
+  EXPECT_EQ(frozen.update(de, macro::TangentRequest::none).tangent, macro::Tangent6::Zero());
+}
+
+TEST(DemRvePoint, AnUnrelaxedRveSaysInaccurate)
+{
+  // Relaxation capped far below what the tolerance needs: the stress comes back,
+  // flagged inaccurate, so that the FE code can count or refine it.
+  micro::RveSpec spec;
+  spec.base.sample.particles = 100;
+  spec.test_state            = {10e6, 1.0, 900.0};
+  spec.sigma                 = 1e6;
+  micro::PeriodicRve rve(spec);
+  rve.prepare();
+  micro::RveSpec tight = spec;
+  tight.ufr_tolerance  = 1e-12;
+  tight.max_relax_steps = 10;
+  micro::PeriodicRve capped(tight);
+  capped.restore(rve.save());
+  macro::DemRvePoint p(capped, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  macro::Mandel6 de = macro::Mandel6::Zero();
+  de[0]             = -1e-4;
+  EXPECT_EQ(p.update(de).status, macro::UpdateStatus::inaccurate);
+  macro::DemRvePoint relaxed(rve, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  EXPECT_EQ(relaxed.update(de).status, macro::UpdateStatus::ok);
 }

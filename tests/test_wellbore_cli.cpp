@@ -74,7 +74,7 @@ TEST(WellboreCli, ExampleRunsAndWritesCurves)
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["plastic_radius"].get<double>(), 0.1) << "the example drawdown yields the wall";
-  EXPECT_LT(j["wall_time_s"].get<double>(), 60.0);
+  EXPECT_GT(j["wall_time_s"].get<double>(), 0.0); // no upper bound: Debug and sanitizer builds are slow
   std::ifstream wall(d + "/wall.csv");
   std::string   header;
   std::getline(wall, header);
@@ -228,7 +228,8 @@ TEST(WellboreCli, KilledRunResumesBitwiseWithTheReadmeCommand)
     EXPECT_EQ(without_timestamp(full + "/" + f), without_timestamp(d + "/" + f)) << f;
   auto summary = [](const std::string &dir) {
     auto j = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
-    j.erase("wall_time_s");
+    for (const char *k : {"wall_time_s", "timings_s", "material_updates"}) // this run's cost, not the result
+      j.erase(k);
     return j;
   };
   EXPECT_EQ(summary(full), summary(d));
@@ -300,4 +301,28 @@ TEST(WellboreCli, RankLocalCheckpointFailuresAreCollective)
   r = run_mhbs(args + " --set restart/directory=" + a + " --output " + fresh_output_dir("mpi_ck_np1"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("-np"), std::string::npos) << r.err;
+}
+
+TEST(WellboreCli, MaterialPassIsThreadCountIndependentAndTimed)
+{
+  // The material-update pass runs over the Gauss points with solver/threads
+  // threads: every point is independent, so the files must be bitwise equal.
+  // The summary says where the time went and how many updates were made.
+  const std::string args = "wellbore " + std::string(MHBS_SOURCE_DIR) +
+                           "/examples/wellbore_surrogate.prm --set mesh/global_refinements=3 --json";
+  const auto d1 = fresh_output_dir("threads1"), d2 = fresh_output_dir("threads2");
+  const auto a = run_mhbs(args + " --set solver/threads=1 --output " + d1);
+  const auto b = run_mhbs(args + " --set solver/threads=2 --output " + d2);
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  for (const char *f : {"wall.csv", "profile.csv"})
+    EXPECT_EQ(read_text(d1 + "/" + f), read_text(d2 + "/" + f)) << f;
+  const auto j = nlohmann::json::parse(a.out);
+  for (const char *phase : {"material update", "assembly", "linear solve", "output", "setup"})
+    EXPECT_TRUE(j["timings_s"].contains(phase)) << phase;
+  // Every Newton iteration updates every point at least once (plus line searches).
+  EXPECT_GE(j["material_updates"].get<double>(),
+            j["gauss_points"].get<double>() * (j["newton_iterations"].get<double>() + j["load_steps"].get<double>()));
+  EXPECT_EQ(j["dem_points"], 0) << "a continuum model has no contacts";
+  EXPECT_EQ(j["failed_material_updates"], 0);
 }

@@ -1,0 +1,52 @@
+#include "macro/state_archive.h"
+
+#include "micro/input_error.h"
+
+#include <algorithm>
+#include <sstream>
+
+namespace mhbs::macro
+{
+  void StateArchive::add(const ModelState &s)
+  {
+    auto it = std::find(models.begin(), models.end(), s.model);
+    if (it == models.end())
+      it = models.insert(models.end(), s.model);
+    index.insert(index.end(), {double(it - models.begin()), double(s.reals.size()), double(s.integers.size())});
+    reals.insert(reals.end(), s.reals.begin(), s.reals.end());
+    integers.insert(integers.end(), s.integers.begin(), s.integers.end());
+  }
+
+  std::string StateArchive::models_text() const
+  {
+    std::string t;
+    for (const auto &m : models)
+      t += (t.empty() ? "" : "\n") + m;
+    return t;
+  }
+
+  void StateArchive::set_models_text(const std::string &text)
+  {
+    models.clear();
+    std::istringstream in(text);
+    for (std::string m; std::getline(in, m);)
+      models.push_back(m);
+  }
+
+  ModelState StateArchive::Reader::next()
+  {
+    auto bad = [](const std::string &why) { throw InputError("checkpoint: the Gauss-point states " + why); };
+    if (state_ >= a_.size())
+      bad("are fewer than the Gauss points; allowed: the same mesh and -np as the run that wrote it");
+    const double m = a_.index[3 * state_], nr = a_.index[3 * state_ + 1], ni = a_.index[3 * state_ + 2];
+    if (!(m >= 0 && m < double(a_.models.size())) || !(nr >= 0) || !(ni >= 0) || real_ + nr > a_.reals.size() ||
+        integer_ + ni > a_.integers.size())
+      bad("are inconsistent (a damaged file?)");
+    ModelState s{a_.models[std::size_t(m)], {}, {}};
+    s.reals.assign(a_.reals.begin() + real_, a_.reals.begin() + real_ + std::size_t(nr));
+    for (std::size_t k = 0; k < std::size_t(ni); ++k)
+      s.integers.push_back(std::int64_t(a_.integers[integer_ + k]));
+    real_ += std::size_t(nr), integer_ += std::size_t(ni), ++state_;
+    return s;
+  }
+} // namespace mhbs::macro

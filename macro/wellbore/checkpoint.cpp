@@ -1,0 +1,253 @@
+#include "macro/wellbore/problem.h"
+#include "macro/state_archive.h"
+#include "micro/hdf5_file.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+namespace mhbs::macro::wellbore
+{
+  // ----- checkpoint / restart -----------------------------------------------
+  //
+  // A checkpoint is a set of files checkpoint.<step>.<rank>.h5, one per rank:
+  // its displacement entries (in the order of its locally owned dofs), the
+  // committed state of its Gauss points (in cell order), the load-step history,
+  // the VTU steps written, and the run's identity and problem parameters. Each
+  // file is written under a temporary name and renamed; the previous set is
+  // removed only once every rank holds the new one, so that a crash at any
+  // moment leaves at least one complete set.
+
+  namespace
+  {
+    constexpr int    record_size       = 7; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding
+    constexpr double checkpoint_format = 3; // 3: tagged Gauss-point states (2: step-numbered sets, run id, parameters)
+
+    std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
+    {
+      return dir + "/checkpoint." + Utilities::int_to_string(step, 6) + "." + std::to_string(rank) + ".h5";
+    }
+
+    /// (step, rank) of a file name checkpoint.<step>.<rank>.h5; false for other names.
+    bool parse_checkpoint_name(const std::string &name, unsigned &step, unsigned &rank)
+    {
+      unsigned long s = 0, r = 0;
+      int           n = 0;
+      if (std::sscanf(name.c_str(), "checkpoint.%lu.%lu.h5%n", &s, &r, &n) != 2 || std::size_t(n) != name.size())
+        return false;
+      step = unsigned(s), rank = unsigned(r);
+      return true;
+    }
+
+    std::string vtu_stem(unsigned step) { return "wellbore_" + Utilities::int_to_string(step, 4); }
+
+    std::string join_parameters(const std::vector<std::pair<std::string, std::string>> &p)
+    {
+      std::string s;
+      for (const auto &[k, v] : p)
+        s += k + "=" + v + "\n";
+      return s;
+    }
+  } // namespace
+
+  void WellboreProblem::write_checkpoint(double lambda, double d_lambda, unsigned step,
+                                         const WellboreResult &res) const
+  {
+    if (prm.output_directory.empty())
+      return;
+    TimerOutput::Scope  scope(timer, "checkpoint");
+    std::vector<double> u, steps;
+    for (const auto i : locally_owned)
+      u.push_back(u_committed_owned[i]);
+    StateArchive states;
+    for (const GaussPoint *gp : points)
+      states.add(gp->model->save_state());
+    for (const auto &r : res.steps)
+      steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y,
+                                 double(r.newton_iterations), double(r.yielding_points)});
+    const std::string name = checkpoint_name(prm.output_directory, step, rank);
+    collectively(comm, [&] {
+      {
+        Hdf5File f(name + ".part", Hdf5File::Mode::write);
+        f.set_attribute("format", checkpoint_format);
+        f.set_text_attribute("run_id", run_id);
+        f.set_text_attribute("parameters", join_parameters(prm.problem_parameters));
+        f.set_attribute("ranks", Utilities::MPI::n_mpi_processes(comm));
+        f.set_attribute("dofs", dof_handler.n_dofs());
+        f.set_attribute("cells", triangulation.n_global_active_cells());
+        f.set_attribute("step", step);
+        f.set_attribute("lambda", lambda);
+        f.set_attribute("d_lambda", d_lambda);
+        f.set_attribute("cutbacks", res.cutbacks);
+        f.set_attribute("newton_iterations", res.total_newton_iterations);
+        f.write("displacement", u);
+        f.set_text_attribute("gauss_point_models", states.models_text());
+        f.write("gauss_point_index", states.index);
+        f.write("gauss_point_reals", states.reals);
+        f.write("gauss_point_integers", states.integers);
+        f.write("load_steps", steps);
+        f.write("vtu_steps", vtu_steps);
+      }
+      if (std::rename((name + ".part").c_str(), name.c_str()) != 0)
+        throw InputError("cannot write the checkpoint '" + name + "': " + std::strerror(errno));
+    });
+    // Every rank holds the new set (collectively() synchronised): drop this rank's older ones.
+    std::error_code ec;
+    for (const auto &e : std::filesystem::directory_iterator(prm.output_directory, ec))
+      {
+        unsigned s = 0, r = 0;
+        if (parse_checkpoint_name(e.path().filename().string(), s, r) && r == rank && s != step)
+          std::filesystem::remove(e.path(), ec);
+      }
+  }
+
+  unsigned WellboreProblem::newest_complete_checkpoint() const
+  {
+    // Rank 0 lists the directory: the newest step for which every rank's file exists.
+    const unsigned n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    long           chosen  = -1;
+    collectively(comm, [&] {
+      if (rank != 0)
+        return;
+      std::error_code ec;
+      if (!std::filesystem::is_directory(prm.restart_directory, ec))
+        throw InputError("restart/directory", prm.restart_directory, "is not a directory; allowed: an earlier wellbore output");
+      std::map<unsigned, std::vector<unsigned>> ranks_of_step;
+      for (const auto &e : std::filesystem::directory_iterator(prm.restart_directory, ec))
+        {
+          unsigned s = 0, r = 0;
+          if (parse_checkpoint_name(e.path().filename().string(), s, r))
+            ranks_of_step[s].push_back(r);
+        }
+      for (auto it = ranks_of_step.rbegin(); it != ranks_of_step.rend() && chosen < 0; ++it)
+        {
+          std::vector<unsigned> &r = it->second;
+          std::sort(r.begin(), r.end());
+          const bool complete = r.size() == n_ranks && r.back() == n_ranks - 1;
+          if (complete)
+            chosen = it->first;
+          else if (!r.empty() && r.back() >= n_ranks)
+            throw InputError("restart/directory", prm.restart_directory,
+                             "its checkpoint was written by " + std::to_string(r.back() + 1) +
+                               " or more ranks; allowed: the same mpirun -np as the run that wrote it (" +
+                               std::to_string(n_ranks) + " now)");
+        }
+      if (chosen < 0)
+        throw InputError("restart/directory", prm.restart_directory,
+                         ranks_of_step.empty() ? "holds no checkpoint; allowed: an output written with output/checkpoint_interval > 0"
+                                               : "holds no complete checkpoint set for " + std::to_string(n_ranks) +
+                                                   " rank(s); allowed: the same mpirun -np as the run that wrote it");
+    });
+    return unsigned(Utilities::MPI::broadcast(comm, chosen, 0));
+  }
+
+  void WellboreProblem::read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res)
+  {
+    const unsigned    chosen = newest_complete_checkpoint();
+    const std::string dir    = prm.restart_directory;
+    std::string       their_run;
+    auto refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
+    collectively(comm, [&] {
+      const std::string name = checkpoint_name(dir, chosen, rank);
+      const Hdf5File    f(name, Hdf5File::Mode::read);
+      if (!f.has_attribute("format") || f.attribute("format") != checkpoint_format)
+        refuse("its checkpoint is of an older format; allowed: a checkpoint of this mhbs version");
+      const double ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
+      if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
+        refuse("its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
+               " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
+      if (f.attribute("step") != chosen)
+        refuse("the checkpoint file " + name + " holds another step; allowed: files written by mhbs");
+      // The problem must be the one the checkpoint belongs to.
+      std::map<std::string, std::string> theirs;
+      std::istringstream                 lines(f.text_attribute("parameters"));
+      for (std::string line; std::getline(lines, line);)
+        if (const auto eq = line.find('='); eq != std::string::npos)
+          theirs[line.substr(0, eq)] = line.substr(eq + 1);
+      for (const auto &[key, value] : prm.problem_parameters)
+        {
+          const auto it = theirs.find(key);
+          if (it == theirs.end() || it->second != value)
+            throw InputError(key, value,
+                             "the checkpoint in " + dir + " was written with " + key + " = " +
+                               (it == theirs.end() ? "(not set)" : it->second) +
+                               "; a restart continues the same problem: allowed to change are " +
+                               prm.restart_may_change);
+        }
+      their_run = f.text_attribute("run_id");
+      step      = unsigned(f.attribute("step"));
+      lambda    = f.attribute("lambda");
+      d_lambda  = f.attribute("d_lambda");
+      res.cutbacks                = unsigned(f.attribute("cutbacks"));
+      res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
+      const auto u = f.read("displacement"), steps = f.read("load_steps");
+      StateArchive states;
+      states.set_models_text(f.text_attribute("gauss_point_models"));
+      states.index    = f.read("gauss_point_index");
+      states.reals    = f.read("gauss_point_reals");
+      states.integers = f.read("gauss_point_integers");
+      vtu_steps    = f.read("vtu_steps");
+      if (u.size() != locally_owned.n_elements())
+        refuse("its checkpoint does not match this rank's mesh part; allowed: the same mesh and -np");
+      std::size_t k = 0;
+      for (const auto i : locally_owned)
+        u_owned[i] = u[k++];
+      // Each state names its model: a point whose model switched since the
+      // start (an adaptive run) gets that model back.
+      StateArchive::Reader reader(states);
+      for (GaussPoint *gp : points)
+        {
+          const ModelState st = reader.next();
+          if (st.model != gp->model->model_name())
+            gp->model = factory.create(st.model, sigma0, gp->cell_size);
+          gp->model->restore_state(st);
+        }
+      if (!reader.at_end())
+        refuse("its Gauss-point states outnumber the Gauss points; allowed: the same mesh and -np");
+      for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
+        {
+          LoadStepRecord r;
+          r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
+          r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
+          r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
+          res.steps.push_back(r);
+        }
+    });
+    // A set is one run's: every rank's file must carry the same run identity.
+    for (const auto &id : Utilities::MPI::all_gather(comm, their_run))
+      if (id != their_run)
+        refuse("its checkpoint files of step " + std::to_string(chosen) +
+               " come from different runs; allowed: one run's complete set");
+    u_owned.compress(VectorOperation::insert);
+    u_committed_owned = u_owned;
+
+    // The output is whole: the restarted run lists (and, from another directory,
+    // copies) the VTU files of the steps before the checkpoint.
+    pvd_records.clear();
+    for (std::size_t i = 0; i + 1 < vtu_steps.size(); i += 2)
+      pvd_records.emplace_back(vtu_steps[i + 1], vtu_stem(unsigned(vtu_steps[i])) + ".pvtu");
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    collectively(comm, [&] {
+      if (rank != 0 || prm.output_directory.empty() || fs::equivalent(dir, prm.output_directory, ec))
+        return;
+      for (const auto &e : fs::directory_iterator(dir, ec))
+        {
+          const std::string n = e.path().filename().string();
+          for (const auto &rec : pvd_records)
+            if (n.rfind(rec.second.substr(0, rec.second.size() - 4), 0) == 0) // "wellbore_NNNN."
+              {
+                fs::copy_file(e.path(), prm.output_directory + "/" + n, fs::copy_options::overwrite_existing, ec);
+                if (ec)
+                  throw InputError("cannot copy " + e.path().string() + " into the output: " + ec.message());
+              }
+        }
+    });
+    write_pvd();
+    if (rank == 0)
+      for (const auto &rec : pvd_records)
+        res.files.push_back(rec.second);
+  }
+} // namespace mhbs::macro::wellbore

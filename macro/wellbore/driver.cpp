@@ -1,0 +1,185 @@
+// The analysis as the algorithm reads: set up, step the drawdown with Newton and
+// cutbacks, post-process; and run_wellbore(), which validates the parameters.
+#include "macro/wellbore/problem.h"
+
+#include <deal.II/fe/fe_q.h>
+
+#include <chrono>
+#include <iomanip>
+#include <random>
+
+namespace mhbs::macro::wellbore
+{
+  WellboreProblem::WellboreProblem(const WellboreParameters &p)
+    : prm(p)
+    , comm(MPI_COMM_WORLD)
+    , rank(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD))
+    , pcerr(std::cerr, rank == 0 && p.verbose)
+    , timer(pcerr, TimerOutput::never, TimerOutput::wall_times)
+    , triangulation(MPI_COMM_WORLD)
+    , fe(FE_Q<dim>(p.fe_degree), dim)
+    , mapping(p.fe_degree)
+    , dof_handler(triangulation)
+    , quadrature(p.fe_degree + 1)
+    , face_quadrature(p.fe_degree + 1)
+    , factory(p.material)
+  {
+    // In-situ effective stress; σzz from plane-strain loading, ν(σxx + σyy).
+    sigma0    = Mandel6::Zero();
+    sigma0[0] = -(p.sigma_H - p.pore_pressure);
+    sigma0[1] = -(p.sigma_h - p.pore_pressure);
+    sigma0[2] = p.material.nu * (sigma0[0] + sigma0[1]);
+    std::ostringstream id;
+    id << std::hex << std::random_device{}() << '-' << std::chrono::system_clock::now().time_since_epoch().count();
+    run_id = Utilities::MPI::broadcast(comm, id.str(), 0);
+  }
+
+  WellboreResult WellboreProblem::run()
+  {
+    Timer          wall_clock(comm, true);
+    WellboreResult res;
+    double         lambda = 0, d_lambda = 1.0 / prm.load_steps;
+    unsigned       step   = 0;
+    initialise(res, lambda, d_lambda, step);
+    load_stepping(res, lambda, d_lambda, step);
+    res.wall_time_s = wall_clock.wall_time();
+    return res;
+  }
+
+  void WellboreProblem::initialise(WellboreResult &res, double &lambda, double &d_lambda, unsigned &step)
+  {
+    {
+      TimerOutput::Scope scope(timer, "setup");
+      make_quarter_annulus(triangulation, manifold, prm.inner_radius, prm.inner_radius * prm.outer_radius_ratio,
+                           prm.angular_cells, prm.global_refinements);
+      setup_system();
+      setup_gauss_points();
+      force_scale = load_scale();
+    }
+    res.n_cells        = triangulation.n_global_active_cells();
+    res.n_dofs         = dof_handler.n_dofs();
+    res.n_gauss_points = res.n_cells * quadrature.size();
+    if (!prm.restart_directory.empty())
+      read_checkpoint(lambda, d_lambda, step, res); // before any output: a refusal is the only line
+    pcerr << "wellbore: " << res.n_cells << " cells, " << res.n_dofs << " dofs, "
+          << Utilities::MPI::n_mpi_processes(comm) << " rank(s), model " << prm.material.model << "\n";
+    if (prm.restart_directory.empty())
+      {
+        res.steps.push_back(measure_wall(0.0));
+        write_vtu(step, 0.0, res);
+      }
+    else
+      pcerr << "wellbore: restarted from " << prm.restart_directory << " at step " << step << ", lambda " << lambda
+            << "\n";
+  }
+
+  void WellboreProblem::load_stepping(WellboreResult &res, double &lambda, double &d_lambda, unsigned &step)
+  {
+    Timer    clock;
+    unsigned steps_this_run    = 0;
+    long     checkpointed_step = -1; // by this run, into its own output
+    while (lambda < 1.0 - 1e-12)
+      {
+        throw_if_interrupted(comm);
+        if (prm.stop_after_steps > 0 && steps_this_run == prm.stop_after_steps)
+          {
+            res.complete = false;
+            pcerr << "wellbore: stopping after " << steps_this_run << " steps as asked; restart from the checkpoint\n";
+            break;
+          }
+        const double target = std::min(1.0, lambda + d_lambda);
+        unsigned     its    = 0;
+        if (!solve_load_step(target, its))
+          {
+            // Cutback: back to the committed state with half the step.
+            rollback_gauss_points();
+            u_owned = u_committed_owned;
+            if (++res.cutbacks > prm.max_cutbacks)
+              throw InputError("wellbore: Newton did not converge at load factor " + to_string_exact(target) +
+                               " after " + std::to_string(prm.max_cutbacks) +
+                               " cutbacks; allowed: a gentler drawdown (more loading/load_steps), more "
+                               "solver/max_cutbacks, or a mud pressure nearer the in-situ stress");
+            d_lambda *= 0.5;
+            pcerr << "wellbore: no convergence at lambda " << target << ", cutting the step to " << d_lambda << "\n";
+            continue;
+          }
+        commit_gauss_points();
+        u_committed_owned = u_owned;
+        lambda            = target;
+        ++step;
+        LoadStepRecord rec    = measure_wall(lambda);
+        rec.newton_iterations = its;
+        rec.residuals         = residual_history;
+        res.total_newton_iterations += its;
+        res.steps.push_back(rec);
+        ++steps_this_run;
+        const bool last = lambda >= 1.0 - 1e-12;
+        if (last || (prm.vtu_interval > 0 && step % prm.vtu_interval == 0))
+          write_vtu(step, lambda, res);
+        if (prm.checkpoint_interval > 0 &&
+            (step % prm.checkpoint_interval == 0 || last || steps_this_run == prm.stop_after_steps))
+          write_checkpoint(lambda, d_lambda, step, res), checkpointed_step = step;
+        const double t = clock.wall_time();
+        pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda << "  mud pressure "
+              << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3 << " mm  Newton " << its
+              << "  yielding " << rec.yielding_points << "  " << int(100 * lambda) << "%  ETA "
+              << std::setprecision(2) << t * (1 - lambda) / lambda << " s\n";
+      }
+    finish(res, lambda, d_lambda, step, checkpointed_step);
+  }
+
+  void WellboreProblem::finish(WellboreResult &res, double lambda, double d_lambda, unsigned step,
+                               long checkpointed_step)
+  {
+    // Every output with checkpoints ends with one, so that it can be continued.
+    if (prm.checkpoint_interval > 0 && checkpointed_step != long(step))
+      write_checkpoint(lambda, d_lambda, step, res);
+    {
+      TimerOutput::Scope scope(timer, "post-processing");
+      res.plastic_radius   = plastic_radius_from_profile(gather_profile(theta0_id));
+      res.plastic_radius_y = plastic_radius_from_profile(gather_profile(theta90_id));
+      compute_reference_error(res);
+    }
+    {
+      TimerOutput::Scope scope(timer, "output");
+      write_csv(res);
+    }
+    add_material_cost(res);
+    if (!prm.output_directory.empty())
+      res.files.insert(res.files.end(), {"wellbore.pvd", "wall.csv", "profile.csv"});
+    if (!prm.output_directory.empty() && prm.checkpoint_interval > 0)
+      res.files.push_back("checkpoint.<step>.<rank>.h5");
+    for (const auto &[section, seconds] : timer.get_summary_data(TimerOutput::total_wall_time))
+      res.timings_s[section] = seconds;
+    pcerr << "wellbore: time";
+    for (const auto &[section, seconds] : res.timings_s)
+      pcerr << "  " << section << " " << std::setprecision(3) << seconds << " s";
+    pcerr << "\n";
+  }
+} // namespace mhbs::macro::wellbore
+
+namespace mhbs::macro
+{
+  WellboreResult run_wellbore(const WellboreParameters &p)
+  {
+    if (!(p.inner_radius > 0))
+      throw InputError("geometry/inner_radius", to_string_exact(p.inner_radius), "allowed: > 0 m");
+    if (!(p.outer_radius_ratio >= 2))
+      throw InputError("geometry/outer_radius_ratio", to_string_exact(p.outer_radius_ratio), "allowed: >= 2");
+    if (!(p.sigma_H > p.pore_pressure) || !(p.sigma_h > p.pore_pressure))
+      throw InputError("in_situ/sigma_H, sigma_h", to_string_exact(p.sigma_H) + ", " + to_string_exact(p.sigma_h),
+                       "allowed: total far-field stresses above the pore pressure " + to_string_exact(p.pore_pressure) +
+                         " Pa");
+    if (p.outer_boundary != "in_situ" && p.outer_boundary != "exact")
+      throw InputError("loading/outer_boundary", p.outer_boundary, "allowed: in_situ|exact");
+    material_model(p.material.model); // a registered model
+    if (p.outer_boundary == "exact" &&
+        !wellbore_closed_form(p.material, p.inner_radius, p.sigma_H - p.pore_pressure, p.sigma_h - p.pore_pressure,
+                              p.mud_pressure - p.pore_pressure))
+      throw InputError("loading/outer_boundary", p.outer_boundary,
+                       "no closed form describes this problem (elastic, or perfectly plastic Mohr-Coulomb with "
+                       "sigma_H = sigma_h); allowed: in_situ");
+    wellbore::WellboreProblem problem(p);
+    return problem.run();
+  }
+} // namespace mhbs::macro

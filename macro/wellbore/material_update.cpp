@@ -1,0 +1,106 @@
+// The Gauss points and their update pass (as step-44's update_qph_incremental):
+// the material is updated for the whole rank first, in parallel, and assembly
+// then only reads the stored responses.
+#include "macro/wellbore/problem.h"
+
+#include <deal.II/fe/fe_values.h>
+
+#ifdef _OPENMP
+#  include <omp.h>
+#endif
+
+namespace mhbs::macro::wellbore
+{
+  void WellboreProblem::setup_gauss_points()
+  {
+    // One prepared prototype per distinct (σ0, h where it matters), cloned per point.
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          gauss_points.initialize(cell, quadrature.size());
+          const double h = std::sqrt(cell->measure());
+          for (auto &gp : gauss_points.get_data(cell))
+            {
+              gp->model     = factory.create(sigma0, h);
+              gp->cell_size = h;
+              points.push_back(gp.get());
+            }
+        }
+  }
+
+  bool WellboreProblem::update_material_points(TangentRequest tangent)
+  {
+    TimerOutput::Scope scope(timer, "material update");
+    // Strain increments at the Gauss points: needs FEValues, cheap, serial.
+    FEValues<dim> fe_values(mapping, fe, quadrature, update_gradients);
+    std::vector<SymmetricTensor<2, dim>> d_strain(quadrature.size());
+    const FEValuesExtractors::Vector     disp(0);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values[disp].get_function_symmetric_gradients(du_ghost, d_strain);
+          const auto gps = gauss_points.get_data(cell);
+          for (unsigned q = 0; q < quadrature.size(); ++q)
+            gps[q]->d_strain = to_mandel(d_strain[q]);
+        }
+
+    // The model updates: independent per point, each writes only its own slot.
+    // A model reports failure through its status; an exception (which must not
+    // leave an OpenMP region) is turned into a failed status of that point.
+    const long n = long(points.size());
+    int        threads = std::max(1u, prm.threads);
+#ifdef _OPENMP
+#  pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+#endif
+    for (long i = 0; i < n; ++i)
+      {
+        GaussPoint &gp = *points[i];
+        try
+          {
+            gp.response = gp.model->update(gp.d_strain, tangent);
+          }
+        catch (const std::exception &)
+          {
+            gp.response        = MaterialResponse{};
+            gp.response.status = UpdateStatus::failed;
+          }
+      }
+    (void)threads;
+    unsigned long failed = 0, inaccurate = 0;
+    for (const GaussPoint *gp : points)
+      failed += gp->response.status == UpdateStatus::failed, inaccurate += gp->response.status == UpdateStatus::inaccurate;
+    failed_updates += failed;
+    inaccurate_updates += inaccurate;
+    return Utilities::MPI::sum(failed, comm) == 0;
+  }
+
+  void WellboreProblem::commit_gauss_points()
+  {
+    for (GaussPoint *gp : points)
+      gp->model->commit();
+  }
+
+  void WellboreProblem::rollback_gauss_points()
+  {
+    for (GaussPoint *gp : points)
+      gp->model->rollback();
+  }
+
+  void WellboreProblem::add_material_cost(WellboreResult &res) const
+  {
+    MaterialCost  total;
+    unsigned long dem = 0;
+    for (const GaussPoint *gp : points)
+      {
+        const MaterialCost c = gp->model->cost();
+        total += c;
+        dem += c.contact_updates > 0;
+      }
+    res.material_updates = Utilities::MPI::sum(total.updates, comm);
+    res.contact_updates  = Utilities::MPI::sum(total.contact_updates, comm);
+    res.dem_points       = Utilities::MPI::sum(dem, comm);
+    res.failed_updates     = Utilities::MPI::sum(failed_updates, comm);
+    res.inaccurate_updates = Utilities::MPI::sum(inaccurate_updates, comm);
+  }
+} // namespace mhbs::macro::wellbore

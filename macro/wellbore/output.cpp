@@ -1,0 +1,109 @@
+// Files for the user: VTU/PVD (ParaView) of every written step, and the CSV
+// tables of the wall closure and the final radial profiles.
+#include "macro/wellbore/problem.h"
+
+#include <deal.II/numerics/data_out.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+namespace mhbs::macro::wellbore
+{
+  void WellboreProblem::write_vtu(unsigned step, double lambda, WellboreResult &res)
+  {
+    if (prm.output_directory.empty())
+      return;
+    TrilinosWrappers::MPI::Vector u_ghost(locally_owned, locally_relevant, comm);
+    u_ghost = u_owned;
+    // Cell averages of the Gauss-point fields (compression-positive stress).
+    const unsigned n = triangulation.n_active_cells();
+    Vector<float>  sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n);
+    TimerOutput::Scope scope(timer, "output");
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const auto   gps = gauss_points.get_data(cell);
+          const auto   i   = cell->active_cell_index();
+          const double w   = 1.0 / gps.size();
+          for (const auto &gp : gps)
+            {
+              const Mandel6 s = gp->model->committed_stress();
+              sxx[i] -= w * s[0], syy[i] -= w * s[1], szz[i] -= w * s[2];
+              sxy[i] -= w * s[5] / std::sqrt(2.0);
+              eps_p[i] += w * gp->model->equivalent_plastic_strain();
+              plastic[i] += w * (gp->model->yielding() ? 1.0 : 0.0);
+            }
+          model[i]     = model_id(gps[0]->model->model_name());
+          subdomain[i] = triangulation.locally_owned_subdomain();
+        }
+    DataOut<dim> data_out;
+    data_out.attach_dof_handler(dof_handler);
+    const std::vector<std::string> names(dim, "displacement");
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(u_ghost, names, DataOut<dim>::type_dof_data, interp);
+    data_out.add_data_vector(sxx, "stress_xx");
+    data_out.add_data_vector(syy, "stress_yy");
+    data_out.add_data_vector(sxy, "stress_xy");
+    data_out.add_data_vector(szz, "stress_zz");
+    data_out.add_data_vector(eps_p, "equivalent_plastic_strain");
+    data_out.add_data_vector(plastic, "plastic_fraction");
+    data_out.add_data_vector(model, "material_model");
+    data_out.add_data_vector(subdomain, "subdomain");
+    data_out.build_patches(mapping, prm.fe_degree, DataOut<dim>::curved_inner_cells);
+    const std::string pvtu = data_out.write_vtu_with_pvtu_record(prm.output_directory + "/", "wellbore", step, comm, 4);
+    pvd_records.emplace_back(lambda, pvtu);
+    vtu_steps.insert(vtu_steps.end(), {double(step), lambda});
+    write_pvd();
+    if (rank == 0)
+      res.files.push_back(pvtu);
+  }
+
+  void WellboreProblem::write_pvd() const
+  {
+    if (rank != 0 || prm.output_directory.empty())
+      return;
+    std::ofstream pvd(prm.output_directory + "/wellbore.pvd.part");
+    DataOutBase::write_pvd_record(pvd, pvd_records);
+    pvd.close();
+    std::filesystem::rename(prm.output_directory + "/wellbore.pvd.part", prm.output_directory + "/wellbore.pvd");
+  }
+
+  void WellboreProblem::write_csv(const WellboreResult &res) const
+  {
+    const auto p0 = gather_profile(theta0_id), p90 = gather_profile(theta90_id);
+    // Rank 0 writes; a write error becomes every rank's error (no rank left waiting).
+    collectively(comm, [&] {
+      if (rank != 0 || prm.output_directory.empty())
+        return;
+      auto check = [](std::ofstream &f, const std::string &name) {
+        f.close();
+        if (!f)
+          throw InputError("cannot write " + name + " (disk full or not writable?)");
+      };
+      std::ofstream w(prm.output_directory + "/wall.csv");
+      w << "# wall displacement vs mud pressure; closure = inward radial displacement (positive toward the axis)\n"
+        << "load_factor[-],mud_pressure[Pa],effective_wall_pressure[Pa],closure_mean[m],closure_theta0[m],"
+           "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-]\n";
+      w << std::setprecision(10);
+      for (const auto &s : res.steps)
+        w << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ','
+          << s.wall_closure << ',' << s.wall_closure_x << ',' << s.wall_closure_y << ','
+          << s.newton_iterations << ',' << s.yielding_points << '\n';
+      check(w, prm.output_directory + "/wall.csv");
+      std::ofstream f(prm.output_directory + "/profile.csv");
+      f << "# radial profiles at the final load step, Gauss points next to the symmetry lines;"
+           " effective stresses, compression positive\n"
+        << "line[deg],r[m],theta[rad],sigma_r[Pa],sigma_theta[Pa],tau_r_theta[Pa],sigma_z[Pa],"
+           "equivalent_plastic_strain[-],yield_margin[-],yielding[-]\n";
+      f << std::setprecision(10);
+      for (const auto *prof : {&p0, &p90})
+        for (const auto &p : *prof)
+          f << (prof == &p0 ? 0 : 90) << ',' << p.r << ',' << p.theta << ',' << p.sigma_r << ','
+            << p.sigma_theta << ',' << p.tau << ',' << p.sigma_z << ',' << p.eps_p << ','
+            << p.yield_margin << ',' << p.yielding << '\n';
+      check(f, prm.output_directory + "/profile.csv");
+    });
+  }
+} // namespace mhbs::macro::wellbore
