@@ -11,5 +11,9 @@ add_library(mhbs_macro STATIC
   wellbore/log_polar_mesh.cpp wellbore/loading.cpp wellbore/material_update.cpp wellbore/assembly.cpp
   wellbore/newton.cpp wellbore/postprocess.cpp wellbore/output.cpp wellbore/checkpoint.cpp wellbore/driver.cpp)
 target_link_libraries(mhbs_macro mhbs_macro_core MPI::MPI_C)
+# The material-update pass is OpenMP-parallel over the Gauss points (optional).
+if(TARGET OpenMP::OpenMP_CXX)
+  target_link_libraries(mhbs_macro OpenMP::OpenMP_CXX)
+endif()
 target_include_directories(mhbs_macro PUBLIC ${PROJECT_SOURCE_DIR})
 deal_ii_setup_target(mhbs_macro)

@@ -34,8 +34,8 @@ mhbs_add_test(test_output_policy LABELS integration SOURCES test_output_policy.c
 target_compile_definitions(test_output_policy PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
 add_dependencies(test_output_policy mhbs)
 
-# Later topics add their own files here.
-include(${CMAKE_CURRENT_SOURCE_DIR}/micro.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/macro.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/wellbore.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/fit.cmake OPTIONAL)
+# One file per topic; not OPTIONAL, so that a missing file fails the configuration.
+include(${CMAKE_CURRENT_SOURCE_DIR}/micro.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/macro.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/wellbore.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fit.cmake)

@@ -39,7 +39,6 @@ namespace
 TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
 {
   macro::DemRvePoint p(prepared(), insitu());
-  EXPECT_EQ(p.committed_stress(), insitu());
   EXPECT_STREQ(p.model_name(), "dem_rve");
   // Zero increment: only the relaxation noise of the RVE (< 1 % of the stress).
   const auto r0 = p.update(macro::Mandel6::Zero());
@@ -56,6 +55,17 @@ TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
   EXPECT_GT(r.tangent(0, 0), 0.0);
   EXPECT_NEAR(r.tangent(0, 1), r.tangent(1, 0), 0.05 * r.tangent(0, 0)) << "symmetric";
   EXPECT_GT(p.cost().contact_updates, 0u);
+  // Superposition along another path than the probes: Δε = (−1e-4, −0.5e-4, √2·0.3e-4)
+  // at once must give C·Δε within 15 % (the probes were one component at a time).
+  macro::Mandel6 mix = macro::Mandel6::Zero();
+  mix[0] = -1e-4, mix[1] = -0.5e-4, mix[5] = std::sqrt(2.0) * 0.3e-4;
+  const auto           rm        = p.update(mix);
+  const macro::Mandel6 ds        = rm.stress - r0.stress;
+  const macro::Mandel6 predicted_mix = p.probed_tangent() * mix;
+  for (int i : {0, 1, 5})
+    EXPECT_NEAR(ds[i], predicted_mix[i], 0.15 * predicted_mix.head<2>().cwiseAbs().maxCoeff()) << "component " << i;
+  p.rollback();
+  EXPECT_EQ(p.committed_stress(), insitu()) << "updates never commit";
 }
 
 TEST(DemRvePoint, UpdatesStartFromTheCommittedState)

@@ -2,13 +2,13 @@
 // constants must give them back (exactly without noise, within the noise with it).
 #include "fit/law_fits.h"
 #include "fit/least_squares.h"
+#include "micro/dem/rng.h"
 #include "micro/input_error.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
-#include <random>
 
 using namespace mhbs::fit;
 
@@ -18,8 +18,7 @@ namespace
   /// ρ 0.88–0.92 g/cm³; E50, c, φ from the given constants, times (1 + noise·N(0,1)).
   std::vector<CampaignRecord> synthetic(const MacroLawConstants &k, double noise, bool use_eq12_family)
   {
-    std::mt19937                     rng(42);
-    std::normal_distribution<double> n01;
+    mhbs::micro::dem::Rng            rng(42); // portable: std::normal_distribution is implementation-defined
     std::vector<CampaignRecord>      out;
     for (double sw : {5e6, 10e6, 15e6, 20e6})
       for (double S : {0.3, 0.4, 0.5})
@@ -31,11 +30,11 @@ namespace
                 r.state.hydrate = {sw, T, rho};
                 r.state.S_MH    = S;
                 r.state.sigma3  = s3;
-                r.E50 = (use_eq12_family ? E50_eq12(r.state, k) : E50_eq8(r.state, k)) * (1 + noise * n01(rng));
+                r.E50 = (use_eq12_family ? E50_eq12(r.state, k) : E50_eq8(r.state, k)) * (1 + noise * rng.normal());
                 r.c   = (use_eq12_family ? cohesion_eq14(r.state, k) : cohesion_eq10a(r.state, k)) *
-                      (1 + noise * n01(rng));
+                      (1 + noise * rng.normal());
                 r.phi = (use_eq12_family ? friction_angle_eq16(r.state, k) : friction_angle_eq10b(r.state, k)) *
-                        (1 + noise * n01(rng));
+                        (1 + noise * rng.normal());
                 out.push_back(r);
               }
     return out;

@@ -165,13 +165,14 @@ TEST(MohrCoulomb, ReturnsLieOnSurfaceOrderedAndTyped)
       {
         case ReturnType::left_edge: // second active plane f(σ2, σ3) and σ1 = σ2
           EXPECT_LE(std::abs(f_principal(m, s[1], s[2], m.c)), 1e-10 * scale);
-          EXPECT_EQ(s[0], s[1]);
+          // σ1 = σ2 of the returned tensor itself (its own eigenvalues, not the ones assigned).
+          EXPECT_LE(std::abs(principal(r.stress)[0] - principal(r.stress)[1]), 1e-10 * scale);
           EXPECT_GE(r.delta_gamma_a, 0.0);
           EXPECT_GE(r.delta_gamma_b, 0.0);
           break;
         case ReturnType::right_edge: // second active plane f(σ1, σ2) and σ2 = σ3
           EXPECT_LE(std::abs(f_principal(m, s[0], s[1], m.c)), 1e-10 * scale);
-          EXPECT_EQ(s[1], s[2]);
+          EXPECT_LE(std::abs(principal(r.stress)[1] - principal(r.stress)[2]), 1e-10 * scale);
           EXPECT_GE(r.delta_gamma_a, 0.0);
           EXPECT_GE(r.delta_gamma_b, 0.0);
           break;

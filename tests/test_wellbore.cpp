@@ -164,12 +164,19 @@ TEST(WellboreMohrCoulomb, SofteningLiesBetweenPeakAndResidualCohesion)
   EXPECT_LT(u_soft, u_res * (1 - 1e-3));
 }
 
-TEST(WellboreMohrCoulomb, DeterministicRerun)
+TEST(WellboreMohrCoulomb, BitwiseForAnyMaterialThreadCount)
 {
-  auto       p = base("mohr_coulomb", 3, 2);
-  const auto a = run_wellbore(p), b = run_wellbore(p);
+  // The material pass updates the Gauss points in parallel; results must not
+  // depend on the number of threads (nor on a previous run in the process).
+  auto p = base("mohr_coulomb", 3, 2);
+  const auto a = run_wellbore(p);
+  p.threads    = 2;
+  const auto b = run_wellbore(p);
   EXPECT_EQ(a.steps.back().wall_closure, b.steps.back().wall_closure);
   EXPECT_EQ(a.plastic_radius, b.plastic_radius);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i)
+    EXPECT_EQ(a.steps[i].residuals, b.steps[i].residuals) << "step " << i;
 }
 
 TEST(WellboreInput, BadParametersAreInputErrors)

@@ -94,6 +94,8 @@ TEST(CompareCli, SpeedErrorTableHasEveryVariant)
     for (const char *k : {"wall_time_s", "speedup", "dem_points", "error_wall_displacement",
                           "error_plastic_radius", "error_stress_l2"})
       EXPECT_TRUE(v.contains(k)) << k;
+  for (const auto &v : j["variants"])
+    EXPECT_EQ(v["dem_points"], 0) << "continuum variants have no DEM points";
   // Refining the mesh reduces the error against the closed form.
   EXPECT_LT(j["variants"][1]["error_wall_displacement"].get<double>(),
             j["variants"][0]["error_wall_displacement"].get<double>());

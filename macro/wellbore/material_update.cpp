@@ -49,9 +49,8 @@ namespace mhbs::macro::wellbore
     // A model reports failure through its status; an exception (which must not
     // leave an OpenMP region) is turned into a failed status of that point.
     const long n = long(points.size());
-    int        threads = std::max(1u, prm.threads);
 #ifdef _OPENMP
-#  pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+#  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
 #endif
     for (long i = 0; i < n; ++i)
       {
@@ -66,7 +65,6 @@ namespace mhbs::macro::wellbore
             gp.response.status = UpdateStatus::failed;
           }
       }
-    (void)threads;
     unsigned long failed = 0, inaccurate = 0;
     for (const GaussPoint *gp : points)
       failed += gp->response.status == UpdateStatus::failed, inaccurate += gp->response.status == UpdateStatus::inaccurate;
@@ -75,16 +73,26 @@ namespace mhbs::macro::wellbore
     return Utilities::MPI::sum(failed, comm) == 0;
   }
 
+  // Commit and rollback copy a model's whole state (an RVE's: ~250 kB), so they
+  // run in parallel too; each point is its own.
   void WellboreProblem::commit_gauss_points()
   {
-    for (GaussPoint *gp : points)
-      gp->model->commit();
+    const long n = long(points.size());
+#ifdef _OPENMP
+#  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
+#endif
+    for (long i = 0; i < n; ++i)
+      points[i]->model->commit();
   }
 
   void WellboreProblem::rollback_gauss_points()
   {
-    for (GaussPoint *gp : points)
-      gp->model->rollback();
+    const long n = long(points.size());
+#ifdef _OPENMP
+#  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
+#endif
+    for (long i = 0; i < n; ++i)
+      points[i]->model->rollback();
   }
 
   void WellboreProblem::add_material_cost(WellboreResult &res) const

@@ -3,6 +3,7 @@
 // with it would differ between standard libraries; this one does not.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace mhbs::micro::dem
@@ -22,6 +23,12 @@ namespace mhbs::micro::dem
     /// Uniform in [0, 1) with 53 random bits.
     double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
     double uniform(double a, double b) { return a + (b - a) * uniform(); }
+    /// Standard normal by Box–Muller (one of the pair; 1 − u keeps the log finite).
+    double normal()
+    {
+      const double u = 1.0 - uniform(), v = uniform();
+      return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.141592653589793 * v);
+    }
     /// Uniform integer in [0, n).
     std::uint64_t below(std::uint64_t n) { return next() % n; }
 
