@@ -185,6 +185,14 @@ namespace mhbs::app
     spec.snapshot_strains  = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
 
     std::vector<double> sigma_ws = prm.real_list("test/sigma_w_values", RealRange::positive());
+    // A value the user gave must not be ignored without a word: the lists win over
+    // the single values only when those were left at their defaults.
+    for (const auto &[single, list] : {std::pair{"state/sigma_w", "test/sigma_w_values"},
+                                       std::pair{"state/sigma3", "test/sigma3_values"}})
+      if (prm.given(single) && !prm.string(list).empty())
+        throw InputError(single, prm.string(single),
+                         std::string("would be ignored: ") + list + " = '" + prm.string(list) +
+                           "' is set; allowed: one of them (" + list + "= to use " + single + ")");
     const std::string   sigma_w_name = sigma_ws.empty() ? "state/sigma_w" : "test/sigma_w_values";
     if (sigma_ws.empty())
       sigma_ws.push_back(state.sigma_w);

@@ -28,6 +28,11 @@ namespace mhbs::app
 
   nlohmann::json run_campaign(const ParameterSet &prm, RunContext &ctx)
   {
+    // The laws are fitted over S_MH and σw, which host sand has not.
+    if (!prm.boolean("bond/enabled"))
+      throw InputError("bond/enabled", "false",
+                       "a campaign fits the laws of hydrate-bonded sand over S_MH and sigma_w; allowed: true "
+                       "(host sand: mhbs biaxial --set bond/enabled=false)");
     const auto S_values = prm.real_list("campaign/S_MH_values", RealRange::open(0, 1));
     prm.real_list("campaign/sigma_w_values", RealRange::positive()); // validated here, used by biaxial
     if (prm.real_list("campaign/sigma3_values", RealRange::positive()).size() < 2)

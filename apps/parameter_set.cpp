@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace mhbs::app
@@ -90,6 +91,7 @@ namespace mhbs::app
     dealii::ParameterHandler     prm;
     std::map<std::string, Entry> entries; // ordered by path for printing; not used in hot code
     std::vector<std::string>     order;
+    std::set<std::string>        given; // set by a file or --set (not left at the default)
 
     /// validate() is the one syntax of a value: deal.II only stores the text.
     void declare(const std::string &path, const Entry &e)
@@ -226,6 +228,13 @@ namespace mhbs::app
     impl_->prm.set(parts.back(), value);
     for (std::size_t i = 0; i + 1 < parts.size(); ++i)
       impl_->prm.leave_subsection();
+    impl_->given.insert(path);
+  }
+
+  bool ParameterSet::given(const std::string &path) const
+  {
+    impl_->entry(path);
+    return impl_->given.count(path) > 0;
   }
 
   void ParameterSet::set_assignment(const std::string &a)
@@ -339,7 +348,11 @@ namespace mhbs::app
   {
     for (const auto &path : impl_->order)
       if (other.impl_->entries.count(path))
-        set(path, other.impl_->raw(path));
+        {
+          set(path, other.impl_->raw(path));
+          if (!other.impl_->given.count(path)) // a copied default stays a default
+            impl_->given.erase(path);
+        }
   }
 
   std::vector<std::pair<std::string, std::string>> ParameterSet::values(bool strings_only) const

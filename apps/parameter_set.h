@@ -56,6 +56,9 @@ namespace mhbs::app
     /// Parses "section/key=value" (the --set syntax).
     void set_assignment(const std::string &assignment);
 
+    /// Whether a .prm file or --set gave this parameter a value (else: the default).
+    bool        given(const std::string &path) const;
+
     double      real(const std::string &path) const;
     long        integer(const std::string &path) const;
     bool        boolean(const std::string &path) const;

@@ -114,3 +114,23 @@ TEST(BiaxialCli, SampleSizeIsBoundedByMemory)
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   EXPECT_FALSE(fs::exists(dir));
 }
+
+TEST(BiaxialCli, AnExplicitSingleValueIsNeverSilentlyOverridden)
+{
+  // `mhbs biaxial examples/biaxial.prm --set state/sigma_w=10e6` ran at the file's
+  // 5 and 20 MPa instead: now the conflict is one line naming both keys, and
+  // emptying the list makes the single value count.
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_override";
+  fs::remove_all(dir);
+  const std::string example = std::string(MHBS_SOURCE_DIR) + "/examples/biaxial.prm";
+  std::string       out, err;
+  EXPECT_EQ(run(example + " --set state/sigma_w=10e6 --output " + dir, out, err), 2);
+  EXPECT_EQ(err.rfind("mhbs: error: state/sigma_w = 10e6: would be ignored: test/sigma_w_values", 0), 0u) << err;
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(run(example + " --set test/sigma3_values=1e6,2e6 --output " + dir, out, err), 2)
+    << "the file's state/sigma3 and a list";
+  EXPECT_NE(err.find("state/sigma3"), std::string::npos) << err;
+  EXPECT_EQ(run(tiny + " --set test/sigma_w_values= --set state/sigma_w=10e6 --json --output " + dir, out, err), 0)
+    << err;
+  EXPECT_EQ(nlohmann::json::parse(out)["runs"][0]["sigma_w"].get<double>(), 10e6);
+}

@@ -107,3 +107,15 @@ TEST(CampaignCli, SaturationsPassThroughExactlyAndNeverShareADirectory)
   EXPECT_NE(low.err.find("0.2000001 "), std::string::npos) << low.err;
   EXPECT_EQ(low.err.find("= 0.2:"), std::string::npos) << low.err;
 }
+
+TEST(CampaignCli, HostSandIsRefusedWithOneLine)
+{
+  // It ended in "internal error: [json.exception.type_error.302]" (exit 1): host
+  // sand has no sigma_w, which the campaign table needs.
+  const auto d = mhbs::test::fresh_output_dir("campaign_host");
+  const auto r = mhbs::test::run_mhbs("campaign --set bond/enabled=false --set sample/particles=200 "
+                                      "--set campaign/S_MH_values=0.4 --output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("mhbs: error: bond/enabled = false", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
