@@ -151,8 +151,9 @@ namespace mhbs::app
     prm.declare_bool("output/plot", false, "run scripts/plot.py on curve.csv (needs python3-matplotlib)");
   }
 
-  nlohmann::json run_biaxial(const ParameterSet &prm, RunContext &ctx)
+  BiaxialTests run_biaxial_tests(const ParameterSet &prm, RunContext &ctx)
   {
+    BiaxialTests out;
     micro::BiaxialSpec spec;
     spec.sample.particles  = static_cast<std::size_t>(prm.integer("sample/particles"));
     spec.sample.seed       = static_cast<std::uint64_t>(prm.integer("sample/seed"));
@@ -260,12 +261,15 @@ namespace mhbs::app
             breaks << sw_csv << ',' << s3 << ',' << b.step << ',' << b.time << ',' << b.x << ',' << b.y << ','
                    << micro::to_string(b.mode) << '\n';
           nlohmann::json j = run_json(r);
+          double peak_s = 0;
           for (const auto &c : r.curve)
             if (c.eps_a == r.axial_strain_at_peak)
-              j["peak_s"] = c.s;
+              peak_s = c.s;
+          j["peak_s"] = peak_s;
           if (!spec.bonded)
             j["sigma_w"] = nullptr;
           runs.push_back(j);
+          out.runs.push_back({sw_csv, s3, peak_s, r});
           steps += r.steps - test.preparation_steps();
           updates += r.contact_updates - test.preparation_contact_updates();
         }
@@ -289,20 +293,17 @@ namespace mhbs::app
         nlohmann::json fits = nlohmann::json::array();
         for (std::size_t a = 0; a < sigma_ws.size(); ++a)
           {
-            double sx = 0, sy = 0, sxx = 0, sxy = 0;
-            const double n = double(sigma3s.size());
+            std::vector<double> s, t;
             for (std::size_t b = 0; b < sigma3s.size(); ++b)
               {
-                const auto  &j = runs[a * sigma3s.size() + b];
-                const double s = j["peak_s"], t = j["peak_t"];
-                sx += s, sy += t, sxx += s * s, sxy += s * t;
+                const BiaxialRun &run = out.runs[a * sigma3s.size() + b];
+                s.push_back(run.peak_s), t.push_back(run.result.peak_t);
               }
-            const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-            const double icpt  = (sy - slope * sx) / n;
-            const double phi   = std::asin(std::min(1.0, std::max(-1.0, slope)));
+            const micro::StrengthLine line = micro::fit_strength_line(s, t);
+            out.strength_lines.emplace_back(out.runs[a * sigma3s.size()].sigma_w, line);
             fits.push_back({{"sigma_w", spec.bonded ? nlohmann::json(sigma_ws[a]) : nlohmann::json(nullptr)},
-                            {"phi", phi * 180 / M_PI},
-                            {"c", icpt / std::cos(phi)}});
+                            {"phi", line.phi_deg},
+                            {"c", line.c}});
           }
         summary["peak_fits"] = fits;
         summary["phi"]       = fits[0]["phi"];
@@ -323,6 +324,12 @@ namespace mhbs::app
               std::cerr << "mhbs biaxial: plotting skipped (scripts/plot.py failed)\n";
           }
       }
-    return summary;
+    out.beta            = out.runs.front().result.beta;
+    out.contact_updates = updates;
+    out.wall_time_s     = wall;
+    out.summary         = std::move(summary);
+    return out;
   }
+
+  nlohmann::json run_biaxial(const ParameterSet &prm, RunContext &ctx) { return run_biaxial_tests(prm, ctx).summary; }
 } // namespace mhbs::app

@@ -76,26 +76,26 @@ namespace mhbs::app
         if (ctx.mpi_rank == 0)
           std::filesystem::create_directories(dir.work_path());
         RunContext     sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size};
-        nlohmann::json s = run_biaxial(sub, sub_ctx);
+        const BiaxialTests tests = run_biaxial_tests(sub, sub_ctx);
         if (ctx.mpi_rank == 0)
-          write_file_atomically(dir.file("summary.json"), s.dump(2) + "\n");
-        updates += s["contact_updates"].get<std::uint64_t>();
-        wall += s["wall_time_s"].get<double>();
-        for (const auto &run : s["runs"])
+          write_file_atomically(dir.file("summary.json"), tests.summary.dump(2) + "\n");
+        updates += tests.contact_updates;
+        wall += tests.wall_time_s;
+        for (const BiaxialRun &run : tests.runs)
           {
             fit::CampaignRecord r;
-            r.state.hydrate = {run["sigma_w"].get<double>(), prm.real("state/T"), prm.real("state/rho")};
-            r.state.S_MH    = run["S_MH"].get<double>();
-            r.state.sigma3  = run["sigma3"].get<double>();
-            r.E50           = run["E50"].get<double>();
+            r.state.hydrate = {run.sigma_w, prm.real("state/T"), prm.real("state/rho")};
+            r.state.S_MH    = run.result.S_MH;
+            r.state.sigma3  = run.sigma3;
+            r.E50           = run.result.E50;
             r.c = r.phi = std::nan("");
-            for (const auto &f : s["peak_fits"])
-              if (f["sigma_w"].get<double>() == r.state.hydrate.sigma_w)
-                r.c = f["c"].get<double>(), r.phi = f["phi"].get<double>();
+            for (const auto &[sigma_w, line] : tests.strength_lines)
+              if (sigma_w == run.sigma_w)
+                r.c = line.c, r.phi = line.phi_deg;
             records.push_back(r);
           }
-        samples.push_back({{"S_MH_target", S}, {"beta", s["beta"]}, {"directory", name},
-                           {"peak_fits", s["peak_fits"]}});
+        samples.push_back({{"S_MH_target", S}, {"beta", tests.beta}, {"directory", name},
+                           {"peak_fits", tests.summary["peak_fits"]}});
       }
 
     fit::MacroLawConstants k;

@@ -10,6 +10,7 @@ add_library(mhbs_micro STATIC
   dem/sample.cpp
   dem/vtk.cpp
   biaxial_test.cpp
+  strength_envelope.cpp
   hdf5_file.cpp
   rve.cpp
 )

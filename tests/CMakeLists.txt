@@ -21,7 +21,7 @@ endfunction()
 
 mhbs_add_test(test_laws LABELS unit
   SOURCES test_hydrate_properties.cpp test_bond_geometry.cpp test_bond_law.cpp
-          test_saturation.cpp test_macroscopic_laws.cpp
+          test_saturation.cpp test_macroscopic_laws.cpp test_strength_envelope.cpp
   LIBS mhbs_fit mhbs_micro)
 
 mhbs_add_test(test_parameters LABELS unit SOURCES test_parameter_set.cpp LIBS mhbs_app GTest::gtest_main DEALII)
