@@ -1,24 +1,13 @@
 #include "macro/dem_rve_point.h"
 
+#include "macro/mandel.h"
+
 #include "micro/input_error.h"
 
 #include <cmath>
 
 namespace mhbs::macro
 {
-  namespace
-  {
-    constexpr int    plane[3] = {0, 1, 5}; // Mandel xx, yy, √2 xy
-    const double     sqrt2    = std::sqrt(2.0);
-
-    /// Tension-positive Mandel strain → compression-positive 2×2 tensor (micro/).
-    micro::Matrix2 to_micro(const Mandel6 &e)
-    {
-      micro::Matrix2 m;
-      m << -e[0], -e[5] / sqrt2, -e[5] / sqrt2, -e[1];
-      return m;
-    }
-  } // namespace
 
   DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz,
                            TangentRefresh refresh)
@@ -43,9 +32,9 @@ namespace mhbs::macro
     C_.setZero();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        C_(plane[i], plane[j]) = c(i, j);
+        C_(plane_index[i], plane_index[j]) = c(i, j);
     for (int j = 0; j < 3; ++j)
-      C_(2, plane[j]) = nu_zz_ * (c(0, j) + c(1, j));
+      C_(2, plane_index[j]) = nu_zz_ * (c(0, j) + c(1, j));
     // Out-of-plane responses (εzz, γyz, γxz) never occur in plane strain; keep the
     // matrix regular with the in-plane shear stiffness.
     C_(2, 2) = C_(3, 3) = C_(4, 4) = c(2, 2);
@@ -58,7 +47,7 @@ namespace mhbs::macro
     micro::Matrix2 s;
     try
       {
-        s = rve_.apply_strain_increment(to_micro(d_strain));
+        s = rve_.apply_strain_increment(to_compression_2d(d_strain));
       }
     catch (const std::exception &)
       {

@@ -2,6 +2,8 @@
 // Boxes 8.4/8.5), tension positive, with the consistent tangent. See mohr_coulomb.h.
 #include "macro/mohr_coulomb.h"
 
+#include "macro/mandel.h"
+
 #include "micro/input_error.h"
 
 #include <Eigen/Eigenvalues>
@@ -14,38 +16,6 @@ namespace mhbs::macro
   namespace
   {
     constexpr double deg   = M_PI / 180.0;
-    constexpr double sqrt2 = 1.41421356237309504880;
-
-    Eigen::Matrix3d to_matrix(const Mandel6 &v)
-    {
-      Eigen::Matrix3d t;
-      t(0, 0) = v[0];
-      t(1, 1) = v[1];
-      t(2, 2) = v[2];
-      t(1, 2) = t(2, 1) = v[3] / sqrt2;
-      t(0, 2) = t(2, 0) = v[4] / sqrt2;
-      t(0, 1) = t(1, 0) = v[5] / sqrt2;
-      return t;
-    }
-
-    /// Mandel vector of e⊗e.
-    Mandel6 dyad(const Eigen::Vector3d &e)
-    {
-      Mandel6 v;
-      v << e[0] * e[0], e[1] * e[1], e[2] * e[2], sqrt2 * e[1] * e[2], sqrt2 * e[0] * e[2],
-        sqrt2 * e[0] * e[1];
-      return v;
-    }
-
-    /// Mandel vector of (a⊗b + b⊗a)/√2 (unit norm for orthonormal a, b).
-    Mandel6 sym_dyad(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
-    {
-      Mandel6 v;
-      v << sqrt2 * a[0] * b[0], sqrt2 * a[1] * b[1], sqrt2 * a[2] * b[2],
-        a[1] * b[2] + a[2] * b[1], a[0] * b[2] + a[2] * b[0], a[0] * b[1] + a[1] * b[0];
-      return v;
-    }
-
     /// Constants derived from the material, computed once per call (a few trig calls).
     struct Constants
     {

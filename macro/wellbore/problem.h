@@ -23,6 +23,7 @@
 #pragma once
 
 #include "macro/analytic_solutions.h"
+#include "macro/mandel.h"
 #include "macro/material_factory.h"
 #include "macro/wellbore.h"
 #include "micro/input_error.h"
@@ -86,10 +87,7 @@ namespace mhbs::macro::wellbore
     MaterialResponse               response;
   };
 
-  // ----- tensor conversions (tension-positive Mandel ↔ deal.II ↔ polar) -------
-
-  /// In-plane Mandel components used by a 2D displacement field: xx, yy, √2·xy.
-  constexpr int plane_index[3] = {0, 1, 5};
+  // ----- deal.II ↔ Mandel (macro/mandel.h has the rest) ----------------------
 
   inline Mandel6 to_mandel(const SymmetricTensor<2, dim> &e)
   {
@@ -103,18 +101,6 @@ namespace mhbs::macro::wellbore
     Tensor<2, dim> t;
     t[0][0] = s[0], t[1][1] = s[1], t[0][1] = t[1][0] = s[5] / std::sqrt(2.0);
     return t;
-  }
-
-  /// Polar components (compression positive) of a tension-positive Mandel stress at angle θ.
-  inline PolarSolution polar_compression(const Mandel6 &s, double theta)
-  {
-    const double c = std::cos(theta), sn = std::sin(theta), sxy = s[5] / std::sqrt(2.0);
-    PolarSolution p;
-    p.sigma_r     = -(s[0] * c * c + s[1] * sn * sn + 2 * sxy * sn * c);
-    p.sigma_theta = -(s[0] * sn * sn + s[1] * c * c - 2 * sxy * sn * c);
-    p.tau_r_theta = -((s[1] - s[0]) * sn * c + sxy * (c * c - sn * sn));
-    p.sigma_z     = -s[2];
-    return p;
   }
 
   /// Tension-positive Cartesian stress from compression-positive polar components.
