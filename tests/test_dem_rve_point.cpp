@@ -12,15 +12,21 @@ using namespace mhbs;
 
 namespace
 {
+  /// `particles` bonded disks at 1 MPa (σw = 10 MPa).
+  micro::RveSpec rve_spec(std::size_t particles)
+  {
+    micro::RveSpec spec;
+    spec.base.sample.particles = particles;
+    spec.test_state            = {10e6, 1.0, 900.0};
+    spec.sigma                 = 1e6;
+    return spec;
+  }
+
   const micro::PeriodicRve &prepared()
   {
-    // 200 bonded disks at 1 MPa (σw = 10 MPa): ~1 s to prepare, shared by the tests.
+    // 200 disks: ~1 s to prepare, shared by the tests.
     static const micro::PeriodicRve rve = [] {
-      micro::RveSpec spec;
-      spec.base.sample.particles = 200;
-      spec.test_state            = {10e6, 1.0, 900.0};
-      spec.sigma                 = 1e6;
-      micro::PeriodicRve r(spec);
+      micro::PeriodicRve r(rve_spec(200));
       r.prepare();
       return r;
     }();
@@ -113,11 +119,8 @@ TEST(DemRvePoint, AnUnrelaxedRveSaysInaccurate)
 {
   // Relaxation capped far below what the tolerance needs: the stress comes back,
   // flagged inaccurate, so that the FE code can count or refine it.
-  micro::RveSpec spec;
-  spec.base.sample.particles = 100;
-  spec.test_state            = {10e6, 1.0, 900.0};
-  spec.sigma                 = 1e6;
-  micro::PeriodicRve rve(spec);
+  const micro::RveSpec spec = rve_spec(100);
+  micro::PeriodicRve   rve(spec);
   rve.prepare();
   micro::RveSpec tight = spec;
   tight.ufr_tolerance  = 1e-12;

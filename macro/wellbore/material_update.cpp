@@ -75,24 +75,25 @@ namespace mhbs::macro::wellbore
 
   // Commit and rollback copy a model's whole state (an RVE's: ~250 kB), so they
   // run in parallel too; each point is its own.
-  void WellboreProblem::commit_gauss_points()
+  template <class F>
+  void WellboreProblem::for_each_point(F &&f)
   {
     const long n = long(points.size());
 #ifdef _OPENMP
 #  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
 #endif
     for (long i = 0; i < n; ++i)
-      points[i]->model->commit();
+      f(*points[i]->model);
+  }
+
+  void WellboreProblem::commit_gauss_points()
+  {
+    for_each_point([](MaterialPoint &m) { m.commit(); });
   }
 
   void WellboreProblem::rollback_gauss_points()
   {
-    const long n = long(points.size());
-#ifdef _OPENMP
-#  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
-#endif
-    for (long i = 0; i < n; ++i)
-      points[i]->model->rollback();
+    for_each_point([](MaterialPoint &m) { m.rollback(); });
   }
 
   void WellboreProblem::add_material_cost(WellboreResult &res) const

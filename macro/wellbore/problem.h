@@ -186,6 +186,9 @@ namespace mhbs::macro::wellbore
     bool update_material_points(TangentRequest tangent);
     void commit_gauss_points();
     void rollback_gauss_points();
+    /// f(model) for every point of the rank, in parallel (points are independent).
+    template <class F>
+    void for_each_point(F &&f);
     /// Every point's cost and the number of DEM points, summed over the ranks.
     void add_material_cost(WellboreResult &res) const;
 
