@@ -103,16 +103,16 @@ namespace mhbs::app
 
     macro::MaterialSpec &m = p.material;
     m.model                = prm.string("material/model");
-    m.nu                   = prm.real("material/poisson_ratio");
-    m.psi                  = prm.real("material/dilatancy_angle");
-    m.softening_modulus    = prm.real("material/softening_modulus");
+    m.constants.nu                = prm.real("material/poisson_ratio");
+    m.constants.psi_deg           = prm.real("material/dilatancy_angle");
+    m.constants.softening_modulus = prm.real("material/softening_modulus");
     m.softening_length     = prm.real("material/softening_length");
-    m.c_residual           = prm.real("material/residual_cohesion");
+    m.constants.c_residual        = prm.real("material/residual_cohesion");
     if (prm.string("material/parameters") == "explicit")
       {
-        m.E   = prm.real("material/E");
-        m.c   = prm.real("material/c");
-        m.phi = prm.real("material/phi");
+        m.constants.E       = prm.real("material/E");
+        m.constants.c       = prm.real("material/c");
+        m.constants.phi_deg = prm.real("material/phi");
         if (info)
           *info = {{"source", "explicit"}};
       }
@@ -122,22 +122,22 @@ namespace mhbs::app
         fit::MacroState s = read_state(prm, false);
         s.sigma3          = std::min(p.sigma_H, p.sigma_h) - p.pore_pressure;
         const auto mc     = fit::surrogate_parameters(s, read_law_constants(prm));
-        m.E = mc.E50, m.c = mc.c, m.phi = mc.phi;
+        m.constants.E = mc.E50, m.constants.c = mc.c, m.constants.phi_deg = mc.phi;
         if (info)
           *info = {{"source", "surrogate (Eqs 12, 14, 16)"}, {"sigma3", s.sigma3}};
       }
-    if (m.psi > m.phi)
-      throw InputError("material/dilatancy_angle", to_string_exact(m.psi),
-                       "allowed: 0 <= psi <= phi = " + to_string_exact(m.phi) + " deg");
+    if (m.constants.psi_deg > m.constants.phi_deg)
+      throw InputError("material/dilatancy_angle", to_string_exact(m.constants.psi_deg),
+                       "allowed: 0 <= psi <= phi = " + to_string_exact(m.constants.phi_deg) + " deg");
     if (m.model == "mohr_coulomb")
       check_in_situ_state(p, prm.string("material/parameters") == "explicit");
     if (info)
       {
-        (*info)["E"]   = m.E;
-        (*info)["c"]   = m.c;
-        (*info)["phi"] = m.phi;
-        (*info)["psi"] = m.psi;
-        (*info)["nu"]  = m.nu;
+        (*info)["E"]   = m.constants.E;
+        (*info)["c"]   = m.constants.c;
+        (*info)["phi"] = m.constants.phi_deg;
+        (*info)["psi"] = m.constants.psi_deg;
+        (*info)["nu"]  = m.constants.nu;
       }
     return p;
   }
@@ -145,18 +145,18 @@ namespace mhbs::app
   void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material)
   {
     const macro::MaterialSpec  &m = p.material;
-    macro::MohrCoulombMaterial mc;
-    mc.E = m.E, mc.nu = m.nu, mc.c = m.c, mc.phi_deg = m.phi, mc.psi_deg = m.psi;
+    const macro::MohrCoulombMaterial &mc = m.constants;
     // In-situ effective stress, tension positive; sigma_z from plane strain.
     const double      sx = -(p.sigma_H - p.pore_pressure), sy = -(p.sigma_h - p.pore_pressure);
     macro::Mandel6    s0 = macro::Mandel6::Zero();
-    s0[0] = sx, s0[1] = sy, s0[2] = m.nu * (sx + sy);
+    s0[0] = sx, s0[1] = sy, s0[2] = m.constants.nu * (sx + sy);
     const double f = macro::mohr_coulomb_yield(mc, s0, 0.0);
     if (!(f > 0))
       return;
     const std::string names = explicit_material ? "material/c, material/phi, material/poisson_ratio"
                                                 : "c, phi (surrogate Eqs 14, 16), material/poisson_ratio";
-    throw InputError(names, to_string_exact(m.c) + " Pa, " + to_string_exact(m.phi) + " deg, " + to_string_exact(m.nu),
+    throw InputError(names,
+                     to_string_exact(mc.c) + " Pa, " + to_string_exact(mc.phi_deg) + " deg, " + to_string_exact(mc.nu),
                      "the in-situ state is already outside the Mohr-Coulomb surface before any drawdown "
                      "(effective sigma_x' = " + to_string_exact(-sx) + ", sigma_y' = " + to_string_exact(-sy) +
                        ", sigma_z' = nu (sigma_x' + sigma_y') = " + to_string_exact(-s0[2]) + " Pa, f = " +
@@ -180,8 +180,8 @@ namespace mhbs::app
       {
         // The cavity solution is for unloading (p_i <= p0) with sigma_z the intermediate stress.
         const double p0 = p.sigma_H - p.pore_pressure, p_i = p.mud_pressure - p.pore_pressure;
-        const macro::MohrCoulombCavity cav(a, p0, p_i, p.material.E, p.material.nu, p.material.c, p.material.phi,
-                                           p.material.psi);
+        const auto                    &k = p.material.constants;
+        const macro::MohrCoulombCavity cav(a, p0, p_i, k.E, k.nu, k.c, k.phi_deg, k.psi_deg);
         std::string why;
         if (p_i > p0)
           why = "the mud pressure exceeds the in-situ stress (injection)";

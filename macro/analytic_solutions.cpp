@@ -77,12 +77,12 @@ namespace mhbs::macro
   {
     if (m.model == "elastic")
       return WellboreClosedForm{"kirsch", a, [=](double r, double t) {
-                                  return kirsch_solution(r, t, a, SH, Sh, pw, m.E, m.nu);
+                                  return kirsch_solution(r, t, a, SH, Sh, pw, m.constants.E, m.constants.nu);
                                 }};
     const bool isotropic = std::abs(SH - Sh) <= 1e-12 * std::abs(SH);
-    if (m.model == "mohr_coulomb" && isotropic && m.softening_modulus == 0)
+    if (m.model == "mohr_coulomb" && isotropic && m.constants.softening_modulus == 0)
       {
-        const MohrCoulombCavity cav(a, SH, pw, m.E, m.nu, m.c, m.phi, m.psi);
+        const MohrCoulombCavity cav(a, SH, pw, m.constants.E, m.constants.nu, m.constants.c, m.constants.phi_deg, m.constants.psi_deg);
         return WellboreClosedForm{"mohr_coulomb_cavity", cav.plastic_radius(),
                                   [cav](double r, double) { return cav.at(r); }};
       }

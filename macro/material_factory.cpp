@@ -10,22 +10,14 @@ namespace mhbs::macro
   {
     std::unique_ptr<MaterialPoint> make_elastic(const MaterialSpec &spec, const Mandel6 &sigma0, double)
     {
-      return std::make_unique<LinearElasticPoint>(spec.E, spec.nu, sigma0);
+      return std::make_unique<LinearElasticPoint>(spec.constants.E, spec.constants.nu, sigma0);
     }
 
     std::unique_ptr<MaterialPoint> make_mohr_coulomb(const MaterialSpec &spec, const Mandel6 &sigma0, double h)
     {
-      MohrCoulombMaterial m;
-      m.E                 = spec.E;
-      m.nu                = spec.nu;
-      m.c                 = spec.c;
-      m.phi_deg           = spec.phi;
-      m.psi_deg           = spec.psi;
-      m.c_residual        = spec.c_residual;
-      m.softening_modulus = spec.softening_modulus;
+      MohrCoulombMaterial m = spec.constants;
       if (spec.softening_length > 0 && h > 0)
         m.softening_modulus *= spec.softening_length / h;
-      m.apex_stiffness_fraction = spec.apex_stiffness_fraction;
       return std::make_unique<MohrCoulombPoint>(m, sigma0);
     }
   } // namespace

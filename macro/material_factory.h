@@ -4,6 +4,7 @@
 #pragma once
 
 #include "macro/material_point.h"
+#include "macro/mohr_coulomb.h"
 
 #include <functional>
 #include <map>
@@ -17,21 +18,24 @@ namespace mhbs::macro
   struct MaterialSpec
   {
     std::string model = "mohr_coulomb"; ///< a registry name (material_models())
-    double      E     = 100e6;          ///< [Pa]
-    double      nu    = 0.3;
-    double      c     = 0.6e6;          ///< cohesion [Pa]
-    double      phi   = 20.0;           ///< friction angle [deg]
-    double      psi   = 0.0;            ///< dilatancy angle [deg]
-    double      c_residual        = 0.0; ///< residual cohesion for softening [Pa]
-    double      softening_modulus = 0.0; ///< dc/dεp (≤ 0; 0: perfectly plastic) [Pa]
-    /// Mesh regularisation of softening: softening_modulus holds for cells of this
-    /// size and is scaled by l/h in a cell of size h, so that the energy dissipated
-    /// in a localisation band of one cell width does not depend on the mesh
-    /// (0: no scaling).
-    double      softening_length = 0.0; ///< [m]
-    /// Fraction of the elastic stiffness kept in the apex tangent (whose exact value
-    /// is 0): keeps the global matrix regular when points reach the apex.
-    double      apex_stiffness_fraction = 1e-6;
+    /// E and ν (every model), c, φ, ψ, softening and the apex stiffness fraction
+    /// (Mohr–Coulomb): the model's own constants, validated by it.
+    MohrCoulombMaterial constants = default_constants();
+    /// Mesh regularisation of softening: constants.softening_modulus holds for
+    /// cells of this size and is scaled by l/h in a cell of size h, so that the
+    /// energy dissipated in a localisation band of one cell width does not depend
+    /// on the mesh (0: no scaling).
+    double softening_length = 0.0; ///< [m]
+
+    static MohrCoulombMaterial default_constants()
+    {
+      MohrCoulombMaterial m;
+      m.E = 100e6, m.nu = 0.3, m.c = 0.6e6, m.phi_deg = 20.0, m.psi_deg = 0.0;
+      // A fraction of the elastic stiffness kept in the apex tangent (exactly 0
+      // there): keeps the global matrix regular when points reach the apex.
+      m.apex_stiffness_fraction = 1e-6;
+      return m;
+    }
   };
 
   /// One constitutive model of the registry.

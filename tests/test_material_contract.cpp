@@ -23,7 +23,8 @@ namespace
   {
     MaterialSpec m;
     m.model = "mohr_coulomb";
-    m.E = 100e6, m.nu = 0.3, m.c = 0.6e6, m.phi = 20, m.psi = 5;
+    MohrCoulombMaterial &k = m.constants;
+    k.E = 100e6, k.nu = 0.3, k.c = 0.6e6, k.phi_deg = 20, k.psi_deg = 5;
     return m;
   }
 
@@ -162,8 +163,9 @@ TEST(MaterialContract, RegistryAndFactoryShareOnePrototype)
   EXPECT_EQ(f.prototypes(), 1u) << "without softening regularisation the cell size does not matter";
   EXPECT_STREQ(f.create("elastic", in_situ())->model_name(), "elastic") << "a model switch";
   EXPECT_EQ(f.prototypes(), 2u);
-  MaterialSpec soft      = mohr_coulomb_spec();
-  soft.softening_modulus = -1e6, soft.softening_length = 0.01;
+  MaterialSpec soft                = mohr_coulomb_spec();
+  soft.constants.softening_modulus = -1e6;
+  soft.softening_length            = 0.01;
   const MaterialFactory g(soft);
   g.create(in_situ(), 0.01), g.create(in_situ(), 0.02), g.create(in_situ(), 0.01);
   EXPECT_EQ(g.prototypes(), 2u) << "one prototype per cell size with regularised softening";

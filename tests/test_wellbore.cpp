@@ -18,10 +18,10 @@ namespace
   {
     WellboreParameters p;
     p.material.model      = model;
-    p.material.E          = 100e6;
-    p.material.nu         = 0.3;
-    p.material.c          = 0.6e6;
-    p.material.phi        = 20.0;
+    p.material.constants.E       = 100e6;
+    p.material.constants.nu      = 0.3;
+    p.material.constants.c       = 0.6e6;
+    p.material.constants.phi_deg = 20.0;
     p.global_refinements  = refinements;
     p.fe_degree           = degree;
     p.outer_boundary      = "exact"; // only discretisation error remains
@@ -91,7 +91,7 @@ namespace
   {
     // Default refinement (4) and degree (2): the issue asks for ≤ 0.5 % error.
     auto p         = base("mohr_coulomb", 4, 2);
-    p.material.psi = psi;
+    p.material.constants.psi_deg = psi;
     p.load_steps   = 20;
     const auto r   = run_wellbore(p);
     ASSERT_TRUE(r.reference.available);
@@ -152,9 +152,9 @@ TEST(WellboreMohrCoulomb, SofteningLiesBetweenPeakAndResidualCohesion)
   // Cohesion softening from c to c_res: the closure must lie between the perfectly
   // plastic solutions with c and with c_res (monotone in c), strictly inside.
   auto peak = base("mohr_coulomb", 3, 2), residual = peak, soft = peak;
-  residual.material.c             = 0.3e6;
-  soft.material.softening_modulus = -2e6;
-  soft.material.c_residual        = 0.3e6;
+  residual.material.constants.c             = 0.3e6;
+  soft.material.constants.softening_modulus = -2e6;
+  soft.material.constants.c_residual        = 0.3e6;
   soft.material.softening_length  = 0.01;
   soft.outer_boundary = peak.outer_boundary = residual.outer_boundary = "in_situ";
   const double u_peak = run_wellbore(peak).steps.back().wall_closure;

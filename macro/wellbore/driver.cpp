@@ -28,7 +28,7 @@ namespace mhbs::macro::wellbore
     sigma0    = Mandel6::Zero();
     sigma0[0] = -(p.sigma_H - p.pore_pressure);
     sigma0[1] = -(p.sigma_h - p.pore_pressure);
-    sigma0[2] = p.material.nu * (sigma0[0] + sigma0[1]);
+    sigma0[2] = p.material.constants.nu * (sigma0[0] + sigma0[1]);
     std::ostringstream id;
     id << std::hex << std::random_device{}() << '-' << std::chrono::system_clock::now().time_since_epoch().count();
     run_id = Utilities::MPI::broadcast(comm, id.str(), 0);
