@@ -271,7 +271,7 @@ namespace mhbs::app
     summary["contact_updates_per_s"] = wall > 0 ? updates / wall : 0.0;
     const auto psd = micro::dem::size_statistics(test.prepared().particles.r);
     summary["sample"] = {{"d10", psd.d10}, {"d50", psd.d50}, {"d60", psd.d60}, {"Cu", psd.Cu},
-                         {"width", test.prepared().walls.width()}, {"height", test.prepared().walls.height()},
+                         {"width", test.prepared().cell.walls.width()}, {"height", test.prepared().cell.walls.height()},
                          {"e_p", test.planar_void_ratio()}};
     summary["bonded"] = spec.bonded;
 

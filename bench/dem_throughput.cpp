@@ -81,8 +81,8 @@ int main(int argc, char **argv)
           h);
       base.dt = base.critical_time_step(spec.dt_safety);
       consolidate(base, 1e6, 1e6, spec.servo_gain, 0.02, 0.05, 5000);
-      const double v = 1.0 * base.walls.height();
-      base.walls.vel[dem::wall_bottom] = 0.5 * v, base.walls.vel[dem::wall_top] = -0.5 * v;
+      const double v = 1.0 * base.cell.walls.height();
+      base.cell.walls.vel[dem::wall_bottom] = 0.5 * v, base.cell.walls.vel[dem::wall_top] = -0.5 * v;
       for (long th : threads)
         {
           std::vector<double> rate, per_step;

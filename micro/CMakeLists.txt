@@ -7,6 +7,10 @@ add_library(mhbs_micro STATIC
   saturation.cpp
   interrupt.cpp
   dem/system.cpp
+  dem/neighbour_list.cpp
+  dem/forces.cpp
+  dem/integrator.cpp
+  dem/diagnostics.cpp
   dem/sample.cpp
   dem/vtk.cpp
   biaxial_test.cpp

@@ -30,8 +30,8 @@ namespace mhbs::micro
     double servo_velocity(const dem::DemSystem &sys, int w0, int w1, double sigma, double target,
                           double length, double gain)
     {
-      const double contacts = std::max(1.0, 0.5 * (sys.walls.contacts[w0] + sys.walls.contacts[w1]));
-      const double k_w      = sys.walls.kn * contacts;
+      const double contacts = std::max(1.0, 0.5 * (sys.cell.walls.contacts[w0] + sys.cell.walls.contacts[w1]));
+      const double k_w      = sys.cell.walls.kn * contacts;
       return gain * (sigma - target) * length / (k_w * sys.dt);
     }
   } // namespace
@@ -39,13 +39,13 @@ namespace mhbs::micro
   void servo_walls(dem::DemSystem &sys, bool lateral_only, double target, double gain)
   {
     using namespace dem;
-    const Stress s  = sys.wall_stress();
-    const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, target, sys.walls.height(), gain);
-    sys.walls.vel[wall_left] = -vx, sys.walls.vel[wall_right] = vx;
+    const Stress s  = sys.cell.walls.stress();
+    const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, target, sys.cell.walls.height(), gain);
+    sys.cell.walls.vel[wall_left] = -vx, sys.cell.walls.vel[wall_right] = vx;
     if (!lateral_only)
       {
-        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, target, sys.walls.width(), gain);
-        sys.walls.vel[wall_bottom] = -vy, sys.walls.vel[wall_top] = vy;
+        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, target, sys.cell.walls.width(), gain);
+        sys.cell.walls.vel[wall_bottom] = -vy, sys.cell.walls.vel[wall_top] = vy;
       }
   }
 
@@ -57,14 +57,14 @@ namespace mhbs::micro
     std::uint64_t n = 0;
     for (; n < max_steps; ++n)
       {
-        const Stress s  = sys.wall_stress();
-        const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, sxx, sys.walls.height(), gain);
-        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, syy, sys.walls.width(), gain);
-        sys.walls.vel = {-vx, vx, -vy, vy};
+        const Stress s  = sys.cell.walls.stress();
+        const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, sxx, sys.cell.walls.height(), gain);
+        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, syy, sys.cell.walls.width(), gain);
+        sys.cell.walls.vel = {-vx, vx, -vy, vy};
         sys.step();
         if (n % 200 == 199)
           {
-            const Stress w = sys.wall_stress();
+            const Stress w = sys.cell.walls.stress();
             if (std::abs(w.xx / sxx - 1) < tol && std::abs(w.yy / syy - 1) < tol &&
                 sys.unbalanced_force_ratio() < ufr_tol)
               {
@@ -75,7 +75,7 @@ namespace mhbs::micro
               progress(double(n) / max_steps);
           }
       }
-    sys.walls.vel = {0, 0, 0, 0};
+    sys.cell.walls.vel = {0, 0, 0, 0};
     return n;
   }
 
@@ -176,14 +176,14 @@ namespace mhbs::micro
     sys.damping    = spec_.damping;
     sys.threads    = spec_.threads;
     sys.parallel_min_items = spec_.parallel_min_items;
-    sys.walls.kn   = spec_.wall_kn;
+    sys.cell.walls.kn   = spec_.wall_kn;
     SampleSpec ss  = spec_.sample;
     ss.density *= spec_.density_scaling;
     sys.dt = 0;
     // dt from the contact stiffness (no bonds yet), at the final masses.
     {
       DemSystem probe;
-      probe.contact = sys.contact, probe.walls.kn = sys.walls.kn;
+      probe.contact = sys.contact, probe.cell.walls.kn = sys.cell.walls.kn;
       const double rmin = 0.5 * ss.psd.diameters.front();
       probe.particles.add(0, 0, rmin, ss.density);
       sys.dt = probe.critical_time_step(spec_.dt_safety);
@@ -206,7 +206,7 @@ namespace mhbs::micro
                   if (progress)
                     progress("consolidate 0.2 MPa", f, 0.0);
                 });
-    const double A  = sys.walls.width() * sys.walls.height();
+    const double A  = sys.cell.walls.width() * sys.cell.walls.height();
     const double As = solid_area(sys.particles);
     e_p_            = (A - As) / As;
 
@@ -252,7 +252,7 @@ namespace mhbs::micro
                 });
 
     // 6. Shear: platens close at ε̇·H0, lateral walls hold σ3'.
-    const double H0 = sys.walls.height(), A0 = sys.walls.width() * H0;
+    const double H0 = sys.cell.walls.height(), A0 = sys.cell.walls.width() * H0;
     const double v  = spec_.strain_rate * H0;
     const std::uint64_t total = static_cast<std::uint64_t>(std::ceil(spec_.max_strain * H0 / (v * sys.dt)));
     const std::uint64_t every = std::max<std::uint64_t>(1, total / std::max(1, spec_.curve_points));
@@ -262,10 +262,10 @@ namespace mhbs::micro
     double      ufr_sum = 0;
     auto record = [&]() {
       CurvePoint   c;
-      const Stress w  = sys.wall_stress();
+      const Stress w  = sys.cell.walls.stress();
       const Stress lw = sys.love_weber_stress();
-      c.eps_a = (H0 - sys.walls.height()) / H0;
-      c.eps_v = (sys.walls.width() * sys.walls.height() - A0) / A0;
+      c.eps_a = (H0 - sys.cell.walls.height()) / H0;
+      c.eps_v = (sys.cell.walls.width() * sys.cell.walls.height() - A0) / A0;
       c.sxx = w.xx, c.syy = w.yy, c.s = 0.5 * (w.xx + w.yy), c.t = 0.5 * (w.yy - w.xx);
       c.sxx_lw = lw.xx, c.syy_lw = lw.yy;
       c.intact_fraction = res.bonds_formed ? double(sys.bonds.intact) / res.bonds_formed : 0.0;
@@ -282,7 +282,7 @@ namespace mhbs::micro
         snapshot(snaps[next_snap++], sys);
     };
     record();
-    sys.walls.vel[wall_bottom] = 0.5 * v, sys.walls.vel[wall_top] = -0.5 * v;
+    sys.cell.walls.vel[wall_bottom] = 0.5 * v, sys.cell.walls.vel[wall_top] = -0.5 * v;
     for (std::uint64_t n = 1; n <= total; ++n)
       {
         servo_walls(sys, true, sigma3, spec_.servo_gain);

@@ -287,8 +287,8 @@ namespace mhbs::micro
     f.write("breaks_mode", field(b.breaks, [](auto &x) { return double(static_cast<int>(x.mode)); }));
     f.write("cell_H", matrix(s.cell.H)), f.write("cell_L", matrix(s.cell.L));
     const auto ref = s.neighbour_reference();
-    f.write("reference_x", ref.x), f.write("reference_y", ref.y), f.write("reference_H_inv", matrix(ref.H_inv));
-    f.write("reference_walls", std::vector<double>(ref.walls.begin(), ref.walls.end()));
+    f.write("reference_x", ref.x), f.write("reference_y", ref.y);
+    f.write("reference_H_inv", matrix(ref.boundary.H_inv));
     f.set_attribute("reference_reach", ref.reach);
     f.set_attribute("bonds_intact", double(b.intact));
     f.set_attribute("contact_kn", s.contact.kn), f.set_attribute("contact_ks", s.contact.ks);
@@ -336,9 +336,7 @@ namespace mhbs::micro
     s.rebuilds        = static_cast<std::uint64_t>(f.attribute("rebuilds"));
     PeriodicSystem::NeighbourReference ref;
     ref.x = f.read("reference_x"), ref.y = f.read("reference_y");
-    matrix(f.read("reference_H_inv"), ref.H_inv);
-    const auto wr = f.read("reference_walls");
-    std::copy(wr.begin(), wr.end(), ref.walls.begin());
+    matrix(f.read("reference_H_inv"), ref.boundary.H_inv);
     ref.reach = f.attribute("reference_reach");
     const std::size_t n = s.particles.size();
     if (s.particles.y.size() != n || s.particles.inv_inertia.size() != n || ref.x.size() != n ||

@@ -39,7 +39,7 @@ TEST(DemBiaxial, LoveWeberEqualsWallStressAtEquilibrium)
   BiaxialTest test(small_spec(300, 0.01));
   test.prepare();
   const auto &sys = test.prepared();
-  const auto  lw = sys.love_weber_stress(), w = sys.wall_stress();
+  const auto  lw = sys.love_weber_stress(), w = sys.cell.walls.stress();
   EXPECT_NEAR(w.xx, 0.2e6, 0.2e6 * 0.005 * 1.01) << "consolidated to 0.2 MPa";
   EXPECT_NEAR(lw.xx / w.xx, 1.0, 0.02);
   EXPECT_NEAR(lw.yy / w.yy, 1.0, 0.02);

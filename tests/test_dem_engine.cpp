@@ -22,7 +22,7 @@ namespace
   {
     DemSystem s;
     s.damping   = 0.0;
-    s.walls.pos = {-1.0, 1.0, -1.0, 1.0};
+    s.cell.walls.pos = {-1.0, 1.0, -1.0, 1.0};
     s.particles.add(-R - 0.5 * gap, 0.0, R, rho);
     s.particles.add(R + 0.5 * gap, 0.0, R, rho);
     return s;

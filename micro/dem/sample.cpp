@@ -82,8 +82,8 @@ namespace mhbs::micro::dem
   namespace
   {
   /// The shared generation of generate_sample() and generate_periodic_sample():
-  /// `fresh` carries the engine settings and the boundary (walls or cell) of the
-  /// W × H box that place(W, H) sets up.
+  /// `fresh` carries the engine settings; place(fresh, W, H) sets up the boundary
+  /// (walls or cell) of the W × H box.
   template <class Sys, class Place>
   void expand_radii(Sys &sys, const SampleSpec &spec, std::uint64_t growth_steps, Place &&place,
                     const std::function<void(double)> &progress = {})
@@ -128,7 +128,6 @@ namespace mhbs::micro::dem
     Sys fresh;
     fresh.contact = sys.contact, fresh.damping = sys.damping, fresh.threads = sys.threads;
     fresh.parallel_min_items = sys.parallel_min_items;
-    fresh.walls.kn = sys.walls.kn;
     place(fresh, W, H);
     for (std::size_t k = 0; k < N; ++k)
       {
@@ -223,8 +222,14 @@ namespace mhbs::micro::dem
   void generate_sample(DemSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps,
                        const std::function<void(double)> &progress)
   {
+    const double kn = sys.cell.walls.kn;
     expand_radii(
-      sys, spec, growth_steps, [](DemSystem &s, double W, double H) { s.walls.pos = {0.0, W, 0.0, H}; }, progress);
+      sys, spec, growth_steps,
+      [kn](DemSystem &s, double W, double H) {
+        s.cell.walls.kn  = kn;
+        s.cell.walls.pos = {0.0, W, 0.0, H};
+      },
+      progress);
   }
 
   void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)

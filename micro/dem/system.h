@@ -4,8 +4,14 @@
 // Love–Weber stress. The boundary is the compile-time policy `Cell` (cell.h):
 // DemSystem = System<WalledCell> has four axis-aligned rigid walls;
 // PeriodicSystem = System<PeriodicCell> a periodic cell deforming with an
-// imposed velocity gradient (walls unused; velocities are fluctuations about
-// the affine field, see PeriodicCell).
+// imposed velocity gradient (velocities are fluctuations about the affine
+// field, see PeriodicCell). Whatever depends on the boundary is a hook of the
+// cell policy; System itself does not branch on it.
+//
+// Implementation by job: neighbour_list.cpp (linked cells, rebuild, shear
+// history carry-over, per-particle lists), forces.cpp (pairs, bonds, gather,
+// boundary), integrator.cpp (damped velocity Verlet), diagnostics.cpp (time
+// step, stresses, ratios, energy), system.cpp (bonds by hand, refresh, run).
 //
 // Everything is plain vectors: copying a system copies the whole state
 // (positions, velocities, contact and bond histories, walls or cell, clocks).
@@ -21,7 +27,6 @@
 #include "micro/dem/contact_law.h"
 #include "micro/dem/particles.h"
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -65,33 +70,6 @@ namespace mhbs::micro::dem
     std::size_t                 size() const { return i.size(); }
   };
 
-  enum WallId : int
-  {
-    wall_left = 0,
-    wall_right = 1,
-    wall_bottom = 2,
-    wall_top = 3
-  };
-
-  /// Four rigid, frictionless walls: x = pos[left], x = pos[right], y = pos[bottom],
-  /// y = pos[top]; each moves with its prescribed velocity.
-  struct Walls
-  {
-    std::array<double, 4> pos{};
-    std::array<double, 4> vel{};
-    std::array<double, 4> force{}; ///< compressive normal force on each wall [N/m]
-    std::array<int, 4>    contacts{};
-    double                kn = 1.0e9; ///< wall–disk normal stiffness [N/m²]
-    double width() const { return pos[wall_right] - pos[wall_left]; }
-    double height() const { return pos[wall_top] - pos[wall_bottom]; }
-  };
-
-  /// Symmetric 2D stress, compression positive [Pa].
-  struct Stress
-  {
-    double xx = 0, yy = 0, xy = 0;
-  };
-
   template <class Cell>
   class System
   {
@@ -99,9 +77,8 @@ namespace mhbs::micro::dem
     Particles  particles;
     Pairs      pairs;
     Bonds      bonds;
-    Walls      walls;
     ContactLaw contact;
-    Cell       cell;
+    Cell       cell; ///< the boundary: walls (cell.walls) or the periodic cell
 
     double damping = 0.7;  ///< PFC local damping coefficient α [-]
     double skin    = 0;    ///< Verlet skin [m]; 0: 0.1 × smallest radius
@@ -116,7 +93,7 @@ namespace mhbs::micro::dem
     std::uint64_t contact_updates = 0; ///< pair and bond law evaluations of interacting pairs
     std::uint64_t rebuilds        = 0;
 
-    /// Advances one velocity-Verlet step (walls move with walls.vel; a periodic
+    /// Advances one velocity-Verlet step (walls move with cell.walls.vel; a periodic
     /// cell deforms with cell.L, the particles drift with v' + L x).
     void step();
     /// Runs `n` steps.
@@ -136,8 +113,6 @@ namespace mhbs::micro::dem
     /// Love–Weber: σ = (1/A) [Σ_pairs f⊗l + Σ_walls f⊗(x_p − x_c)], A the wall box
     /// (periodic: the pair sum over the minimum-image branch vectors, A the cell).
     Stress love_weber_stress() const;
-    /// From the wall forces: σxx = (F_left + F_right)/(2H), σyy = (F_bottom + F_top)/(2W).
-    Stress wall_stress() const;
     /// Mean |resultant force| over particles / mean contact force.
     double unbalanced_force_ratio() const;
     /// 2 × (touching pairs + intact bonds across a gap) / particles.
@@ -147,15 +122,15 @@ namespace mhbs::micro::dem
     /// Touching pairs in the current configuration.
     std::size_t touching_pairs() const;
 
-    /// The neighbour-search reference: positions, cell (inverse) and walls at the
-    /// last rebuild. With the pair list it is all a state file needs to continue
-    /// bitwise; set_neighbour_reference() rebuilds the per-particle lists.
+    /// The neighbour-search reference: positions, the boundary (cell inverse or
+    /// wall positions) and the reach at the last rebuild. With the pair list it is
+    /// all a state file needs to continue bitwise; set_neighbour_reference()
+    /// rebuilds the per-particle lists.
     struct NeighbourReference
     {
-      std::vector<double>   x, y;
-      double                H_inv[2][2] = {{1, 0}, {0, 1}};
-      double                reach       = 0;
-      std::array<double, 4> walls{};
+      std::vector<double>      x, y;
+      typename Cell::Reference boundary;
+      double                   reach = 0;
     };
     NeighbourReference neighbour_reference() const;
     void               set_neighbour_reference(const NeighbourReference &ref);
@@ -166,11 +141,8 @@ namespace mhbs::micro::dem
     double overlap(std::uint32_t i, std::uint32_t j) const;
 
   private:
-    std::vector<double> x_ref_, y_ref_; // positions at the last rebuild
-    double              H_ref_[2][2] = {{1, 0}, {0, 1}}; // periodic cell at the last rebuild (inverse)
-    double              reach_ = 0;                       // 2 r_max + skin at the last rebuild
-    std::array<double, 4> wall_ref_{};
-    std::array<std::vector<std::uint32_t>, 4> near_wall_;
+    std::vector<double> x_ref_, y_ref_; // positions at the last rebuild (the boundary's: cell.ref)
+    double              reach_ = 0;     // 2 r_max + skin at the last rebuild
     // Scratch of the rebuild, kept to avoid allocations.
     std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
     std::vector<double>        new_fs_;
@@ -178,12 +150,18 @@ namespace mhbs::micro::dem
     std::vector<std::uint32_t> pp_start_, pp_ref_, bp_start_, bp_ref_;
     std::size_t                bond_csr_size_ = 0;
 
+    // neighbour_list.cpp
     void rebuild_neighbours();
     void build_lists(); // per-particle pair, bond and wall lists from the pairs and x_ref_
     void build_bond_csr();
+    // forces.cpp
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
     void compute_forces(double h);
+    void pair_forces(double h);
+    void bond_forces(double h);
+    void gather();
+    // integrator.cpp
     void kick(double half_dt);
   };
 

@@ -1,0 +1,239 @@
+// The Verlet pair list: linked cells over the particles' bounding box (walls) or
+// over the fractional coordinates of the periodic cell, the candidate pairs
+// sorted by (i, j), the shear history of surviving pairs carried over by merging
+// the two sorted lists, and the per-particle (CSR) pair, bond and wall lists of
+// the gather.
+#include "micro/dem/system.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mhbs::micro::dem
+{
+  namespace
+  {
+    /// Per-particle lists of (pair index << 1 | side), pair indices ascending.
+    void build_csr(std::size_t n, const std::vector<std::uint32_t> &I, const std::vector<std::uint32_t> &J,
+                   std::vector<std::uint32_t> &start, std::vector<std::uint32_t> &ref)
+    {
+      start.assign(n + 1, 0);
+      for (std::size_t k = 0; k < I.size(); ++k)
+        ++start[I[k] + 1], ++start[J[k] + 1];
+      for (std::size_t q = 0; q < n; ++q)
+        start[q + 1] += start[q];
+      ref.resize(2 * I.size());
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < I.size(); ++k)
+        {
+          ref[fill[I[k]]++] = static_cast<std::uint32_t>(k << 1);
+          ref[fill[J[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
+        }
+    }
+
+    /// Linked-cell grid of the neighbour search: cell index per particle, and
+    /// the neighbouring rows/columns (clamped in a box, wrapped round periodically;
+    /// a periodic grid of 1 or 2 columns visits each column once).
+    struct LinkedCells
+    {
+      long              nx = 1, ny = 1;
+      bool              wraps = false;
+      std::vector<long> cell;
+
+      /// Walls: a grid over the particles' bounding box.
+      void bin(const WalledCell &, const std::vector<double> &x, const std::vector<double> &y, double h)
+      {
+        const std::size_t n = x.size();
+        double xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin;
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            xmin = std::min(xmin, x[k]), xmax = std::max(xmax, x[k]);
+            ymin = std::min(ymin, y[k]), ymax = std::max(ymax, y[k]);
+          }
+        nx = std::max(1L, std::min(100000L, static_cast<long>((xmax - xmin) / h) + 1));
+        ny = std::max(1L, std::min(100000L, static_cast<long>((ymax - ymin) / h) + 1));
+        cell.resize(n);
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            const long cx = std::min(nx - 1, static_cast<long>((x[k] - xmin) / h));
+            const long cy = std::min(ny - 1, static_cast<long>((y[k] - ymin) / h));
+            cell[k]       = cy * nx + cx;
+          }
+      }
+
+      /// Periodic: a grid over the fractional coordinates s0, s1 (positions
+      /// wrapped), as many columns as the cell widths across s0, s1 allow.
+      void bin(const PeriodicCell &c, const std::vector<double> &x, const std::vector<double> &y, double h)
+      {
+        const double w0 = c.width_across(1), w1 = c.width_across(0);
+        wraps = true;
+        nx    = std::max(1L, std::min(100000L, static_cast<long>(w0 / h)));
+        ny    = std::max(1L, std::min(100000L, static_cast<long>(w1 / h)));
+        cell.resize(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k)
+          {
+            double s0, s1;
+            c.fractional(x[k], y[k], s0, s1);
+            const long cx = std::clamp(static_cast<long>(std::floor(s0 * nx)), 0L, nx - 1);
+            const long cy = std::clamp(static_cast<long>(std::floor(s1 * ny)), 0L, ny - 1);
+            cell[k]       = cy * nx + cx;
+          }
+      }
+
+      void range(long c, long count, long &lo, long &hi) const
+      {
+        if (!wraps)
+          lo = std::max(0L, c - 1), hi = std::min(count - 1, c + 1);
+        else if (count >= 3)
+          lo = c - 1, hi = c + 1;
+        else
+          lo = 0, hi = count - 1;
+      }
+      static long wrapped(long c, long count) { return c < 0 ? c + count : (c >= count ? c - count : c); }
+    };
+
+    /// Particles sorted by cell (ascending index inside each cell): start/items.
+    void sort_into_cells(const LinkedCells &grid, std::vector<std::uint32_t> &start,
+                         std::vector<std::uint32_t> &items)
+    {
+      const std::size_t n = grid.cell.size();
+      const long        nc = grid.nx * grid.ny;
+      start.assign(nc + 1, 0);
+      for (std::size_t k = 0; k < n; ++k)
+        ++start[grid.cell[k] + 1];
+      for (long c = 0; c < nc; ++c)
+        start[c + 1] += start[c];
+      items.resize(n);
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < n; ++k) // ascending k inside each cell
+        items[fill[grid.cell[k]]++] = static_cast<std::uint32_t>(k);
+    }
+
+    /// New candidate pairs (centres closer than r_a + r_b + skin), sorted by (i, j).
+    template <class Cell>
+    void find_candidates(const LinkedCells &grid, const std::vector<std::uint32_t> &cell_start,
+                         const std::vector<std::uint32_t> &cell_items, const Particles &p, const Cell &cell,
+                         double skin, std::vector<std::uint32_t> &new_i, std::vector<std::uint32_t> &new_j)
+    {
+      const long nx = grid.nx, ny = grid.ny;
+      new_i.clear(), new_j.clear();
+      for (std::size_t a = 0; a < p.size(); ++a)
+        {
+          const long        c  = grid.cell[a];
+          const long        cx = c % nx, cy = c / nx;
+          const std::size_t first = new_j.size();
+          long              ylo, yhi, xlo, xhi;
+          grid.range(cy, ny, ylo, yhi), grid.range(cx, nx, xlo, xhi);
+          for (long oy = ylo; oy <= yhi; ++oy)
+            for (long ox = xlo; ox <= xhi; ++ox)
+              {
+                const long cc = grid.wrapped(oy, ny) * nx + grid.wrapped(ox, nx);
+                for (std::uint32_t s = cell_start[cc]; s < cell_start[cc + 1]; ++s)
+                  {
+                    const std::uint32_t b = cell_items[s];
+                    if (b <= a)
+                      continue;
+                    double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
+                    cell.branch(dx, dy);
+                    const double reach = p.r[a] + p.r[b] + skin;
+                    if (dx * dx + dy * dy < reach * reach)
+                      {
+                        new_i.push_back(static_cast<std::uint32_t>(a));
+                        new_j.push_back(b);
+                      }
+                  }
+              }
+          std::sort(new_j.begin() + first, new_j.end());
+        }
+    }
+
+    /// The shear history of the pairs present in both lists (both sorted by (i, j)).
+    void carry_history(const Pairs &old, const std::vector<std::uint32_t> &new_i,
+                       const std::vector<std::uint32_t> &new_j, std::vector<double> &new_fs)
+    {
+      new_fs.assign(new_i.size(), 0.0);
+      for (std::size_t a = 0, b = 0; a < new_i.size() && b < old.size();)
+        {
+          const std::uint64_t ka = (std::uint64_t(new_i[a]) << 32) | new_j[a];
+          const std::uint64_t kb = (std::uint64_t(old.i[b]) << 32) | old.j[b];
+          if (ka == kb)
+            new_fs[a++] = old.fs[b++];
+          else if (ka < kb)
+            ++a;
+          else
+            ++b;
+        }
+    }
+  } // namespace
+
+  template <class Cell>
+  void System<Cell>::build_bond_csr()
+  {
+    build_csr(particles.size(), bonds.i, bonds.j, bp_start_, bp_ref_);
+    bond_csr_size_ = bonds.size();
+  }
+
+  template <class Cell>
+  void System<Cell>::rebuild_neighbours()
+  {
+    Particles        &p = particles;
+    const std::size_t n = p.size();
+    ++rebuilds;
+    if (skin <= 0)
+      skin = 0.1 * *std::min_element(p.r.begin(), p.r.end());
+    double rmax = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      rmax = std::max(rmax, p.r[k]);
+    const double h = 2 * rmax + skin;
+    reach_         = h;
+
+    cell.wrap(p);
+    cell.check_reach(h);
+    LinkedCells grid;
+    grid.bin(cell, p.x, p.y, h);
+    cell.save_reference();
+    x_ref_ = p.x, y_ref_ = p.y;
+    sort_into_cells(grid, cell_start_, cell_items_);
+    find_candidates(grid, cell_start_, cell_items_, p, cell, skin, new_i_, new_j_);
+    carry_history(pairs, new_i_, new_j_, new_fs_);
+    pairs.i.swap(new_i_), pairs.j.swap(new_j_), pairs.fs.swap(new_fs_);
+    const std::size_t m = pairs.size();
+    for (auto *v : {&pairs.fn, &pairs.fx, &pairs.fy, &pairs.ti, &pairs.tj})
+      v->assign(m, 0.0);
+
+    build_lists();
+  }
+
+  template <class Cell>
+  void System<Cell>::build_lists()
+  {
+    build_csr(particles.size(), pairs.i, pairs.j, pp_start_, pp_ref_);
+    build_bond_csr();
+    cell.build_boundary_lists(particles, x_ref_, y_ref_, skin);
+  }
+
+  template <class Cell>
+  typename System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const
+  {
+    NeighbourReference r;
+    r.x = x_ref_, r.y = y_ref_, r.reach = reach_, r.boundary = cell.ref;
+    return r;
+  }
+
+  template <class Cell>
+  void System<Cell>::set_neighbour_reference(const NeighbourReference &r)
+  {
+    x_ref_ = r.x, y_ref_ = r.y, reach_ = r.reach, cell.ref = r.boundary;
+    build_lists();
+  }
+
+#define MHBS_INSTANTIATE(Cell)                                                                     \
+  template void System<Cell>::build_bond_csr();                                                    \
+  template void System<Cell>::rebuild_neighbours();                                                \
+  template void System<Cell>::build_lists();                                                       \
+  template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const;             \
+  template void System<Cell>::set_neighbour_reference(const NeighbourReference &);
+  MHBS_INSTANTIATE(WalledCell)
+  MHBS_INSTANTIATE(PeriodicCell)
+#undef MHBS_INSTANTIATE
+} // namespace mhbs::micro::dem
