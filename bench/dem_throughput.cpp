@@ -9,6 +9,7 @@
 // the workload of a biaxial test. Prints one line per (size, threads) with the
 // best and median of the repeats.
 #include "micro/biaxial_test.h"
+#include "micro/consolidation.h"
 
 #include <algorithm>
 #include <chrono>

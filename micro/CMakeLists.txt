@@ -13,6 +13,8 @@ add_library(mhbs_micro STATIC
   dem/diagnostics.cpp
   dem/sample.cpp
   dem/vtk.cpp
+  consolidation.cpp
+  bonding.cpp
   biaxial_test.cpp
   hdf5_file.cpp
   rve.cpp

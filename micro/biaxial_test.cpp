@@ -1,9 +1,6 @@
 #include "micro/biaxial_test.h"
 
-#include "micro/bond_geometry.h"
-#include "micro/bond_law.h"
 #include "micro/input_error.h"
-#include "micro/saturation.h"
 
 #include <algorithm>
 #include <chrono>
@@ -23,121 +20,7 @@ namespace mhbs::micro
       if (!ok)
         throw InputError(name, to_string_exact(v), allowed);
     }
-
-    /// Servo velocity of a wall pair: the walls move apart by 2·v·dt per step,
-    /// changing the stress by ≈ k_w v dt / L, with k_w the stiffness of the
-    /// contacts of one wall; `gain` is the fraction of the error removed per step.
-    double servo_velocity(const dem::DemSystem &sys, int w0, int w1, double sigma, double target,
-                          double length, double gain)
-    {
-      const double contacts = std::max(1.0, 0.5 * (sys.cell.walls.contacts[w0] + sys.cell.walls.contacts[w1]));
-      const double k_w      = sys.cell.walls.kn * contacts;
-      return gain * (sigma - target) * length / (k_w * sys.dt);
-    }
   } // namespace
-
-  void servo_walls(dem::DemSystem &sys, bool lateral_only, double target, double gain)
-  {
-    using namespace dem;
-    const Stress s  = sys.cell.walls.stress();
-    const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, target, sys.cell.walls.height(), gain);
-    sys.cell.walls.vel[wall_left] = -vx, sys.cell.walls.vel[wall_right] = vx;
-    if (!lateral_only)
-      {
-        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, target, sys.cell.walls.width(), gain);
-        sys.cell.walls.vel[wall_bottom] = -vy, sys.cell.walls.vel[wall_top] = vy;
-      }
-  }
-
-  std::uint64_t consolidate(dem::DemSystem &sys, double sxx, double syy, double gain, double tol,
-                            double ufr_tol, std::uint64_t max_steps,
-                            const std::function<void(double)> &progress)
-  {
-    using namespace dem;
-    std::uint64_t n = 0;
-    for (; n < max_steps; ++n)
-      {
-        const Stress s  = sys.cell.walls.stress();
-        const double vx = servo_velocity(sys, wall_left, wall_right, s.xx, sxx, sys.cell.walls.height(), gain);
-        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, syy, sys.cell.walls.width(), gain);
-        sys.cell.walls.vel = {-vx, vx, -vy, vy};
-        sys.step();
-        if (n % 200 == 199)
-          {
-            const Stress w = sys.cell.walls.stress();
-            if (std::abs(w.xx / sxx - 1) < tol && std::abs(w.yy / syy - 1) < tol &&
-                sys.unbalanced_force_ratio() < ufr_tol)
-              {
-                ++n;
-                break;
-              }
-            if (progress)
-              progress(double(n) / max_steps);
-          }
-      }
-    sys.cell.walls.vel = {0, 0, 0, 0};
-    return n;
-  }
-
-  template <class Sys>
-  BondingResult bond_sample(Sys &sys, double t0_th, double S_MH, double S_MH0, double area, double e_p,
-                            const HydrateState &state)
-  {
-    // Candidate pairs within the bonding gap: widen the skin for the search.
-    const double skin = sys.skin;
-    sys.skin          = std::max(skin, 1.01 * t0_th);
-    sys.refresh();
-    std::vector<BondedPair>    pairs;
-    std::vector<std::uint32_t> bi, bj;
-    std::vector<double>        gaps;
-    for (std::size_t k = 0; k < sys.pairs.size(); ++k)
-      {
-        const auto   i = sys.pairs.i[k], j = sys.pairs.j[k];
-        const double u = sys.overlap(i, j);
-        if (-u < t0_th)
-          {
-            const double Rb = equivalent_radius(sys.particles.r[i], sys.particles.r[j]);
-            pairs.push_back({Rb, std::max(-u, 0.0)});
-            bi.push_back(i), bj.push_back(j), gaps.push_back(std::max(-u, 0.0));
-          }
-      }
-    SaturationSample sample;
-    sample.area  = area;
-    sample.e_p   = e_p;
-    sample.S_MH0 = S_MH0;
-    BondingResult res;
-    res.beta = beta_for_saturation(pairs, S_MH, sample);
-    res.S_MH = saturation(pairs, res.beta, sample);
-    const HydrateProperties h = checked_hydrate_properties(state);
-    for (std::size_t k = 0; k < bi.size(); ++k)
-      {
-        const auto g = bond_geometry(sys.particles.r[bi[k]], sys.particles.r[bj[k]], res.beta, gaps[k]);
-        sys.add_bond(bi[k], bj[k], bond_parameters(g, h), pairs[k].R_bar, gaps[k]);
-      }
-    res.bonds = bi.size();
-    sys.skin  = skin;
-    sys.refresh();
-    return res;
-  }
-
-  template <class Sys>
-  void switch_bond_state(Sys &sys, double beta, const HydrateState &state)
-  {
-    const HydrateProperties h = checked_hydrate_properties(state);
-    for (std::size_t k = 0; k < sys.bonds.size(); ++k)
-      {
-        const auto g = bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]], beta,
-                                     sys.bonds.t0[k]);
-        sys.bonds.params[k] = bond_parameters(g, h);
-      }
-  }
-
-  template BondingResult bond_sample(dem::DemSystem &, double, double, double, double, double,
-                                     const HydrateState &);
-  template BondingResult bond_sample(dem::PeriodicSystem &, double, double, double, double, double,
-                                     const HydrateState &);
-  template void switch_bond_state(dem::DemSystem &, double, const HydrateState &);
-  template void switch_bond_state(dem::PeriodicSystem &, double, const HydrateState &);
 
   BiaxialTest::BiaxialTest(BiaxialSpec s) : spec_(std::move(s))
   {

@@ -10,6 +10,8 @@
 // so one sample serves several (σw, σ3') tests.
 #pragma once
 
+#include "micro/bonding.h"
+#include "micro/consolidation.h"
 #include "micro/dem/sample.h"
 #include "micro/dem/system.h"
 #include "micro/hydrate_properties.h"
@@ -110,35 +112,6 @@ namespace mhbs::micro
     std::uint64_t  prep_steps_ = 0, prep_updates_ = 0;
     double         prep_time_  = 0;
   };
-
-  /// Servo-controls the walls towards (σxx, σyy) until both are within
-  /// `tol` and the unbalanced-force ratio is below `ufr_tol`, or `max_steps`.
-  /// Returns the steps taken.
-  std::uint64_t consolidate(dem::DemSystem &sys, double sxx, double syy, double gain, double tol,
-                            double ufr_tol, std::uint64_t max_steps,
-                            const std::function<void(double)> &progress = {});
-
-  /// Sets the lateral (or all four) wall velocities of one servo step.
-  void servo_walls(dem::DemSystem &sys, bool lateral, double sigma_target, double gain);
-
-  struct BondingResult
-  {
-    double      beta = 0, S_MH = 0; ///< Eq 6 inverse, and the saturation it gives
-    std::size_t bonds = 0;
-  };
-
-  /// Stage 3 on any engine (walled or periodic): bonds every pair in contact or
-  /// with a gap below t0_th at the hydrate state `state`, β from the Eq 6
-  /// inverse for `S_MH` in a sample of total `area` and planar void ratio `e_p`.
-  /// Throws InputError when S_MH cannot be reached.
-  template <class Sys>
-  BondingResult bond_sample(Sys &sys, double t0_th, double S_MH, double S_MH0, double area, double e_p,
-                            const HydrateState &state);
-
-  /// Stage 4, the σw switch: bond stiffness and strength from Eq 5 at `state`,
-  /// stored bond forces kept.
-  template <class Sys>
-  void switch_bond_state(Sys &sys, double beta, const HydrateState &state);
 
   /// Post-processing shared by the test and its checks: peak, E50 (secant of
   /// σyy − σxx at half its peak), residual t (mean over the last 10 % of strain),

@@ -19,28 +19,6 @@ namespace mhbs::micro
         throw InputError(name, to_string_exact(v), allowed);
     }
 
-    /// Affine stiffness of the cell along x and y: (1/A) Σ k d² n_i⁴ over the
-    /// touching pairs and the intact bonds — an upper bound of dσii/dεii.
-    void affine_stiffness(const PeriodicSystem &sys, double &Exx, double &Eyy)
-    {
-      const auto &p = sys.particles;
-      Exx = Eyy = 0;
-      auto add = [&](std::uint32_t a, std::uint32_t b, double k) {
-        double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
-        sys.cell.branch(lx, ly);
-        const double d2 = lx * lx + ly * ly;
-        Exx += k * lx * lx * lx * lx / d2, Eyy += k * ly * ly * ly * ly / d2;
-      };
-      for (std::size_t k = 0; k < sys.pairs.size(); ++k)
-        if (sys.pairs.fn[k] > 0)
-          add(sys.pairs.i[k], sys.pairs.j[k], sys.contact.kn);
-      for (std::size_t k = 0; k < sys.bonds.size(); ++k)
-        if (sys.bonds.state[k].intact)
-          add(sys.bonds.i[k], sys.bonds.j[k], sys.bonds.params[k].kn);
-      const double A = sys.cell.area();
-      Exx /= A, Eyy /= A;
-    }
-
     void set_L(PeriodicSystem &sys, double l00, double l01, double l10, double l11)
     {
       sys.cell.L[0][0] = l00, sys.cell.L[0][1] = l01, sys.cell.L[1][0] = l10, sys.cell.L[1][1] = l11;
@@ -58,37 +36,6 @@ namespace mhbs::micro
     Matrix2           m;
     m << s.xx, s.xy, s.xy, s.yy;
     return m;
-  }
-
-  std::uint64_t consolidate_cell(PeriodicSystem &sys, double sigma, double gain, double max_rate, double tol,
-                                 double ufr_tol, std::uint64_t max_steps)
-  {
-    std::uint64_t n = 0;
-    auto rate = [&](double s, double E) {
-      // Compression positive: σ below target → shorten (negative L).
-      const double r = E > 0 ? gain * (s - sigma) / (E * sys.dt) : (s < sigma ? -max_rate : 0.0);
-      return std::clamp(r, -max_rate, max_rate);
-    };
-    for (; n < max_steps; ++n)
-      {
-        const dem::Stress s = sys.love_weber_stress();
-        double            Exx, Eyy;
-        affine_stiffness(sys, Exx, Eyy);
-        set_L(sys, rate(s.xx, Exx), 0.0, 0.0, rate(s.yy, Eyy));
-        sys.step();
-        if (n % 200 == 199)
-          {
-            const dem::Stress w = sys.love_weber_stress();
-            if (std::abs(w.xx / sigma - 1) < tol && std::abs(w.yy / sigma - 1) < tol &&
-                sys.unbalanced_force_ratio() < ufr_tol)
-              {
-                ++n;
-                break;
-              }
-          }
-      }
-    set_L(sys, 0, 0, 0, 0);
-    return n;
   }
 
   PeriodicRve::PeriodicRve(RveSpec s) : spec_(std::move(s))

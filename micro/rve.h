@@ -14,6 +14,7 @@
 #pragma once
 
 #include "micro/biaxial_test.h"
+#include "micro/consolidation.h"
 #include "micro/dem/system.h"
 #include "micro/hdf5_file.h"
 
@@ -120,13 +121,6 @@ namespace mhbs::micro
 
   /// Homogenised Love–Weber stress of a periodic system as a 2×2 matrix.
   Matrix2 stress_matrix(const dem::PeriodicSystem &sys);
-
-  /// Servo-controls the diagonal of the cell's velocity gradient towards an
-  /// isotropic σ (each axis: gain × error / affine stiffness per step, capped at
-  /// max_rate) until |σii/σ − 1| < tol and the unbalanced-force ratio < ufr_tol,
-  /// or max_steps. Leaves L = 0. Returns the steps taken.
-  std::uint64_t consolidate_cell(dem::PeriodicSystem &sys, double sigma, double gain, double max_rate,
-                                 double tol, double ufr_tol, std::uint64_t max_steps);
 
   /// Writes / reads the full state of a periodic system into an HDF5 file
   /// (datasets particles_*, pairs_*, bonds_*, breaks_*, cell_*, reference_*).

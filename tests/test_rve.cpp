@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <cstdio>
 #include <cstring>
 
@@ -230,6 +231,42 @@ TEST(PeriodicRve, LoveWeberEqualsImposedPressureAndIsotropicCompressionIsIsotrop
   EXPECT_NEAR(ds(0, 0), ds(1, 1), 0.15 * 0.5 * (ds(0, 0) + ds(1, 1))) << ds;
   EXPECT_LT(std::abs(ds(0, 1)), 0.1 * ds(0, 0));
   EXPECT_EQ(s1(0, 1), s1(1, 0));
+}
+
+// An anisotropic consolidation target (the adaptive model starts an RVE at a
+// Gauss point's stress): from the prepared isotropic 1 MPa state to σxx = 1.5,
+// σyy = 1 MPa, σxy = 0, then to a target with shear. Each ends converged (fewer
+// steps than the cap) within the stress tolerance, with L = 0, and the cell has
+// deformed accordingly (shorter along x than along y; sheared for σxy ≠ 0).
+TEST(ConsolidateCell, AnisotropicTargetIsReachedWithinTheStressTolerance)
+{
+  const PeriodicRve &rve  = prepared(true);
+  const RveSpec     &spec = rve.spec();
+  PeriodicSystem     sys  = rve.system();
+  const double       H00 = sys.cell.H[0][0], H11 = sys.cell.H[1][1], tol = spec.stress_tolerance;
+  const std::uint64_t cap = spec.max_relax_steps;
+  auto run = [&](double sxx, double syy, double sxy) {
+    Matrix2 target;
+    target << sxx, sxy, sxy, syy;
+    const std::uint64_t n = consolidate_cell(sys, target, spec.servo_gain, spec.servo_max_rate, tol,
+                                             spec.ufr_tolerance * 10, cap);
+    EXPECT_LT(n, cap);
+    const Matrix2 s = stress_matrix(sys);
+    std::printf("consolidate_cell to (%.3g, %.3g, %.3g): %llu steps, sigma = (%.4g, %.4g, %.4g)\n", sxx, syy, sxy,
+                static_cast<unsigned long long>(n), s(0, 0), s(1, 1), s(0, 1));
+    EXPECT_LT(std::abs(s(0, 0) / sxx - 1), tol) << s;
+    EXPECT_LT(std::abs(s(1, 1) / syy - 1), tol) << s;
+    EXPECT_LT(std::abs(s(0, 1) - sxy), tol * 0.5 * (sxx + syy)) << s;
+    EXPECT_EQ(sys.cell.L[0][0], 0.0);
+    EXPECT_EQ(sys.cell.L[0][1], 0.0);
+  };
+  run(1.5e6, 1.0e6, 0.0);
+  EXPECT_LT(sys.cell.H[0][0] / H00, sys.cell.H[1][1] / H11);
+  const double shear0 = sys.cell.H[0][1] + sys.cell.H[1][0];
+  run(1.2e6, 1.0e6, 0.15e6);
+  // Compression-positive σxy > 0 needs a negative engineering shear strain.
+  EXPECT_LT(sys.cell.H[0][1] + sys.cell.H[1][0], shear0);
+  EXPECT_THROW(consolidate_cell(sys, Matrix2::Zero(), 0.5, 5, tol, 1e-3, 10), std::invalid_argument);
 }
 
 // The probed tangent of the bonded RVE (three Mandel probes of 1e-4): symmetric
