@@ -12,15 +12,6 @@ namespace mhbs::micro::dem
 {
   namespace
   {
-    /// Read-only kinematics of the particles, as raw pointers for the kernels.
-    struct KinematicsView
-    {
-      const double *x, *y, *vx, *vy, *om, *r;
-      explicit KinematicsView(const Particles &p)
-        : x(p.x.data()), y(p.y.data()), vx(p.vx.data()), vy(p.vy.data()), om(p.omega.data()), r(p.r.data())
-      {}
-    };
-
     /// Unit normal (from a to b) and tangential relative speed of the contact
     /// point of b relative to a, for the branch vector (dx, dy) of length d.
     struct ContactFrame
@@ -32,14 +23,15 @@ namespace mhbs::micro::dem
     /// (plus the image velocity L·l of a periodic cell), its tangential part
     /// minus the contact points' rotation (stored spins plus the cell's mean spin).
     template <class Kernel>
-    inline ContactFrame relative_kinematics(const Kernel &cl, const KinematicsView &v, std::uint32_t a,
-                                            std::uint32_t b, double dx, double dy, double d)
+    inline ContactFrame relative_kinematics(const Kernel &cl, const double *vx, const double *vy, const double *om,
+                                            const double *r, std::uint32_t a, std::uint32_t b, double dx, double dy,
+                                            double d)
     {
       const double inv = 1.0 / d;
       const double nx = dx * inv, ny = dy * inv; // normal from a to b
-      double       dvx = v.vx[b] - v.vx[a], dvy = v.vy[b] - v.vy[a];
+      double       dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
       cl.image_velocity(dx, dy, dvx, dvy);
-      const double vt = -dvx * ny + dvy * nx - cl.spun(v.om[a]) * v.r[a] - cl.spun(v.om[b]) * v.r[b];
+      const double vt = -dvx * ny + dvy * nx - cl.spun(om[a]) * r[a] - cl.spun(om[b]) * r[b];
       return {nx, ny, vt};
     }
   } // namespace
@@ -56,8 +48,9 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::pair_forces(double h)
   {
-    const KinematicsView v(particles);
-    const double        *x = v.x, *y = v.y, *r = v.r;
+    const Particles     &p = particles;
+    const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
+                 *r = p.r.data();
     const ContactLaw     law          = contact;
     const std::int64_t   parallel_min = parallel_min_items;
     const auto           cl           = cell.kernel();
@@ -80,7 +73,7 @@ namespace mhbs::micro::dem
           }
         ++touching;
         const double       d  = std::sqrt(d2);
-        const ContactFrame c  = relative_kinematics(cl, v, a, b, dx, dy, d);
+        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
         const double       f  = contact_force(law, rs - d, c.vt * h, fs[k]);
         const double       s  = fs[k];
         fn[k]                 = f;
@@ -97,8 +90,9 @@ namespace mhbs::micro::dem
   {
     if (bonds.intact == 0)
       return;
-    const KinematicsView v(particles);
-    const double        *x = v.x, *y = v.y, *r = v.r, *om = v.om;
+    const Particles     &p = particles;
+    const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
+                 *r = p.r.data();
     const std::int64_t   parallel_min = parallel_min_items;
     const auto           cl           = cell.kernel();
     const std::int64_t   nb           = static_cast<std::int64_t>(bonds.size());
@@ -115,7 +109,7 @@ namespace mhbs::micro::dem
         double              dx = x[b] - x[a], dy = y[b] - y[a];
         cl.branch(dx, dy);
         const double       d  = std::sqrt(dx * dx + dy * dy);
-        const ContactFrame c  = relative_kinematics(cl, v, a, b, dx, dy, d);
+        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
         const double       un = r[a] + r[b] - d;
         const BreakMode mode  = update_bond(B.params[k], s, un - B.overlap[k], -c.vt * h, (om[b] - om[a]) * h);
         B.overlap[k]          = un;
