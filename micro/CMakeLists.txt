@@ -7,8 +7,14 @@ add_library(mhbs_micro STATIC
   saturation.cpp
   interrupt.cpp
   dem/system.cpp
+  dem/neighbour_list.cpp
+  dem/forces.cpp
+  dem/integrator.cpp
+  dem/diagnostics.cpp
   dem/sample.cpp
   dem/vtk.cpp
+  consolidation.cpp
+  bonding.cpp
   biaxial_test.cpp
   strength_envelope.cpp
   hdf5_file.cpp
