@@ -14,12 +14,6 @@ namespace mhbs::micro
     {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-
-    void require(bool ok, const char *name, double v, const char *allowed)
-    {
-      if (!ok)
-        throw InputError(name, to_string_exact(v), allowed);
-    }
   } // namespace
 
   BiaxialTest::BiaxialTest(BiaxialSpec s) : spec_(std::move(s))

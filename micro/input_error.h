@@ -62,4 +62,11 @@ namespace mhbs
     const auto r      = std::to_chars(buf, buf + sizeof buf, v, format);
     return std::string(buf, r.ptr);
   }
+
+  /// The one check of a specification field: InputError(name, v, allowed) unless ok.
+  inline void require(bool ok, const std::string &name, double v, const std::string &allowed)
+  {
+    if (!ok)
+      throw InputError(name, to_string_exact(v), allowed);
+  }
 } // namespace mhbs

@@ -13,12 +13,6 @@ namespace mhbs::micro
 
   namespace
   {
-    void require(bool ok, const char *name, double v, const char *allowed)
-    {
-      if (!ok)
-        throw InputError(name, to_string_exact(v), allowed);
-    }
-
     void set_L(PeriodicSystem &sys, double l00, double l01, double l10, double l11)
     {
       sys.cell.L[0][0] = l00, sys.cell.L[0][1] = l01, sys.cell.L[1][0] = l10, sys.cell.L[1][1] = l11;

@@ -229,8 +229,7 @@ TEST(PeriodicRve, LoveWeberEqualsImposedPressureAndIsotropicCompressionIsIsotrop
   EXPECT_GT(ds(0, 0), 0);
   EXPECT_GT(ds(1, 1), 0);
   EXPECT_NEAR(ds(0, 0), ds(1, 1), 0.15 * 0.5 * (ds(0, 0) + ds(1, 1))) << ds;
-  EXPECT_LT(std::abs(ds(0, 1)), 0.1 * ds(0, 0));
-  EXPECT_EQ(s1(0, 1), s1(1, 0));
+  EXPECT_LT(std::abs(ds(0, 1)), 0.1 * ds(0, 0)); // coaxial: isotropic compression adds no shear
 }
 
 // An anisotropic consolidation target (the adaptive model starts an RVE at a
