@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace mhbs::test
 {
@@ -18,11 +19,18 @@ namespace mhbs::test
     std::string out, err;
   };
 
+  /// Suite.Test and the process id: tests run concurrently under ctest -j, and
+  /// two runs writing one --output are refused (the output-directory lock).
+  inline std::string test_id()
+  {
+    const auto *t = testing::UnitTest::GetInstance()->current_test_info();
+    return std::string(t->test_suite_name()) + "." + t->name() + "." + std::to_string(::getpid());
+  }
+
   /// `prefix` goes before the executable (e.g. "mpirun -np 2").
   inline CliResult run_mhbs(const std::string &args, const std::string &prefix = "")
   {
-    const std::string errfile = testing::TempDir() + "mhbs_cli_err_" +
-                                testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
+    const std::string errfile = testing::TempDir() + "mhbs_cli_err_" + test_id() + ".txt";
     const std::string cmd = prefix + (prefix.empty() ? "" : " ") + MHBS_EXECUTABLE + " " + args + " 2>" + errfile;
     CliResult              r;
     FILE                  *p = popen(cmd.c_str(), "r");
@@ -43,7 +51,7 @@ namespace mhbs::test
   /// A fresh (non-existent) output directory under the test temp dir.
   inline std::string fresh_output_dir(const std::string &name)
   {
-    const std::string d = testing::TempDir() + "mhbs_cli_" + name;
+    const std::string d = testing::TempDir() + "mhbs_cli_" + test_id() + "_" + name;
     std::filesystem::remove_all(d);
     return d;
   }
