@@ -15,12 +15,12 @@ namespace mhbs::app
   /// What a running command may use besides its parameters.
   struct RunContext
   {
-    OutputDirectory *output    = nullptr; ///< write files via output->file(name)
-    bool             json      = false;   ///< --json given
-    int              mpi_rank  = 0;
-    int              mpi_size  = 1;
+    OutputDirectory *output   = nullptr; ///< write files via output->file(name)
+    bool             json     = false;   ///< --json given
+    int              mpi_rank = 0;
+    int              mpi_size = 1;
     /// --resume: the directory with the checkpoint to continue from ("" otherwise).
-    std::string      resume_from;
+    std::string resume_from;
   };
 
   struct Command

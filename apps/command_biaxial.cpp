@@ -123,8 +123,7 @@ namespace mhbs::app
                      "backpressure at bonding (the paper: 4 MPa)");
     prm.declare_real("bond/T", d.bond_state.T, "degC", RealRange::open(-273.15, 100.0), "temperature at bonding");
     prm.declare_real("bond/S_MH0", d.S_MH0, "-", RealRange::closed(0, 1), "Eq 6 threshold saturation");
-    prm.declare_real("bond/t0_ratio", d.t0_ratio, "-", RealRange::non_negative(),
-                     "bonding gap threshold t0_th / d50");
+    prm.declare_real("bond/t0_ratio", d.t0_ratio, "-", RealRange::non_negative(), "bonding gap threshold t0_th / d50");
 
     prm.declare_real("test/sigma_consolidation", d.sigma_consolidation, "Pa", RealRange::positive(),
                      "isotropic effective pressure of bonding");
@@ -153,48 +152,48 @@ namespace mhbs::app
 
   BiaxialTests run_biaxial_tests(const ParameterSet &prm, RunContext &ctx)
   {
-    BiaxialTests out;
+    BiaxialTests       out;
     micro::BiaxialSpec spec;
-    spec.sample.particles  = static_cast<std::size_t>(prm.integer("sample/particles"));
-    spec.sample.seed       = static_cast<std::uint64_t>(prm.integer("sample/seed"));
-    spec.sample.aspect     = prm.real("sample/aspect");
-    spec.sample.density    = prm.real("sample/density");
-    spec.sample.porosity   = prm.real("sample/porosity");
-    spec.mu_generation     = prm.real("sample/mu_generation");
-    spec.density_scaling   = prm.real("sample/density_scaling");
-    spec.contact.kn        = prm.real("contact/kn");
-    spec.contact.ks        = prm.real("contact/ks");
-    spec.contact.mu        = prm.real("contact/mu");
-    spec.damping           = prm.real("contact/damping");
-    spec.wall_kn           = prm.real("contact/wall_kn");
-    spec.bonded            = prm.boolean("bond/enabled");
+    spec.sample.particles           = static_cast<std::size_t>(prm.integer("sample/particles"));
+    spec.sample.seed                = static_cast<std::uint64_t>(prm.integer("sample/seed"));
+    spec.sample.aspect              = prm.real("sample/aspect");
+    spec.sample.density             = prm.real("sample/density");
+    spec.sample.porosity            = prm.real("sample/porosity");
+    spec.mu_generation              = prm.real("sample/mu_generation");
+    spec.density_scaling            = prm.real("sample/density_scaling");
+    spec.contact.kn                 = prm.real("contact/kn");
+    spec.contact.ks                 = prm.real("contact/ks");
+    spec.contact.mu                 = prm.real("contact/mu");
+    spec.damping                    = prm.real("contact/damping");
+    spec.wall_kn                    = prm.real("contact/wall_kn");
+    spec.bonded                     = prm.boolean("bond/enabled");
     const micro::HydrateState state = read_hydrate_state(prm);
-    spec.bond_state        = {prm.real("bond/sigma_w"), prm.real("bond/T"), state.rho};
-    spec.S_MH              = prm.real("state/S_MH");
-    spec.S_MH0             = prm.real("bond/S_MH0");
-    spec.t0_ratio          = prm.real("bond/t0_ratio");
-    spec.sigma_consolidation = prm.real("test/sigma_consolidation");
-    spec.strain_rate       = prm.real("test/strain_rate");
-    spec.max_strain        = prm.real("test/max_strain");
-    spec.curve_points      = static_cast<int>(prm.integer("test/curve_points"));
-    spec.servo_gain        = prm.real("test/servo_gain");
-    spec.dt_safety         = prm.real("test/dt_safety");
-    spec.stress_tolerance  = prm.real("test/stress_tolerance");
-    spec.ufr_tolerance     = prm.real("test/ufr_tolerance");
-    spec.max_equilibrium_steps = static_cast<std::uint64_t>(prm.integer("test/max_equilibrium_steps"));
-    spec.threads           = static_cast<int>(prm.integer("test/threads"));
-    spec.snapshot_strains  = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
+    spec.bond_state                 = {prm.real("bond/sigma_w"), prm.real("bond/T"), state.rho};
+    spec.S_MH                       = prm.real("state/S_MH");
+    spec.S_MH0                      = prm.real("bond/S_MH0");
+    spec.t0_ratio                   = prm.real("bond/t0_ratio");
+    spec.sigma_consolidation        = prm.real("test/sigma_consolidation");
+    spec.strain_rate                = prm.real("test/strain_rate");
+    spec.max_strain                 = prm.real("test/max_strain");
+    spec.curve_points               = static_cast<int>(prm.integer("test/curve_points"));
+    spec.servo_gain                 = prm.real("test/servo_gain");
+    spec.dt_safety                  = prm.real("test/dt_safety");
+    spec.stress_tolerance           = prm.real("test/stress_tolerance");
+    spec.ufr_tolerance              = prm.real("test/ufr_tolerance");
+    spec.max_equilibrium_steps      = static_cast<std::uint64_t>(prm.integer("test/max_equilibrium_steps"));
+    spec.threads                    = static_cast<int>(prm.integer("test/threads"));
+    spec.snapshot_strains           = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
 
     std::vector<double> sigma_ws = prm.real_list("test/sigma_w_values", RealRange::positive());
     // A value the user gave must not be ignored without a word: the lists win over
     // the single values only when those were left at their defaults.
-    for (const auto &[single, list] : {std::pair{"state/sigma_w", "test/sigma_w_values"},
-                                       std::pair{"state/sigma3", "test/sigma3_values"}})
+    for (const auto &[single, list] :
+         {std::pair{"state/sigma_w", "test/sigma_w_values"}, std::pair{"state/sigma3", "test/sigma3_values"}})
       if (prm.given(single) && !prm.string(list).empty())
         throw InputError(single, prm.string(single),
                          std::string("would be ignored: ") + list + " = '" + prm.string(list) +
-                           "' is set; allowed: one of them (" + list + "= to use " + single + ")");
-    const std::string   sigma_w_name = sigma_ws.empty() ? "state/sigma_w" : "test/sigma_w_values";
+                             "' is set; allowed: one of them (" + list + "= to use " + single + ")");
+    const std::string sigma_w_name = sigma_ws.empty() ? "state/sigma_w" : "test/sigma_w_values";
     if (sigma_ws.empty())
       sigma_ws.push_back(state.sigma_w);
     std::vector<double> sigma3s = prm.real_list("test/sigma3_values", RealRange::positive());
@@ -210,11 +209,11 @@ namespace mhbs::app
     if (!spec.bonded)
       sigma_ws.resize(1);
 
-    const auto           t0 = std::chrono::steady_clock::now();
-    micro::BiaxialTest   test(spec);
-    Progress             progress;
-    const bool           rank0 = ctx.mpi_rank == 0;
-    auto                 report = [&](const std::string &st, double f, double e) {
+    const auto         t0 = std::chrono::steady_clock::now();
+    micro::BiaxialTest test(spec);
+    Progress           progress;
+    const bool         rank0  = ctx.mpi_rank == 0;
+    auto               report = [&](const std::string &st, double f, double e) {
       if (rank0)
         progress(st, f, e);
     };
@@ -232,7 +231,7 @@ namespace mhbs::app
            << "sigma_w [Pa],sigma3 [Pa],step [-],time [s],x [m],y [m],mode\n";
     curve.precision(9), breaks.precision(9);
 
-    nlohmann::json runs = nlohmann::json::array();
+    nlohmann::json runs  = nlohmann::json::array();
     std::uint64_t  steps = test.preparation_steps(), updates = test.preparation_contact_updates();
     std::size_t    index = 0;
     for (double sw : sigma_ws)
@@ -241,8 +240,8 @@ namespace mhbs::app
           ++index;
           progress.label("run " + std::to_string(index) + "/" + std::to_string(sigma_ws.size() * sigma3s.size()) +
                          (spec.bonded ? " sigma_w=" + mpa(sw) : std::string(" host sand")) + " sigma3'=" + mpa(s3));
-          const std::string tag = (spec.bonded ? "sw" + mpa(sw) + "_" : std::string()) + "s3" + mpa(s3);
-          auto snapshot = [&](double e, const micro::dem::DemSystem &sys) {
+          const std::string tag      = (spec.bonded ? "sw" + mpa(sw) + "_" : std::string()) + "s3" + mpa(s3);
+          auto              snapshot = [&](double e, const micro::dem::DemSystem &sys) {
             if (!rank0)
               return;
             char name[64];
@@ -251,8 +250,8 @@ namespace mhbs::app
             if (sys.bonds.size())
               write_file_atomically(ctx.output->file("bonds_" + tag + name), micro::dem::bonds_vtp(sys));
           };
-          const micro::BiaxialResult r = test.shear({sw, state.T, state.rho}, s3, report, snapshot);
-          const double sw_csv = spec.bonded ? sw : std::nan(""); // host sand: no σw
+          const micro::BiaxialResult r      = test.shear({sw, state.T, state.rho}, s3, report, snapshot);
+          const double               sw_csv = spec.bonded ? sw : std::nan(""); // host sand: no σw
           for (const auto &c : r.curve)
             curve << sw_csv << ',' << s3 << ',' << c.eps_a << ',' << c.eps_v << ',' << c.sxx << ',' << c.syy << ','
                   << c.s << ',' << c.t << ',' << c.sxx_lw << ',' << c.syy_lw << ',' << c.intact_fraction << ','
@@ -260,8 +259,8 @@ namespace mhbs::app
           for (const auto &b : r.breaks)
             breaks << sw_csv << ',' << s3 << ',' << b.step << ',' << b.time << ',' << b.x << ',' << b.y << ','
                    << micro::to_string(b.mode) << '\n';
-          nlohmann::json j = run_json(r);
-          double peak_s = 0;
+          nlohmann::json j      = run_json(r);
+          double         peak_s = 0;
           for (const auto &c : r.curve)
             if (c.eps_a == r.axial_strain_at_peak)
               peak_s = c.s;
@@ -274,18 +273,22 @@ namespace mhbs::app
           updates += r.contact_updates - test.preparation_contact_updates();
         }
 
-    nlohmann::json summary = runs[0];
-    summary["runs"]        = runs;
-    summary["steps"]       = steps;
-    summary["contact_updates"] = updates;
-    const double wall      = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    summary["wall_time_s"] = wall;
+    nlohmann::json summary           = runs[0];
+    summary["runs"]                  = runs;
+    summary["steps"]                 = steps;
+    summary["contact_updates"]       = updates;
+    const double wall                = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary["wall_time_s"]           = wall;
     summary["contact_updates_per_s"] = wall > 0 ? updates / wall : 0.0;
-    const auto psd = micro::dem::size_statistics(test.prepared().particles.r);
-    summary["sample"] = {{"d10", psd.d10}, {"d50", psd.d50}, {"d60", psd.d60}, {"Cu", psd.Cu},
-                         {"width", test.prepared().cell.walls.width()}, {"height", test.prepared().cell.walls.height()},
-                         {"e_p", test.planar_void_ratio()}};
-    summary["bonded"] = spec.bonded;
+    const auto psd                   = micro::dem::size_statistics(test.prepared().particles.r);
+    summary["sample"]                = {{"d10", psd.d10},
+                                        {"d50", psd.d50},
+                                        {"d60", psd.d60},
+                                        {"Cu", psd.Cu},
+                                        {"width", test.prepared().cell.walls.width()},
+                                        {"height", test.prepared().cell.walls.height()},
+                                        {"e_p", test.planar_void_ratio()}};
+    summary["bonded"]                = spec.bonded;
 
     // Peak t–s lines per σw: t = s sin φ + c cos φ (least squares over σ3').
     if (sigma3s.size() >= 2)
@@ -309,8 +312,12 @@ namespace mhbs::app
         summary["phi"]       = fits[0]["phi"];
         summary["c"]         = fits[0]["c"];
       }
-    summary["units"] = {{"stress", "Pa"}, {"E50", "Pa"}, {"strain", "- (compression positive)"},
-                        {"max_dilation", "- (dilation positive)"}, {"phi", "deg"}, {"dt", "s"}};
+    summary["units"] = {{"stress", "Pa"},
+                        {"E50", "Pa"},
+                        {"strain", "- (compression positive)"},
+                        {"max_dilation", "- (dilation positive)"},
+                        {"phi", "deg"},
+                        {"dt", "s"}};
 
     if (rank0)
       {

@@ -27,10 +27,10 @@ namespace mhbs::app
     std::vector<BiaxialRun> runs; ///< σw-major, σ3' inner
     /// Per test σw (in order), the peak strength line over σ3' (with ≥ 2 σ3' values).
     std::vector<std::pair<double, micro::StrengthLine>> strength_lines;
-    double         beta            = 0;
-    std::uint64_t  contact_updates = 0;
-    double         wall_time_s     = 0;
-    nlohmann::json summary;
+    double                                              beta            = 0;
+    std::uint64_t                                       contact_updates = 0;
+    double                                              wall_time_s     = 0;
+    nlohmann::json                                      summary;
   };
 
   BiaxialTests   run_biaxial_tests(const ParameterSet &prm, RunContext &ctx);

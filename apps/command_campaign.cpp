@@ -10,9 +10,9 @@
 #include "micro/input_error.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <filesystem>
 #include <sstream>
 
 namespace mhbs::app
@@ -47,7 +47,7 @@ namespace mhbs::app
         if (!(S_values[a] > S_MH0))
           throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
                            "allowed: saturations above bond/S_MH0 = " + to_string_exact(S_MH0) + " (" +
-                             to_string_exact(S_values[a]) + " is not)");
+                               to_string_exact(S_values[a]) + " is not)");
         for (std::size_t b = 0; b < a; ++b)
           if (S_values[a] == S_values[b])
             throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
@@ -75,7 +75,7 @@ namespace mhbs::app
         dir.set_work_path(ctx.output->file(name), "");
         if (ctx.mpi_rank == 0)
           std::filesystem::create_directories(dir.work_path());
-        RunContext     sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size};
+        RunContext         sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size};
         const BiaxialTests tests = run_biaxial_tests(sub, sub_ctx);
         if (ctx.mpi_rank == 0)
           write_file_atomically(dir.file("summary.json"), tests.summary.dump(2) + "\n");
@@ -94,13 +94,13 @@ namespace mhbs::app
                 r.c = line.c, r.phi = line.phi_deg;
             records.push_back(r);
           }
-        samples.push_back({{"S_MH_target", S}, {"beta", tests.beta}, {"directory", name},
-                           {"peak_fits", tests.summary["peak_fits"]}});
+        samples.push_back(
+            {{"S_MH_target", S}, {"beta", tests.beta}, {"directory", name}, {"peak_fits", tests.summary["peak_fits"]}});
       }
 
     fit::MacroLawConstants k;
-    k.S_MH0          = S_MH0;
-    const auto fits  = fit::fit_laws(records, k);
+    k.S_MH0         = S_MH0;
+    const auto fits = fit::fit_laws(records, k);
     if (ctx.mpi_rank == 0)
       {
         std::ostringstream table;
@@ -112,14 +112,10 @@ namespace mhbs::app
         write_file_atomically(ctx.output->file("campaign.csv"), table.str());
         write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, "campaign.csv"));
         for (const auto &f : fits)
-          std::cerr << "campaign: fit " << f.law << " (" << f.quantity << ", " << f.points
-                    << " points): R^2 = " << f.r2 << "\n";
+          std::cerr << "campaign: fit " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
+                    << "\n";
       }
-    return {{"tests", records.size()},
-            {"samples", samples},
-            {"laws", fits_json(fits)},
-            {"contact_updates", updates},
-            {"wall_time_s", wall},
-            {"files", {"campaign.csv", "surrogate.prm"}}};
+    return {{"tests", records.size()},    {"samples", samples},  {"laws", fits_json(fits)},
+            {"contact_updates", updates}, {"wall_time_s", wall}, {"files", {"campaign.csv", "surrogate.prm"}}};
   }
 } // namespace mhbs::app

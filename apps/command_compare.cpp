@@ -89,8 +89,8 @@ namespace mhbs::app
           std::filesystem::create_directories(p.output_directory);
         MPI_Barrier(MPI_COMM_WORLD);
         if (ctx.mpi_rank == 0)
-          std::cerr << "compare: variant " << i + 1 << "/" << variants.size() << " " << variants[i].name()
-                    << " ..." << std::flush;
+          std::cerr << "compare: variant " << i + 1 << "/" << variants.size() << " " << variants[i].name() << " ..."
+                    << std::flush;
         results.push_back(macro::run_wellbore(p));
         for (const auto &w : validity_warnings(p, results.back()))
           warnings.push_back(variants[i].name() + ": " + w);
@@ -147,29 +147,30 @@ namespace mhbs::app
                "wall_displacement[m],plastic_radius[m],error_wall_displacement[-],error_plastic_radius[-],"
                "error_stress_l2[-]\n";
         for (const auto &e : table)
-          csv << e["variant"].get<std::string>() << ',' << e["dofs"] << ',' << e["wall_time_s"] << ','
-              << e["speedup"] << ',' << e["newton_iterations"] << ',' << e["dem_points"] << ','
-              << e["wall_displacement"] << ',' << e["plastic_radius"] << ',' << e["error_wall_displacement"]
-              << ',' << e["error_plastic_radius"] << ',' << e["error_stress_l2"] << '\n';
+          csv << e["variant"].get<std::string>() << ',' << e["dofs"] << ',' << e["wall_time_s"] << ',' << e["speedup"]
+              << ',' << e["newton_iterations"] << ',' << e["dem_points"] << ',' << e["wall_displacement"] << ','
+              << e["plastic_radius"] << ',' << e["error_wall_displacement"] << ',' << e["error_plastic_radius"] << ','
+              << e["error_stress_l2"] << '\n';
         if (!ctx.json)
           {
             std::cout << "\nWellbore drawdown " << base.sigma_H / 1e6 << "/" << base.sigma_h / 1e6
                       << " MPa far field -> " << base.mud_pressure / 1e6 << " MPa mud, sigma_w "
-                      << base.pore_pressure / 1e6 << " MPa; E " << material["E"].get<double>() / 1e6
-                      << " MPa, c " << material["c"].get<double>() / 1e6 << " MPa, phi "
-                      << material["phi"].get<double>() << " deg\nreference: "
+                      << base.pore_pressure / 1e6 << " MPa; E " << material["E"].get<double>() / 1e6 << " MPa, c "
+                      << material["c"].get<double>() / 1e6 << " MPa, phi " << material["phi"].get<double>()
+                      << " deg\nreference: "
                       << (analytic ? "closed form (Salencon cavity / Kirsch)" : "costliest variant") << "\n\n";
             std::cout << std::left << std::setw(18) << "variant" << std::right << std::setw(8) << "dofs"
                       << std::setw(10) << "time[s]" << std::setw(9) << "speedup" << std::setw(8) << "Newton"
                       << std::setw(6) << "DEM" << std::setw(13) << "u_wall[mm]" << std::setw(10) << "Rp[m]"
-                      << std::setw(11) << "err_u" << std::setw(11) << "err_Rp" << std::setw(11) << "err_s_L2" << "\n";
+                      << std::setw(11) << "err_u" << std::setw(11) << "err_Rp" << std::setw(11) << "err_s_L2"
+                      << "\n";
             for (const auto &e : table)
               {
-                std::cout << std::left << std::setw(18) << e["variant"].get<std::string>() << std::right
-                          << std::setw(8) << e["dofs"].get<long>() << std::fixed << std::setprecision(2)
-                          << std::setw(10) << e["wall_time_s"].get<double>() << std::setw(9)
-                          << e["speedup"].get<double>() << std::setw(8) << e["newton_iterations"].get<long>()
-                          << std::setw(6) << e["dem_points"].get<long>() << std::setprecision(4) << std::setw(13)
+                std::cout << std::left << std::setw(18) << e["variant"].get<std::string>() << std::right << std::setw(8)
+                          << e["dofs"].get<long>() << std::fixed << std::setprecision(2) << std::setw(10)
+                          << e["wall_time_s"].get<double>() << std::setw(9) << e["speedup"].get<double>()
+                          << std::setw(8) << e["newton_iterations"].get<long>() << std::setw(6)
+                          << e["dem_points"].get<long>() << std::setprecision(4) << std::setw(13)
                           << 1e3 * e["wall_displacement"].get<double>() << std::setw(10)
                           << e["plastic_radius"].get<double>() << std::scientific << std::setprecision(2)
                           << std::setw(11) << e["error_wall_displacement"].get<double>() << std::setw(11)

@@ -12,7 +12,7 @@ namespace mhbs::app
   nlohmann::json run_hydrate(const ParameterSet &prm, RunContext &)
   {
     const micro::HydrateState s = read_hydrate_state(prm);
-    const auto h = micro::checked_hydrate_properties(s);
+    const auto                h = micro::checked_hydrate_properties(s);
     return {{"sigma_w", s.sigma_w},
             {"T", s.T},
             {"rho", s.rho},

@@ -45,8 +45,7 @@ namespace mhbs::app
                      "dilatancy angle psi <= phi (psi = phi: associated flow)");
     prm.declare_real("material/softening_modulus", 0.0, "Pa", RealRange{-1e300, 0.0, true, true},
                      "dc/d(eps_p) of linear cohesion softening (0: off)");
-    prm.declare_real("material/residual_cohesion", 0.0, "Pa", RealRange::non_negative(),
-                     "cohesion after softening");
+    prm.declare_real("material/residual_cohesion", 0.0, "Pa", RealRange::non_negative(), "cohesion after softening");
     prm.declare_real("material/softening_length", 0.0, "m", RealRange::non_negative(),
                      "regularisation: softening_modulus holds for cells of this size, scaled by "
                      "length/h elsewhere (0: off)");
@@ -99,14 +98,14 @@ namespace mhbs::app
       if (!(value > p.pore_pressure))
         throw InputError(key, to_string_exact(value),
                          "allowed: a total stress above the pore pressure state/sigma_w = " +
-                           to_string_exact(p.pore_pressure) + " Pa");
+                             to_string_exact(p.pore_pressure) + " Pa");
 
-    macro::MaterialSpec &m = p.material;
-    m.model                = prm.string("material/model");
+    macro::MaterialSpec &m        = p.material;
+    m.model                       = prm.string("material/model");
     m.constants.nu                = prm.real("material/poisson_ratio");
     m.constants.psi_deg           = prm.real("material/dilatancy_angle");
     m.constants.softening_modulus = prm.real("material/softening_modulus");
-    m.softening_length     = prm.real("material/softening_length");
+    m.softening_length            = prm.real("material/softening_length");
     m.constants.c_residual        = prm.real("material/residual_cohesion");
     if (prm.string("material/parameters") == "explicit")
       {
@@ -144,11 +143,11 @@ namespace mhbs::app
 
   void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material)
   {
-    const macro::MaterialSpec  &m = p.material;
+    const macro::MaterialSpec        &m  = p.material;
     const macro::MohrCoulombMaterial &mc = m.constants;
     // In-situ effective stress, tension positive; sigma_z from plane strain.
-    const double      sx = -(p.sigma_H - p.pore_pressure), sy = -(p.sigma_h - p.pore_pressure);
-    macro::Mandel6    s0 = macro::Mandel6::Zero();
+    const double   sx = -(p.sigma_H - p.pore_pressure), sy = -(p.sigma_h - p.pore_pressure);
+    macro::Mandel6 s0 = macro::Mandel6::Zero();
     s0[0] = sx, s0[1] = sy, s0[2] = m.constants.nu * (sx + sy);
     const double f = macro::mohr_coulomb_yield(mc, s0, 0.0);
     if (!(f > 0))
@@ -158,9 +157,10 @@ namespace mhbs::app
     throw InputError(names,
                      to_string_exact(mc.c) + " Pa, " + to_string_exact(mc.phi_deg) + " deg, " + to_string_exact(mc.nu),
                      "the in-situ state is already outside the Mohr-Coulomb surface before any drawdown "
-                     "(effective sigma_x' = " + to_string_exact(-sx) + ", sigma_y' = " + to_string_exact(-sy) +
-                       ", sigma_z' = nu (sigma_x' + sigma_y') = " + to_string_exact(-s0[2]) + " Pa, f = " +
-                       to_string_exact(f) + " Pa > 0); allowed: a larger phi or c, or nu nearer 0.5");
+                     "(effective sigma_x' = " +
+                         to_string_exact(-sx) + ", sigma_y' = " + to_string_exact(-sy) +
+                         ", sigma_z' = nu (sigma_x' + sigma_y') = " + to_string_exact(-s0[2]) +
+                         " Pa, f = " + to_string_exact(f) + " Pa > 0); allowed: a larger phi or c, or nu nearer 0.5");
   }
 
   std::vector<std::string> validity_warnings(const macro::WellboreParameters &p, macro::WellboreResult &r)
@@ -168,8 +168,8 @@ namespace mhbs::app
     std::vector<std::string> w;
     const double             a = p.inner_radius, closure = r.steps.back().wall_closure;
     if (p.mud_pressure < p.pore_pressure)
-      w.push_back("loading/mud_pressure = " + to_string_exact(p.mud_pressure) + " Pa < state/sigma_w = " +
-                  to_string_exact(p.pore_pressure) +
+      w.push_back("loading/mud_pressure = " + to_string_exact(p.mud_pressure) +
+                  " Pa < state/sigma_w = " + to_string_exact(p.pore_pressure) +
                   " Pa: negative effective wall pressure; the model keeps the pore pressure uniform and "
                   "ignores the flow into the well");
     if (std::abs(closure) > 0.1 * a)
@@ -179,10 +179,10 @@ namespace mhbs::app
     if (r.reference.available && r.reference.name == "mohr_coulomb_cavity")
       {
         // The cavity solution is for unloading (p_i <= p0) with sigma_z the intermediate stress.
-        const double p0 = p.sigma_H - p.pore_pressure, p_i = p.mud_pressure - p.pore_pressure;
+        const double                   p0 = p.sigma_H - p.pore_pressure, p_i = p.mud_pressure - p.pore_pressure;
         const auto                    &k = p.material.constants;
         const macro::MohrCoulombCavity cav(a, p0, p_i, k.E, k.nu, k.c, k.phi_deg, k.psi_deg);
-        std::string why;
+        std::string                    why;
         if (p_i > p0)
           why = "the mud pressure exceeds the in-situ stress (injection)";
         for (const double r_check : {a, cav.plastic_radius()})
@@ -214,32 +214,32 @@ namespace mhbs::app
     for (std::size_t i = 1; i < r.steps.size(); ++i)
       its.push_back(r.steps[i].newton_iterations);
     nlohmann::json j = {
-      {"wall_displacement", r.steps.back().wall_closure},
-      {"wall_displacement_theta0", r.steps.back().wall_closure_x},
-      {"wall_displacement_theta90", r.steps.back().wall_closure_y},
-      {"plastic_radius", r.plastic_radius},
-      {"plastic_radius_theta90", r.plastic_radius_y},
-      {"newton_iterations", r.total_newton_iterations},
-      {"newton_iterations_per_step", its},
-      {"load_steps", r.steps.size() - 1},
-      {"cutbacks", r.cutbacks},
-      {"complete", r.complete},
-      {"final_load_factor", r.steps.back().lambda},
-      {"dem_points", r.dem_points},
-      {"contact_updates", r.contact_updates},
-      {"material_updates", r.material_updates},
-      {"failed_material_updates", r.failed_updates},
-      {"inaccurate_material_updates", r.inaccurate_updates},
-      {"timings_s", r.timings_s},
-      {"wall_time_s", r.wall_time_s},
-      {"cells", r.n_cells},
-      {"dofs", r.n_dofs},
-      {"gauss_points", r.n_gauss_points},
-      {"model", p.material.model},
-      {"files", r.files},
-      {"units",
-       {{"wall_displacement", "m, inward radial displacement of the wall (closure), mean over the quarter wall"},
-        {"plastic_radius", "m, along theta = 0"}}}};
+        {"wall_displacement", r.steps.back().wall_closure},
+        {"wall_displacement_theta0", r.steps.back().wall_closure_x},
+        {"wall_displacement_theta90", r.steps.back().wall_closure_y},
+        {"plastic_radius", r.plastic_radius},
+        {"plastic_radius_theta90", r.plastic_radius_y},
+        {"newton_iterations", r.total_newton_iterations},
+        {"newton_iterations_per_step", its},
+        {"load_steps", r.steps.size() - 1},
+        {"cutbacks", r.cutbacks},
+        {"complete", r.complete},
+        {"final_load_factor", r.steps.back().lambda},
+        {"dem_points", r.dem_points},
+        {"contact_updates", r.contact_updates},
+        {"material_updates", r.material_updates},
+        {"failed_material_updates", r.failed_updates},
+        {"inaccurate_material_updates", r.inaccurate_updates},
+        {"timings_s", r.timings_s},
+        {"wall_time_s", r.wall_time_s},
+        {"cells", r.n_cells},
+        {"dofs", r.n_dofs},
+        {"gauss_points", r.n_gauss_points},
+        {"model", p.material.model},
+        {"files", r.files},
+        {"units",
+         {{"wall_displacement", "m, inward radial displacement of the wall (closure), mean over the quarter wall"},
+          {"plastic_radius", "m, along theta = 0"}}}};
     if (r.reference.available)
       j["reference"] = {{"solution", r.reference.name},
                         {"wall_displacement", r.reference.wall_closure_exact},
@@ -278,15 +278,15 @@ namespace mhbs::app
                            "--resume finds the checkpoint itself; allowed: one of --resume and restart/directory");
         p.restart_directory = ctx.resume_from;
       }
-    p.output_directory          = ctx.output->work_path();
-    p.verbose                   = true;
-    auto           r            = macro::run_wellbore(p);
-    const auto     warnings     = validity_warnings(p, r);
+    p.output_directory  = ctx.output->work_path();
+    p.verbose           = true;
+    auto       r        = macro::run_wellbore(p);
+    const auto warnings = validity_warnings(p, r);
     print_warnings(warnings, ctx);
-    nlohmann::json j            = wellbore_summary(p, r);
-    j["warnings"]               = warnings;
-    j["material"]               = material;
-    j["mpi_ranks"]              = ctx.mpi_size;
+    nlohmann::json j = wellbore_summary(p, r);
+    j["warnings"]    = warnings;
+    j["material"]    = material;
+    j["mpi_ranks"]   = ctx.mpi_size;
     return j;
   }
 } // namespace mhbs::app

@@ -5,11 +5,11 @@
 
 namespace mhbs::app
 {
-  void           declare_wellbore(ParameterSet &prm);
+  void declare_wellbore(ParameterSet &prm);
   /// The wellbore parameters as the solver sees them (material resolved from the
   /// surrogate laws or given explicitly); `surrogate` receives the law values used.
   macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *material_info);
-  nlohmann::json run_wellbore_command(const ParameterSet &prm, RunContext &ctx);
+  nlohmann::json            run_wellbore_command(const ParameterSet &prm, RunContext &ctx);
   /// Refuses (InputError) a Mohr-Coulomb rock whose in-situ state is already
   /// outside the yield surface: no drawdown could then converge. `explicit_material`:
   /// c and phi are material/c, material/phi (else the surrogate laws').

@@ -16,27 +16,27 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <thread>
 #include <unistd.h>
-#include <iostream>
 
 namespace mhbs::app
 {
   const std::vector<Command> &commands()
   {
     static const std::vector<Command> list = {
-      {"hydrate", "hydrate properties (Eq 5) and stability at a state", declare_hydrate, run_hydrate},
-      {"surrogate", "Mohr-Coulomb surrogate E50, c, phi (Eqs 12/14/16) at a state",
-       declare_surrogate, run_surrogate},
-      {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial, run_biaxial},
-      {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic",
-       declare_wellbore, run_wellbore_command, true},
-      {"campaign", "biaxial tests over S_MH x sigma_w x sigma3', then the fits of the laws -> surrogate.prm",
-       declare_campaign, run_campaign},
-      {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm",
-       declare_fit, run_fit},
-      {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",
-       declare_compare, run_compare},
+        {"hydrate", "hydrate properties (Eq 5) and stability at a state", declare_hydrate, run_hydrate},
+        {"surrogate", "Mohr-Coulomb surrogate E50, c, phi (Eqs 12/14/16) at a state", declare_surrogate, run_surrogate},
+        {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial,
+         run_biaxial},
+        {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic", declare_wellbore,
+         run_wellbore_command, true},
+        {"campaign", "biaxial tests over S_MH x sigma_w x sigma3', then the fits of the laws -> surrogate.prm",
+         declare_campaign, run_campaign},
+        {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm", declare_fit,
+         run_fit},
+        {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",
+         declare_compare, run_compare},
     };
     return list;
   }
@@ -44,8 +44,8 @@ namespace mhbs::app
   namespace
   {
     constexpr const char *options_usage =
-      "[file.prm ...] [--set section/key=value ...] [--output DIR] [--overwrite] [--resume] [--json] "
-      "[--print-parameters]";
+        "[file.prm ...] [--set section/key=value ...] [--output DIR] [--overwrite] [--resume] [--json] "
+        "[--print-parameters]";
 
     void print_usage(std::ostream &out)
     {
@@ -60,7 +60,7 @@ namespace mhbs::app
       std::vector<std::string> prm_files; ///< read in order: later files override earlier ones
       std::string              output;
       std::vector<std::string> assignments;
-      bool json = false, print_parameters = false, help = false, overwrite = false, resume = false;
+      bool                     json = false, print_parameters = false, help = false, overwrite = false, resume = false;
     };
 
     Arguments parse_arguments(int argc, char **argv)
@@ -81,8 +81,8 @@ namespace mhbs::app
         }
       for (int i = 2; i < argc; ++i)
         {
-          const std::string arg = argv[i];
-          auto next = [&](const char *what) -> std::string {
+          const std::string arg  = argv[i];
+          auto              next = [&](const char *what) -> std::string {
             if (i + 1 >= argc)
               throw InputError(arg + " needs " + what);
             return argv[++i];
@@ -108,8 +108,7 @@ namespace mhbs::app
           else if (!arg.empty() && arg[0] != '-')
             a.prm_files.push_back(arg);
           else
-            throw InputError("argument", "'" + arg + "'",
-                             std::string("allowed: ") + options_usage);
+            throw InputError("argument", "'" + arg + "'", std::string("allowed: ") + options_usage);
         }
       if (a.output.empty())
         a.output = std::string("out/") + a.command->name;
@@ -213,10 +212,9 @@ namespace mhbs::app
         {
           // A checkpoint makes the interrupted run worth keeping for --resume.
           const bool kept = out.keep_if_resumable();
-          throw InputError(std::string(e.what()) +
-                           (kept ? "; its checkpoint is kept in " + out.work_path() +
-                                     ": the same command with --resume continues it"
-                                 : "; nothing was written to " + out.final_path()));
+          throw InputError(std::string(e.what()) + (kept ? "; its checkpoint is kept in " + out.work_path() +
+                                                               ": the same command with --resume continues it"
+                                                         : "; nothing was written to " + out.final_path()));
         }
       summary["command"] = a.command->name;
       MPI_Barrier(MPI_COMM_WORLD); // all pieces written before the swap
@@ -248,7 +246,7 @@ namespace mhbs::app
         }
       MPI_Request request;
       MPI_Ibarrier(error_comm, &request);
-      int        done = 0;
+      int        done  = 0;
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
       while (!done && std::chrono::steady_clock::now() < until)
         {
@@ -281,9 +279,9 @@ namespace mhbs::app
 int main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-  const int size = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
-  MPI_Comm  error_comm; // for fail() only, so it never matches another collective
+  const int                                rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const int                                size = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  MPI_Comm                                 error_comm; // for fail() only, so it never matches another collective
   MPI_Comm_dup(MPI_COMM_WORLD, &error_comm);
   mhbs::install_interrupt_handlers();
   using mhbs::app::fail, mhbs::app::one_line;

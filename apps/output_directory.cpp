@@ -169,8 +169,8 @@ namespace mhbs::app
 
   void OutputDirectory::check_target(const std::vector<std::string> &inputs) const
   {
-    const fs::path t = target_;
-    auto refuse = [&](const std::string &why) { throw InputError("--output", user_path_, why); };
+    const fs::path t      = target_;
+    auto           refuse = [&](const std::string &why) { throw InputError("--output", user_path_, why); };
     if (t == t.root_path())
       refuse("is the root directory; allowed: a new or empty directory, or an earlier output of mhbs " + command_);
     if (const char *home = std::getenv("HOME"); home && *home && resolved(home) == t)
@@ -201,21 +201,21 @@ namespace mhbs::app
     const Manifest m = read_manifest(t);
     if (!m.valid)
       refuse("is a non-empty directory that mhbs did not write; allowed: a new or empty directory, or an earlier "
-             "output of mhbs " + command_ + or_overwrite);
+             "output of mhbs " +
+             command_ + or_overwrite);
     if (m.command != command_)
       refuse("holds the output of 'mhbs " + m.command + "'; allowed: an earlier output of mhbs " + command_ +
              or_overwrite);
     for (const auto &f : files_below(t))
       if (!m.files.count(f))
-        refuse("holds '" + f + "', which mhbs did not write; allowed: only the files of an earlier run" +
-               or_overwrite);
+        refuse("holds '" + f + "', which mhbs did not write; allowed: only the files of an earlier run" + or_overwrite);
   }
 
   void OutputDirectory::scan_siblings()
   {
-    const fs::path  t = target_, parent = t.parent_path();
+    const fs::path    t = target_, parent = t.parent_path();
     const std::string prefix = t.filename().string() + ".tmp-";
-    std::error_code ec;
+    std::error_code   ec;
     if (!fs::is_directory(parent, ec))
       return;
     for (const auto &e : fs::directory_iterator(parent, ec))
@@ -227,7 +227,7 @@ namespace mhbs::app
         if (fd == -1)
           throw InputError("--output", user_path_,
                            "another mhbs run is writing it (its working directory " + e.path().string() +
-                             " is locked); allowed: wait for that run, or another --output");
+                               " is locked); allowed: wait for that run, or another --output");
         if (fd >= 0)
           ::close(fd);
         else if (read_manifest(e.path()).valid == false && !fs::is_empty(e.path(), ec))
@@ -241,7 +241,7 @@ namespace mhbs::app
   {
     std::string        best;
     fs::file_time_type best_time = fs::file_time_type::min();
-    auto        consider  = [&](const std::string &dir) {
+    auto               consider  = [&](const std::string &dir) {
       if (read_manifest(dir).command != command_)
         return;
       if (const auto t = newest_checkpoint(dir); t > best_time)
@@ -255,7 +255,7 @@ namespace mhbs::app
     if (best.empty())
       throw InputError("--resume", user_path_,
                        "nothing to continue: neither an interrupted run nor a checkpoint of mhbs " + command_ +
-                         " there; allowed: run without --resume");
+                           " there; allowed: run without --resume");
     resume_from_ = best;
     if (best != target_)
       {
@@ -298,7 +298,8 @@ namespace mhbs::app
         for (auto it = missing.rbegin(); it != missing.rend(); ++it)
           {
             if (!fs::create_directory(*it, ec) && ec)
-              throw InputError("--output", user_path_, "cannot create the directory " + it->string() + ": " + ec.message());
+              throw InputError("--output", user_path_,
+                               "cannot create the directory " + it->string() + ": " + ec.message());
             created_parents_.push_back(it->string());
           }
         const std::string base = target_ + ".tmp-" + std::to_string(::getpid());
@@ -341,7 +342,8 @@ namespace mhbs::app
     if (!fs::exists(fs::symlink_status(target_, ec)))
       {
         if (std::rename(work_.c_str(), target_.c_str()) != 0)
-          throw InputError("--output", user_path_, std::string("cannot move results into place: ") + std::strerror(errno));
+          throw InputError("--output", user_path_,
+                           std::string("cannot move results into place: ") + std::strerror(errno));
       }
     else if (::renameat2(AT_FDCWD, work_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0)
       fs::remove_all(work_, ec); // the old results, now under the working name
@@ -351,7 +353,8 @@ namespace mhbs::app
         // first, so that a crash in between leaves them under DIR.old-<pid>.
         const std::string aside = target_ + ".old-" + std::to_string(::getpid());
         if (std::rename(target_.c_str(), aside.c_str()) != 0 || std::rename(work_.c_str(), target_.c_str()) != 0)
-          throw InputError("--output", user_path_, std::string("cannot move results into place: ") + std::strerror(errno));
+          throw InputError("--output", user_path_,
+                           std::string("cannot move results into place: ") + std::strerror(errno));
         fs::remove_all(aside, ec);
       }
     else

@@ -37,7 +37,7 @@ namespace mhbs::app
     /// Removes the temporary directory unless committed (or kept for --resume),
     /// and the parent directories that open() created.
     ~OutputDirectory();
-    OutputDirectory(const OutputDirectory &) = delete;
+    OutputDirectory(const OutputDirectory &)            = delete;
     OutputDirectory &operator=(const OutputDirectory &) = delete;
 
     /// Owner only: checks the policy for DIR against the run's `inputs` (files or
@@ -66,17 +66,17 @@ namespace mhbs::app
     const std::string &work_path() const { return work_; }
 
   private:
-    std::string user_path_, command_;
-    std::string target_;      ///< DIR, absolute, symbolic links resolved
-    std::string work_;        ///< the working directory
-    std::string resume_from_; ///< see resume_from()
-    std::vector<std::string> stale_;         ///< dead runs' working directories of DIR
+    std::string              user_path_, command_;
+    std::string              target_;          ///< DIR, absolute, symbolic links resolved
+    std::string              work_;            ///< the working directory
+    std::string              resume_from_;     ///< see resume_from()
+    std::vector<std::string> stale_;           ///< dead runs' working directories of DIR
     std::vector<std::string> created_parents_; ///< made by open(), deepest last
-    Options options_;
-    bool    owner_     = true;
-    bool    committed_ = false;
-    bool    keep_      = false;
-    int     lock_fd_   = -1;
+    Options                  options_;
+    bool                     owner_     = true;
+    bool                     committed_ = false;
+    bool                     keep_      = false;
+    int                      lock_fd_   = -1;
 
     void check_target(const std::vector<std::string> &inputs) const;
     void scan_siblings();

@@ -42,11 +42,10 @@ namespace mhbs::app
 
   std::string RealRange::describe() const
   {
-    const bool lo = std::isfinite(min), hi = std::isfinite(max);
+    const bool  lo = std::isfinite(min), hi = std::isfinite(max);
     std::string d;
     if (lo && hi)
-      d = format_number(min) + (min_closed ? " <= " : " < ") + "x" + (max_closed ? " <= " : " < ") +
-          format_number(max);
+      d = format_number(min) + (min_closed ? " <= " : " < ") + "x" + (max_closed ? " <= " : " < ") + format_number(max);
     else if (lo)
       d = std::string("x ") + (min_closed ? ">= " : "> ") + format_number(min);
     else if (hi)
@@ -67,7 +66,14 @@ namespace mhbs::app
 
   struct ParameterSet::Impl
   {
-    enum class Kind { real, integer, boolean, choice, string };
+    enum class Kind
+    {
+      real,
+      integer,
+      boolean,
+      choice,
+      string
+    };
     struct Entry
     {
       Kind        kind;
@@ -78,11 +84,16 @@ namespace mhbs::app
       {
         switch (kind)
           {
-            case Kind::real: return "allowed: " + range.describe() + (unit.empty() ? "" : " [" + unit + "]");
-            case Kind::integer: return "allowed: integer " + std::to_string(imin) + " <= n <= " + std::to_string(imax);
-            case Kind::boolean: return "allowed: true|false";
-            case Kind::choice: return "allowed: " + options;
-            case Kind::string: return "allowed: any string";
+            case Kind::real:
+              return "allowed: " + range.describe() + (unit.empty() ? "" : " [" + unit + "]");
+            case Kind::integer:
+              return "allowed: integer " + std::to_string(imin) + " <= n <= " + std::to_string(imax);
+            case Kind::boolean:
+              return "allowed: true|false";
+            case Kind::choice:
+              return "allowed: " + options;
+            case Kind::string:
+              return "allowed: any string";
           }
         return "";
       }
@@ -119,8 +130,7 @@ namespace mhbs::app
             if (split_path(p).back() == parts.back() || p.rfind(parts.front() + "/", 0) == 0)
               hint += (hint.empty() ? "" : ", ") + p;
           throw InputError("unknown parameter '" + path + "'; " +
-                           (hint.empty() ? "see --print-parameters for the allowed ones"
-                                         : "allowed here: " + hint));
+                           (hint.empty() ? "see --print-parameters for the allowed ones" : "allowed here: " + hint));
         }
       return it->second;
     }
@@ -158,7 +168,9 @@ namespace mhbs::app
               ok     = parse_integer(v, n) && n >= e.imin && n <= e.imax;
               break;
             }
-          case Kind::boolean: ok = (v == "true" || v == "false"); break;
+          case Kind::boolean:
+            ok = (v == "true" || v == "false");
+            break;
           case Kind::choice:
             {
               ok = false;
@@ -168,7 +180,8 @@ namespace mhbs::app
                 ok = ok || (o == v);
               break;
             }
-          case Kind::string: break;
+          case Kind::string:
+            break;
         }
       if (v.find('\0') != std::string::npos)
         throw InputError(path, "'" + v + "'", "a NUL byte in the value; " + e.allowed());
@@ -182,15 +195,14 @@ namespace mhbs::app
   {}
   ParameterSet::~ParameterSet() = default;
 
-  void ParameterSet::declare_real(const std::string &path, double def, const std::string &unit,
-                                  const RealRange &range, const std::string &doc)
+  void ParameterSet::declare_real(const std::string &path, double def, const std::string &unit, const RealRange &range,
+                                  const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::real, format_number(def), unit, doc, "", range};
     impl_->declare(path, e);
   }
 
-  void ParameterSet::declare_integer(const std::string &path, long def, long min, long max,
-                                     const std::string &doc)
+  void ParameterSet::declare_integer(const std::string &path, long def, long min, long max, const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::integer, std::to_string(def), "", doc, "", {}};
     e.imin = min, e.imax = max;
@@ -203,15 +215,14 @@ namespace mhbs::app
     impl_->declare(path, e);
   }
 
-  void ParameterSet::declare_choice(const std::string &path, const std::string &def,
-                                    const std::string &options, const std::string &doc)
+  void ParameterSet::declare_choice(const std::string &path, const std::string &def, const std::string &options,
+                                    const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::choice, def, "", doc, options, {}};
     impl_->declare(path, e);
   }
 
-  void ParameterSet::declare_string(const std::string &path, const std::string &def,
-                                    const std::string &doc)
+  void ParameterSet::declare_string(const std::string &path, const std::string &def, const std::string &doc)
   {
     Impl::Entry e{Impl::Kind::string, def, "", doc, "", {}};
     impl_->declare(path, e);
@@ -250,7 +261,7 @@ namespace mhbs::app
     std::vector<std::string>   sections;
     std::map<std::string, int> first_line; // of each key set in this file
     int                        lineno = 0;
-    auto where = [&]() { return filename + ":" + std::to_string(lineno) + ": "; };
+    auto                       where  = [&]() { return filename + ":" + std::to_string(lineno) + ": "; };
     for (std::string line : read_text_lines(filename, "parameter file"))
       {
         ++lineno;
@@ -321,8 +332,8 @@ namespace mhbs::app
     parse_integer(impl_->raw(path), n); // validated by set()
     return n;
   }
-  bool   ParameterSet::boolean(const std::string &path) const { return impl_->raw(path) == "true"; }
-  std::string ParameterSet::string(const std::string &path) const { return impl_->raw(path); }
+  bool                ParameterSet::boolean(const std::string &path) const { return impl_->raw(path) == "true"; }
+  std::string         ParameterSet::string(const std::string &path) const { return impl_->raw(path); }
   std::vector<double> ParameterSet::real_list(const std::string &path, const RealRange &range) const
   {
     const std::string raw = impl_->raw(path);
@@ -364,12 +375,12 @@ namespace mhbs::app
     return v;
   }
 
-  bool        ParameterSet::empty() const { return impl_->entries.empty(); }
+  bool ParameterSet::empty() const { return impl_->entries.empty(); }
 
   void ParameterSet::print(std::ostream &out) const
   {
     // Group by section, keeping declaration order inside each section.
-    std::vector<std::string> section_order;
+    std::vector<std::string>                        section_order;
     std::map<std::string, std::vector<std::string>> by_section;
     for (const auto &p : impl_->order)
       {
@@ -381,7 +392,7 @@ namespace mhbs::app
       }
     for (const auto &sec : section_order)
       {
-        const auto parts  = sec.empty() ? std::vector<std::string>{} : split_path(sec);
+        const auto  parts = sec.empty() ? std::vector<std::string>{} : split_path(sec);
         std::string indent;
         for (const auto &s : parts)
           out << indent << "subsection " << s << "\n", indent += "  ";
@@ -389,8 +400,8 @@ namespace mhbs::app
           {
             const auto &e   = impl_->entries.at(p);
             const auto  key = split_path(p).back();
-            out << indent << "# " << e.doc << (e.unit.empty() ? "" : " [" + e.unit + "]")
-                << "; default " << e.default_value << "; " << e.allowed() << "\n";
+            out << indent << "# " << e.doc << (e.unit.empty() ? "" : " [" + e.unit + "]") << "; default "
+                << e.default_value << "; " << e.allowed() << "\n";
             out << indent << "set " << key << " = " << impl_->raw(p) << "\n";
           }
         for (std::size_t i = parts.size(); i-- > 0;)

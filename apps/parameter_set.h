@@ -25,8 +25,8 @@ namespace mhbs::app
     static RealRange non_negative() { return {0.0, std::numeric_limits<double>::infinity(), true, true}; }
     static RealRange closed(double a, double b) { return {a, b, true, true}; }
     static RealRange open(double a, double b) { return {a, b, false, false}; }
-    std::string describe() const;
-    bool        contains(double v) const;
+    std::string      describe() const;
+    bool             contains(double v) const;
   };
 
   class ParameterSet
@@ -34,20 +34,18 @@ namespace mhbs::app
   public:
     ParameterSet();
     ~ParameterSet();
-    ParameterSet(const ParameterSet &) = delete;
+    ParameterSet(const ParameterSet &)            = delete;
     ParameterSet &operator=(const ParameterSet &) = delete;
 
     /// `path` is "section/sub/key". `unit` is printed in brackets ("Pa", "-", ...).
-    void declare_real(const std::string &path, double default_value, const std::string &unit,
-                      const RealRange &range, const std::string &doc);
-    void declare_integer(const std::string &path, long default_value, long min, long max,
-                         const std::string &doc);
+    void declare_real(const std::string &path, double default_value, const std::string &unit, const RealRange &range,
+                      const std::string &doc);
+    void declare_integer(const std::string &path, long default_value, long min, long max, const std::string &doc);
     void declare_bool(const std::string &path, bool default_value, const std::string &doc);
     /// One of `options` ("a|b|c").
-    void declare_choice(const std::string &path, const std::string &default_value,
-                        const std::string &options, const std::string &doc);
-    void declare_string(const std::string &path, const std::string &default_value,
+    void declare_choice(const std::string &path, const std::string &default_value, const std::string &options,
                         const std::string &doc);
+    void declare_string(const std::string &path, const std::string &default_value, const std::string &doc);
 
     /// Reads a .prm file (`subsection`, `set key = value`, `end`, `#` comments).
     void parse_file(const std::string &filename);
@@ -57,7 +55,7 @@ namespace mhbs::app
     void set_assignment(const std::string &assignment);
 
     /// Whether a .prm file or --set gave this parameter a value (else: the default).
-    bool        given(const std::string &path) const;
+    bool given(const std::string &path) const;
 
     double      real(const std::string &path) const;
     long        integer(const std::string &path) const;

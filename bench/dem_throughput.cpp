@@ -71,18 +71,18 @@ int main(int argc, char **argv)
       const auto  t0             = std::chrono::steady_clock::now();
       BiaxialTest test(spec);
       test.prepare();
-      const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double   prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       dem::DemSystem base = test.prepared();
       // σw switch to 10 MPa and a short isotropic step to 1 MPa.
       const auto h = checked_hydrate_properties({10e6, 1.0, 900.0});
       for (std::size_t k = 0; k < base.bonds.size(); ++k)
-        base.bonds.params[k] = bond_parameters(
-          bond_geometry(base.particles.r[base.bonds.i[k]], base.particles.r[base.bonds.j[k]], test.beta(),
-                        base.bonds.t0[k]),
-          h);
+        base.bonds.params[k] =
+            bond_parameters(bond_geometry(base.particles.r[base.bonds.i[k]], base.particles.r[base.bonds.j[k]],
+                                          test.beta(), base.bonds.t0[k]),
+                            h);
       base.dt = base.critical_time_step(spec.dt_safety);
       consolidate(base, 1e6, 1e6, spec.servo_gain, 0.02, 0.05, 5000);
-      const double v = 1.0 * base.cell.walls.height();
+      const double v                        = 1.0 * base.cell.walls.height();
       base.cell.walls.vel[dem::wall_bottom] = 0.5 * v, base.cell.walls.vel[dem::wall_top] = -0.5 * v;
       for (long th : threads)
         {

@@ -41,8 +41,8 @@ int main(int argc, char **argv)
     }
   using clock = std::chrono::steady_clock;
   auto secs   = [](clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); };
-  std::printf("%8s %7s %10s %12s %12s %14s %10s %10s %12s\n", "disks", "bonds", "prepare_s", "steps/incr",
-              "relax/incr", "updates/incr", "ms/incr", "I", "ms/tangent");
+  std::printf("%8s %7s %10s %12s %12s %14s %10s %10s %12s\n", "disks", "bonds", "prepare_s", "steps/incr", "relax/incr",
+              "updates/incr", "ms/incr", "I", "ms/tangent");
   for (long n : sizes)
     {
       RveSpec s;
@@ -50,11 +50,11 @@ int main(int argc, char **argv)
       PeriodicRve rve(s);
       auto        t0 = clock::now();
       rve.prepare();
-      const double prep = secs(t0);
+      const double prep  = secs(t0);
       double       steps = 0, relax = 0, updates = 0, I = 0;
-      Matrix2      e     = Matrix2::Zero();
-      e(1, 1)            = 1e-4;
-      t0                 = clock::now();
+      Matrix2      e = Matrix2::Zero();
+      e(1, 1)        = 1e-4;
+      t0             = clock::now();
       for (int k = 0; k < increments; ++k)
         {
           rve.apply_strain_increment(e);

@@ -40,7 +40,7 @@ namespace mhbs::fit
         double scale = 0;
         for (const auto *r : rows)
           scale += std::abs(quantity_of(*r, spec.quantity)) / rows.size();
-        scale = scale > 0 ? scale : 1.0;
+        scale      = scale > 0 ? scale : 1.0;
         auto model = [&](const Eigen::VectorXd &p, const CampaignRecord &r) {
           MacroLawConstants kk = k;
           for (int j = 0; j < np; ++j)
@@ -51,10 +51,10 @@ namespace mhbs::fit
         for (int j = 0; j < np; ++j)
           p0[j] = k.*(spec.constants[j].second);
         const auto res = levenberg_marquardt(
-          [&](const Eigen::VectorXd &p, int i) {
-            return (model(p, *rows[i]) - quantity_of(*rows[i], spec.quantity)) / scale;
-          },
-          int(rows.size()), p0);
+            [&](const Eigen::VectorXd &p, int i) {
+              return (model(p, *rows[i]) - quantity_of(*rows[i], spec.quantity)) / scale;
+            },
+            int(rows.size()), p0);
 
         LawFit f;
         f.law = spec.key, f.quantity = spec.quantity, f.points = int(rows.size()), f.converged = res.converged;
@@ -97,9 +97,8 @@ namespace mhbs::fit
   std::string campaign_table_row(const CampaignRecord &r)
   {
     std::ostringstream o;
-    o << std::setprecision(17) << r.state.hydrate.sigma_w << ',' << r.state.hydrate.T << ','
-      << r.state.hydrate.rho << ',' << r.state.S_MH << ',' << r.state.sigma3 << ',' << r.E50 << ','
-      << r.c << ',' << r.phi << '\n';
+    o << std::setprecision(17) << r.state.hydrate.sigma_w << ',' << r.state.hydrate.T << ',' << r.state.hydrate.rho
+      << ',' << r.state.S_MH << ',' << r.state.sigma3 << ',' << r.E50 << ',' << r.c << ',' << r.phi << '\n';
     return o.str();
   }
 
@@ -108,7 +107,7 @@ namespace mhbs::fit
     int                         lineno = 0;
     std::map<std::string, int>  col;
     std::vector<CampaignRecord> out;
-    auto where = [&]() { return path + ":" + std::to_string(lineno) + ": "; };
+    auto                        where = [&]() { return path + ":" + std::to_string(lineno) + ": "; };
     for (const std::string &line : read_text_lines(path, "campaign table"))
       {
         ++lineno;
@@ -127,8 +126,8 @@ namespace mhbs::fit
               if (!col.count(c))
                 {
                   const std::string header = campaign_table_header();
-                  throw InputError(where() + "missing column '" + c + "'; allowed header: " +
-                                   header.substr(0, header.size() - 1));
+                  throw InputError(where() + "missing column '" + c +
+                                   "'; allowed header: " + header.substr(0, header.size() - 1));
                 }
             continue;
           }
@@ -165,15 +164,15 @@ namespace mhbs::fit
     return out;
   }
 
-  std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits,
-                            const std::string &source)
+  std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits, const std::string &source)
   {
     std::ostringstream o;
     o << std::setprecision(10) << "# Macroscopic-law constants fitted by `mhbs fit` from " << source << "\n";
     for (const auto &f : fits)
-      o << "#   " << f.law << " (" << f.quantity << "): R^2 = " << f.r2 << ", RMSE = " << f.rmse << ", "
-        << f.points << " points" << (f.converged ? "" : ", NOT converged") << "\n";
-    o << "# Use: mhbs surrogate " << "this.prm ... or mhbs wellbore case.prm this.prm\n";
+      o << "#   " << f.law << " (" << f.quantity << "): R^2 = " << f.r2 << ", RMSE = " << f.rmse << ", " << f.points
+        << " points" << (f.converged ? "" : ", NOT converged") << "\n";
+    o << "# Use: mhbs surrogate "
+      << "this.prm ... or mhbs wellbore case.prm this.prm\n";
     o << "subsection laws\n  set S_MH0 = " << k.S_MH0 << "\n";
     for (const auto &f : fits)
       for (std::size_t j = 0; j < f.names.size(); ++j)

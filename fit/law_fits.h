@@ -43,6 +43,5 @@ namespace mhbs::fit
 
   /// The constants as a `laws` subsection of a .prm file, with the fits' quality
   /// in comments: usable as `mhbs surrogate fitted.prm` or with `mhbs wellbore`.
-  std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits,
-                            const std::string &source);
+  std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits, const std::string &source);
 } // namespace mhbs::fit

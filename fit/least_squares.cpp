@@ -31,8 +31,8 @@ namespace mhbs::fit
     }
   } // namespace
 
-  LeastSquaresResult levenberg_marquardt(const std::function<double(const Eigen::VectorXd &, int)> &f,
-                                         int n, const Eigen::VectorXd &p0, double tol, int max_it)
+  LeastSquaresResult levenberg_marquardt(const std::function<double(const Eigen::VectorXd &, int)> &f, int n,
+                                         const Eigen::VectorXd &p0, double tol, int max_it)
   {
     LeastSquaresResult out;
     Eigen::VectorXd    p   = p0;
@@ -40,9 +40,9 @@ namespace mhbs::fit
     double             rss = r.squaredNorm(), mu = 1e-3;
     for (out.iterations = 0; out.iterations < max_it; ++out.iterations)
       {
-        const Eigen::MatrixXd J   = jacobian(f, n, p);
-        const Eigen::MatrixXd JtJ = J.transpose() * J;
-        const Eigen::VectorXd g   = J.transpose() * r;
+        const Eigen::MatrixXd J        = jacobian(f, n, p);
+        const Eigen::MatrixXd JtJ      = J.transpose() * J;
+        const Eigen::VectorXd g        = J.transpose() * r;
         bool                  improved = false;
         // Marquardt's scaling: damp with the diagonal of JᵀJ (invariant to the
         // units of each constant).
@@ -50,9 +50,9 @@ namespace mhbs::fit
           {
             Eigen::MatrixXd A = JtJ;
             A.diagonal() += mu * JtJ.diagonal().cwiseMax(1e-300);
-            const Eigen::VectorXd dp    = A.ldlt().solve(-g);
-            const Eigen::VectorXd p_new = p + dp;
-            const Eigen::VectorXd r_new = residuals(f, n, p_new);
+            const Eigen::VectorXd dp      = A.ldlt().solve(-g);
+            const Eigen::VectorXd p_new   = p + dp;
+            const Eigen::VectorXd r_new   = residuals(f, n, p_new);
             const double          rss_new = r_new.squaredNorm();
             if (std::isfinite(rss_new) && rss_new <= rss)
               {
@@ -74,12 +74,12 @@ namespace mhbs::fit
             break;
           }
       }
-    out.params = p;
-    out.rss    = rss;
-    const Eigen::MatrixXd J     = jacobian(f, n, p);
-    const int             dof   = std::max(1, n - int(p.size()));
-    const Eigen::MatrixXd cov   = (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(p.size(), p.size()));
-    out.standard_error          = (cov.diagonal() * rss / dof).cwiseSqrt();
+    out.params                = p;
+    out.rss                   = rss;
+    const Eigen::MatrixXd J   = jacobian(f, n, p);
+    const int             dof = std::max(1, n - int(p.size()));
+    const Eigen::MatrixXd cov = (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(p.size(), p.size()));
+    out.standard_error        = (cov.diagonal() * rss / dof).cwiseSqrt();
     return out;
   }
 } // namespace mhbs::fit

@@ -21,7 +21,6 @@ namespace mhbs::fit
   /// Minimises Σ_i r_i(p)², r_i = residual(p, i), i = 0..n−1, from p0.
   /// Converges when the relative step and the relative change of the RSS both fall
   /// below `tolerance`.
-  LeastSquaresResult levenberg_marquardt(const std::function<double(const Eigen::VectorXd &, int)> &residual,
-                                         int n, const Eigen::VectorXd &p0, double tolerance = 1e-12,
-                                         int max_iterations = 500);
+  LeastSquaresResult levenberg_marquardt(const std::function<double(const Eigen::VectorXd &, int)> &residual, int n,
+                                         const Eigen::VectorXd &p0, double tolerance = 1e-12, int max_iterations = 500);
 } // namespace mhbs::fit

@@ -11,16 +11,13 @@ namespace mhbs::fit
 
   namespace
   {
-    double excess_saturation(const MacroState &s, const MacroLawConstants &k)
-    {
-      return s.S_MH - k.S_MH0;
-    }
+    double excess_saturation(const MacroState &s, const MacroLawConstants &k) { return s.S_MH - k.S_MH0; }
   } // namespace
 
   double E50_eq8(const MacroState &s, const MacroLawConstants &k)
   {
-    return p_a * (k.A1 * s.sigma3 / p_a +
-                  (k.A2 * s.hydrate.sigma_w / p_a + k.A3) * std::pow(excess_saturation(s, k), k.A4));
+    return p_a *
+           (k.A1 * s.sigma3 / p_a + (k.A2 * s.hydrate.sigma_w / p_a + k.A3) * std::pow(excess_saturation(s, k), k.A4));
   }
 
   double cohesion_eq10a(const MacroState &s, const MacroLawConstants &k)
@@ -53,14 +50,14 @@ namespace mhbs::fit
 
   const std::vector<Law> &laws()
   {
-    using K = MacroLawConstants;
+    using K                             = MacroLawConstants;
     static const std::vector<Law> table = {
-      {"eq8", "Eq 8", "E50", E50_eq8, {{"A1", &K::A1}, {"A2", &K::A2}, {"A3", &K::A3}, {"A4", &K::A4}}},
-      {"eq10a", "Eq 10a", "c", cohesion_eq10a, {{"B1", &K::B1}, {"B2", &K::B2}, {"B3", &K::B3}}},
-      {"eq10b", "Eq 10b", "phi", friction_angle_eq10b, {{"C0", &K::C0}, {"C1", &K::C1}, {"C2", &K::C2}}},
-      {"eq12", "Eq 12", "E50", E50_eq12, {{"a1", &K::a1}, {"a2", &K::a2}, {"a3", &K::a3}}},
-      {"eq14", "Eq 14", "c", cohesion_eq14, {{"b1", &K::b1}, {"b2", &K::b2}}},
-      {"eq16", "Eq 16", "phi", friction_angle_eq16, {{"phi_host", &K::phi_host}, {"c1", &K::c1}, {"c2", &K::c2}}},
+        {"eq8", "Eq 8", "E50", E50_eq8, {{"A1", &K::A1}, {"A2", &K::A2}, {"A3", &K::A3}, {"A4", &K::A4}}},
+        {"eq10a", "Eq 10a", "c", cohesion_eq10a, {{"B1", &K::B1}, {"B2", &K::B2}, {"B3", &K::B3}}},
+        {"eq10b", "Eq 10b", "phi", friction_angle_eq10b, {{"C0", &K::C0}, {"C1", &K::C1}, {"C2", &K::C2}}},
+        {"eq12", "Eq 12", "E50", E50_eq12, {{"a1", &K::a1}, {"a2", &K::a2}, {"a3", &K::a3}}},
+        {"eq14", "Eq 14", "c", cohesion_eq14, {{"b1", &K::b1}, {"b2", &K::b2}}},
+        {"eq16", "Eq 16", "phi", friction_angle_eq16, {{"phi_host", &K::phi_host}, {"c1", &K::c1}, {"c2", &K::c2}}},
     };
     return table;
   }
@@ -75,10 +72,9 @@ namespace mhbs::fit
 
   double checked_law(const Law &law, const MacroState &s, const MacroLawConstants &k)
   {
-    const double      v = law.value(s, k);
-    const std::string q = law.quantity;
-    const bool        ok =
-      std::isfinite(v) && (q == "E50" ? v > 0 : q == "c" ? v >= 0 : v > 0 && v < 90);
+    const double      v  = law.value(s, k);
+    const std::string q  = law.quantity;
+    const bool        ok = std::isfinite(v) && (q == "E50" ? v > 0 : q == "c" ? v >= 0 : v > 0 && v < 90);
     if (ok)
       return v;
     std::string names, values;
@@ -88,20 +84,20 @@ namespace mhbs::fit
         values += (values.empty() ? "" : ", ") + to_string_exact(k.*member);
       }
     const std::string unit    = q == "phi" ? " deg" : " Pa";
-    const std::string allowed = q == "E50" ? "a finite E50 > 0 Pa" : q == "c" ? "a finite c >= 0 Pa" : "0 < phi < 90 deg";
+    const std::string allowed = q == "E50" ? "a finite E50 > 0 Pa"
+                                : q == "c" ? "a finite c >= 0 Pa"
+                                           : "0 < phi < 90 deg";
     throw InputError(names + " (" + law.equation + ")", values,
-                     std::string(law.equation) + " gives " + q + " = " + to_string_exact(v) + unit +
-                       " at sigma_w = " + to_string_exact(s.hydrate.sigma_w) + " Pa, S_MH = " +
-                       to_string_exact(s.S_MH) + ", sigma3' = " + to_string_exact(s.sigma3) +
-                       " Pa; allowed: constants that give " + allowed);
+                     std::string(law.equation) + " gives " + q + " = " + to_string_exact(v) + unit + " at sigma_w = " +
+                         to_string_exact(s.hydrate.sigma_w) + " Pa, S_MH = " + to_string_exact(s.S_MH) +
+                         ", sigma3' = " + to_string_exact(s.sigma3) + " Pa; allowed: constants that give " + allowed);
   }
 
   MohrCoulombParameters surrogate_parameters(const MacroState &s, const MacroLawConstants &k)
   {
     micro::checked_hydrate_properties(s.hydrate);
     if (!(s.S_MH > k.S_MH0) || !(s.S_MH < 1.0))
-      throw InputError("state/S_MH",
-                       to_string_exact(s.S_MH),
+      throw InputError("state/S_MH", to_string_exact(s.S_MH),
                        "allowed: S_MH0 = " + to_string_exact(k.S_MH0) + " < S_MH < 1");
     if (!(s.sigma3 >= 0) || !std::isfinite(s.sigma3))
       throw InputError("state/sigma3", to_string_exact(s.sigma3), "allowed: sigma3 >= 0 Pa");

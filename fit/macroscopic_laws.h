@@ -14,7 +14,7 @@ namespace mhbs::fit
   /// State of a sample or a Gauss point, as the laws see it.
   struct MacroState
   {
-    micro::HydrateState hydrate;     ///< σw [Pa], T [°C], ρ [kg/m³]
+    micro::HydrateState hydrate;      ///< σw [Pa], T [°C], ρ [kg/m³]
     double              S_MH   = 0.4; ///< hydrate saturation [-]
     double              sigma3 = 1e6; ///< effective confining pressure σ3' [Pa]
   };
@@ -75,6 +75,5 @@ namespace mhbs::fit
   /// Eqs 12, 14, 16 (the general T-, ρ-dependent forms) after checking the state
   /// (hydrate stable, S_MH > S_MH0, σ3' ≥ 0) and the results (checked_law).
   /// Throws InputError otherwise.
-  MohrCoulombParameters surrogate_parameters(const MacroState        &s,
-                                             const MacroLawConstants &k = {});
+  MohrCoulombParameters surrogate_parameters(const MacroState &s, const MacroLawConstants &k = {});
 } // namespace mhbs::fit

@@ -7,24 +7,23 @@
 
 namespace mhbs::macro
 {
-  PolarSolution kirsch_solution(double r, double t, double a, double SH, double Sh, double pw,
-                                double E, double nu)
+  PolarSolution kirsch_solution(double r, double t, double a, double SH, double Sh, double pw, double E, double nu)
   {
-    const double G = E / (2 * (1 + nu)), pm = 0.5 * (SH + Sh), q = 0.5 * (SH - Sh);
-    const double a2 = a * a / (r * r), a4 = a2 * a2, c2 = std::cos(2 * t), s2 = std::sin(2 * t);
+    const double  G = E / (2 * (1 + nu)), pm = 0.5 * (SH + Sh), q = 0.5 * (SH - Sh);
+    const double  a2 = a * a / (r * r), a4 = a2 * a2, c2 = std::cos(2 * t), s2 = std::sin(2 * t);
     PolarSolution s;
-    s.sigma_r     = pm * (1 - a2) + q * (1 - 4 * a2 + 3 * a4) * c2 + pw * a2;
-    s.sigma_theta = pm * (1 + a2) - q * (1 + 3 * a4) * c2 - pw * a2;
-    s.tau_r_theta = -q * (1 + 2 * a2 - 3 * a4) * s2;
-    s.sigma_z     = nu * (s.sigma_r + s.sigma_theta); // in-situ σz = ν(σH + σh) plus the change
+    s.sigma_r      = pm * (1 - a2) + q * (1 - 4 * a2 + 3 * a4) * c2 + pw * a2;
+    s.sigma_theta  = pm * (1 + a2) - q * (1 + 3 * a4) * c2 - pw * a2;
+    s.tau_r_theta  = -q * (1 + 2 * a2 - 3 * a4) * s2;
+    s.sigma_z      = nu * (s.sigma_r + s.sigma_theta); // in-situ σz = ν(σH + σh) plus the change
     const double k = a * a / (4 * G * r);
-    s.u_r     = -k * ((SH + Sh - 2 * pw) + (SH - Sh) * (4 * (1 - nu) - a2) * c2);
-    s.u_theta = k * (SH - Sh) * (2 * (1 - 2 * nu) + a2) * s2;
+    s.u_r          = -k * ((SH + Sh - 2 * pw) + (SH - Sh) * (4 * (1 - nu) - a2) * c2);
+    s.u_theta      = k * (SH - Sh) * (2 * (1 - 2 * nu) + a2) * s2;
     return s;
   }
 
-  MohrCoulombCavity::MohrCoulombCavity(double a, double p0, double p_i, double E, double nu,
-                                       double c, double phi_deg, double psi_deg)
+  MohrCoulombCavity::MohrCoulombCavity(double a, double p0, double p_i, double E, double nu, double c, double phi_deg,
+                                       double psi_deg)
     : a_(a)
     , p0_(p0)
     , p_i_(p_i)
@@ -37,8 +36,7 @@ namespace mhbs::macro
     Kpsi_    = (1 + std::sin(psi)) / (1 - std::sin(psi));
     sigma_c_ = 2 * c * std::cos(phi) / (1 - std::sin(phi));
     p_cr_    = p0 * (1 - std::sin(phi)) - c * std::cos(phi);
-    R_p_     = p_i >= p_cr_ ? a
-                            : a * std::pow((p_cr_ + c_cot_) / (p_i + c_cot_), 1.0 / (Kp_ - 1));
+    R_p_     = p_i >= p_cr_ ? a : a * std::pow((p_cr_ + c_cot_) / (p_i + c_cot_), 1.0 / (Kp_ - 1));
   }
 
   PolarSolution MohrCoulombCavity::at(double r) const
@@ -56,17 +54,17 @@ namespace mhbs::macro
       }
     // Plastic zone: σr + c cotφ = (p_i + c cotφ)(r/a)^(Kp−1), σθ = Kp σr + σc.
     const double Q = p_i_ + c_cot_, P = p0_ + c_cot_;
-    s.sigma_r      = -c_cot_ + Q * std::pow(r / a_, Kp_ - 1);
-    s.sigma_theta  = Kp_ * s.sigma_r + sigma_c_;
-    s.sigma_z      = p0_ * 2 * nu_ + nu_ * (s.sigma_r + s.sigma_theta - 2 * p0_);
+    s.sigma_r     = -c_cot_ + Q * std::pow(r / a_, Kp_ - 1);
+    s.sigma_theta = Kp_ * s.sigma_r + sigma_c_;
+    s.sigma_z     = p0_ * 2 * nu_ + nu_ * (s.sigma_r + s.sigma_theta - 2 * p0_);
     // du/dr + Kψ u/r = h(r) = ε_r^e + Kψ ε_θ^e (plastic parts cancel by the flow rule);
     // h = [P(α+β) − Q(α+Kpβ)(r/a)^(Kp−1)]/(2G), α = 1−ν−νKψ, β = Kψ(1−ν)−ν.
     const double alpha = 1 - nu_ - nu_ * Kpsi_, beta = Kpsi_ * (1 - nu_) - nu_;
     const double m = Kpsi_ + 1, n = Kp_ + Kpsi_;
     const double integral =
-      (P * (alpha + beta) * (std::pow(R_p_, m) - std::pow(r, m)) / m -
-       Q * (alpha + Kp_ * beta) * std::pow(a_, 1 - Kp_) * (std::pow(R_p_, n) - std::pow(r, n)) / n) /
-      (2 * G_);
+        (P * (alpha + beta) * (std::pow(R_p_, m) - std::pow(r, m)) / m -
+         Q * (alpha + Kp_ * beta) * std::pow(a_, 1 - Kp_) * (std::pow(R_p_, n) - std::pow(r, n)) / n) /
+        (2 * G_);
     const double u_Rp = -(p0_ - sigma_R) * R_p_ / (2 * G_);
     s.u_r             = (u_Rp * std::pow(R_p_, Kpsi_) - integral) / std::pow(r, Kpsi_);
     return s;
@@ -82,7 +80,8 @@ namespace mhbs::macro
     const bool isotropic = std::abs(SH - Sh) <= 1e-12 * std::abs(SH);
     if (m.model == "mohr_coulomb" && isotropic && m.constants.softening_modulus == 0)
       {
-        const MohrCoulombCavity cav(a, SH, pw, m.constants.E, m.constants.nu, m.constants.c, m.constants.phi_deg, m.constants.psi_deg);
+        const MohrCoulombCavity cav(a, SH, pw, m.constants.E, m.constants.nu, m.constants.c, m.constants.phi_deg,
+                                    m.constants.psi_deg);
         return WellboreClosedForm{"mohr_coulomb_cavity", cav.plastic_radius(),
                                   [cav](double r, double) { return cav.at(r); }};
       }

@@ -22,8 +22,8 @@ namespace mhbs::macro
   /// under far-field σH (along x) and σh (along y) with wall pressure p_w.
   /// Displacements are those induced by the excavation, relative to the in-situ
   /// state (verified symbolically against Hooke's law and compatibility).
-  PolarSolution kirsch_solution(double r, double theta, double a, double sigma_H, double sigma_h,
-                                double p_w, double E, double nu);
+  PolarSolution kirsch_solution(double r, double theta, double a, double sigma_H, double sigma_h, double p_w, double E,
+                                double nu);
 
   /// Elastic–perfectly-plastic Mohr–Coulomb cavity under isotropic far field p0
   /// and internal pressure p_i (Salençon 1969; Yu 2000), plane strain, σz the
@@ -33,13 +33,12 @@ namespace mhbs::macro
   class MohrCoulombCavity
   {
   public:
-    MohrCoulombCavity(double a, double p0, double p_i, double E, double nu, double c,
-                      double phi_deg, double psi_deg);
+    MohrCoulombCavity(double a, double p0, double p_i, double E, double nu, double c, double phi_deg, double psi_deg);
 
-    double plastic_radius() const { return R_p_; } ///< = a when the wall stays elastic
-    double critical_pressure() const { return p_cr_; } ///< p0(1 − sinφ) − c cosφ
+    double        plastic_radius() const { return R_p_; }     ///< = a when the wall stays elastic
+    double        critical_pressure() const { return p_cr_; } ///< p0(1 − sinφ) − c cosφ
     PolarSolution at(double r) const;
-    double wall_displacement() const { return at(a_).u_r; }
+    double        wall_displacement() const { return at(a_).u_r; }
 
   private:
     double a_, p0_, p_i_, G_, nu_, c_cot_, Kp_, Kpsi_, sigma_c_, p_cr_, R_p_;
@@ -52,8 +51,8 @@ namespace mhbs::macro
   /// model's name itself.
   struct WellboreClosedForm
   {
-    std::string name;           ///< "kirsch" | "mohr_coulomb_cavity"
-    double      plastic_radius; ///< [m] (= a for Kirsch)
+    std::string                                          name;           ///< "kirsch" | "mohr_coulomb_cavity"
+    double                                               plastic_radius; ///< [m] (= a for Kirsch)
     std::function<PolarSolution(double r, double theta)> at;
   };
 

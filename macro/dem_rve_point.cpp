@@ -53,15 +53,15 @@ namespace mhbs::macro
       {
         // E.g. a shear beyond the cell's minimum-image reach: a smaller step may pass.
         rve_.rollback();
-        r.stress     = sigma_ = sigma_n_;
-        r.status     = UpdateStatus::failed;
-        r.step_ratio = 0.5;
+        r.stress = sigma_ = sigma_n_;
+        r.status          = UpdateStatus::failed;
+        r.step_ratio      = 0.5;
         return r;
       }
     contact_updates_ += rve_.last_increment().contact_updates;
-    breaks_last_ = rve_.system().bonds.breaks.size() - breaks_committed_;
+    breaks_last_            = rve_.system().bonds.breaks.size() - breaks_committed_;
     const micro::Matrix2 ds = s - rve_reference_; // compression positive
-    sigma_    = sigma0_;
+    sigma_                  = sigma0_;
     sigma_[0] -= ds(0, 0);
     sigma_[1] -= ds(1, 1);
     sigma_[5] -= sqrt2 * 0.5 * (ds(0, 1) + ds(1, 0));
@@ -86,7 +86,7 @@ namespace mhbs::macro
   void DemRvePoint::rollback()
   {
     rve_.rollback();
-    sigma_      = sigma_n_;
+    sigma_       = sigma_n_;
     breaks_last_ = 0;
   }
 

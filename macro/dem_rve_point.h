@@ -16,7 +16,11 @@ namespace mhbs::macro
   public:
     /// When the probed tangent is refreshed: only at construction (cheap: clones
     /// copy it), or at every commit (three more RVE increments per load step).
-    enum class TangentRefresh { initial, committed };
+    enum class TangentRefresh
+    {
+      initial,
+      committed
+    };
 
     /// `prepared`: a PeriodicRve after prepare() (consolidated to the in-situ mean
     /// effective stress). `nu_zz`: the plane-strain out-of-plane stress change is
@@ -25,11 +29,11 @@ namespace mhbs::macro
                 TangentRefresh refresh = TangentRefresh::committed);
 
     /// Commits the RVE and, with TangentRefresh::committed, probes its tangent again.
-    void             commit() override;
-    void             rollback() override;
-    Mandel6          committed_stress() const override { return sigma_n_; }
-    bool             yielding() const override { return breaks_last_ > 0; }
-    const char      *model_name() const override { return "dem_rve"; }
+    void                           commit() override;
+    void                           rollback() override;
+    Mandel6                        committed_stress() const override { return sigma_n_; }
+    bool                           yielding() const override { return breaks_last_ > 0; }
+    const char                    *model_name() const override { return "dem_rve"; }
     std::unique_ptr<MaterialPoint> clone() const override;
     /// RVE states are not checkpointed yet (throws InputError).
     ModelState save_state() const override;
@@ -37,7 +41,7 @@ namespace mhbs::macro
 
     const micro::PeriodicRve &rve() const { return rve_; }
     /// The probed tangent in use (Mandel, tension positive).
-    const Tangent6           &probed_tangent() const { return C_; }
+    const Tangent6 &probed_tangent() const { return C_; }
 
   protected:
     /// Rolls the RVE back to the committed state and applies Δε as a homogeneous
@@ -58,6 +62,6 @@ namespace mhbs::macro
     double             nu_zz_;
     TangentRefresh     refresh_;
     std::size_t        breaks_committed_ = 0, breaks_last_ = 0;
-    std::uint64_t      contact_updates_  = 0;
+    std::uint64_t      contact_updates_ = 0;
   };
 } // namespace mhbs::macro

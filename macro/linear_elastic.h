@@ -14,10 +14,10 @@ namespace mhbs::macro
     /// Throws mhbs::InputError unless E > 0 and 0 ≤ ν < 0.5.
     LinearElasticPoint(double E, double nu, const Mandel6 &initial_stress = Mandel6::Zero());
 
-    void             commit() override { sigma_n_ = sigma_; }
-    void             rollback() override { sigma_ = sigma_n_; }
-    Mandel6          committed_stress() const override { return sigma_n_; }
-    const char      *model_name() const override { return "elastic"; }
+    void                           commit() override { sigma_n_ = sigma_; }
+    void                           rollback() override { sigma_ = sigma_n_; }
+    Mandel6                        committed_stress() const override { return sigma_n_; }
+    const char                    *model_name() const override { return "elastic"; }
     std::unique_ptr<MaterialPoint> clone() const override;
     /// Committed σ: 6 reals.
     ModelState save_state() const override;

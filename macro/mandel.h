@@ -42,7 +42,7 @@ namespace mhbs::macro
   {
     Mandel6 v;
     v << sqrt2 * a[0] * b[0], sqrt2 * a[1] * b[1], sqrt2 * a[2] * b[2], a[1] * b[2] + a[2] * b[1],
-      a[0] * b[2] + a[2] * b[0], a[0] * b[1] + a[1] * b[0];
+        a[0] * b[2] + a[2] * b[0], a[0] * b[1] + a[1] * b[0];
     return v;
   }
 

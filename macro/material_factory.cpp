@@ -25,9 +25,9 @@ namespace mhbs::macro
   const std::vector<MaterialModel> &material_models()
   {
     static const std::vector<MaterialModel> models = {
-      {"elastic", 0, "isotropic linear elasticity (E, nu)", make_elastic, false},
-      {"mohr_coulomb", 1, "Mohr-Coulomb with non-associated flow and optional cohesion softening", make_mohr_coulomb,
-       true},
+        {"elastic", 0, "isotropic linear elasticity (E, nu)", make_elastic, false},
+        {"mohr_coulomb", 1, "Mohr-Coulomb with non-associated flow and optional cohesion softening", make_mohr_coulomb,
+         true},
     };
     return models;
   }
@@ -70,7 +70,7 @@ namespace mhbs::macro
   std::unique_ptr<MaterialPoint> MaterialFactory::create(const std::string &model, const Mandel6 &sigma0,
                                                          double h) const
   {
-    const MaterialModel &m = material_model(model);
+    const MaterialModel &m       = material_model(model);
     const bool           by_size = m.depends_on_cell_size && spec_.softening_length > 0;
     Key                  key{model, std::vector<double>(sigma0.data(), sigma0.data() + 6)};
     if (by_size)

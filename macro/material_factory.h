@@ -70,8 +70,8 @@ namespace mhbs::macro
     /// A model of another name (a checkpoint that recorded a model switch).
     std::unique_ptr<MaterialPoint> create(const std::string &model, const Mandel6 &initial_stress,
                                           double cell_size = 0.0) const;
-    const MaterialSpec &spec() const { return spec_; }
-    std::size_t         prototypes() const { return prototypes_.size(); }
+    const MaterialSpec            &spec() const { return spec_; }
+    std::size_t                    prototypes() const { return prototypes_.size(); }
 
   private:
     MaterialSpec spec_;

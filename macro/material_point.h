@@ -25,10 +25,7 @@ namespace mhbs::macro
   using Tangent6 = Eigen::Matrix<double, 6, 6>;
 
   /// Mandel index of the component (i, j), i, j ∈ {0, 1, 2}.
-  constexpr int mandel_index(int i, int j)
-  {
-    return i == j ? i : (i + j == 1 ? 5 : (i + j == 2 ? 4 : 3));
-  }
+  constexpr int mandel_index(int i, int j) { return i == j ? i : (i + j == 1 ? 5 : (i + j == 2 ? 4 : 3)); }
 
   /// Which tangent an update must compute (MGIS's IntegrationType): a
   /// residual-only assembly asks for none, so an expensive model (a DEM RVE,
@@ -54,7 +51,7 @@ namespace mhbs::macro
     Tangent6     tangent = Tangent6::Zero(); ///< as requested [Pa]
     UpdateStatus status  = UpdateStatus::ok;
     /// Suggested ratio of a retried step to this one (< 1 after a failure; MGIS rdt).
-    double       step_ratio = 1.0;
+    double step_ratio = 1.0;
   };
 
   /// The committed state of a model, tagged with the model's name: a checkpoint
@@ -111,8 +108,8 @@ namespace mhbs::macro
     virtual double yield_margin() const { return -std::numeric_limits<double>::infinity(); }
     MaterialCost   cost() const { return {updates_, contact_updates()}; }
     /// The registry's name of the model ("elastic", "mohr_coulomb", "dem_rve", ...).
-    virtual const char *model_name() const = 0;
-    virtual std::unique_ptr<MaterialPoint> clone() const = 0;
+    virtual const char                    *model_name() const = 0;
+    virtual std::unique_ptr<MaterialPoint> clone() const      = 0;
 
     /// The committed state, tagged with model_name().
     virtual ModelState save_state() const = 0;
@@ -134,7 +131,7 @@ namespace mhbs::macro
   inline Tangent6 isotropic_elastic_tangent(double E, double nu)
   {
     const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
-    Tangent6     C      = 2 * mu * Tangent6::Identity();
+    Tangent6     C = 2 * mu * Tangent6::Identity();
     C.topLeftCorner<3, 3>().array() += lambda;
     return C;
   }

@@ -15,24 +15,24 @@ namespace mhbs::macro
 {
   namespace
   {
-    constexpr double deg   = M_PI / 180.0;
+    constexpr double deg = M_PI / 180.0;
     /// Constants derived from the material, computed once per call (a few trig calls).
     struct Constants
     {
-      double G, K, lambda, sphi, cphi, spsi, alpha_apex, cot_phi;
-      Eigen::Matrix3d D; // principal-space elastic matrix
+      double          G, K, lambda, sphi, cphi, spsi, alpha_apex, cot_phi;
+      Eigen::Matrix3d D;      // principal-space elastic matrix
       Eigen::Vector3d M1, N1; // main plane f(σ1, σ3): ∂f/∂σ, ∂g/∂σ
       Eigen::Vector3d Mr, Nr; // right edge second plane f(σ1, σ2)
       Eigen::Vector3d Ml, Nl; // left edge second plane f(σ2, σ3)
 
       explicit Constants(const MohrCoulombMaterial &m)
       {
-        G      = m.E / (2 * (1 + m.nu));
-        K      = m.E / (3 * (1 - 2 * m.nu));
-        lambda = K - 2 * G / 3;
-        sphi   = std::sin(m.phi_deg * deg);
-        cphi   = std::cos(m.phi_deg * deg);
-        spsi   = std::sin(m.psi_deg * deg);
+        G       = m.E / (2 * (1 + m.nu));
+        K       = m.E / (3 * (1 - 2 * m.nu));
+        lambda  = K - 2 * G / 3;
+        sphi    = std::sin(m.phi_deg * deg);
+        cphi    = std::cos(m.phi_deg * deg);
+        spsi    = std::sin(m.psi_deg * deg);
         cot_phi = cphi / sphi;
         // Δε̄p = (cosφ/sinψ) Δε_v^p at the apex; ψ = 0 has no potential apex: use φ.
         alpha_apex = cphi / (spsi > 1e-12 ? spsi : sphi);
@@ -53,7 +53,7 @@ namespace mhbs::macro
     {
       Eigen::Vector3d s;
       Eigen::Matrix3d J;
-      ReturnType      type = ReturnType::elastic;
+      ReturnType      type   = ReturnType::elastic;
       double          dgamma = 0, dgamma_a = 0, dgamma_b = 0, eps_p = 0;
       int             iterations = 0;
     };
@@ -61,26 +61,22 @@ namespace mhbs::macro
     constexpr int max_local_iterations = 50;
 
     /// One-plane return (main plane). Newton on Δγ with c(ε̄p_n + 2cosφ Δγ).
-    void return_plane(const MohrCoulombMaterial &m,
-                      const Constants           &k,
-                      const Eigen::Vector3d     &st,
-                      double                     eps_n,
-                      double                     tol,
-                      PrincipalReturn           &r)
+    void return_plane(const MohrCoulombMaterial &m, const Constants &k, const Eigen::Vector3d &st, double eps_n,
+                      double tol, PrincipalReturn &r)
     {
       const Eigen::Vector3d DN  = k.D * k.N1;
       const double          a   = k.M1.dot(DN);
       const double          Mst = k.M1.dot(st);
       double                dg = 0, H = 0;
       for (r.iterations = 1; r.iterations <= max_local_iterations; ++r.iterations)
-      {
-        const double ep  = eps_n + 2 * k.cphi * dg;
-        const double res = Mst - a * dg - 2 * k.cphi * m.cohesion(ep);
-        H                = m.cohesion_slope(ep);
-        if (std::abs(res) <= tol && r.iterations > 1)
-          break;
-        dg += res / (a + 4 * k.cphi * k.cphi * H);
-      }
+        {
+          const double ep  = eps_n + 2 * k.cphi * dg;
+          const double res = Mst - a * dg - 2 * k.cphi * m.cohesion(ep);
+          H                = m.cohesion_slope(ep);
+          if (std::abs(res) <= tol && r.iterations > 1)
+            break;
+          dg += res / (a + 4 * k.cphi * k.cphi * H);
+        }
       r.dgamma = dg;
       r.eps_p  = eps_n + 2 * k.cphi * dg;
       H        = m.cohesion_slope(r.eps_p);
@@ -90,42 +86,35 @@ namespace mhbs::macro
     }
 
     /// Two-plane return (edge): planes (M1, N1) and (Mb, Nb).
-    void return_edge(const MohrCoulombMaterial &m,
-                     const Constants           &k,
-                     const Eigen::Vector3d     &Mb,
-                     const Eigen::Vector3d     &Nb,
-                     const Eigen::Vector3d     &st,
-                     double                     eps_n,
-                     double                     tol,
-                     PrincipalReturn           &r)
+    void return_edge(const MohrCoulombMaterial &m, const Constants &k, const Eigen::Vector3d &Mb,
+                     const Eigen::Vector3d &Nb, const Eigen::Vector3d &st, double eps_n, double tol, PrincipalReturn &r)
     {
       Eigen::Matrix<double, 3, 2> DN, Mm;
-      DN.col(0) = k.D * k.N1;
-      DN.col(1) = k.D * Nb;
-      Mm.col(0) = k.M1;
-      Mm.col(1) = Mb;
+      DN.col(0)                 = k.D * k.N1;
+      DN.col(1)                 = k.D * Nb;
+      Mm.col(0)                 = k.M1;
+      Mm.col(1)                 = Mb;
       const Eigen::Matrix2d A   = Mm.transpose() * DN; // A_ij = M_i·D·N_j
       const Eigen::Vector2d Mst = Mm.transpose() * st;
       const double          h   = 4 * k.cphi * k.cphi;
       Eigen::Vector2d       dg  = Eigen::Vector2d::Zero();
       double                H   = 0;
       for (r.iterations = 1; r.iterations <= max_local_iterations; ++r.iterations)
-      {
-        const double    ep  = eps_n + 2 * k.cphi * dg.sum();
-        const Eigen::Vector2d res =
-          Mst - A * dg - Eigen::Vector2d::Constant(2 * k.cphi * m.cohesion(ep));
-        H = m.cohesion_slope(ep);
-        if (res.cwiseAbs().maxCoeff() <= tol && r.iterations > 1)
-          break;
-        Eigen::Matrix2d At = A;
-        At.array() += h * H;
-        dg += At.inverse() * res;
-      }
-      r.dgamma_a = dg[0];
-      r.dgamma_b = dg[1];
-      r.dgamma   = dg.sum();
-      r.eps_p    = eps_n + 2 * k.cphi * dg.sum();
-      H          = m.cohesion_slope(r.eps_p);
+        {
+          const double          ep  = eps_n + 2 * k.cphi * dg.sum();
+          const Eigen::Vector2d res = Mst - A * dg - Eigen::Vector2d::Constant(2 * k.cphi * m.cohesion(ep));
+          H                         = m.cohesion_slope(ep);
+          if (res.cwiseAbs().maxCoeff() <= tol && r.iterations > 1)
+            break;
+          Eigen::Matrix2d At = A;
+          At.array() += h * H;
+          dg += At.inverse() * res;
+        }
+      r.dgamma_a         = dg[0];
+      r.dgamma_b         = dg[1];
+      r.dgamma           = dg.sum();
+      r.eps_p            = eps_n + 2 * k.cphi * dg.sum();
+      H                  = m.cohesion_slope(r.eps_p);
       Eigen::Matrix2d At = A;
       At.array() += h * H;
       r.s = st - DN * dg;
@@ -133,27 +122,23 @@ namespace mhbs::macro
     }
 
     /// Apex return: σ = c(ε̄p) cotφ · 1, Newton on Δε_v^p.
-    void return_apex(const MohrCoulombMaterial &m,
-                     const Constants           &k,
-                     const Eigen::Vector3d     &st,
-                     double                     eps_n,
-                     double                     tol,
-                     PrincipalReturn           &r)
+    void return_apex(const MohrCoulombMaterial &m, const Constants &k, const Eigen::Vector3d &st, double eps_n,
+                     double tol, PrincipalReturn &r)
     {
       const double pt  = st.sum() / 3;
       double       dev = 0, H = 0;
       for (r.iterations = 1; r.iterations <= max_local_iterations; ++r.iterations)
-      {
-        const double ep  = eps_n + k.alpha_apex * dev;
-        const double res = m.cohesion(ep) * k.cot_phi - pt + k.K * dev;
-        H                = m.cohesion_slope(ep);
-        if (std::abs(res) <= tol && r.iterations > 1)
-          break;
-        dev -= res / (k.K + k.alpha_apex * H * k.cot_phi);
-      }
-      r.dgamma = dev;
-      r.eps_p  = eps_n + k.alpha_apex * dev;
-      H        = m.cohesion_slope(r.eps_p);
+        {
+          const double ep  = eps_n + k.alpha_apex * dev;
+          const double res = m.cohesion(ep) * k.cot_phi - pt + k.K * dev;
+          H                = m.cohesion_slope(ep);
+          if (std::abs(res) <= tol && r.iterations > 1)
+            break;
+          dev -= res / (k.K + k.alpha_apex * H * k.cot_phi);
+        }
+      r.dgamma       = dev;
+      r.eps_p        = eps_n + k.alpha_apex * dev;
+      H              = m.cohesion_slope(r.eps_p);
       const double p = m.cohesion(r.eps_p) * k.cot_phi;
       r.s.setConstant(p);
       // dp/dp_tr = αH cotφ / (K + αH cotφ) (0 without softening); p_tr = Σ st / 3.
@@ -162,49 +147,45 @@ namespace mhbs::macro
       r.type = ReturnType::apex;
     }
 
-    PrincipalReturn principal_return(const MohrCoulombMaterial &m,
-                                     const Constants           &k,
-                                     const Eigen::Vector3d     &st,
-                                     double                     eps_n,
-                                     double                     scale)
+    PrincipalReturn principal_return(const MohrCoulombMaterial &m, const Constants &k, const Eigen::Vector3d &st,
+                                     double eps_n, double scale)
     {
       PrincipalReturn r;
       const double    tol = 1e-13 * scale;
       const double    ft  = k.M1.dot(st) - 2 * k.cphi * m.cohesion(eps_n);
       if (ft <= 1e-12 * scale)
-      {
-        r.s     = st;
-        r.J     = Eigen::Matrix3d::Identity();
-        r.eps_p = eps_n;
-        r.type  = ReturnType::elastic;
-        return r;
-      }
+        {
+          r.s     = st;
+          r.J     = Eigen::Matrix3d::Identity();
+          r.eps_p = eps_n;
+          r.type  = ReturnType::elastic;
+          return r;
+        }
       return_plane(m, k, st, eps_n, tol, r);
       if (r.s[0] >= r.s[1] && r.s[1] >= r.s[2])
         return r;
       // Box 8.4: which edge, from the trial state.
-      const bool right =
-        (1 - k.spsi) * st[0] - 2 * st[1] + (1 + k.spsi) * st[2] > 0;
+      const bool right = (1 - k.spsi) * st[0] - 2 * st[1] + (1 + k.spsi) * st[2] > 0;
       if (right)
-      {
-        return_edge(m, k, k.Mr, k.Nr, st, eps_n, tol, r);
-        r.type = ReturnType::right_edge;
-        if (r.s[0] >= r.s[1] - 1e-14 * scale)
         {
-          r.s[2] = r.s[1]; // coincident by construction; remove round-off
-          return r;
+          return_edge(m, k, k.Mr, k.Nr, st, eps_n, tol, r);
+          r.type = ReturnType::right_edge;
+          if (r.s[0] >= r.s[1] - 1e-14 * scale)
+            {
+              r.s[2] = r.s[1]; // coincident by construction; remove round-off
+              return r;
+            }
         }
-      }
       else
-      {
-        return_edge(m, k, k.Ml, k.Nl, st, eps_n, tol, r);
-        r.type = ReturnType::left_edge;
-        if (r.s[1] >= r.s[2] - 1e-14 * scale)
         {
-          r.s[0] = r.s[1];
-          return r;
+          return_edge(m, k, k.Ml, k.Nl, st, eps_n, tol, r);
+          r.type = ReturnType::left_edge;
+          if (r.s[1] >= r.s[2] - 1e-14 * scale)
+            {
+              r.s[0] = r.s[1];
+              return r;
+            }
         }
-      }
       r.dgamma_a = r.dgamma_b = 0;
       return_apex(m, k, st, eps_n, tol, r);
       return r;
@@ -232,26 +213,25 @@ namespace mhbs::macro
     if (!(c_residual >= 0 && c_residual <= c))
       throw InputError("c_residual", to_string_exact(c_residual), "must be in [0, c]");
     if (!(apex_stiffness_fraction >= 0 && apex_stiffness_fraction <= 1))
-      throw InputError("apex_stiffness_fraction", to_string_exact(apex_stiffness_fraction),
-                       "must be in [0, 1]");
+      throw InputError("apex_stiffness_fraction", to_string_exact(apex_stiffness_fraction), "must be in [0, 1]");
     if (softening_modulus < 0)
-    {
-      // The local problems must stay uniquely solvable (no material snap-back).
-      const Constants k(*this);
-      const double    H = softening_modulus, h = 4 * k.cphi * k.cphi * H;
-      const double    a = k.M1.dot(k.D * k.N1);
-      bool            ok = a + h > 0 && k.K + k.alpha_apex * H * k.cot_phi > 0;
-      for (const auto &[Mb, Nb] : {std::pair(k.Mr, k.Nr), std::pair(k.Ml, k.Nl)})
       {
-        Eigen::Matrix2d A;
-        A << a, k.M1.dot(k.D * Nb), Mb.dot(k.D * k.N1), Mb.dot(k.D * Nb);
-        A.array() += h;
-        ok = ok && A.determinant() > 0 && A.trace() > 0;
+        // The local problems must stay uniquely solvable (no material snap-back).
+        const Constants k(*this);
+        const double    H = softening_modulus, h = 4 * k.cphi * k.cphi * H;
+        const double    a  = k.M1.dot(k.D * k.N1);
+        bool            ok = a + h > 0 && k.K + k.alpha_apex * H * k.cot_phi > 0;
+        for (const auto &[Mb, Nb] : {std::pair(k.Mr, k.Nr), std::pair(k.Ml, k.Nl)})
+          {
+            Eigen::Matrix2d A;
+            A << a, k.M1.dot(k.D * Nb), Mb.dot(k.D * k.N1), Mb.dot(k.D * Nb);
+            A.array() += h;
+            ok = ok && A.determinant() > 0 && A.trace() > 0;
+          }
+        if (!ok)
+          throw InputError("softening_modulus", to_string_exact(H),
+                           "too steep: the local return has no unique solution");
       }
-      if (!ok)
-        throw InputError("softening_modulus", to_string_exact(H),
-                         "too steep: the local return has no unique solution");
-    }
   }
 
   double MohrCoulombMaterial::cohesion(double eps_p) const
@@ -271,13 +251,18 @@ namespace mhbs::macro
   const char *to_string(ReturnType t)
   {
     switch (t)
-    {
-      case ReturnType::elastic: return "elastic";
-      case ReturnType::plane: return "plane";
-      case ReturnType::left_edge: return "left_edge";
-      case ReturnType::right_edge: return "right_edge";
-      case ReturnType::apex: return "apex";
-    }
+      {
+        case ReturnType::elastic:
+          return "elastic";
+        case ReturnType::plane:
+          return "plane";
+        case ReturnType::left_edge:
+          return "left_edge";
+        case ReturnType::right_edge:
+          return "right_edge";
+        case ReturnType::apex:
+          return "apex";
+      }
     return "?";
   }
 
@@ -289,13 +274,12 @@ namespace mhbs::macro
   double mohr_coulomb_yield(const MohrCoulombMaterial &m, const Mandel6 &stress, double eps_p)
   {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(to_matrix(stress), Eigen::EigenvaluesOnly);
-    const Eigen::Vector3d &ev = es.eigenvalues(); // ascending
+    const Eigen::Vector3d                         &ev = es.eigenvalues(); // ascending
     return mohr_coulomb_yield_principal(ev[2], ev[0], m.cohesion(eps_p), m.phi_deg);
   }
 
-  MohrCoulombReturn mohr_coulomb_return(const MohrCoulombMaterial &m,
-                                        const Mandel6             &trial_stress,
-                                        double                     eps_p_committed)
+  MohrCoulombReturn mohr_coulomb_return(const MohrCoulombMaterial &m, const Mandel6 &trial_stress,
+                                        double eps_p_committed)
   {
     const Constants   k(m);
     MohrCoulombReturn out;
@@ -305,27 +289,27 @@ namespace mhbs::macro
     Eigen::Vector3d st;
     Eigen::Matrix3d V;
     for (int i = 0; i < 3; ++i)
-    {
-      st[i]    = es.eigenvalues()[2 - i];
-      V.col(i) = es.eigenvectors().col(2 - i);
-    }
+      {
+        st[i]    = es.eigenvalues()[2 - i];
+        V.col(i) = es.eigenvectors().col(2 - i);
+      }
     const double scale = std::max({st.cwiseAbs().maxCoeff(), m.cohesion(eps_p_committed), 1e-300});
 
     const PrincipalReturn r = principal_return(m, k, st, eps_p_committed, scale);
-    out.type             = r.type;
-    out.principal_stress = r.s;
-    out.delta_gamma      = r.dgamma;
-    out.delta_gamma_a    = r.dgamma_a;
-    out.delta_gamma_b    = r.dgamma_b;
-    out.eps_p            = r.eps_p;
-    out.local_iterations = r.iterations;
+    out.type                = r.type;
+    out.principal_stress    = r.s;
+    out.delta_gamma         = r.dgamma;
+    out.delta_gamma_a       = r.dgamma_a;
+    out.delta_gamma_b       = r.dgamma_b;
+    out.eps_p               = r.eps_p;
+    out.local_iterations    = r.iterations;
 
     if (r.type == ReturnType::elastic)
-    {
-      out.stress  = trial_stress;
-      out.tangent = isotropic_elastic_tangent(m.E, m.nu);
-      return out;
-    }
+      {
+        out.stress  = trial_stress;
+        out.tangent = isotropic_elastic_tangent(m.E, m.nu);
+        return out;
+      }
 
     // σ = σ_tr + Σ (σi − σi_tr) Ei keeps the trial's accuracy in the eigenbasis.
     Mandel6 Ei[3];
@@ -344,22 +328,22 @@ namespace mhbs::macro
         T.noalias() += JD(i, j) * Ei[i] * Ei[j].transpose();
     constexpr int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
     for (const auto &p : pairs)
-    {
-      const int i = p[0], j = p[1];
-      double    ratio;
-      const bool coincident_by_return = r.type == ReturnType::apex ||
-                                        (r.type == ReturnType::left_edge && i == 0 && j == 1) ||
-                                        (r.type == ReturnType::right_edge && i == 1 && j == 2);
-      const double dt = st[i] - st[j];
-      if (coincident_by_return)
-        ratio = 0;
-      else if (std::abs(dt) > 1e-12 * scale)
-        ratio = (r.s[i] - r.s[j]) / dt;
-      else
-        ratio = r.J(i, i) - r.J(i, j); // limit for coincident trial values
-      const Mandel6 B = sym_dyad(V.col(i), V.col(j));
-      T.noalias() += (2 * k.G * ratio) * B * B.transpose();
-    }
+      {
+        const int  i = p[0], j = p[1];
+        double     ratio;
+        const bool coincident_by_return = r.type == ReturnType::apex ||
+                                          (r.type == ReturnType::left_edge && i == 0 && j == 1) ||
+                                          (r.type == ReturnType::right_edge && i == 1 && j == 2);
+        const double dt = st[i] - st[j];
+        if (coincident_by_return)
+          ratio = 0;
+        else if (std::abs(dt) > 1e-12 * scale)
+          ratio = (r.s[i] - r.s[j]) / dt;
+        else
+          ratio = r.J(i, i) - r.J(i, j); // limit for coincident trial values
+        const Mandel6 B = sym_dyad(V.col(i), V.col(j));
+        T.noalias() += (2 * k.G * ratio) * B * B.transpose();
+      }
     if (r.type == ReturnType::apex && m.apex_stiffness_fraction > 0)
       T += m.apex_stiffness_fraction * isotropic_elastic_tangent(m.E, m.nu);
     out.tangent = T;
@@ -367,8 +351,7 @@ namespace mhbs::macro
   }
 
   // ---------------------------------------------------------------------------------
-  MohrCoulombPoint::MohrCoulombPoint(const MohrCoulombMaterial &material,
-                                     const Mandel6             &initial_stress)
+  MohrCoulombPoint::MohrCoulombPoint(const MohrCoulombMaterial &material, const Mandel6 &initial_stress)
     : m_(material)
     , sigma_n_(initial_stress)
     , sigma_(initial_stress)
@@ -382,9 +365,9 @@ namespace mhbs::macro
   {
     const Mandel6           trial = sigma_n_ + C_ * d_strain;
     const MohrCoulombReturn r     = mohr_coulomb_return(m_, trial, eps_p_n_);
-    sigma_       = r.stress;
-    eps_p_       = r.eps_p;
-    type_        = r.type;
+    sigma_                        = r.stress;
+    eps_p_                        = r.eps_p;
+    type_                         = r.type;
     // Δε^p = Δε − S:(σ − σ_n) = S:(σ_tr − σ).
     eps_plastic_ = eps_plastic_n_;
     if (r.type != ReturnType::elastic)
@@ -426,11 +409,8 @@ namespace mhbs::macro
     type_        = type_n_;
   }
 
-  std::unique_ptr<MaterialPoint> MohrCoulombPoint::clone() const
-  {
-    return std::make_unique<MohrCoulombPoint>(*this);
-  }
-  ModelState MohrCoulombPoint::save_state() const
+  std::unique_ptr<MaterialPoint> MohrCoulombPoint::clone() const { return std::make_unique<MohrCoulombPoint>(*this); }
+  ModelState                     MohrCoulombPoint::save_state() const
   {
     ModelState st{model_name(), {}, {}};
     st.reals.insert(st.reals.end(), sigma_n_.data(), sigma_n_.data() + 6);

@@ -35,14 +35,14 @@ namespace mhbs::macro
   /// Mohr–Coulomb material constants (SI units, angles in degrees).
   struct MohrCoulombMaterial
   {
-    double E       = 0;   ///< Young's modulus [Pa] (e.g. E50 of fit::MohrCoulombParameters)
-    double nu      = 0.3; ///< Poisson's ratio [-]
-    double c       = 0;   ///< cohesion [Pa]
-    double phi_deg = 0;   ///< friction angle [°], 0 < φ < 90
-    double psi_deg = 0;   ///< dilatancy angle [°], 0 ≤ ψ ≤ φ (ψ = φ: associated)
-    double c_residual        = 0; ///< residual cohesion [Pa], 0 ≤ c_res ≤ c (only with H < 0)
-    double softening_modulus = 0; ///< H = dc/dε̄p ≤ 0 [Pa]; 0 = perfect plasticity
-    double apex_stiffness_fraction = 0; ///< ≥ 0, fraction of C added to the apex tangent
+    double E                       = 0;   ///< Young's modulus [Pa] (e.g. E50 of fit::MohrCoulombParameters)
+    double nu                      = 0.3; ///< Poisson's ratio [-]
+    double c                       = 0;   ///< cohesion [Pa]
+    double phi_deg                 = 0;   ///< friction angle [°], 0 < φ < 90
+    double psi_deg                 = 0;   ///< dilatancy angle [°], 0 ≤ ψ ≤ φ (ψ = φ: associated)
+    double c_residual              = 0;   ///< residual cohesion [Pa], 0 ≤ c_res ≤ c (only with H < 0)
+    double softening_modulus       = 0;   ///< H = dc/dε̄p ≤ 0 [Pa]; 0 = perfect plasticity
+    double apex_stiffness_fraction = 0;   ///< ≥ 0, fraction of C added to the apex tangent
 
     /// Throws mhbs::InputError unless E > 0, 0 ≤ ν < 0.5, c ≥ 0, 0 < φ < 90,
     /// 0 ≤ ψ ≤ φ, H ≤ 0, 0 ≤ c_res ≤ c, apex fraction ≥ 0, and the softening is not
@@ -68,14 +68,14 @@ namespace mhbs::macro
   /// Result of one return mapping.
   struct MohrCoulombReturn
   {
-    Mandel6         stress  = Mandel6::Zero();  ///< σ_{n+1}
-    Tangent6        tangent = Tangent6::Zero(); ///< dσ_{n+1}/dε (consistent, w.r.t. the strain)
+    Mandel6         stress           = Mandel6::Zero();         ///< σ_{n+1}
+    Tangent6        tangent          = Tangent6::Zero();        ///< dσ_{n+1}/dε (consistent, w.r.t. the strain)
     Eigen::Vector3d principal_stress = Eigen::Vector3d::Zero(); ///< σ1 ≥ σ2 ≥ σ3 of σ_{n+1}
-    double          delta_gamma   = 0; ///< Δγ (plane), Δγa + Δγb (edges), Δε_v^p (apex)
-    double          delta_gamma_a = 0; ///< edges: multiplier of f(σ1, σ3)
-    double          delta_gamma_b = 0; ///< edges: multiplier of the second active plane
-    double          eps_p   = 0;       ///< ε̄p_{n+1}
-    ReturnType      type    = ReturnType::elastic;
+    double          delta_gamma      = 0; ///< Δγ (plane), Δγa + Δγb (edges), Δε_v^p (apex)
+    double          delta_gamma_a    = 0; ///< edges: multiplier of f(σ1, σ3)
+    double          delta_gamma_b    = 0; ///< edges: multiplier of the second active plane
+    double          eps_p            = 0; ///< ε̄p_{n+1}
+    ReturnType      type             = ReturnType::elastic;
     int             local_iterations = 0; ///< Newton iterations on Δγ (0 if elastic)
   };
 
@@ -83,9 +83,8 @@ namespace mhbs::macro
   /// from the committed equivalent plastic strain. The tangent is dσ_{n+1}/dΔε, i.e.
   /// it already contains the isotropic elastic C(E, ν) of the material. Pure function,
   /// no heap allocation; the material is NOT validated here (validate() once).
-  MohrCoulombReturn mohr_coulomb_return(const MohrCoulombMaterial &m,
-                                        const Mandel6             &trial_stress,
-                                        double                     eps_p_committed);
+  MohrCoulombReturn mohr_coulomb_return(const MohrCoulombMaterial &m, const Mandel6 &trial_stress,
+                                        double eps_p_committed);
 
   /// f of a stress (principal values sorted internally) at ε̄p [Pa]; > 0 outside.
   double mohr_coulomb_yield(const MohrCoulombMaterial &m, const Mandel6 &stress, double eps_p);
@@ -99,24 +98,23 @@ namespace mhbs::macro
     /// Validates the material (mhbs::InputError). The initial (in-situ) stress should
     /// be admissible; an inadmissible one is returned to the surface by the first
     /// update() (with Δε = 0).
-    MohrCoulombPoint(const MohrCoulombMaterial &material,
-                     const Mandel6             &initial_stress = Mandel6::Zero());
+    MohrCoulombPoint(const MohrCoulombMaterial &material, const Mandel6 &initial_stress = Mandel6::Zero());
 
-    void             commit() override;
+    void commit() override;
     /// Trial state := committed state; yielding() tells whether the committed step yielded.
-    void             rollback() override;
+    void rollback() override;
 
     Mandel6 committed_stress() const override { return sigma_n_; }
     /// ε̄p of the trial state.
-    double  equivalent_plastic_strain() const override { return eps_p_; }
-    bool    yielding() const override { return type_ != ReturnType::elastic; }
+    double equivalent_plastic_strain() const override { return eps_p_; }
+    bool   yielding() const override { return type_ != ReturnType::elastic; }
     /// In-plane Mohr–Coulomb margin of the committed stress, f = 2τ − 2σm sinφ −
     /// 2c cosφ over 2c cosφ + 2σm sinφ, with σm, τ the centre (compression +) and
     /// radius of the in-plane Mohr circle and c the committed cohesion: the yield
     /// function of plane strain while σz is the intermediate stress, and smooth in
     /// r across the elastic zone around a wellbore.
-    double  yield_margin() const override;
-    const char *model_name() const override { return "mohr_coulomb"; }
+    double                         yield_margin() const override;
+    const char                    *model_name() const override { return "mohr_coulomb"; }
     std::unique_ptr<MaterialPoint> clone() const override;
     /// Committed σ, ε^p, ε̄p and return type: 14 reals.
     ModelState save_state() const override;
@@ -124,9 +122,9 @@ namespace mhbs::macro
 
     const Mandel6 &trial_stress() const { return sigma_; }
     /// Plastic strain tensor ε^p of the trial state (Mandel; 0 at construction).
-    const Mandel6 &plastic_strain() const { return eps_plastic_; }
-    double         committed_equivalent_plastic_strain() const { return eps_p_n_; }
-    ReturnType     last_return() const { return type_; }
+    const Mandel6             &plastic_strain() const { return eps_plastic_; }
+    double                     committed_equivalent_plastic_strain() const { return eps_p_n_; }
+    ReturnType                 last_return() const { return type_; }
     const MohrCoulombMaterial &material() const { return m_; }
 
   protected:

@@ -42,41 +42,41 @@ namespace mhbs::macro
     MaterialSpec material;
 
     // Newton–Raphson.
-    double   newton_tolerance = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
-    unsigned max_newton_iterations = 25;
-    std::string linear_solver      = "direct"; ///< direct | gmres_amg
+    double      newton_tolerance      = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
+    unsigned    max_newton_iterations = 25;
+    std::string linear_solver         = "direct"; ///< direct | gmres_amg
     /// Threads of the material-update pass (results do not depend on it).
-    unsigned    threads = 1;
+    unsigned threads = 1;
 
     // Output (all written into output_directory; empty: no files).
     std::string output_directory;
     unsigned    vtu_interval = 1; ///< write VTU every n-th load step (0: only the last)
     /// Write checkpoint.<step>.<rank>.h5 every n-th load step and at the end (0:
     /// never); only the newest complete set of all ranks is kept.
-    unsigned    checkpoint_interval = 5;
+    unsigned checkpoint_interval = 5;
     /// Continue from the checkpoint in this directory (a previous output directory).
     std::string restart_directory;
     /// Stop after this many load steps of this run (0: run to the end); with a
     /// checkpoint this splits a long run into pieces.
-    unsigned    stop_after_steps = 0;
+    unsigned stop_after_steps = 0;
     /// The parameters that define the problem, (name, value): stored in every
     /// checkpoint; a restart whose values differ is refused, naming the first one.
     std::vector<std::pair<std::string, std::string>> problem_parameters;
     /// What the restart refusal tells the user may change (one phrase).
     std::string restart_may_change = "output options and loading/stop_after_steps";
-    bool        verbose      = true;
+    bool        verbose            = true;
   };
 
   /// One converged load step.
   struct LoadStepRecord
   {
-    double   lambda            = 0; ///< load factor in [0, 1]
-    double   mud_pressure      = 0; ///< total [Pa]
-    double   wall_closure      = 0; ///< mean inward radial wall displacement [m]
-    double   wall_closure_x    = 0; ///< at θ = 0 (along σH) [m]
-    double   wall_closure_y    = 0; ///< at θ = 90° [m]
-    unsigned newton_iterations = 0;
-    unsigned yielding_points   = 0;
+    double              lambda            = 0; ///< load factor in [0, 1]
+    double              mud_pressure      = 0; ///< total [Pa]
+    double              wall_closure      = 0; ///< mean inward radial wall displacement [m]
+    double              wall_closure_x    = 0; ///< at θ = 0 (along σH) [m]
+    double              wall_closure_y    = 0; ///< at θ = 90° [m]
+    unsigned            newton_iterations = 0;
+    unsigned            yielding_points   = 0;
     std::vector<double> residuals; ///< ‖R‖/‖F_drawdown‖ at each Newton iteration
   };
 
@@ -85,9 +85,9 @@ namespace mhbs::macro
   struct ReferenceError
   {
     bool        available = false;
-    std::string name;                   ///< "kirsch" | "mohr_coulomb_cavity"
-    double      wall_closure_exact = 0; ///< [m]
-    double      plastic_radius_exact = 0;
+    std::string name;                        ///< "kirsch" | "mohr_coulomb_cavity"
+    double      wall_closure_exact      = 0; ///< [m]
+    double      plastic_radius_exact    = 0;
     double      error_wall_displacement = 0; ///< relative
     double      error_plastic_radius    = 0; ///< relative
     double      error_stress_l2         = 0; ///< ‖σh − σ‖/‖σ − σ0‖ over the domain
@@ -97,19 +97,19 @@ namespace mhbs::macro
   struct WellboreResult
   {
     std::vector<LoadStepRecord> steps;
-    double         plastic_radius = 0; ///< along θ = 0, from the yield function [m]
-    double         plastic_radius_y = 0; ///< along θ = 90° [m]
-    ReferenceError reference;
-    unsigned       total_newton_iterations = 0;
-    unsigned       cutbacks                = 0;
-    unsigned long  n_dofs = 0, n_cells = 0, n_gauss_points = 0;
-    unsigned long  dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
-    unsigned long  material_updates = 0;   ///< MaterialPoint::update() calls, all points
-    unsigned long  failed_updates = 0, inaccurate_updates = 0;
+    double                      plastic_radius   = 0; ///< along θ = 0, from the yield function [m]
+    double                      plastic_radius_y = 0; ///< along θ = 90° [m]
+    ReferenceError              reference;
+    unsigned                    total_newton_iterations = 0;
+    unsigned                    cutbacks                = 0;
+    unsigned long               n_dofs = 0, n_cells = 0, n_gauss_points = 0;
+    unsigned long               dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
+    unsigned long               material_updates = 0;                ///< MaterialPoint::update() calls, all points
+    unsigned long               failed_updates = 0, inaccurate_updates = 0;
     std::map<std::string, double> timings_s; ///< rank 0's wall time per phase (material update, assembly, ...)
-    double         wall_time_s = 0;
-    bool           complete    = true; ///< false when stopped by stop_after_steps
-    std::vector<std::string> files; ///< written, relative to output_directory
+    double                        wall_time_s = 0;
+    bool                          complete    = true; ///< false when stopped by stop_after_steps
+    std::vector<std::string>      files;              ///< written, relative to output_directory
   };
 
   /// Runs the whole analysis (collective over MPI_COMM_WORLD). Throws InputError

@@ -16,7 +16,8 @@ namespace mhbs::micro
     }
   } // namespace
 
-  BiaxialTest::BiaxialTest(BiaxialSpec s) : spec_(std::move(s))
+  BiaxialTest::BiaxialTest(BiaxialSpec s)
+    : spec_(std::move(s))
   {
     const auto &c = spec_.contact;
     require(spec_.sample.particles >= 4 && spec_.sample.particles <= 5000000, "sample/particles",
@@ -29,10 +30,9 @@ namespace mhbs::micro
     require(spec_.damping >= 0 && spec_.damping < 1, "contact/damping", spec_.damping, "allowed: [0, 1)");
     require(spec_.dt_safety > 0 && spec_.dt_safety <= 1, "test/dt_safety", spec_.dt_safety, "allowed: (0, 1]");
     require(spec_.strain_rate > 0, "test/strain_rate", spec_.strain_rate, "allowed: > 0");
-    require(spec_.max_strain > 0 && spec_.max_strain < 0.5, "test/max_strain", spec_.max_strain,
-            "allowed: (0, 0.5)");
-    require(spec_.sample.porosity > 0.08 && spec_.sample.porosity < 0.5, "sample/porosity",
-            spec_.sample.porosity, "allowed: (0.08, 0.5)");
+    require(spec_.max_strain > 0 && spec_.max_strain < 0.5, "test/max_strain", spec_.max_strain, "allowed: (0, 0.5)");
+    require(spec_.sample.porosity > 0.08 && spec_.sample.porosity < 0.5, "sample/porosity", spec_.sample.porosity,
+            "allowed: (0.08, 0.5)");
     if (spec_.wall_kn <= 0)
       spec_.wall_kn = c.kn;
     if (spec_.bonded)
@@ -46,15 +46,15 @@ namespace mhbs::micro
   void BiaxialTest::prepare(const BiaxialProgress &progress)
   {
     using namespace dem;
-    const auto t0 = std::chrono::steady_clock::now();
-    DemSystem &sys = prepared_;
-    sys.contact    = spec_.contact;
-    sys.contact.mu = spec_.mu_generation;
-    sys.damping    = spec_.damping;
-    sys.threads    = spec_.threads;
+    const auto t0          = std::chrono::steady_clock::now();
+    DemSystem &sys         = prepared_;
+    sys.contact            = spec_.contact;
+    sys.contact.mu         = spec_.mu_generation;
+    sys.damping            = spec_.damping;
+    sys.threads            = spec_.threads;
     sys.parallel_min_items = spec_.parallel_min_items;
-    sys.cell.walls.kn   = spec_.wall_kn;
-    SampleSpec ss  = spec_.sample;
+    sys.cell.walls.kn      = spec_.wall_kn;
+    SampleSpec ss          = spec_.sample;
     ss.density *= spec_.density_scaling;
     sys.dt = 0;
     // dt from the contact stiffness (no bonds yet), at the final masses.
@@ -69,17 +69,17 @@ namespace mhbs::micro
       if (progress)
         progress("generate", f, 0.0);
     });
-    d50_ = size_statistics(sys.particles.r).d50;
+    d50_            = size_statistics(sys.particles.r).d50;
     const double p0 = spec_.sigma_consolidation;
-    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
-                spec_.max_equilibrium_steps, [&](double f) {
+    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance, spec_.max_equilibrium_steps,
+                [&](double f) {
                   if (progress)
                     progress("settle at 0.2 MPa", f, 0.0);
                 });
     // Test friction, re-equilibrated at 0.2 MPa.
     sys.contact.mu = spec_.contact.mu;
-    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
-                spec_.max_equilibrium_steps, [&](double f) {
+    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance, spec_.max_equilibrium_steps,
+                [&](double f) {
                   if (progress)
                     progress("consolidate 0.2 MPa", f, 0.0);
                 });
@@ -91,8 +91,8 @@ namespace mhbs::micro
       {
         if (progress)
           progress("bond", 0.0, 0.0);
-        const BondingResult b = bond_sample(sys, spec_.t0_ratio * d50_, spec_.S_MH, spec_.S_MH0, A, e_p_,
-                                            spec_.bond_state);
+        const BondingResult b =
+            bond_sample(sys, spec_.t0_ratio * d50_, spec_.S_MH, spec_.S_MH0, A, e_p_, spec_.bond_state);
         beta_ = b.beta, S_MH_ = b.S_MH;
       }
     prep_steps_   = sys.steps;
@@ -100,8 +100,7 @@ namespace mhbs::micro
     prep_time_    = seconds_since(t0);
   }
 
-  BiaxialResult BiaxialTest::shear(const HydrateState &test_state, double sigma3,
-                                   const BiaxialProgress &progress,
+  BiaxialResult BiaxialTest::shear(const HydrateState &test_state, double sigma3, const BiaxialProgress &progress,
                                    const BiaxialSnapshot &snapshot) const
   {
     using namespace dem;
@@ -111,15 +110,15 @@ namespace mhbs::micro
     res.test_state = test_state;
     res.sigma3     = sigma3;
     res.beta = beta_, res.S_MH = spec_.bonded ? S_MH_ : 0.0, res.e_p = e_p_;
-    DemSystem sys  = prepared_; // whole-state copy: plain vectors
+    DemSystem           sys    = prepared_; // whole-state copy: plain vectors
     const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
 
     // 4. σw switch: stiffness and strength from Eq 5 at the test state, forces kept.
     if (spec_.bonded)
       switch_bond_state(sys, beta_, test_state);
     res.bonds_formed = sys.bonds.size();
-    sys.dt = sys.critical_time_step(spec_.dt_safety);
-    res.dt = sys.dt;
+    sys.dt           = sys.critical_time_step(spec_.dt_safety);
+    res.dt           = sys.dt;
 
     // 5. Isotropic consolidation to σ3'.
     consolidate(sys, sigma3, sigma3, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
@@ -129,20 +128,20 @@ namespace mhbs::micro
                 });
 
     // 6. Shear: platens close at ε̇·H0, lateral walls hold σ3'.
-    const double H0 = sys.cell.walls.height(), A0 = sys.cell.walls.width() * H0;
-    const double v  = spec_.strain_rate * H0;
+    const double        H0 = sys.cell.walls.height(), A0 = sys.cell.walls.width() * H0;
+    const double        v     = spec_.strain_rate * H0;
     const std::uint64_t total = static_cast<std::uint64_t>(std::ceil(spec_.max_strain * H0 / (v * sys.dt)));
     const std::uint64_t every = std::max<std::uint64_t>(1, total / std::max(1, spec_.curve_points));
     std::vector<double> snaps = spec_.snapshot_strains;
     std::sort(snaps.begin(), snaps.end());
     std::size_t next_snap = 0;
-    double      ufr_sum = 0;
-    auto record = [&]() {
+    double      ufr_sum   = 0;
+    auto        record    = [&]() {
       CurvePoint   c;
       const Stress w  = sys.cell.walls.stress();
       const Stress lw = sys.love_weber_stress();
-      c.eps_a = (H0 - sys.cell.walls.height()) / H0;
-      c.eps_v = (sys.cell.walls.width() * sys.cell.walls.height() - A0) / A0;
+      c.eps_a         = (H0 - sys.cell.walls.height()) / H0;
+      c.eps_v         = (sys.cell.walls.width() * sys.cell.walls.height() - A0) / A0;
       c.sxx = w.xx, c.syy = w.yy, c.s = 0.5 * (w.xx + w.yy), c.t = 0.5 * (w.yy - w.xx);
       c.sxx_lw = lw.xx, c.syy_lw = lw.yy;
       c.intact_fraction = res.bonds_formed ? double(sys.bonds.intact) / res.bonds_formed : 0.0;
@@ -152,7 +151,7 @@ namespace mhbs::micro
       if (res.curve.size() > 1)
         {
           ufr_sum += c.ufr;
-          res.ufr_max = std::max(res.ufr_max, c.ufr);
+          res.ufr_max              = std::max(res.ufr_max, c.ufr);
           res.sigma3_max_deviation = std::max(res.sigma3_max_deviation, std::abs(c.sxx / sigma3 - 1));
         }
       while (snapshot && next_snap < snaps.size() && snaps[next_snap] <= c.eps_a + 1e-12)
@@ -174,18 +173,18 @@ namespace mhbs::micro
     while (snapshot && next_snap < snaps.size()) // strains beyond the end
       snapshot(snaps[next_snap++], sys);
 
-    res.particles        = sys.particles.size();
-    res.bonds_intact_end = sys.bonds.intact;
+    res.particles                = sys.particles.size();
+    res.bonds_intact_end         = sys.bonds.intact;
     res.intact_bond_fraction_end = res.bonds_formed ? double(sys.bonds.intact) / res.bonds_formed : 0.0;
     for (std::size_t k = 0; k < sys.bonds.size(); ++k)
       ++res.breaks_by_mode[static_cast<int>(sys.bonds.mode[k])];
     res.breaks_by_mode[0] = 0;
-    res.breaks = sys.bonds.breaks;
-    res.ufr_mean = res.curve.size() > 1 ? ufr_sum / (res.curve.size() - 1) : 0.0;
-    res.inertial_number = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
-    res.steps           = prep_steps_ + (sys.steps - steps0);
-    res.contact_updates = prep_updates_ + (sys.contact_updates - updates0);
-    res.wall_time_s     = prep_time_ + seconds_since(t0);
+    res.breaks            = sys.bonds.breaks;
+    res.ufr_mean          = res.curve.size() > 1 ? ufr_sum / (res.curve.size() - 1) : 0.0;
+    res.inertial_number   = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
+    res.steps             = prep_steps_ + (sys.steps - steps0);
+    res.contact_updates   = prep_updates_ + (sys.contact_updates - updates0);
+    res.wall_time_s       = prep_time_ + seconds_since(t0);
     evaluate_curve(res);
     return res;
   }
@@ -208,19 +207,19 @@ namespace mhbs::micro
         const double qa = c[k - 1].syy - c[k - 1].sxx, qb = c[k].syy - c[k].sxx;
         if (qb >= qh)
           {
-            const double f   = qb > qa ? (qh - qa) / (qb - qa) : 1.0;
-            const double e   = c[k - 1].eps_a + f * (c[k].eps_a - c[k - 1].eps_a);
-            r.E50            = e > c[0].eps_a ? (qh - q0) / (e - c[0].eps_a) : 0.0;
+            const double f = qb > qa ? (qh - qa) / (qb - qa) : 1.0;
+            const double e = c[k - 1].eps_a + f * (c[k].eps_a - c[k - 1].eps_a);
+            r.E50          = e > c[0].eps_a ? (qh - q0) / (e - c[0].eps_a) : 0.0;
             break;
           }
       }
     const double e_end = c.back().eps_a;
-    double       sum = 0;
-    int          n   = 0;
+    double       sum   = 0;
+    int          n     = 0;
     for (const auto &p : c)
       if (p.eps_a >= 0.9 * e_end)
         sum += p.t, ++n;
-    r.residual_t = n ? sum / n : 0.0;
+    r.residual_t   = n ? sum / n : 0.0;
     r.max_dilation = 0;
     for (const auto &p : c)
       r.max_dilation = std::max(r.max_dilation, p.eps_v);
@@ -231,8 +230,7 @@ namespace mhbs::micro
           ++b;
         if (b == c.size())
           break;
-        r.max_dilation_rate =
-          std::max(r.max_dilation_rate, (c[b].eps_v - c[a].eps_v) / (c[b].eps_a - c[a].eps_a));
+        r.max_dilation_rate = std::max(r.max_dilation_rate, (c[b].eps_v - c[a].eps_v) / (c[b].eps_a - c[a].eps_a));
       }
   }
 } // namespace mhbs::micro

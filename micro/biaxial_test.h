@@ -26,29 +26,30 @@ namespace mhbs::micro
   struct BiaxialSpec
   {
     dem::SampleSpec sample;
-    dem::ContactLaw contact;          ///< host-sand contact (calibrated defaults: README)
-    double          wall_kn     = 0;  ///< wall stiffness [N/m²]; 0: contact.kn
-    double          mu_generation = 0.1; ///< friction during generation (sets the density)
-    double          damping     = 0.7;   ///< PFC local damping coefficient [-]
-    double          dt_safety   = 0.5;   ///< time step = safety × √(m/k)_min
-    double          density_scaling = 1; ///< mass scaling factor for quasi-static runs [-]
-    int             threads     = 1;
+    dem::ContactLaw contact;                  ///< host-sand contact (calibrated defaults: README)
+    double          wall_kn            = 0;   ///< wall stiffness [N/m²]; 0: contact.kn
+    double          mu_generation      = 0.1; ///< friction during generation (sets the density)
+    double          damping            = 0.7; ///< PFC local damping coefficient [-]
+    double          dt_safety          = 0.5; ///< time step = safety × √(m/k)_min
+    double          density_scaling    = 1;   ///< mass scaling factor for quasi-static runs [-]
+    int             threads            = 1;
     long            parallel_min_items = 8192; ///< see DemSystem::parallel_min_items
 
-    bool         bonded     = true;
-    double       S_MH       = 0.4;  ///< target hydrate saturation [-]
-    double       S_MH0      = 0.2;  ///< Eq 6 threshold [-]
-    double       t0_ratio   = 0.05; ///< t0_th / d50 [-]
+    bool         bonded   = true;
+    double       S_MH     = 0.4;              ///< target hydrate saturation [-]
+    double       S_MH0    = 0.2;              ///< Eq 6 threshold [-]
+    double       t0_ratio = 0.05;             ///< t0_th / d50 [-]
     HydrateState bond_state{4e6, 1.0, 900.0}; ///< hydrate state at bonding
 
     double sigma_consolidation = 0.2e6; ///< effective pressure of bonding [Pa]
-    double strain_rate = 1.0;           ///< axial strain rate [1/s]
-    double max_strain  = 0.15;          ///< final axial strain [-]
-    int    curve_points = 300;          ///< points of the stress–strain curve
-    double servo_gain  = 1.5; ///< stress error removed per step, relative to the wall-contact stiffness (the sample behind is softer: > 1 is stable) [-]
-    double stress_tolerance = 0.005;    ///< equilibrium: |σ/σ_target − 1| [-]
-    double ufr_tolerance    = 0.01;     ///< equilibrium: unbalanced-force ratio [-]
-    std::uint64_t max_equilibrium_steps = 400000;
+    double strain_rate         = 1.0;   ///< axial strain rate [1/s]
+    double max_strain          = 0.15;  ///< final axial strain [-]
+    int    curve_points        = 300;   ///< points of the stress–strain curve
+    double servo_gain =
+        1.5; ///< stress error removed per step, relative to the wall-contact stiffness (the sample behind is softer: > 1 is stable) [-]
+    double              stress_tolerance      = 0.005; ///< equilibrium: |σ/σ_target − 1| [-]
+    double              ufr_tolerance         = 0.01;  ///< equilibrium: unbalanced-force ratio [-]
+    std::uint64_t       max_equilibrium_steps = 400000;
     std::vector<double> snapshot_strains; ///< axial strains of the VTK snapshots
   };
 
@@ -62,18 +63,18 @@ namespace mhbs::micro
 
   struct BiaxialResult
   {
-    HydrateState            test_state;
-    double                  sigma3 = 0;
-    std::vector<CurvePoint> curve;
-    double beta = 0, S_MH = 0, e_p = 0;
-    double peak_t = 0, axial_strain_at_peak = 0, E50 = 0, residual_t = 0;
-    double max_dilation = 0, max_dilation_rate = 0;
-    std::size_t bonds_formed = 0, bonds_intact_end = 0, particles = 0;
-    std::array<std::size_t, 4> breaks_by_mode{}; ///< index = BreakMode
-    double intact_bond_fraction_end = 0;
-    std::uint64_t steps = 0, contact_updates = 0; ///< of this test, preparation included
-    double        wall_time_s = 0, dt = 0, inertial_number = 0, ufr_mean = 0, ufr_max = 0;
-    double        sigma3_max_deviation = 0; ///< max |σxx/σ3' − 1| over the curve
+    HydrateState                  test_state;
+    double                        sigma3 = 0;
+    std::vector<CurvePoint>       curve;
+    double                        beta = 0, S_MH = 0, e_p = 0;
+    double                        peak_t = 0, axial_strain_at_peak = 0, E50 = 0, residual_t = 0;
+    double                        max_dilation = 0, max_dilation_rate = 0;
+    std::size_t                   bonds_formed = 0, bonds_intact_end = 0, particles = 0;
+    std::array<std::size_t, 4>    breaks_by_mode{}; ///< index = BreakMode
+    double                        intact_bond_fraction_end = 0;
+    std::uint64_t                 steps = 0, contact_updates = 0; ///< of this test, preparation included
+    double                        wall_time_s = 0, dt = 0, inertial_number = 0, ufr_mean = 0, ufr_max = 0;
+    double                        sigma3_max_deviation = 0; ///< max |σxx/σ3' − 1| over the curve
     std::vector<dem::BreakRecord> breaks;
   };
 
@@ -92,25 +93,24 @@ namespace mhbs::micro
     void prepare(const BiaxialProgress &progress = {});
 
     /// Stages 4–6 at (test σw, T, ρ) and σ3' on a copy of the prepared sample.
-    BiaxialResult shear(const HydrateState &test_state, double sigma3,
-                        const BiaxialProgress &progress = {},
+    BiaxialResult shear(const HydrateState &test_state, double sigma3, const BiaxialProgress &progress = {},
                         const BiaxialSnapshot &snapshot = {}) const;
 
     const dem::DemSystem &prepared() const { return prepared_; }
     const BiaxialSpec    &spec() const { return spec_; }
-    double beta() const { return beta_; }
-    double S_MH() const { return S_MH_; }
-    double planar_void_ratio() const { return e_p_; }
-    std::uint64_t preparation_steps() const { return prep_steps_; }
-    std::uint64_t preparation_contact_updates() const { return prep_updates_; }
-    double        preparation_wall_time() const { return prep_time_; }
+    double                beta() const { return beta_; }
+    double                S_MH() const { return S_MH_; }
+    double                planar_void_ratio() const { return e_p_; }
+    std::uint64_t         preparation_steps() const { return prep_steps_; }
+    std::uint64_t         preparation_contact_updates() const { return prep_updates_; }
+    double                preparation_wall_time() const { return prep_time_; }
 
   private:
     BiaxialSpec    spec_;
     dem::DemSystem prepared_;
     double         beta_ = 0, S_MH_ = 0, e_p_ = 0, d50_ = 0;
     std::uint64_t  prep_steps_ = 0, prep_updates_ = 0;
-    double         prep_time_  = 0;
+    double         prep_time_ = 0;
   };
 
   /// Post-processing shared by the test and its checks: peak, E50 (secant of

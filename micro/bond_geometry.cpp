@@ -9,8 +9,7 @@ namespace mhbs::micro
 
   double bond_area(double R_bar, double beta, double t0)
   {
-    const double lens = 2.0 * beta - beta * std::sqrt(1.0 - 0.25 * beta * beta) -
-                        2.0 * std::asin(0.5 * beta);
+    const double lens = 2.0 * beta - beta * std::sqrt(1.0 - 0.25 * beta * beta) - 2.0 * std::asin(0.5 * beta);
     return R_bar * R_bar * lens + t0 * beta * R_bar;
   }
 

@@ -28,10 +28,7 @@ namespace mhbs::micro
     }
   } // namespace
 
-  double shear_strength(double Fn, double R_tb, double R_cb)
-  {
-    return 1.38 * 0.38 * envelope_shape(Fn, R_tb, R_cb);
-  }
+  double shear_strength(double Fn, double R_tb, double R_cb) { return 1.38 * 0.38 * envelope_shape(Fn, R_tb, R_cb); }
 
   double rolling_strength(double Fn, double R_tb, double R_cb, double width)
   {
@@ -42,10 +39,14 @@ namespace mhbs::micro
   {
     switch (m)
       {
-        case BreakMode::none: return "none";
-        case BreakMode::tension: return "tension";
-        case BreakMode::compression: return "compression";
-        case BreakMode::shear: return "shear";
+        case BreakMode::none:
+          return "none";
+        case BreakMode::tension:
+          return "tension";
+        case BreakMode::compression:
+          return "compression";
+        case BreakMode::shear:
+          return "shear";
       }
     return "?";
   }
@@ -81,11 +82,7 @@ namespace mhbs::micro
     return BreakMode::none;
   }
 
-  BreakMode update_bond(const BondParameters &p,
-                        BondState            &s,
-                        double                d_un,
-                        double                d_us,
-                        double                d_theta)
+  BreakMode update_bond(const BondParameters &p, BondState &s, double d_un, double d_us, double d_theta)
   {
     if (!s.intact)
       return BreakMode::none;

@@ -57,9 +57,5 @@ namespace mhbs::micro
   /// Applies the relative displacement increments (Δun overlap increment,
   /// Δus tangential, Δθ relative rotation) to an intact bond: Eq 1, then Eq 3–4.
   /// On breakage the forces vanish (brittle) and the mode is returned.
-  BreakMode update_bond(const BondParameters &p,
-                        BondState            &s,
-                        double                d_un,
-                        double                d_us,
-                        double                d_theta);
+  BreakMode update_bond(const BondParameters &p, BondState &s, double d_un, double d_us, double d_theta);
 } // namespace mhbs::micro

@@ -36,8 +36,8 @@ namespace mhbs::micro
     sample.e_p   = e_p;
     sample.S_MH0 = S_MH0;
     BondingResult res;
-    res.beta = beta_for_saturation(pairs, S_MH, sample);
-    res.S_MH = saturation(pairs, res.beta, sample);
+    res.beta                  = beta_for_saturation(pairs, S_MH, sample);
+    res.S_MH                  = saturation(pairs, res.beta, sample);
     const HydrateProperties h = checked_hydrate_properties(state);
     for (std::size_t k = 0; k < bi.size(); ++k)
       {
@@ -56,16 +56,15 @@ namespace mhbs::micro
     const HydrateProperties h = checked_hydrate_properties(state);
     for (std::size_t k = 0; k < sys.bonds.size(); ++k)
       {
-        const auto g = bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]], beta,
-                                     sys.bonds.t0[k]);
+        const auto g =
+            bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]], beta, sys.bonds.t0[k]);
         sys.bonds.params[k] = bond_parameters(g, h);
       }
   }
 
-  template BondingResult bond_sample(dem::DemSystem &, double, double, double, double, double,
-                                     const HydrateState &);
+  template BondingResult bond_sample(dem::DemSystem &, double, double, double, double, double, const HydrateState &);
   template BondingResult bond_sample(dem::PeriodicSystem &, double, double, double, double, double,
                                      const HydrateState &);
-  template void switch_bond_state(dem::DemSystem &, double, const HydrateState &);
-  template void switch_bond_state(dem::PeriodicSystem &, double, const HydrateState &);
+  template void          switch_bond_state(dem::DemSystem &, double, const HydrateState &);
+  template void          switch_bond_state(dem::PeriodicSystem &, double, const HydrateState &);
 } // namespace mhbs::micro

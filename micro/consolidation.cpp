@@ -15,8 +15,7 @@ namespace mhbs::micro
     /// Servo velocity of a wall pair: the walls move apart by 2·v·dt per step,
     /// changing the stress by ≈ k_w v dt / L, with k_w the stiffness of the
     /// contacts of one wall; `gain` is the fraction of the error removed per step.
-    double servo_velocity(const DemSystem &sys, int w0, int w1, double sigma, double target, double length,
-                          double gain)
+    double servo_velocity(const DemSystem &sys, int w0, int w1, double sigma, double target, double length, double gain)
     {
       const dem::Walls &walls    = sys.cell.walls;
       const double      contacts = std::max(1.0, 0.5 * (walls.contacts[w0] + walls.contacts[w1]));
@@ -30,7 +29,7 @@ namespace mhbs::micro
     void affine_stiffness(const PeriodicSystem &sys, double &Exx, double &Eyy, double *Exy = nullptr)
     {
       const auto &p = sys.particles;
-      Exx = Eyy = 0;
+      Exx = Eyy  = 0;
       double exy = 0;
       auto   add = [&](std::uint32_t a, std::uint32_t b, double k) {
         double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
@@ -71,10 +70,10 @@ namespace mhbs::micro
         double       Exx, Eyy, Exy = 0;
         affine_stiffness(sys, Exx, Eyy, control_shear ? &Exy : nullptr);
         // Shear: L01 = L10 = r lowers the compression-positive σxy by Exy r dt.
-        const double rxy = control_shear ? (Exy > 0 ? std::clamp(gain * (s.xy - target.xy) / (Exy * sys.dt),
-                                                                 -max_rate, max_rate)
-                                                    : 0.0)
-                                         : 0.0;
+        const double rxy =
+            control_shear
+                ? (Exy > 0 ? std::clamp(gain * (s.xy - target.xy) / (Exy * sys.dt), -max_rate, max_rate) : 0.0)
+                : 0.0;
         set_L(sys, rate(s.xx, target.xx, Exx), rxy, rxy, rate(s.yy, target.yy, Eyy));
       };
       auto converged = [&] {
@@ -92,13 +91,13 @@ namespace mhbs::micro
   void servo_walls(DemSystem &sys, bool lateral_only, double target, double gain)
   {
     using namespace dem;
-    Walls       &walls = sys.cell.walls;
-    const Stress s     = walls.stress();
-    const double vx    = servo_velocity(sys, wall_left, wall_right, s.xx, target, walls.height(), gain);
+    Walls       &walls   = sys.cell.walls;
+    const Stress s       = walls.stress();
+    const double vx      = servo_velocity(sys, wall_left, wall_right, s.xx, target, walls.height(), gain);
     walls.vel[wall_left] = -vx, walls.vel[wall_right] = vx;
     if (!lateral_only)
       {
-        const double vy = servo_velocity(sys, wall_bottom, wall_top, s.yy, target, walls.width(), gain);
+        const double vy        = servo_velocity(sys, wall_bottom, wall_top, s.yy, target, walls.width(), gain);
         walls.vel[wall_bottom] = -vy, walls.vel[wall_top] = vy;
       }
   }
@@ -116,8 +115,7 @@ namespace mhbs::micro
     };
     auto converged = [&] {
       const Stress w = walls.stress();
-      return std::abs(w.xx / sxx - 1) < tol && std::abs(w.yy / syy - 1) < tol &&
-             sys.unbalanced_force_ratio() < ufr_tol;
+      return std::abs(w.xx / sxx - 1) < tol && std::abs(w.yy / syy - 1) < tol && sys.unbalanced_force_ratio() < ufr_tol;
     };
     const std::uint64_t n = run_until_equilibrium(sys, control, converged, max_steps, progress);
     walls.vel             = {0, 0, 0, 0};

@@ -19,8 +19,7 @@ namespace mhbs::micro
   /// Returns the steps taken.
   template <class Sys, class Control, class Converged>
   std::uint64_t run_until_equilibrium(Sys &sys, Control &&control, Converged &&converged, std::uint64_t max_steps,
-                                      const std::function<void(double)> &progress = {},
-                                      std::uint64_t check_every = 200)
+                                      const std::function<void(double)> &progress = {}, std::uint64_t check_every = 200)
   {
     std::uint64_t n = 0;
     for (; n < max_steps; ++n)
@@ -63,6 +62,6 @@ namespace mhbs::micro
   /// shear stiffness (2/A) Σ k lx² ly²/d². Converged when |σii/σ'ii − 1| < tol
   /// and |σxy − σ'xy| < tol (σ'xx + σ'yy)/2, with the unbalanced-force ratio.
   /// Throws std::invalid_argument for a non-positive σ'xx or σ'yy.
-  std::uint64_t consolidate_cell(dem::PeriodicSystem &sys, const Eigen::Matrix2d &sigma, double gain,
-                                 double max_rate, double tol, double ufr_tol, std::uint64_t max_steps);
+  std::uint64_t consolidate_cell(dem::PeriodicSystem &sys, const Eigen::Matrix2d &sigma, double gain, double max_rate,
+                                 double tol, double ufr_tol, std::uint64_t max_steps);
 } // namespace mhbs::micro

@@ -29,9 +29,9 @@ namespace mhbs
   {
     const hsize_t n     = data.size();
     const hid_t   space = H5Screate_simple(1, &n, nullptr);
-    const hid_t   set   = H5Dcreate2(hid_t(id_), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t  err   = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    const hid_t   set =
+        H5Dcreate2(hid_t(id_), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const herr_t err = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
     if (set >= 0)
       H5Dclose(set);
     H5Sclose(space);
@@ -116,8 +116,5 @@ namespace mhbs
     return v;
   }
 
-  bool Hdf5File::has_attribute(const std::string &name) const
-  {
-    return H5Aexists(hid_t(id_), name.c_str()) > 0;
-  }
+  bool Hdf5File::has_attribute(const std::string &name) const { return H5Aexists(hid_t(id_), name.c_str()) > 0; }
 } // namespace mhbs

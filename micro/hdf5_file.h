@@ -11,11 +11,15 @@ namespace mhbs
   class Hdf5File
   {
   public:
-    enum class Mode { read, write };
+    enum class Mode
+    {
+      read,
+      write
+    };
     /// Write: creates `path` (replacing it); read: opens it read-only.
     Hdf5File(const std::string &path, Mode mode);
     ~Hdf5File();
-    Hdf5File(const Hdf5File &) = delete;
+    Hdf5File(const Hdf5File &)            = delete;
     Hdf5File &operator=(const Hdf5File &) = delete;
 
     void                write(const std::string &name, const std::vector<double> &data);
@@ -26,7 +30,7 @@ namespace mhbs
     void        set_text_attribute(const std::string &name, const std::string &value);
     std::string text_attribute(const std::string &name) const;
     /// Whether the file has an attribute of this name.
-    bool        has_attribute(const std::string &name) const;
+    bool has_attribute(const std::string &name) const;
 
   private:
     long long   id_ = -1; // hid_t, kept out of the header

@@ -12,7 +12,7 @@ namespace mhbs::micro
     constexpr double p_a   = 1.01e5; ///< standard atmospheric pressure [Pa]
     constexpr double T0    = 1.0;    ///< reference temperature [°C]
     constexpr double rho_w = 1000.0; ///< density of water at 4 °C [kg/m³]
-  } // namespace constants
+  }                                  // namespace constants
 
   /// The environment of a hydrate bond.
   struct HydrateState

@@ -32,9 +32,7 @@ namespace mhbs
   class InputError : public std::runtime_error
   {
   public:
-    InputError(const std::string &parameter,
-               const std::string &value,
-               const std::string &allowed)
+    InputError(const std::string &parameter, const std::string &value, const std::string &allowed)
       : std::runtime_error(escape_control_bytes(parameter + " = " + value + ": " + allowed))
       , parameter_(parameter)
     {}

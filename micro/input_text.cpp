@@ -78,7 +78,7 @@ namespace mhbs
   std::vector<std::string> read_text_lines(const std::string &path, const std::string &what,
                                            const TextFileLimits &limits)
   {
-    namespace fs = std::filesystem;
+    namespace fs           = std::filesystem;
     const std::string name = what + " '" + path + "'";
     std::error_code   ec;
     const auto        status = fs::status(path, ec); // follows links: a link to a file is fine
@@ -86,17 +86,17 @@ namespace mhbs
       throw InputError(name + " cannot be opened (missing or unreadable)");
     if (!fs::is_regular_file(status))
       throw InputError(name + " is not a regular file (" +
-                       (fs::is_directory(status) ? std::string("a directory")
-                        : fs::is_fifo(status)    ? std::string("a FIFO")
+                       (fs::is_directory(status)                                     ? std::string("a directory")
+                        : fs::is_fifo(status)                                        ? std::string("a FIFO")
                         : fs::is_character_file(status) || fs::is_block_file(status) ? std::string("a device")
-                                                                                      : std::string("a special file")) +
+                                                                                     : std::string("a special file")) +
                        "); allowed: a regular text file");
     const auto size = fs::file_size(path, ec);
     if (ec)
       throw InputError(name + " cannot be read: " + ec.message());
     if (size > limits.max_bytes)
-      throw InputError(name + " is larger than " + std::to_string(limits.max_bytes >> 20) +
-                       " MiB (" + std::to_string(size) + " bytes); allowed: a text file up to that size");
+      throw InputError(name + " is larger than " + std::to_string(limits.max_bytes >> 20) + " MiB (" +
+                       std::to_string(size) + " bytes); allowed: a text file up to that size");
 
     std::ifstream in(path, std::ios::binary);
     if (!in)
@@ -104,7 +104,7 @@ namespace mhbs
     std::string text;
     text.reserve(size);
     // Read one byte more than allowed: a file that grew since the size check is caught too.
-    char        buf[1 << 16];
+    char buf[1 << 16];
     while (in.read(buf, sizeof buf) || in.gcount() > 0)
       {
         text.append(buf, std::size_t(in.gcount()));
@@ -124,11 +124,11 @@ namespace mhbs
         std::size_t end = text.find('\n', begin);
         if (end == std::string::npos)
           end = text.size();
-        std::string line = text.substr(begin, end - begin);
+        std::string line  = text.substr(begin, end - begin);
         const auto  where = path + ":" + std::to_string(lines.size() + 1) + ": ";
         if (line.size() > limits.max_line_bytes)
-          throw InputError(where + "line longer than " + std::to_string(limits.max_line_bytes >> 10) +
-                           " KiB (" + std::to_string(line.size()) + " bytes); allowed: shorter lines");
+          throw InputError(where + "line longer than " + std::to_string(limits.max_line_bytes >> 10) + " KiB (" +
+                           std::to_string(line.size()) + " bytes); allowed: shorter lines");
         if (line.find('\0') != std::string::npos)
           throw InputError(where + "NUL byte at column " + std::to_string(line.find('\0') + 1) +
                            "; allowed: a text file without NUL bytes");

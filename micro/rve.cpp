@@ -18,10 +18,7 @@ namespace mhbs::micro
       sys.cell.L[0][0] = l00, sys.cell.L[0][1] = l01, sys.cell.L[1][0] = l10, sys.cell.L[1][1] = l11;
     }
 
-    Eigen::Vector3d mandel(const Matrix2 &s)
-    {
-      return {s(0, 0), s(1, 1), std::sqrt(2.0) * s(0, 1)};
-    }
+    Eigen::Vector3d mandel(const Matrix2 &s) { return {s(0, 0), s(1, 1), std::sqrt(2.0) * s(0, 1)}; }
   } // namespace
 
   Matrix2 stress_matrix(const PeriodicSystem &sys)
@@ -32,7 +29,8 @@ namespace mhbs::micro
     return m;
   }
 
-  PeriodicRve::PeriodicRve(RveSpec s) : spec_(std::move(s))
+  PeriodicRve::PeriodicRve(RveSpec s)
+    : spec_(std::move(s))
   {
     BiaxialTest check(spec_.base); // the shared fields: sample, contact, bonding state
     require(spec_.sigma > 0, "rve/sigma", spec_.sigma, "allowed: > 0");
@@ -65,19 +63,19 @@ namespace mhbs::micro
       sys.dt = probe.critical_time_step(b.dt_safety);
     }
     generate_periodic_sample(sys, ss);
-    d50_ = size_statistics(sys.particles.r).d50;
+    d50_                       = size_statistics(sys.particles.r).d50;
     const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
-    const double        p0 = b.sigma_consolidation;
-    auto consolidate_to = [&](double s) {
-      consolidate_cell(sys, s, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance,
-                       spec_.ufr_tolerance * 10, spec_.max_relax_steps);
+    const double        p0             = b.sigma_consolidation;
+    auto                consolidate_to = [&](double s) {
+      consolidate_cell(sys, s, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance, spec_.ufr_tolerance * 10,
+                                      spec_.max_relax_steps);
     };
     consolidate_to(p0);
     sys.contact.mu = b.contact.mu;
     consolidate_to(p0);
     if (b.bonded)
       {
-        const double A = sys.cell.area(), As = solid_area(sys.particles);
+        const double        A = sys.cell.area(), As = solid_area(sys.particles);
         const BondingResult r = bond_sample(sys, b.t0_ratio * d50_, b.S_MH, b.S_MH0, A, (A - As) / As, b.bond_state);
         beta_ = r.beta, S_MH_ = r.S_MH;
         switch_bond_state(sys, beta_, spec_.test_state);
@@ -109,8 +107,8 @@ namespace mhbs::micro
 
   Matrix2 PeriodicRve::apply_strain_increment(const Matrix2 &d_eps)
   {
-    const Matrix2       E = 0.5 * (d_eps + d_eps.transpose());
-    const double        norm = E.norm();
+    const Matrix2       E        = 0.5 * (d_eps + d_eps.transpose());
+    const double        norm     = E.norm();
     const std::uint64_t updates0 = sys_.contact_updates, rebuilds0 = sys_.rebuilds;
     last_ = {};
     if (norm > 0)
@@ -121,8 +119,8 @@ namespace mhbs::micro
         set_L(sys_, -E(0, 0) / T, -E(0, 1) / T, -E(1, 0) / T, -E(1, 1) / T);
         const Matrix2 s0 = stress();
         const double  p  = std::max(0.5 * (s0(0, 0) + s0(1, 1)), 1e-3 * spec_.sigma);
-        last_.inertial_number = (norm / T) * d50_ *
-                                std::sqrt(spec_.base.sample.density * spec_.base.density_scaling / p);
+        last_.inertial_number =
+            (norm / T) * d50_ * std::sqrt(spec_.base.sample.density * spec_.base.density_scaling / p);
         sys_.run(n);
         last_.loading_steps = n;
       }
@@ -259,8 +257,8 @@ namespace mhbs::micro
         b.mode[k]   = static_cast<BreakMode>(static_cast<int>(mode[k]));
       }
     from_doubles(f.read("bonds_fresh_break"), b.fresh_break);
-    const auto bs = f.read("breaks_step"), bt = f.read("breaks_time"), bx = f.read("breaks_x"),
-               by = f.read("breaks_y"), bb = f.read("breaks_bond"), bm = f.read("breaks_mode");
+    const auto bs = f.read("breaks_step"), bt = f.read("breaks_time"), bx = f.read("breaks_x"), by = f.read("breaks_y"),
+               bb = f.read("breaks_bond"), bm = f.read("breaks_mode");
     for (std::size_t k = 0; k < bs.size(); ++k)
       b.breaks.push_back({static_cast<std::uint64_t>(bs[k]), bt[k], bx[k], by[k], static_cast<std::uint32_t>(bb[k]),
                           static_cast<BreakMode>(static_cast<int>(bm[k]))});
@@ -278,7 +276,7 @@ namespace mhbs::micro
     PeriodicSystem::NeighbourReference ref;
     ref.x = f.read("reference_x"), ref.y = f.read("reference_y");
     matrix(f.read("reference_H_inv"), ref.boundary.H_inv);
-    ref.reach = f.attribute("reference_reach");
+    ref.reach           = f.attribute("reference_reach");
     const std::size_t n = s.particles.size();
     if (s.particles.y.size() != n || s.particles.inv_inertia.size() != n || ref.x.size() != n ||
         s.pairs.j.size() != s.pairs.i.size() || s.pairs.fs.size() != s.pairs.i.size() || b.u0.size() != nb)

@@ -30,23 +30,23 @@ namespace mhbs::micro
     /// Sample, contact law, damping, time step, bonding (S_MH, σw = 4 MPa state,
     /// t0 ratio) and the bonding pressure sigma_consolidation, as in the biaxial
     /// test. The defaults below make it a small square RVE.
-    BiaxialSpec  base = default_base();
-    HydrateState test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
-    double       sigma = 1e6;                 ///< isotropic effective stress of the material point [Pa]
-    double       strain_rate = 1.0;           ///< cell strain rate of an increment [1/s]
-    double       servo_gain  = 0.5;  ///< stress error removed per step, relative to the affine stiffness [-]
-    double       servo_max_rate = 5; ///< cap on the consolidation strain rate [1/s]
-    double       stress_tolerance = 0.002; ///< consolidation: |σ/σ' − 1| [-]
-    double       ufr_tolerance    = 2e-4;  ///< equilibrium: unbalanced-force ratio [-]
-    std::uint64_t max_relax_steps = 200000;
-    double       probe_strain = 1e-4; ///< tangent probe size (Mandel component) [-]
+    BiaxialSpec   base = default_base();
+    HydrateState  test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
+    double        sigma            = 1e6;      ///< isotropic effective stress of the material point [Pa]
+    double        strain_rate      = 1.0;      ///< cell strain rate of an increment [1/s]
+    double        servo_gain       = 0.5;      ///< stress error removed per step, relative to the affine stiffness [-]
+    double        servo_max_rate   = 5;        ///< cap on the consolidation strain rate [1/s]
+    double        stress_tolerance = 0.002;    ///< consolidation: |σ/σ' − 1| [-]
+    double        ufr_tolerance    = 2e-4;     ///< equilibrium: unbalanced-force ratio [-]
+    std::uint64_t max_relax_steps  = 200000;
+    double        probe_strain     = 1e-4; ///< tangent probe size (Mandel component) [-]
 
     static BiaxialSpec default_base()
     {
       BiaxialSpec b;
-      b.sample.particles = 300;
-      b.sample.aspect    = 1.0;
-      b.density_scaling  = 1.0;
+      b.sample.particles    = 300;
+      b.sample.aspect       = 1.0;
+      b.density_scaling     = 1.0;
       b.sigma_consolidation = 0.2e6;
       return b;
     }
@@ -106,9 +106,9 @@ namespace mhbs::micro
     dem::PeriodicSystem       &system() { return sys_; }
     const RveIncrementStats   &last_increment() const { return last_; }
     const RveSpec             &spec() const { return spec_; }
-    double beta() const { return beta_; }
-    double S_MH() const { return S_MH_; }
-    double d50() const { return d50_; }
+    double                     beta() const { return beta_; }
+    double                     S_MH() const { return S_MH_; }
+    double                     d50() const { return d50_; }
 
   private:
     RveSpec             spec_;

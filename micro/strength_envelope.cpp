@@ -9,7 +9,7 @@ namespace mhbs::micro
 {
   StrengthLine fit_strength_line(const std::vector<double> &s, const std::vector<double> &t)
   {
-    const double n = double(s.size());
+    const double n  = double(s.size());
     double       sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (std::size_t i = 0; i < s.size(); ++i)
       sx += s[i], sy += t[i], sxx += s[i] * s[i], sxy += s[i] * t[i];
@@ -18,7 +18,7 @@ namespace mhbs::micro
       throw InputError("a strength line needs the peaks of at least two tests at different confining stresses");
     // slope = sin φ, intercept = c cos φ.
     const double slope = (n * sxy - sx * sy) / det, intercept = (sy - slope * sx) / n;
-    const double phi   = std::asin(std::clamp(slope, -1.0, 1.0));
+    const double phi = std::asin(std::clamp(slope, -1.0, 1.0));
     return {phi * 180 / M_PI, intercept / std::cos(phi)};
   }
 } // namespace mhbs::micro

@@ -11,6 +11,8 @@ PACKAGES=(
   libhdf5-openmpi-dev
   libgtest-dev libbenchmark-dev
   nlohmann-json3-dev
+  clang-format            # the format test (scripts/format.sh --check)
+  git
 )
 # Optional extras: plots (scripts/plot.py) — set MHBS_WITH_PLOTS=1 to install.
 if [[ "${MHBS_WITH_PLOTS:-0}" == "1" ]]; then PACKAGES+=(python3-matplotlib); fi

@@ -39,3 +39,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/micro.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/macro.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/wellbore.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fit.cmake)
+
+# Every source follows .clang-format (scripts/format.sh applies it).
+find_program(MHBS_CLANG_FORMAT clang-format REQUIRED)
+add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+set_tests_properties(format PROPERTIES LABELS unit)

@@ -30,8 +30,8 @@ namespace mhbs::test
   /// `prefix` goes before the executable (e.g. "mpirun -np 2").
   inline CliResult run_mhbs(const std::string &args, const std::string &prefix = "")
   {
-    const std::string errfile = testing::TempDir() + "mhbs_cli_err_" + test_id() + ".txt";
-    const std::string cmd = prefix + (prefix.empty() ? "" : " ") + MHBS_EXECUTABLE + " " + args + " 2>" + errfile;
+    const std::string      errfile = testing::TempDir() + "mhbs_cli_err_" + test_id() + ".txt";
+    const std::string      cmd = prefix + (prefix.empty() ? "" : " ") + MHBS_EXECUTABLE + " " + args + " 2>" + errfile;
     CliResult              r;
     FILE                  *p = popen(cmd.c_str(), "r");
     std::array<char, 4096> buf;

@@ -17,7 +17,7 @@ namespace
 TEST(AnalyticSolutions, KirschTractionsAndFarField)
 {
   const auto w = kirsch_solution(0.1, 0.3, 0.1, 20e6, 15e6, 2e6, 100e6, 0.3);
-  EXPECT_NEAR(w.sigma_r, 2e6, 1e-6);      // wall pressure
+  EXPECT_NEAR(w.sigma_r, 2e6, 1e-6);     // wall pressure
   EXPECT_NEAR(w.tau_r_theta, 0.0, 1e-6); // free of shear
   const auto f = kirsch_solution(1e4, 0.0, 0.1, 20e6, 15e6, 2e6, 100e6, 0.3);
   EXPECT_NEAR(f.sigma_r, 20e6, 1e-3 * 20e6); // far field along x is σH

@@ -128,9 +128,9 @@ TEST(BiaxialCli, AnExplicitSingleValueIsNeverSilentlyOverridden)
   EXPECT_EQ(err.rfind("mhbs: error: state/sigma_w = 10e6: would be ignored: test/sigma_w_values", 0), 0u) << err;
   EXPECT_FALSE(fs::exists(dir));
   EXPECT_EQ(run(example + " --set test/sigma3_values=1e6,2e6 --output " + dir, out, err), 2)
-    << "the file's state/sigma3 and a list";
+      << "the file's state/sigma3 and a list";
   EXPECT_NE(err.find("state/sigma3"), std::string::npos) << err;
   EXPECT_EQ(run(tiny + " --set test/sigma_w_values= --set state/sigma_w=10e6 --json --output " + dir, out, err), 0)
-    << err;
+      << err;
   EXPECT_EQ(nlohmann::json::parse(out)["runs"][0]["sigma_w"].get<double>(), 10e6);
 }

@@ -13,9 +13,9 @@ namespace
   // Area between disk 1 (centre (−R1, 0)) and disk 2 (centre (R2 + t0, 0)) over |y| ≤ B/2.
   double numerical_bond_area(double R1, double R2, double B, double t0)
   {
-    const int    n = 20000; // even; Simpson error ~ h⁴: far below 1e-10 relative here
-    const double h = B / n;
-    auto gap = [&](double y) {
+    const int    n   = 20000; // even; Simpson error ~ h⁴: far below 1e-10 relative here
+    const double h   = B / n;
+    auto         gap = [&](double y) {
       const double x1 = -R1 + std::sqrt(R1 * R1 - y * y);
       const double x2 = R2 + t0 - std::sqrt(R2 * R2 - y * y);
       return x2 - x1;

@@ -58,7 +58,7 @@ TEST(BondLaw, PulledApartBreaksInTensionAtRtb)
   const auto p = reference_bond();
   BondState  s;
   // Open the bond in steps of 1 % of the displacement that reaches Rtb.
-  const double du = -0.01 * p.R_tb / p.kn;
+  const double du    = -0.01 * p.R_tb / p.kn;
   int          steps = 0;
   BreakMode    mode  = BreakMode::none;
   while (mode == BreakMode::none && steps < 1000)
@@ -81,7 +81,7 @@ TEST(BondLaw, CrushedBreaksInCompressionAtRcb)
 
 TEST(BondLaw, ShearBreaksOnTheEq3Ellipse)
 {
-  const auto p  = reference_bond();
+  const auto   p  = reference_bond();
   const double Fn = 0.3 * p.R_cb;
   const double rs = shear_strength(Fn, p.R_tb, p.R_cb), rr = rolling_strength(Fn, p.R_tb, p.R_cb, p.width);
   // Points on a ray M/Rrb0 = Fs/Rsb0 = λ/√2: the ellipse is crossed at λ = 1.
@@ -110,8 +110,8 @@ TEST(BondLaw, IncrementalUpdateReproducesEq1)
 
 TEST(BondLaw, BackpressureSwitchKeepsStoredForcesAndChangesStiffness)
 {
-  const auto g  = bond_geometry(3.8e-3, 3.8e-3, 0.5, 0.0);
-  const auto p4 = bond_parameters(g, hydrate_properties_eq5({4e6, 1.0, 900.0}));
+  const auto g   = bond_geometry(3.8e-3, 3.8e-3, 0.5, 0.0);
+  const auto p4  = bond_parameters(g, hydrate_properties_eq5({4e6, 1.0, 900.0}));
   const auto p20 = bond_parameters(g, hydrate_properties_eq5({20e6, 1.0, 900.0}));
   BondState  s;
   update_bond(p4, s, 1e-7, 0, 0);

@@ -17,14 +17,15 @@ using mhbs::test::run_mhbs;
 namespace
 {
   mhbs::test::CliResult run(const std::string &args) { return run_mhbs(args); }
-  std::string tmp_out(const std::string &name) { return mhbs::test::fresh_output_dir(name); }
+  std::string           tmp_out(const std::string &name) { return mhbs::test::fresh_output_dir(name); }
 } // namespace
 
 TEST(Cli, SurrogateCheckValues)
 {
   const auto d = tmp_out("surrogate");
   const auto r = run("surrogate --set state/sigma_w=10e6 --set state/S_MH=0.4 --set state/sigma3=1e6 "
-                     "--json --output " + d);
+                     "--json --output " +
+                     d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["E50"].get<double>() / 1e6, 107.3, 0.05);
@@ -48,12 +49,12 @@ TEST(Cli, HydrateCheckValues)
 TEST(Cli, BadInputIsOneLineExitTwoNoOutput)
 {
   const char *cases[] = {
-    "surrogate --set state/sigma_w=2e6",     // unstable hydrate
-    "surrogate --set state/S_MH=0.1",        // below S_MH0
-    "surrogate --set state/nonsense=1",      // unknown key
-    "surrogate --set state/T=abc",           // not a number
-    "surrogate /nonexistent/input.prm",      // missing file
-    "frobnicate",                            // unknown command
+      "surrogate --set state/sigma_w=2e6", // unstable hydrate
+      "surrogate --set state/S_MH=0.1",    // below S_MH0
+      "surrogate --set state/nonsense=1",  // unknown key
+      "surrogate --set state/T=abc",       // not a number
+      "surrogate /nonexistent/input.prm",  // missing file
+      "frobnicate",                        // unknown command
   };
   for (const char *c : cases)
     {
@@ -137,8 +138,8 @@ TEST(Cli, WellboreInputsNameTheRealKeys)
 
 TEST(Cli, WellboreFlagsResultsOutsideTheModelsValidity)
 {
-  const std::string base = "wellbore --set mesh/global_refinements=2 --set loading/load_steps=5 --json --output ";
-  auto summary = [&](const std::string &set, const char *name) {
+  const std::string base    = "wellbore --set mesh/global_refinements=2 --set loading/load_steps=5 --json --output ";
+  auto              summary = [&](const std::string &set, const char *name) {
     const auto r = run(base + tmp_out(name) + " " + set);
     EXPECT_EQ(r.code, 0) << set << ": " << r.err;
     auto j   = nlohmann::json::parse(r.out);
@@ -156,7 +157,8 @@ TEST(Cli, WellboreFlagsResultsOutsideTheModelsValidity)
   EXPECT_TRUE(plain.contains("reference"));
   // Mud pressure below the pore pressure, soft rock: a closure of 65 % of a.
   const auto drawdown = summary("--set loading/mud_pressure=5e6 --set material/model=elastic "
-                                "--set material/parameters=explicit --set material/E=20e6", "wb_negative");
+                                "--set material/parameters=explicit --set material/E=20e6",
+                                "wb_negative");
   EXPECT_TRUE(has(drawdown["warnings"], "negative effective wall pressure")) << drawdown["warnings"];
   EXPECT_TRUE(has(drawdown["warnings"], "small-strain")) << drawdown["warnings"];
   EXPECT_NE(drawdown["err"].get<std::string>().find("mhbs: warning: loading/mud_pressure"), std::string::npos);

@@ -26,8 +26,7 @@ namespace
 
   bool bitwise_equal(const std::vector<CurvePoint> &a, const std::vector<CurvePoint> &b)
   {
-    return a.size() == b.size() &&
-           std::memcmp(a.data(), b.data(), a.size() * sizeof(CurvePoint)) == 0;
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(CurvePoint)) == 0;
   }
 } // namespace
 
@@ -70,10 +69,10 @@ TEST(DemBiaxial, ServoHoldsSigma3WithinOnePercentDuringShear)
 TEST(DemBiaxial, BitwiseDeterministicForSeedAndThreadCount)
 {
   auto run = [](int threads, std::uint64_t seed) {
-    BiaxialSpec s  = small_spec(200, 0.01);
-    s.threads      = threads;
+    BiaxialSpec s        = small_spec(200, 0.01);
+    s.threads            = threads;
     s.parallel_min_items = 0; // parallel loops even on this small sample
-    s.sample.seed  = seed;
+    s.sample.seed        = seed;
     BiaxialTest t(s);
     t.prepare();
     return t.shear({5e6, 1.0, 900.0}, 1e6);

@@ -21,7 +21,7 @@ namespace
   DemSystem two_disks(double gap)
   {
     DemSystem s;
-    s.damping   = 0.0;
+    s.damping        = 0.0;
     s.cell.walls.pos = {-1.0, 1.0, -1.0, 1.0};
     s.particles.add(-R - 0.5 * gap, 0.0, R, rho);
     s.particles.add(R + 0.5 * gap, 0.0, R, rho);
@@ -64,13 +64,13 @@ namespace
 // dt = T_contact/5000, the force being continuous at first touch.
 TEST(DemEngine, TwoDiskNormalImpactConservesEnergyWithoutDamping)
 {
-  DemSystem s = two_disks(1e-6);
-  const double v = 0.05;
+  DemSystem    s    = two_disks(1e-6);
+  const double v    = 0.05;
   s.particles.vx[0] = v, s.particles.vx[1] = -v;
   const double m = s.particles.mass[0], meff = 0.5 * m;
-  const double T = M_PI * std::sqrt(meff / s.contact.kn); // contact duration
-  s.dt           = T / 5000;
-  const double E0 = s.kinetic_energy();
+  const double T       = M_PI * std::sqrt(meff / s.contact.kn); // contact duration
+  s.dt                 = T / 5000;
+  const double E0      = s.kinetic_energy();
   double       max_err = 0;
   bool         touched = false;
   for (int n = 0; n < 100000; ++n)
@@ -102,11 +102,11 @@ TEST(DemEngine, BondPulledApartBreaksAtRtbThroughTheEngine)
   const double B = 0.8 * R, Ab = R * R * (1.6 - 0.8 * std::sqrt(0.84) - 2 * std::asin(0.4));
   const double E = hydrate_properties_eq5(h).E, sigma_t = hydrate_properties_eq5(h).sigma_t;
   const double Kn = B * E / (Ab / B), Rtb = B * sigma_t;
-  const double v      = 1e-3; // opening speed of disk 1 [m/s]
-  const double dF     = Kn * v * s.dt;
-  s.particles.vx[1]   = v;
-  double last_Fn      = 0;
-  int    n            = 0;
+  const double v    = 1e-3; // opening speed of disk 1 [m/s]
+  const double dF   = Kn * v * s.dt;
+  s.particles.vx[1] = v;
+  double last_Fn    = 0;
+  int    n          = 0;
   for (; n < 1000000 && s.bonds.state[0].intact; ++n)
     {
       last_Fn = s.bonds.state[0].Fn;
@@ -168,8 +168,8 @@ TEST(DemEngine, BondBreaksInShearOnTheEq3Ellipse)
 TEST(DemEngine, BondSurvivesTheSigmaWSwitchWithItsStoredForce)
 {
   const BondParameters p4 = bond_at({4e6, 1.0, 900.0}), p20 = bond_at({20e6, 1.0, 900.0});
-  DemSystem            s  = bonded_pair(p4);
-  s.particles.vx[1] = -1e-3; // compress by 1 µm per 1000 steps
+  DemSystem            s = bonded_pair(p4);
+  s.particles.vx[1]      = -1e-3; // compress by 1 µm per 1000 steps
   s.run(1000);
   const double Fn4 = s.bonds.state[0].Fn, un = s.overlap(0, 1);
   ASSERT_GT(Fn4, 0.0);
@@ -211,9 +211,9 @@ TEST(DemEngine, ShearHistorySurvivesNeighbourRebuilds)
 // within 1e-9 of the ellipse are skipped (round-off decides them either way).
 TEST(DemEngine, BreakageFastPathAgreesWithEq3Everywhere)
 {
-  const BondParameters p = bond_at({5e6, 1.0, 900.0});
-  std::uint64_t        state = 12345;
-  auto uniform = [&]() { // SplitMix64, as the engine's generator
+  const BondParameters p       = bond_at({5e6, 1.0, 900.0});
+  std::uint64_t        state   = 12345;
+  auto                 uniform = [&]() { // SplitMix64, as the engine's generator
     std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
     z               = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z               = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
@@ -227,12 +227,12 @@ TEST(DemEngine, BreakageFastPathAgreesWithEq3Everywhere)
       const double Rr0 = p.width * 1.366 * 0.741 * eq4_shape(Fn, p.R_tb, p.R_cb);
       const double lam = 0.3 + 1.0 * uniform(), ang = 2 * M_PI * uniform();
       const double Fs = lam * Rs0 * std::cos(ang), M = lam * Rr0 * std::sin(ang);
-      const double f  = Fs * Fs / (Rs0 * Rs0) + M * M / (Rr0 * Rr0);
+      const double f = Fs * Fs / (Rs0 * Rs0) + M * M / (Rr0 * Rr0);
       if (std::abs(f - 1) < 1e-9 || Fn <= -p.R_tb || Fn >= p.R_cb)
         continue;
       ++checked;
       ASSERT_EQ(breakage_test(p, Fn, Fs, M), f >= 1 ? BreakMode::shear : BreakMode::none)
-        << "Fn " << Fn << " Fs " << Fs << " M " << M;
+          << "Fn " << Fn << " Fs " << Fs << " M " << M;
     }
   EXPECT_GT(checked, 190000);
 }

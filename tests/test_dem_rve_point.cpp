@@ -54,7 +54,7 @@ TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
   // change agrees with C·Δε of the probed tangent within 10 % (same probe size).
   macro::Mandel6 de = macro::Mandel6::Zero();
   de[0]             = -1e-4;
-  const auto r      = p.update(de);
+  const auto   r    = p.update(de);
   const double dsxx = r.stress[0] - r0.stress[0], predicted = r.tangent(0, 0) * de[0];
   EXPECT_LT(dsxx, 0.0);
   EXPECT_NEAR(dsxx, predicted, 0.1 * std::abs(predicted));
@@ -65,8 +65,8 @@ TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
   // at once must give C·Δε within 15 % (the probes were one component at a time).
   macro::Mandel6 mix = macro::Mandel6::Zero();
   mix[0] = -1e-4, mix[1] = -0.5e-4, mix[5] = std::sqrt(2.0) * 0.3e-4;
-  const auto           rm        = p.update(mix);
-  const macro::Mandel6 ds        = rm.stress - r0.stress;
+  const auto           rm            = p.update(mix);
+  const macro::Mandel6 ds            = rm.stress - r0.stress;
   const macro::Mandel6 predicted_mix = p.probed_tangent() * mix;
   for (int i : {0, 1, 5})
     EXPECT_NEAR(ds[i], predicted_mix[i], 0.15 * predicted_mix.head<2>().cwiseAbs().maxCoeff()) << "component " << i;
@@ -122,14 +122,14 @@ TEST(DemRvePoint, AnUnrelaxedRveSaysInaccurate)
   const micro::RveSpec spec = rve_spec(100);
   micro::PeriodicRve   rve(spec);
   rve.prepare();
-  micro::RveSpec tight = spec;
-  tight.ufr_tolerance  = 1e-12;
+  micro::RveSpec tight  = spec;
+  tight.ufr_tolerance   = 1e-12;
   tight.max_relax_steps = 10;
   micro::PeriodicRve capped(tight);
   capped.restore(rve.save());
   macro::DemRvePoint p(capped, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
-  macro::Mandel6 de = macro::Mandel6::Zero();
-  de[0]             = -1e-4;
+  macro::Mandel6     de = macro::Mandel6::Zero();
+  de[0]                 = -1e-4;
   EXPECT_EQ(p.update(de).status, macro::UpdateStatus::inaccurate);
   macro::DemRvePoint relaxed(rve, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
   EXPECT_EQ(relaxed.update(de).status, macro::UpdateStatus::ok);

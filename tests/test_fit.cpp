@@ -18,8 +18,8 @@ namespace
   /// ρ 0.88–0.92 g/cm³; E50, c, φ from the given constants, times (1 + noise·N(0,1)).
   std::vector<CampaignRecord> synthetic(const MacroLawConstants &k, double noise, bool use_eq12_family)
   {
-    mhbs::micro::dem::Rng            rng(42); // portable: std::normal_distribution is implementation-defined
-    std::vector<CampaignRecord>      out;
+    mhbs::micro::dem::Rng       rng(42); // portable: std::normal_distribution is implementation-defined
+    std::vector<CampaignRecord> out;
     for (double sw : {5e6, 10e6, 15e6, 20e6})
       for (double S : {0.3, 0.4, 0.5})
         for (double s3 : {1e6, 2e6, 3e6})
@@ -53,8 +53,8 @@ TEST(LeastSquares, RecoversAnExponentialDecay)
 {
   // y = 3 exp(−0.7 x) sampled exactly: LM from (1, 0.1) must land on (3, 0.7).
   const auto res = levenberg_marquardt(
-    [](const Eigen::VectorXd &p, int i) { return p[0] * std::exp(-p[1] * 0.1 * i) - 3 * std::exp(-0.07 * i); },
-    50, Eigen::Vector2d(1.0, 0.1));
+      [](const Eigen::VectorXd &p, int i) { return p[0] * std::exp(-p[1] * 0.1 * i) - 3 * std::exp(-0.07 * i); }, 50,
+      Eigen::Vector2d(1.0, 0.1));
   EXPECT_TRUE(res.converged);
   EXPECT_NEAR(res.params[0], 3.0, 1e-8);
   EXPECT_NEAR(res.params[1], 0.7, 1e-8);
@@ -70,8 +70,8 @@ TEST(LawFits, ExactDataGivesTheConstantsBack)
     {
       const auto        data = synthetic(truth, 0.0, family12);
       MacroLawConstants k    = truth;
-      for (double *p : {&k.A1, &k.A2, &k.A3, &k.A4, &k.B1, &k.B3, &k.C0, &k.C1, &k.C2, &k.a1, &k.a2, &k.a3,
-                        &k.b1, &k.b2, &k.phi_host, &k.c1, &k.c2})
+      for (double *p : {&k.A1, &k.A2, &k.A3, &k.A4, &k.B1, &k.B3, &k.C0, &k.C1, &k.C2, &k.a1, &k.a2, &k.a3, &k.b1,
+                        &k.b2, &k.phi_host, &k.c1, &k.c2})
         *p *= 1.3; // start 30 % off
       const auto fits = fit_laws(data, k);
       for (const char *law : family12 ? std::vector<const char *>{"eq12", "eq14", "eq16"}
@@ -118,12 +118,16 @@ TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)
       EXPECT_GT(f.r2, 0.95) << law;
       for (std::size_t j = 0; j < f.names.size(); ++j)
         {
-          const double      exact = f.names[j] == "a1" ? truth.a1 : f.names[j] == "a2" ? truth.a2
-                                   : f.names[j] == "a3" ? truth.a3 : f.names[j] == "b1" ? truth.b1
-                                   : f.names[j] == "b2" ? truth.b2 : f.names[j] == "phi_host" ? truth.phi_host
-                                   : f.names[j] == "c1" ? truth.c1 : truth.c2;
+          const double exact = f.names[j] == "a1"         ? truth.a1
+                               : f.names[j] == "a2"       ? truth.a2
+                               : f.names[j] == "a3"       ? truth.a3
+                               : f.names[j] == "b1"       ? truth.b1
+                               : f.names[j] == "b2"       ? truth.b2
+                               : f.names[j] == "phi_host" ? truth.phi_host
+                               : f.names[j] == "c1"       ? truth.c1
+                                                          : truth.c2;
           EXPECT_LT(std::abs(f.values[j] - exact), 4 * f.standard_errors[j] + 1e-12)
-            << law << " " << f.names[j] << " = " << f.values[j] << " ± " << f.standard_errors[j];
+              << law << " " << f.names[j] << " = " << f.values[j] << " ± " << f.standard_errors[j];
         }
     }
 }
@@ -197,7 +201,8 @@ TEST(CampaignTable, NonFiniteAndUnstableRowsNameFileLineAndColumn)
 TEST(CampaignTable, BomAndCrlfAreAcceptedMessagesAreOneLine)
 {
   const std::string path = testing::TempDir() + "mhbs_table_bom.csv";
-  std::ofstream(path) << "\xEF\xBB\xBF# made on Windows\r\n" << header.substr(0, header.size() - 1) << "\r\n"
+  std::ofstream(path) << "\xEF\xBB\xBF# made on Windows\r\n"
+                      << header.substr(0, header.size() - 1) << "\r\n"
                       << "10e6,1,900,0.4,1e6,1e8,6e5,19\r\n";
   const auto rows = read_campaign_table(path);
   ASSERT_EQ(rows.size(), 1u);

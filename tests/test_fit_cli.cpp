@@ -36,8 +36,9 @@ TEST(FitCli, FittedPrmReproducesTheSurrogate)
               f << campaign_table_row(r);
             }
   }
-  const auto d   = fresh_output_dir("fit");
-  const auto fit = run_mhbs("fit --set fit/table=" + table + " --set laws/a2=1.0 --set laws/c1=0.5 --json --output " + d);
+  const auto d = fresh_output_dir("fit");
+  const auto fit =
+      run_mhbs("fit --set fit/table=" + table + " --set laws/a2=1.0 --set laws/c1=0.5 --json --output " + d);
   ASSERT_EQ(fit.code, 0) << fit.err;
   const auto j = nlohmann::json::parse(fit.out);
   EXPECT_GT(j["laws"]["eq12"]["r2"].get<double>(), 1 - 1e-10);
@@ -62,7 +63,8 @@ TEST(CampaignCli, SmallCampaignFitsTheLaws)
   const auto d = fresh_output_dir("campaign");
   const auto r = run_mhbs("campaign --set sample/particles=300 --set test/max_strain=0.03 "
                           "--set campaign/S_MH_values=0.3,0.5 --set campaign/sigma_w_values=5e6,20e6 "
-                          "--set campaign/sigma3_values=1e6,2e6 --json --output " + d);
+                          "--set campaign/sigma3_values=1e6,2e6 --json --output " +
+                          d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["tests"], 8);
@@ -88,7 +90,8 @@ TEST(CampaignCli, SaturationsPassThroughExactlyAndNeverShareADirectory)
   const auto d = fresh_output_dir("campaign_exact");
   const auto r = run_mhbs("campaign --set sample/particles=60 --set test/max_strain=0.002 "
                           "--set campaign/S_MH_values=0.3000001,0.3000004 --set campaign/sigma_w_values=5e6 "
-                          "--set campaign/sigma3_values=1e6,2e6 --json --output " + d);
+                          "--set campaign/sigma3_values=1e6,2e6 --json --output " +
+                          d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["samples"].size(), 2u);
@@ -97,7 +100,8 @@ TEST(CampaignCli, SaturationsPassThroughExactlyAndNeverShareADirectory)
   EXPECT_NE(j["samples"][0]["directory"], j["samples"][1]["directory"]);
   for (const auto &s : j["samples"])
     EXPECT_TRUE(std::filesystem::exists(d + "/" + s["directory"].get<std::string>() + "/summary.json")) << s;
-  const auto dup = run_mhbs("campaign --set campaign/S_MH_values=0.3,0.30 --output " + fresh_output_dir("campaign_dup"));
+  const auto dup =
+      run_mhbs("campaign --set campaign/S_MH_values=0.3,0.30 --output " + fresh_output_dir("campaign_dup"));
   EXPECT_EQ(dup.code, 2) << dup.err;
   EXPECT_NE(dup.err.find("campaign/S_MH_values"), std::string::npos) << dup.err;
   // Just above S_MH0 = 0.2 is valid; it was rejected as "state/S_MH = 0.2".
@@ -114,7 +118,8 @@ TEST(CampaignCli, HostSandIsRefusedWithOneLine)
   // sand has no sigma_w, which the campaign table needs.
   const auto d = mhbs::test::fresh_output_dir("campaign_host");
   const auto r = mhbs::test::run_mhbs("campaign --set bond/enabled=false --set sample/particles=200 "
-                                      "--set campaign/S_MH_values=0.4 --output " + d);
+                                      "--set campaign/S_MH_values=0.4 --output " +
+                                      d);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(r.err.rfind("mhbs: error: bond/enabled = false", 0), 0u) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;

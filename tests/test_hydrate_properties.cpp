@@ -45,8 +45,8 @@ TEST(HydrateProperties, LinearInBackpressureWithPrintedSlopes)
 
 TEST(HydrateProperties, StrengthFallsWithTemperatureRisesWithDensity)
 {
-  const auto ref = hydrate_properties_eq5(state(10e6, 1.0, 900));
-  const auto hot = hydrate_properties_eq5(state(10e6, 5.0, 900));
+  const auto ref   = hydrate_properties_eq5(state(10e6, 1.0, 900));
+  const auto hot   = hydrate_properties_eq5(state(10e6, 5.0, 900));
   const auto dense = hydrate_properties_eq5(state(10e6, 1.0, 920));
   EXPECT_LT(hot.E, ref.E);
   EXPECT_LT(hot.sigma_t, ref.sigma_t);

@@ -31,15 +31,12 @@ TEST(MacroscopicLaws, Eq14CheckValue)
   EXPECT_NEAR(cohesion_eq14(reference_state()) / 1e6, 0.622, 0.001); // 0.6226: the issue prints 3 digits
 }
 
-TEST(MacroscopicLaws, Eq16CheckValue)
-{
-  EXPECT_NEAR(friction_angle_eq16(reference_state()), 18.85, 0.005);
-}
+TEST(MacroscopicLaws, Eq16CheckValue) { EXPECT_NEAR(friction_angle_eq16(reference_state()), 18.85, 0.005); }
 
 TEST(MacroscopicLaws, Eq8ByHand)
 {
   // E50/pa = 6.46·(1e6/pa) + (1.36·(1e7/pa) + 1470)·0.2^0.3
-  const double pa = 1.01e5;
+  const double pa       = 1.01e5;
   const double expected = pa * (6.46 * 1e6 / pa + (1.36 * 1e7 / pa + 1470.0) * std::pow(0.2, 0.3));
   EXPECT_NEAR(E50_eq8(reference_state()), expected, 1e-6 * expected);
   EXPECT_NEAR(expected / 1e6, 107.3, 0.03 * 107.3); // Eq 8 and Eq 12 fit the same tests
@@ -73,7 +70,7 @@ TEST(MacroscopicLaws, SurrogateRejectsBadStates)
   MacroState s = reference_state();
   s.S_MH       = 0.2;
   EXPECT_THROW(surrogate_parameters(s), mhbs::InputError);
-  s            = reference_state();
+  s                 = reference_state();
   s.hydrate.sigma_w = 2e6;
   EXPECT_THROW(surrogate_parameters(s), mhbs::InputError);
   s        = reference_state();
@@ -85,9 +82,9 @@ TEST(MacroscopicLaws, SurrogateRejectsBadStates)
 TEST(MacroscopicLaws, FittedConstantsAreUsed)
 {
   MacroLawConstants k;
-  k.a1 = 0.0;
-  k.a2 = 1.0;
-  k.a3 = 1.0;
+  k.a1         = 0.0;
+  k.a2         = 1.0;
+  k.a3         = 1.0;
   const auto m = surrogate_parameters(reference_state(), k);
   EXPECT_NEAR(m.E50, mhbs::micro::hydrate_properties_eq5({10e6, 1.0, 900.0}).E * 0.2, 1e-3);
 }

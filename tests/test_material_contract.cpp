@@ -22,7 +22,7 @@ namespace
   MaterialSpec mohr_coulomb_spec()
   {
     MaterialSpec m;
-    m.model = "mohr_coulomb";
+    m.model                = "mohr_coulomb";
     MohrCoulombMaterial &k = m.constants;
     k.E = 100e6, k.nu = 0.3, k.c = 0.6e6, k.phi_deg = 20, k.psi_deg = 5;
     return m;
@@ -55,14 +55,14 @@ namespace
   Mandel6 plastic_increment() // a deviatoric strain that takes the in-situ state far past yield
   {
     Mandel6 e = Mandel6::Zero();
-    e[0]      = 0.05, e[1] = -0.05;
+    e[0] = 0.05, e[1] = -0.05;
     return e;
   }
 } // namespace
 
 TEST(MaterialContract, TangentOnlyWhenAskedSameStressEitherWay)
 {
-  auto p = make_material_point(mohr_coulomb_spec(), in_situ());
+  auto       p    = make_material_point(mohr_coulomb_spec(), in_situ());
   const auto none = p->update(plastic_increment(), TangentRequest::none);
   const auto el   = p->update(plastic_increment(), TangentRequest::elastic);
   const auto cons = p->update(plastic_increment(), TangentRequest::consistent);
@@ -122,7 +122,7 @@ TEST(MaterialContract, ArchiveHoldsMixedModelsAndDetectsDamage)
 {
   MaterialSpec el = mohr_coulomb_spec();
   el.model        = "elastic";
-  auto a = make_material_point(el, in_situ()), b = make_material_point(mohr_coulomb_spec(), in_situ());
+  auto         a = make_material_point(el, in_situ()), b = make_material_point(mohr_coulomb_spec(), in_situ());
   StateArchive arch;
   ModelState   with_ints{"elastic", a->save_state().reals, {3, -4, 1ll << 40}};
   arch.add(a->save_state());
@@ -175,8 +175,8 @@ TEST(MaterialContract, ConcurrentUpdatesOfClonesEqualTheSerialLoop)
 {
   // The wellbore's material pass updates the points of a rank in parallel: each
   // point is independent, so threads must reproduce the serial loop bit for bit.
-  const MaterialFactory f(mohr_coulomb_spec());
-  const int             n = 4000;
+  const MaterialFactory                       f(mohr_coulomb_spec());
+  const int                                   n = 4000;
   std::vector<std::unique_ptr<MaterialPoint>> serial, parallel;
   for (int i = 0; i < n; ++i)
     serial.push_back(f.create(in_situ())), parallel.push_back(f.create(in_situ()));

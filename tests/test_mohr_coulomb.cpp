@@ -35,8 +35,7 @@ namespace
   Eigen::Matrix3d to_matrix(const Mandel6 &v)
   {
     Eigen::Matrix3d t;
-    t << v[0], v[5] / sqrt2, v[4] / sqrt2, v[5] / sqrt2, v[1], v[3] / sqrt2, v[4] / sqrt2,
-      v[3] / sqrt2, v[2];
+    t << v[0], v[5] / sqrt2, v[4] / sqrt2, v[5] / sqrt2, v[1], v[3] / sqrt2, v[4] / sqrt2, v[3] / sqrt2, v[2];
     return t;
   }
 
@@ -52,7 +51,7 @@ namespace
   {
     return (Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()) *
             Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+        .toRotationMatrix();
   }
 
   Mandel6 rotated(const Eigen::Vector3d &principal, const Eigen::Matrix3d &R = rotation())
@@ -80,8 +79,7 @@ namespace
     MohrCoulombPoint point;
     Mandel6          d_strain;
   };
-  Case make_case(const MohrCoulombMaterial &m, const Mandel6 &trial,
-                 const Mandel6 &sigma0 = isotropic(-2 * MPa))
+  Case make_case(const MohrCoulombMaterial &m, const Mandel6 &trial, const Mandel6 &sigma0 = isotropic(-2 * MPa))
   {
     const Tangent6 C = isotropic_elastic_tangent(m.E, m.nu);
     return {MohrCoulombPoint(m, sigma0), C.inverse() * (trial - sigma0)};
@@ -91,11 +89,11 @@ namespace
   {
     Tangent6 D;
     for (int k = 0; k < 6; ++k)
-    {
-      Mandel6 e = Mandel6::Zero();
-      e[k]      = h;
-      D.col(k)  = (p.update(d_strain + e).stress - p.update(d_strain - e).stress) / (2 * h);
-    }
+      {
+        Mandel6 e = Mandel6::Zero();
+        e[k]      = h;
+        D.col(k)  = (p.update(d_strain + e).stress - p.update(d_strain - e).stress) / (2 * h);
+      }
     p.update(d_strain);
     return D;
   }
@@ -117,8 +115,8 @@ TEST(MohrCoulomb, ElasticStepEqualsCdEps)
 {
   // Tolerance 1e-12 relative: the elastic branch returns σ_n + C:Δε itself, only the
   // product's round-off.
-  const auto    m  = material();
-  const Mandel6 s0 = rotated({-2 * MPa, -3 * MPa, -4 * MPa});
+  const auto       m  = material();
+  const Mandel6    s0 = rotated({-2 * MPa, -3 * MPa, -4 * MPa});
   MohrCoulombPoint p(m, s0);
   Mandel6          de;
   de << 1e-4, -2e-4, 0.5e-4, 1e-4, -0.3e-4, 0.7e-4;
@@ -142,51 +140,51 @@ TEST(MohrCoulomb, ReturnsLieOnSurfaceOrderedAndTyped)
     ReturnType      type;
   };
   for (double psi : {0.0, 10.0, 30.0})
-  {
-    const auto m = material(psi);
-    for (const auto &[trial, type] : {Expect{trial_plane, ReturnType::plane},
-                                      Expect{trial_left, ReturnType::left_edge},
-                                      Expect{trial_right, ReturnType::right_edge},
-                                      Expect{trial_apex, ReturnType::apex}})
     {
-      SCOPED_TRACE("psi = " + std::to_string(psi) + ", expected " + to_string(type));
-      const double scale = trial.cwiseAbs().maxCoeff();
-      const auto   r     = mohr_coulomb_return(m, rotated(trial), 0.0);
-      ASSERT_EQ(r.type, type) << to_string(r.type);
-      const Eigen::Vector3d s = r.principal_stress;
-      EXPECT_GE(s[0], s[1]);
-      EXPECT_GE(s[1], s[2]);
-      // The Mandel stress has these principal values.
-      EXPECT_LE((principal(r.stress) - s).cwiseAbs().maxCoeff(), 1e-10 * scale);
-      EXPECT_LE(std::abs(mohr_coulomb_yield(m, r.stress, r.eps_p)), 1e-10 * scale);
-      EXPECT_LE(std::abs(f_principal(m, s[0], s[2], m.c)), 1e-10 * scale);
-      EXPECT_GT(r.delta_gamma, 0.0);
-      switch (type)
-      {
-        case ReturnType::left_edge: // second active plane f(σ2, σ3) and σ1 = σ2
-          EXPECT_LE(std::abs(f_principal(m, s[1], s[2], m.c)), 1e-10 * scale);
-          // σ1 = σ2 of the returned tensor itself (its own eigenvalues, not the ones assigned).
-          EXPECT_LE(std::abs(principal(r.stress)[0] - principal(r.stress)[1]), 1e-10 * scale);
-          EXPECT_GE(r.delta_gamma_a, 0.0);
-          EXPECT_GE(r.delta_gamma_b, 0.0);
-          break;
-        case ReturnType::right_edge: // second active plane f(σ1, σ2) and σ2 = σ3
-          EXPECT_LE(std::abs(f_principal(m, s[0], s[1], m.c)), 1e-10 * scale);
-          EXPECT_LE(std::abs(principal(r.stress)[1] - principal(r.stress)[2]), 1e-10 * scale);
-          EXPECT_GE(r.delta_gamma_a, 0.0);
-          EXPECT_GE(r.delta_gamma_b, 0.0);
-          break;
-        case ReturnType::apex: // σ = c cotφ · 1
-          for (int i = 0; i < 3; ++i)
-            EXPECT_NEAR(s[i], m.c / std::tan(m.phi_deg * deg), 1e-12 * scale);
-          break;
-        default: break;
-      }
-      // Principal directions are those of the trial (isotropy).
-      const Eigen::Matrix3d S = to_matrix(r.stress), T = to_matrix(rotated(trial));
-      EXPECT_LE((S * T - T * S).norm(), 1e-9 * scale * scale);
+      const auto m = material(psi);
+      for (const auto &[trial, type] :
+           {Expect{trial_plane, ReturnType::plane}, Expect{trial_left, ReturnType::left_edge},
+            Expect{trial_right, ReturnType::right_edge}, Expect{trial_apex, ReturnType::apex}})
+        {
+          SCOPED_TRACE("psi = " + std::to_string(psi) + ", expected " + to_string(type));
+          const double scale = trial.cwiseAbs().maxCoeff();
+          const auto   r     = mohr_coulomb_return(m, rotated(trial), 0.0);
+          ASSERT_EQ(r.type, type) << to_string(r.type);
+          const Eigen::Vector3d s = r.principal_stress;
+          EXPECT_GE(s[0], s[1]);
+          EXPECT_GE(s[1], s[2]);
+          // The Mandel stress has these principal values.
+          EXPECT_LE((principal(r.stress) - s).cwiseAbs().maxCoeff(), 1e-10 * scale);
+          EXPECT_LE(std::abs(mohr_coulomb_yield(m, r.stress, r.eps_p)), 1e-10 * scale);
+          EXPECT_LE(std::abs(f_principal(m, s[0], s[2], m.c)), 1e-10 * scale);
+          EXPECT_GT(r.delta_gamma, 0.0);
+          switch (type)
+            {
+              case ReturnType::left_edge: // second active plane f(σ2, σ3) and σ1 = σ2
+                EXPECT_LE(std::abs(f_principal(m, s[1], s[2], m.c)), 1e-10 * scale);
+                // σ1 = σ2 of the returned tensor itself (its own eigenvalues, not the ones assigned).
+                EXPECT_LE(std::abs(principal(r.stress)[0] - principal(r.stress)[1]), 1e-10 * scale);
+                EXPECT_GE(r.delta_gamma_a, 0.0);
+                EXPECT_GE(r.delta_gamma_b, 0.0);
+                break;
+              case ReturnType::right_edge: // second active plane f(σ1, σ2) and σ2 = σ3
+                EXPECT_LE(std::abs(f_principal(m, s[0], s[1], m.c)), 1e-10 * scale);
+                EXPECT_LE(std::abs(principal(r.stress)[1] - principal(r.stress)[2]), 1e-10 * scale);
+                EXPECT_GE(r.delta_gamma_a, 0.0);
+                EXPECT_GE(r.delta_gamma_b, 0.0);
+                break;
+              case ReturnType::apex: // σ = c cotφ · 1
+                for (int i = 0; i < 3; ++i)
+                  EXPECT_NEAR(s[i], m.c / std::tan(m.phi_deg * deg), 1e-12 * scale);
+                break;
+              default:
+                break;
+            }
+          // Principal directions are those of the trial (isotropy).
+          const Eigen::Matrix3d S = to_matrix(r.stress), T = to_matrix(rotated(trial));
+          EXPECT_LE((S * T - T * S).norm(), 1e-9 * scale * scale);
+        }
     }
-  }
 }
 
 TEST(MohrCoulomb, ConsistentTangentMatchesFiniteDifferences)
@@ -200,7 +198,7 @@ TEST(MohrCoulomb, ConsistentTangentMatchesFiniteDifferences)
     Eigen::Vector3d trial;
     ReturnType      type;
   };
-  const Eigen::Vector3d elastic_trial(-1.5 * MPa, -2 * MPa, -2.6 * MPa);
+  const Eigen::Vector3d   elastic_trial(-1.5 * MPa, -2 * MPa, -2.6 * MPa);
   const std::vector<Item> items = {{"elastic", elastic_trial, ReturnType::elastic},
                                    {"plane", trial_plane, ReturnType::plane},
                                    {"left", trial_left, ReturnType::left_edge},
@@ -211,32 +209,31 @@ TEST(MohrCoulomb, ConsistentTangentMatchesFiniteDifferences)
   for (double psi : {30.0, 10.0, 0.0})
     for (const auto &R : {rotation(), Rz})
       for (const auto &it : items)
-      {
-        const auto m = material(psi);
-        SCOPED_TRACE(std::string(it.name) + ", psi = " + std::to_string(psi));
-        auto       c = make_case(m, rotated(it.trial, R));
-        const auto r = c.point.update(c.d_strain);
-        ASSERT_EQ(c.point.last_return(), it.type);
-        const Tangent6 D  = fd_tangent(c.point, c.d_strain, 1e-7);
-        const double   nC = isotropic_elastic_tangent(m.E, m.nu).norm();
-        EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC)
-          << "analytic\n" << r.tangent << "\nfd\n" << D;
-        if (psi == 30.0 && it.type != ReturnType::apex) // associated: symmetric
         {
-          EXPECT_LE((r.tangent - r.tangent.transpose()).norm(), 1e-10 * nC);
+          const auto m = material(psi);
+          SCOPED_TRACE(std::string(it.name) + ", psi = " + std::to_string(psi));
+          auto       c = make_case(m, rotated(it.trial, R));
+          const auto r = c.point.update(c.d_strain);
+          ASSERT_EQ(c.point.last_return(), it.type);
+          const Tangent6 D  = fd_tangent(c.point, c.d_strain, 1e-7);
+          const double   nC = isotropic_elastic_tangent(m.E, m.nu).norm();
+          EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC) << "analytic\n" << r.tangent << "\nfd\n" << D;
+          if (psi == 30.0 && it.type != ReturnType::apex) // associated: symmetric
+            {
+              EXPECT_LE((r.tangent - r.tangent.transpose()).norm(), 1e-10 * nC);
+            }
+          if (it.type == ReturnType::apex) // exact apex tangent without softening: 0
+            {
+              EXPECT_EQ(r.tangent.norm(), 0.0);
+            }
         }
-        if (it.type == ReturnType::apex) // exact apex tangent without softening: 0
-        {
-          EXPECT_EQ(r.tangent.norm(), 0.0);
-        }
-      }
 }
 
 TEST(MohrCoulomb, TangentWithCoincidentTrialPrincipalValues)
 {
   // Trial states with two (or three) equal principal values: the eigenprojection terms
   // use the limit formula / the exact 0 of an edge. Same FD tolerance as above.
-  const auto m  = material(10);
+  const auto   m  = material(10);
   const double nC = isotropic_elastic_tangent(m.E, m.nu).norm();
   struct Item
   {
@@ -246,17 +243,16 @@ TEST(MohrCoulomb, TangentWithCoincidentTrialPrincipalValues)
   for (const auto &[trial, type] :
        {Item{{-1 * MPa, -1 * MPa, -8 * MPa}, ReturnType::left_edge},
         Item{{-1 * MPa, -8 * MPa, -8 * MPa}, ReturnType::right_edge},
-        Item{{-2 * MPa, -2 * MPa, -2 * MPa}, ReturnType::elastic},
-        Item{{3 * MPa, 3 * MPa, 3 * MPa}, ReturnType::apex}})
-  {
-    SCOPED_TRACE(to_string(type));
-    auto       c = make_case(m, rotated(trial), isotropic(-2.5 * MPa));
-    const auto r = c.point.update(c.d_strain);
-    ASSERT_EQ(c.point.last_return(), type);
-    EXPECT_TRUE(r.tangent.allFinite());
-    const Tangent6 D = fd_tangent(c.point, c.d_strain, 1e-7);
-    EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC) << "analytic\n" << r.tangent << "\nfd\n" << D;
-  }
+        Item{{-2 * MPa, -2 * MPa, -2 * MPa}, ReturnType::elastic}, Item{{3 * MPa, 3 * MPa, 3 * MPa}, ReturnType::apex}})
+    {
+      SCOPED_TRACE(to_string(type));
+      auto       c = make_case(m, rotated(trial), isotropic(-2.5 * MPa));
+      const auto r = c.point.update(c.d_strain);
+      ASSERT_EQ(c.point.last_return(), type);
+      EXPECT_TRUE(r.tangent.allFinite());
+      const Tangent6 D = fd_tangent(c.point, c.d_strain, 1e-7);
+      EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC) << "analytic\n" << r.tangent << "\nfd\n" << D;
+    }
 }
 
 TEST(MohrCoulomb, NearlyCoincidentAndCohesionless)
@@ -267,41 +263,39 @@ TEST(MohrCoulomb, NearlyCoincidentAndCohesionless)
   // (b) c = 0 (apex at the origin): returns on the surface, FD tangent as above.
   const auto   m  = material(10);
   const double nC = isotropic_elastic_tangent(m.E, m.nu).norm();
-  for (const auto &[base, type] :
-       {std::pair(Eigen::Vector3d(-1 * MPa, -1 * MPa, -8 * MPa), ReturnType::left_edge),
-        std::pair(Eigen::Vector3d(-1 * MPa, -8 * MPa, -8 * MPa), ReturnType::right_edge)})
-  {
-    const auto r0 = mohr_coulomb_return(m, rotated(base), 0);
-    for (double split : {1e-9, -1e-9, 1e-12})
+  for (const auto &[base, type] : {std::pair(Eigen::Vector3d(-1 * MPa, -1 * MPa, -8 * MPa), ReturnType::left_edge),
+                                   std::pair(Eigen::Vector3d(-1 * MPa, -8 * MPa, -8 * MPa), ReturnType::right_edge)})
     {
-      Eigen::Vector3d t = base;
-      t[type == ReturnType::left_edge ? 0 : 1] += split * 8 * MPa;
-      const auto r = mohr_coulomb_return(m, rotated(t), 0);
-      EXPECT_EQ(r.type, type);
-      EXPECT_TRUE(r.tangent.allFinite());
-      EXPECT_LE((r.tangent - r0.tangent).norm(), 1e-6 * nC) << "split " << split;
+      const auto r0 = mohr_coulomb_return(m, rotated(base), 0);
+      for (double split : {1e-9, -1e-9, 1e-12})
+        {
+          Eigen::Vector3d t = base;
+          t[type == ReturnType::left_edge ? 0 : 1] += split * 8 * MPa;
+          const auto r = mohr_coulomb_return(m, rotated(t), 0);
+          EXPECT_EQ(r.type, type);
+          EXPECT_TRUE(r.tangent.allFinite());
+          EXPECT_LE((r.tangent - r0.tangent).norm(), 1e-6 * nC) << "split " << split;
+        }
     }
-  }
   auto mc = material(20);
   mc.c    = 0;
-  for (const auto &[trial, type] :
-       {std::pair(Eigen::Vector3d(-1 * MPa, -3 * MPa, -8 * MPa), ReturnType::plane),
-        std::pair(Eigen::Vector3d(-1 * MPa, -1.2 * MPa, -8 * MPa), ReturnType::left_edge),
-        std::pair(Eigen::Vector3d(1 * MPa, -9.5 * MPa, -10 * MPa), ReturnType::right_edge),
-        std::pair(Eigen::Vector3d(1 * MPa, 0.8 * MPa, 0.5 * MPa), ReturnType::apex)})
-  {
-    SCOPED_TRACE(std::string("c = 0, ") + to_string(type));
-    auto       c = make_case(mc, rotated(trial));
-    const auto r = c.point.update(c.d_strain);
-    ASSERT_EQ(c.point.last_return(), type);
-    EXPECT_LE(std::abs(mohr_coulomb_yield(mc, r.stress, 0)), 1e-10 * trial.norm());
-    if (type == ReturnType::apex)
+  for (const auto &[trial, type] : {std::pair(Eigen::Vector3d(-1 * MPa, -3 * MPa, -8 * MPa), ReturnType::plane),
+                                    std::pair(Eigen::Vector3d(-1 * MPa, -1.2 * MPa, -8 * MPa), ReturnType::left_edge),
+                                    std::pair(Eigen::Vector3d(1 * MPa, -9.5 * MPa, -10 * MPa), ReturnType::right_edge),
+                                    std::pair(Eigen::Vector3d(1 * MPa, 0.8 * MPa, 0.5 * MPa), ReturnType::apex)})
     {
-      EXPECT_LE(r.stress.norm(), 1e-10 * trial.norm());
+      SCOPED_TRACE(std::string("c = 0, ") + to_string(type));
+      auto       c = make_case(mc, rotated(trial));
+      const auto r = c.point.update(c.d_strain);
+      ASSERT_EQ(c.point.last_return(), type);
+      EXPECT_LE(std::abs(mohr_coulomb_yield(mc, r.stress, 0)), 1e-10 * trial.norm());
+      if (type == ReturnType::apex)
+        {
+          EXPECT_LE(r.stress.norm(), 1e-10 * trial.norm());
+        }
+      const Tangent6 D = fd_tangent(c.point, c.d_strain, 1e-7);
+      EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC);
     }
-    const Tangent6 D = fd_tangent(c.point, c.d_strain, 1e-7);
-    EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC);
-  }
 }
 
 TEST(MohrCoulomb, TangentWithSofteningMatchesFiniteDifferences)
@@ -314,35 +308,33 @@ TEST(MohrCoulomb, TangentWithSofteningMatchesFiniteDifferences)
   m.validate();
   const double nC = isotropic_elastic_tangent(m.E, m.nu).norm();
   for (double eps_p0 : {0.0, 0.1})
-    for (const auto &[trial, type] : {std::pair(trial_plane, ReturnType::plane),
-                                      std::pair(trial_left, ReturnType::left_edge),
-                                      std::pair(trial_right, ReturnType::right_edge),
-                                      std::pair(trial_apex, ReturnType::apex)})
-    {
-      SCOPED_TRACE(std::string(to_string(type)) + ", eps_p0 = " + std::to_string(eps_p0));
-      const Mandel6  st = rotated(trial);
-      const auto     r  = mohr_coulomb_return(m, st, eps_p0);
-      ASSERT_EQ(r.type, type);
-      // On the surface with the updated cohesion.
-      EXPECT_LE(std::abs(mohr_coulomb_yield(m, r.stress, r.eps_p)), 1e-10 * st.norm());
-      if (eps_p0 == 0.0) // softened, still above the residual (away from the kink)
+    for (const auto &[trial, type] :
+         {std::pair(trial_plane, ReturnType::plane), std::pair(trial_left, ReturnType::left_edge),
+          std::pair(trial_right, ReturnType::right_edge), std::pair(trial_apex, ReturnType::apex)})
       {
-        EXPECT_LT(m.cohesion(r.eps_p), m.c);
-        EXPECT_GT(m.cohesion(r.eps_p), m.c_residual);
+        SCOPED_TRACE(std::string(to_string(type)) + ", eps_p0 = " + std::to_string(eps_p0));
+        const Mandel6 st = rotated(trial);
+        const auto    r  = mohr_coulomb_return(m, st, eps_p0);
+        ASSERT_EQ(r.type, type);
+        // On the surface with the updated cohesion.
+        EXPECT_LE(std::abs(mohr_coulomb_yield(m, r.stress, r.eps_p)), 1e-10 * st.norm());
+        if (eps_p0 == 0.0) // softened, still above the residual (away from the kink)
+          {
+            EXPECT_LT(m.cohesion(r.eps_p), m.c);
+            EXPECT_GT(m.cohesion(r.eps_p), m.c_residual);
+          }
+        // FD with respect to the trial stress, then times C (same as w.r.t. Δε).
+        const Tangent6 C = isotropic_elastic_tangent(m.E, m.nu);
+        Tangent6       D;
+        const double   h = 1e-7;
+        for (int k = 0; k < 6; ++k)
+          {
+            const Mandel6 e = C.col(k) * h;
+            D.col(k) = (mohr_coulomb_return(m, st + e, eps_p0).stress - mohr_coulomb_return(m, st - e, eps_p0).stress) /
+                       (2 * h);
+          }
+        EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC) << "analytic\n" << r.tangent << "\nfd\n" << D;
       }
-      // FD with respect to the trial stress, then times C (same as w.r.t. Δε).
-      const Tangent6 C = isotropic_elastic_tangent(m.E, m.nu);
-      Tangent6       D;
-      const double   h = 1e-7;
-      for (int k = 0; k < 6; ++k)
-      {
-        const Mandel6 e = C.col(k) * h;
-        D.col(k)        = (mohr_coulomb_return(m, st + e, eps_p0).stress -
-                    mohr_coulomb_return(m, st - e, eps_p0).stress) /
-                   (2 * h);
-      }
-      EXPECT_LE((r.tangent - D).norm(), 1e-6 * nC) << "analytic\n" << r.tangent << "\nfd\n" << D;
-    }
 }
 
 TEST(MohrCoulomb, PlasticFlowFollowsDilatancyAngle)
@@ -353,44 +345,43 @@ TEST(MohrCoulomb, PlasticFlowFollowsDilatancyAngle)
   // (σ1 = σ2) tr/(−Δε^p_min) = 2 sinψ/(1 − sinψ). Δε̄p = 2 cosφ·Δγ_total.
   // Tolerance 1e-10: closed-form linear algebra, round-off only.
   for (double psi : {0.0, 10.0, 20.0, 30.0})
-  {
-    const auto   m  = material(psi);
-    const double sp = std::sin(psi * deg), cphi = std::cos(m.phi_deg * deg);
-    for (const auto &[trial, type] : {std::pair(trial_plane, ReturnType::plane),
-                                      std::pair(trial_left, ReturnType::left_edge),
-                                      std::pair(trial_right, ReturnType::right_edge)})
     {
-      SCOPED_TRACE(std::string(to_string(type)) + ", psi = " + std::to_string(psi));
-      auto c = make_case(m, rotated(trial));
-      c.point.update(c.d_strain);
-      ASSERT_EQ(c.point.last_return(), type);
-      const Mandel6         ep = c.point.plastic_strain();
-      const Eigen::Vector3d e  = principal(ep);
-      const double          tr = e.sum(), sc = e.cwiseAbs().maxCoeff();
-      ASSERT_GT(sc, 1e-6);
-      if (type == ReturnType::plane)
-      {
-        EXPECT_NEAR(tr / (e[0] - e[2]), sp, 1e-10);
-        EXPECT_NEAR(tr / (-e[2]), 2 * sp / (1 - sp), 1e-10);
-        EXPECT_NEAR(e[1], 0.0, 1e-10 * sc);
-        EXPECT_NEAR(c.point.equivalent_plastic_strain(), cphi * (e[0] - e[2]), 1e-10 * sc);
-      }
-      else if (type == ReturnType::right_edge)
-      {
-        EXPECT_NEAR(tr / e[0], 2 * sp / (1 + sp), 1e-10);
-        EXPECT_NEAR(c.point.equivalent_plastic_strain(), 2 * cphi * e[0] / (1 + sp), 1e-10 * sc);
-      }
-      else
-      {
-        EXPECT_NEAR(tr / (-e[2]), 2 * sp / (1 - sp), 1e-10);
-        EXPECT_NEAR(c.point.equivalent_plastic_strain(), 2 * cphi * (-e[2]) / (1 - sp),
-                    1e-10 * sc);
-      }
-      // Coaxial with the stress.
-      const Eigen::Matrix3d S = to_matrix(c.point.trial_stress()), P = to_matrix(ep);
-      EXPECT_LE((S * P - P * S).norm(), 1e-9 * S.norm() * P.norm());
+      const auto   m  = material(psi);
+      const double sp = std::sin(psi * deg), cphi = std::cos(m.phi_deg * deg);
+      for (const auto &[trial, type] :
+           {std::pair(trial_plane, ReturnType::plane), std::pair(trial_left, ReturnType::left_edge),
+            std::pair(trial_right, ReturnType::right_edge)})
+        {
+          SCOPED_TRACE(std::string(to_string(type)) + ", psi = " + std::to_string(psi));
+          auto c = make_case(m, rotated(trial));
+          c.point.update(c.d_strain);
+          ASSERT_EQ(c.point.last_return(), type);
+          const Mandel6         ep = c.point.plastic_strain();
+          const Eigen::Vector3d e  = principal(ep);
+          const double          tr = e.sum(), sc = e.cwiseAbs().maxCoeff();
+          ASSERT_GT(sc, 1e-6);
+          if (type == ReturnType::plane)
+            {
+              EXPECT_NEAR(tr / (e[0] - e[2]), sp, 1e-10);
+              EXPECT_NEAR(tr / (-e[2]), 2 * sp / (1 - sp), 1e-10);
+              EXPECT_NEAR(e[1], 0.0, 1e-10 * sc);
+              EXPECT_NEAR(c.point.equivalent_plastic_strain(), cphi * (e[0] - e[2]), 1e-10 * sc);
+            }
+          else if (type == ReturnType::right_edge)
+            {
+              EXPECT_NEAR(tr / e[0], 2 * sp / (1 + sp), 1e-10);
+              EXPECT_NEAR(c.point.equivalent_plastic_strain(), 2 * cphi * e[0] / (1 + sp), 1e-10 * sc);
+            }
+          else
+            {
+              EXPECT_NEAR(tr / (-e[2]), 2 * sp / (1 - sp), 1e-10);
+              EXPECT_NEAR(c.point.equivalent_plastic_strain(), 2 * cphi * (-e[2]) / (1 - sp), 1e-10 * sc);
+            }
+          // Coaxial with the stress.
+          const Eigen::Matrix3d S = to_matrix(c.point.trial_stress()), P = to_matrix(ep);
+          EXPECT_LE((S * P - P * S).norm(), 1e-9 * S.norm() * P.norm());
+        }
     }
-  }
 }
 
 TEST(MohrCoulomb, PlaneStrainPureShearLimit)
@@ -407,10 +398,10 @@ TEST(MohrCoulomb, PlaneStrainPureShearLimit)
   Mandel6          dir = Mandel6::Zero();
   dir << 1, -1, 0, 0, 0, 0;
   for (int step = 0; step < 20; ++step)
-  {
-    p.update(1e-3 * dir);
-    p.commit();
-  }
+    {
+      p.update(1e-3 * dir);
+      p.commit();
+    }
   const Mandel6 s = p.committed_stress();
   EXPECT_TRUE(p.yielding());
   EXPECT_NEAR(s[0], -p0 + tau, 1e-10 * p0);
@@ -425,37 +416,36 @@ namespace
   /// equal `target`, the others take `strain` as given. Newton with the point's tangent
   /// (or C if `elastic_tangent`). Returns the residual history ‖R‖/scale.
   std::vector<double> mixed_control(MohrCoulombPoint &p, Mandel6 &strain, const Mandel6 &target,
-                                    const std::vector<int> &free, bool elastic_tangent = false,
-                                    int max_it = 60)
+                                    const std::vector<int> &free, bool elastic_tangent = false, int max_it = 60)
   {
     const int           n     = static_cast<int>(free.size());
     const double        scale = std::max(target.norm(), p.committed_stress().norm());
     const Tangent6      C     = isotropic_elastic_tangent(p.material().E, p.material().nu);
     std::vector<double> hist;
     for (int it = 0; it < max_it; ++it)
-    {
-      const auto      r = p.update(strain);
-      Eigen::VectorXd R(n);
-      Eigen::MatrixXd K(n, n);
-      for (int a = 0; a < n; ++a)
       {
-        R[a] = r.stress[free[a]] - target[free[a]];
-        for (int b = 0; b < n; ++b)
-          K(a, b) = elastic_tangent ? C(free[a], free[b]) : r.tangent(free[a], free[b]);
+        const auto      r = p.update(strain);
+        Eigen::VectorXd R(n);
+        Eigen::MatrixXd K(n, n);
+        for (int a = 0; a < n; ++a)
+          {
+            R[a] = r.stress[free[a]] - target[free[a]];
+            for (int b = 0; b < n; ++b)
+              K(a, b) = elastic_tangent ? C(free[a], free[b]) : r.tangent(free[a], free[b]);
+          }
+        hist.push_back(R.norm() / scale);
+        if (hist.back() < 1e-14)
+          break;
+        const Eigen::VectorXd d = K.partialPivLu().solve(-R);
+        for (int a = 0; a < n; ++a)
+          strain[free[a]] += d[a];
       }
-      hist.push_back(R.norm() / scale);
-      if (hist.back() < 1e-14)
-        break;
-      const Eigen::VectorXd d = K.partialPivLu().solve(-R);
-      for (int a = 0; a < n; ++a)
-        strain[free[a]] += d[a];
-    }
     return hist;
   }
 
   /// Start of the Newton loop: the free strains of the elastic mixed problem.
-  Mandel6 elastic_guess(const MohrCoulombMaterial &m, const Mandel6 &sigma0, Mandel6 strain,
-                        const Mandel6 &target, const std::vector<int> &free)
+  Mandel6 elastic_guess(const MohrCoulombMaterial &m, const Mandel6 &sigma0, Mandel6 strain, const Mandel6 &target,
+                        const std::vector<int> &free)
   {
     const Tangent6 C = isotropic_elastic_tangent(m.E, m.nu);
     const int      n = static_cast<int>(free.size());
@@ -465,11 +455,11 @@ namespace
     Eigen::VectorXd R(n);
     Eigen::MatrixXd K(n, n);
     for (int a = 0; a < n; ++a)
-    {
-      R[a] = target[free[a]] - s[free[a]];
-      for (int b = 0; b < n; ++b)
-        K(a, b) = C(free[a], free[b]);
-    }
+      {
+        R[a] = target[free[a]] - s[free[a]];
+        for (int b = 0; b < n; ++b)
+          K(a, b) = C(free[a], free[b]);
+      }
     const Eigen::VectorXd d = K.partialPivLu().solve(R);
     for (int a = 0; a < n; ++a)
       strain[free[a]] = d[a];
@@ -487,52 +477,52 @@ TEST(MohrCoulomb, PlaneStrainBiaxialLimitAndDilatancy)
   // Tolerances 1e-9 relative: Newton converged to 1e-14, the return to round-off.
   for (double psi : {0.0, 10.0, 30.0})
     for (bool soften : {false, true})
-    {
-      SCOPED_TRACE("psi = " + std::to_string(psi) + (soften ? ", softening" : ""));
-      auto m = material(psi);
-      if (soften)
       {
-        m.softening_modulus = -10 * MPa;
-        m.c_residual        = 0.3 * MPa;
+        SCOPED_TRACE("psi = " + std::to_string(psi) + (soften ? ", softening" : ""));
+        auto m = material(psi);
+        if (soften)
+          {
+            m.softening_modulus = -10 * MPa;
+            m.c_residual        = 0.3 * MPa;
+          }
+        const double        p0 = 2 * MPa;
+        MohrCoulombPoint    p(m, isotropic(-p0));
+        const double        sphi = std::sin(m.phi_deg * deg), cphi = std::cos(m.phi_deg * deg);
+        const double        c_end  = soften ? m.c_residual : m.c;
+        const double        s3     = (-p0 * (1 + sphi) - 2 * c_end * cphi) / (1 - sphi);
+        Mandel6             target = isotropic(-p0);
+        std::vector<double> exx, eyy, szz;
+        for (int step = 1; step <= 60; ++step)
+          {
+            Mandel6 de      = Mandel6::Zero();
+            de[0]           = -2e-3; // εxx increment; εyy solved for; εzz = 0
+            target[0]       = 0;     // unused (εxx is strain-controlled)
+            const auto hist = mixed_control(p, de, target, {1});
+            ASSERT_LT(hist.back(), 1e-12);
+            p.commit();
+            exx.push_back((exx.empty() ? 0 : exx.back()) + de[0]);
+            eyy.push_back((eyy.empty() ? 0 : eyy.back()) + de[1]);
+            szz.push_back(p.committed_stress()[2]);
+          }
+        const Mandel6 s = p.committed_stress();
+        EXPECT_TRUE(p.yielding());
+        EXPECT_EQ(p.last_return(), ReturnType::plane);
+        EXPECT_NEAR(s[1], -p0, 1e-9 * p0);
+        EXPECT_NEAR(s[0], s3, 1e-9 * p0);
+        EXPECT_LT(s[2], s[1]);
+        EXPECT_GT(s[2], s[0]);
+        const int n = static_cast<int>(exx.size());
+        EXPECT_NEAR((eyy[n - 1] - eyy[n - 2]) / (exx[n - 1] - exx[n - 2]),
+                    -(1 + std::sin(psi * deg)) / (1 - std::sin(psi * deg)), 1e-9);
+        if (!soften)
+          {
+            EXPECT_NEAR(szz[n - 1], szz[n - 2], 1e-9 * p0);
+          }
+        else
+          {
+            EXPECT_GT(p.equivalent_plastic_strain(), (m.c - m.c_residual) / -m.softening_modulus);
+          }
       }
-      const double     p0 = 2 * MPa;
-      MohrCoulombPoint p(m, isotropic(-p0));
-      const double     sphi = std::sin(m.phi_deg * deg), cphi = std::cos(m.phi_deg * deg);
-      const double     c_end = soften ? m.c_residual : m.c;
-      const double     s3    = (-p0 * (1 + sphi) - 2 * c_end * cphi) / (1 - sphi);
-      Mandel6          target = isotropic(-p0);
-      std::vector<double> exx, eyy, szz;
-      for (int step = 1; step <= 60; ++step)
-      {
-        Mandel6 de = Mandel6::Zero();
-        de[0]      = -2e-3; // εxx increment; εyy solved for; εzz = 0
-        target[0]  = 0;     // unused (εxx is strain-controlled)
-        const auto hist = mixed_control(p, de, target, {1});
-        ASSERT_LT(hist.back(), 1e-12);
-        p.commit();
-        exx.push_back((exx.empty() ? 0 : exx.back()) + de[0]);
-        eyy.push_back((eyy.empty() ? 0 : eyy.back()) + de[1]);
-        szz.push_back(p.committed_stress()[2]);
-      }
-      const Mandel6 s = p.committed_stress();
-      EXPECT_TRUE(p.yielding());
-      EXPECT_EQ(p.last_return(), ReturnType::plane);
-      EXPECT_NEAR(s[1], -p0, 1e-9 * p0);
-      EXPECT_NEAR(s[0], s3, 1e-9 * p0);
-      EXPECT_LT(s[2], s[1]);
-      EXPECT_GT(s[2], s[0]);
-      const int n = static_cast<int>(exx.size());
-      EXPECT_NEAR((eyy[n - 1] - eyy[n - 2]) / (exx[n - 1] - exx[n - 2]),
-                  -(1 + std::sin(psi * deg)) / (1 - std::sin(psi * deg)), 1e-9);
-      if (!soften)
-      {
-        EXPECT_NEAR(szz[n - 1], szz[n - 2], 1e-9 * p0);
-      }
-      else
-      {
-        EXPECT_GT(p.equivalent_plastic_strain(), (m.c - m.c_residual) / -m.softening_modulus);
-      }
-    }
 }
 
 TEST(MohrCoulomb, NewtonOnOnePointConvergesQuadratically)
@@ -558,8 +548,7 @@ TEST(MohrCoulomb, NewtonOnOnePointConvergesQuadratically)
     std::vector<int> free;
     ReturnType       type;
   };
-  Mandel6 shear = isotropic(0), e3d = Mandel6::Zero(), eleft = Mandel6::Zero(),
-          eright = Mandel6::Zero();
+  Mandel6 shear = isotropic(0), e3d = Mandel6::Zero(), eleft = Mandel6::Zero(), eright = Mandel6::Zero();
   shear << 0, -2 * MPa, -3 * MPa, sqrt2 * 0.3 * MPa, sqrt2 * 0.2 * MPa, sqrt2 * 0.5 * MPa;
   e3d[0]   = -0.1;
   eleft[0] = -0.1, eleft[1] = 0.03;
@@ -569,65 +558,61 @@ TEST(MohrCoulomb, NewtonOnOnePointConvergesQuadratically)
   for (const Item &it : {Item{"3D shear, associated", 30.0, e3d, shear, f5, ReturnType::plane},
                          Item{"3D shear, psi = 10", 10.0, e3d, shear, f5, ReturnType::plane},
                          Item{"3D shear, psi = 0", 0.0, e3d, shear, f5, ReturnType::plane},
-                         Item{"plane strain, left", 10.0, eleft, isotropic(-2 * MPa), fz,
-                              ReturnType::left_edge},
-                         Item{"plane strain, right", 10.0, eright, isotropic(-2 * MPa), fz,
-                              ReturnType::right_edge}})
-  {
-    SCOPED_TRACE(it.name);
-    const auto m = material(it.psi);
-    size_t     total[2] = {0, 0};
-    for (bool elastic_tangent : {false, true})
+                         Item{"plane strain, left", 10.0, eleft, isotropic(-2 * MPa), fz, ReturnType::left_edge},
+                         Item{"plane strain, right", 10.0, eright, isotropic(-2 * MPa), fz, ReturnType::right_edge}})
     {
-      MohrCoulombPoint p(m, isotropic(-2 * MPa));
-      for (int step = 1; step <= steps; ++step)
-      {
-        Mandel6 de = elastic_guess(m, p.committed_stress(), it.strain / steps, it.target, it.free);
-        const auto hist = mixed_control(p, de, it.target, it.free, elastic_tangent, 500);
-        total[elastic_tangent] += hist.size();
-        ASSERT_LT(hist.back(), 1e-14) << "step " << step;
-        p.commit();
-        if (elastic_tangent)
-          continue;
-        if (step == steps)
+      SCOPED_TRACE(it.name);
+      const auto m        = material(it.psi);
+      size_t     total[2] = {0, 0};
+      for (bool elastic_tangent : {false, true})
         {
-          std::printf("  %-22s %-10s last step:", it.name, to_string(p.last_return()));
-          for (double r : hist)
-            std::printf(" %.1e", r);
-          std::printf("\n");
+          MohrCoulombPoint p(m, isotropic(-2 * MPa));
+          for (int step = 1; step <= steps; ++step)
+            {
+              Mandel6    de   = elastic_guess(m, p.committed_stress(), it.strain / steps, it.target, it.free);
+              const auto hist = mixed_control(p, de, it.target, it.free, elastic_tangent, 500);
+              total[elastic_tangent] += hist.size();
+              ASSERT_LT(hist.back(), 1e-14) << "step " << step;
+              p.commit();
+              if (elastic_tangent)
+                continue;
+              if (step == steps)
+                {
+                  std::printf("  %-22s %-10s last step:", it.name, to_string(p.last_return()));
+                  for (double r : hist)
+                    std::printf(" %.1e", r);
+                  std::printf("\n");
+                }
+              EXPECT_LE(hist.size(), 8u) << "step " << step;
+              for (size_t k = 0; k + 1 < hist.size(); ++k)
+                if (hist[k] < 1e-2 && hist[k + 1] > 1e-13)
+                  {
+                    EXPECT_LE(hist[k + 1] / (hist[k] * hist[k]), 10.0) << "step " << step << ", k = " << k;
+                  }
+            }
+          if (!elastic_tangent)
+            {
+              EXPECT_EQ(p.last_return(), it.type);
+              EXPECT_LE(std::abs(mohr_coulomb_yield(m, p.committed_stress(), 0.0)), 1e-10 * it.target.norm());
+            }
         }
-        EXPECT_LE(hist.size(), 8u) << "step " << step;
-        for (size_t k = 0; k + 1 < hist.size(); ++k)
-          if (hist[k] < 1e-2 && hist[k + 1] > 1e-13)
-          {
-            EXPECT_LE(hist[k + 1] / (hist[k] * hist[k]), 10.0) << "step " << step << ", k = " << k;
-          }
-      }
-      if (!elastic_tangent)
-      {
-        EXPECT_EQ(p.last_return(), it.type);
-        EXPECT_LE(std::abs(mohr_coulomb_yield(m, p.committed_stress(), 0.0)),
-                  1e-10 * it.target.norm());
-      }
+      std::printf("  %-22s residual evaluations: %zu consistent vs %zu elastic tangent\n", "", total[0], total[1]);
+      EXPECT_GT(total[1], 2 * total[0]);
     }
-    std::printf("  %-22s residual evaluations: %zu consistent vs %zu elastic tangent\n", "",
-                total[0], total[1]);
-    EXPECT_GT(total[1], 2 * total[0]);
-  }
 }
 
 TEST(MohrCoulomb, CommitRollbackAndClone)
 {
   // Exact comparisons: no arithmetic between the states compared.
-  const auto       m  = material(10);
-  const Mandel6    s0 = isotropic(-2 * MPa);
-  auto             c  = make_case(m, rotated(trial_plane), s0);
-  MohrCoulombPoint &p = c.point;
+  const auto        m  = material(10);
+  const Mandel6     s0 = isotropic(-2 * MPa);
+  auto              c  = make_case(m, rotated(trial_plane), s0);
+  MohrCoulombPoint &p  = c.point;
 
   auto r1 = p.update(c.d_strain);
   EXPECT_TRUE(p.yielding());
-  EXPECT_EQ(p.committed_stress(), s0);          // update does not commit
-  const auto r1b = p.update(c.d_strain);        // same committed state → same answer
+  EXPECT_EQ(p.committed_stress(), s0);   // update does not commit
+  const auto r1b = p.update(c.d_strain); // same committed state → same answer
   EXPECT_EQ(r1.stress, r1b.stress);
   EXPECT_EQ(r1.tangent, r1b.tangent);
   const double ep1 = p.equivalent_plastic_strain();
@@ -670,14 +655,14 @@ TEST(MohrCoulomb, ParameterValidation)
     auto m = material();
     modify(m);
     try
-    {
-      m.validate();
-      ADD_FAILURE() << param << " accepted";
-    }
+      {
+        m.validate();
+        ADD_FAILURE() << param << " accepted";
+      }
     catch (const mhbs::InputError &e)
-    {
-      EXPECT_EQ(e.parameter(), param) << e.what();
-    }
+      {
+        EXPECT_EQ(e.parameter(), param) << e.what();
+      }
     EXPECT_THROW(MohrCoulombPoint(m, Mandel6::Zero()), mhbs::InputError);
   };
   using M = MohrCoulombMaterial;

@@ -66,8 +66,7 @@ TEST(OutputPolicy, NeverTheCurrentDirectoryItsParentsRootOrHome)
   for (const std::string &target : std::vector<std::string>{".", "..", "./", "/", home.string()})
     for (const char *flag : {"", " --overwrite"})
       {
-        const auto r = run_mhbs("hydrate --output " + target + flag,
-                                box.in_work() + " HOME='" + home.string() + "'");
+        const auto r = run_mhbs("hydrate --output " + target + flag, box.in_work() + " HOME='" + home.string() + "'");
         expect_one_line_refusal(r, target + flag);
         EXPECT_TRUE(box.precious_intact()) << target << flag;
         EXPECT_TRUE(fs::exists(home / ".profile")) << target << flag;

@@ -6,10 +6,10 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <functional>
-#include <sys/stat.h>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <sys/stat.h>
 
 using mhbs::InputError;
 using mhbs::app::ParameterSet;
@@ -199,7 +199,8 @@ TEST(ParameterSet, DuplicateKeyInOneFileIsAnError)
   ParameterSet prm;
   declare(prm);
   const auto msg = error_of([&] {
-    prm.parse_file(write_prm("subsection state\nset sigma_w = 5e6\nend\n\nsubsection state\n set sigma_w = 6e6\nend\n"));
+    prm.parse_file(
+        write_prm("subsection state\nset sigma_w = 5e6\nend\n\nsubsection state\n set sigma_w = 6e6\nend\n"));
   });
   EXPECT_NE(msg.find(":6:"), std::string::npos) << msg;
   EXPECT_NE(msg.find("state/sigma_w"), std::string::npos) << msg;
@@ -218,7 +219,8 @@ TEST(ParameterSet, BomAndCrlfAreAcceptedControlBytesEscaped)
   declare(prm);
   prm.parse_file(write_prm("\xEF\xBB\xBFsubsection state\r\nset sigma_w = 7e6\r\nend\r\n"));
   EXPECT_EQ(prm.real("state/sigma_w"), 7e6);
-  const auto msg = error_of([&] { prm.parse_file(write_prm("subsection macro\nset model = el\x07\x1b[2Jastic\nend\n")); });
+  const auto msg =
+      error_of([&] { prm.parse_file(write_prm("subsection macro\nset model = el\x07\x1b[2Jastic\nend\n")); });
   EXPECT_NE(msg.find("\\x07"), std::string::npos) << msg;
   EXPECT_NE(msg.find("\\x1b"), std::string::npos) << msg;
   for (char ch : msg)

@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <stdexcept>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 
 using namespace mhbs::micro;
 using namespace mhbs::micro::dem;
@@ -69,10 +69,9 @@ namespace
     auto eq = [](const std::vector<double> &u, const std::vector<double> &v) {
       return u.size() == v.size() && std::memcmp(u.data(), v.data(), u.size() * sizeof(double)) == 0;
     };
-    return eq(a.particles.x, b.particles.x) && eq(a.particles.y, b.particles.y) &&
-           eq(a.particles.vx, b.particles.vx) && eq(a.particles.omega, b.particles.omega) &&
-           eq(a.pairs.fs, b.pairs.fs) && eq(a.bonds.u0, b.bonds.u0) && a.steps == b.steps &&
-           std::memcmp(a.cell.H, b.cell.H, sizeof(a.cell.H)) == 0;
+    return eq(a.particles.x, b.particles.x) && eq(a.particles.y, b.particles.y) && eq(a.particles.vx, b.particles.vx) &&
+           eq(a.particles.omega, b.particles.omega) && eq(a.pairs.fs, b.pairs.fs) && eq(a.bonds.u0, b.bonds.u0) &&
+           a.steps == b.steps && std::memcmp(a.cell.H, b.cell.H, sizeof(a.cell.H)) == 0;
   }
 
   bool bitwise(const Matrix2 &a, const Matrix2 &b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 4) == 0; }
@@ -92,7 +91,7 @@ namespace
 // fractional coordinates and moves a point by a lattice vector only.
 TEST(PeriodicCell, MinimumImageAndWrapInAShearedCell)
 {
-  const PeriodicCell c = sheared_cell();
+  const PeriodicCell c    = sheared_cell();
   const double       half = 0.5 * std::min(c.width_across(0), c.width_across(1));
   Rng                rng(11);
   int                checked = 0;
@@ -197,14 +196,14 @@ TEST(PeriodicEngine, AffineDeformationOfADiluteGasGivesZeroStress)
 // ufr < 2e-4 leaves < 0.1 % noise.
 TEST(PeriodicRve, RigidRotationOfAnUnbondedPackingChangesNoStress)
 {
-  PeriodicRve   rve = prepared(false);
-  const Matrix2 s0  = rve.stress();
-  auto         &sys = rve.system();
+  PeriodicRve   rve   = prepared(false);
+  const Matrix2 s0    = rve.stress();
+  auto         &sys   = rve.system();
   const double  theta = 0.02, w = 2.0; // rad, rad/s
-  const auto    n     = static_cast<std::uint64_t>(std::ceil(theta / (w * sys.dt)));
+  const auto    n  = static_cast<std::uint64_t>(std::ceil(theta / (w * sys.dt)));
   sys.cell.L[0][1] = -theta / (n * sys.dt), sys.cell.L[1][0] = theta / (n * sys.dt);
   sys.run(n);
-  const Matrix2 s1 = rve.apply_strain_increment(Matrix2::Zero()); // relax at rest
+  const Matrix2   s1 = rve.apply_strain_increment(Matrix2::Zero()); // relax at rest
   Eigen::Matrix2d R;
   R << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
   const Matrix2 expected = R * s0 * R.transpose();
@@ -239,20 +238,20 @@ TEST(PeriodicRve, LoveWeberEqualsImposedPressureAndIsotropicCompressionIsIsotrop
 // deformed accordingly (shorter along x than along y; sheared for σxy ≠ 0).
 TEST(ConsolidateCell, AnisotropicTargetIsReachedWithinTheStressTolerance)
 {
-  const PeriodicRve &rve  = prepared(true);
-  const RveSpec     &spec = rve.spec();
-  PeriodicSystem     sys  = rve.system();
-  const double       H00 = sys.cell.H[0][0], H11 = sys.cell.H[1][1], tol = spec.stress_tolerance;
+  const PeriodicRve  &rve  = prepared(true);
+  const RveSpec      &spec = rve.spec();
+  PeriodicSystem      sys  = rve.system();
+  const double        H00 = sys.cell.H[0][0], H11 = sys.cell.H[1][1], tol = spec.stress_tolerance;
   const std::uint64_t cap = spec.max_relax_steps;
-  auto run = [&](double sxx, double syy, double sxy) {
+  auto                run = [&](double sxx, double syy, double sxy) {
     Matrix2 target;
     target << sxx, sxy, sxy, syy;
-    const std::uint64_t n = consolidate_cell(sys, target, spec.servo_gain, spec.servo_max_rate, tol,
-                                             spec.ufr_tolerance * 10, cap);
+    const std::uint64_t n =
+        consolidate_cell(sys, target, spec.servo_gain, spec.servo_max_rate, tol, spec.ufr_tolerance * 10, cap);
     EXPECT_LT(n, cap);
     const Matrix2 s = stress_matrix(sys);
     std::printf("consolidate_cell to (%.3g, %.3g, %.3g): %llu steps, sigma = (%.4g, %.4g, %.4g)\n", sxx, syy, sxy,
-                static_cast<unsigned long long>(n), s(0, 0), s(1, 1), s(0, 1));
+                               static_cast<unsigned long long>(n), s(0, 0), s(1, 1), s(0, 1));
     EXPECT_LT(std::abs(s(0, 0) / sxx - 1), tol) << s;
     EXPECT_LT(std::abs(s(1, 1) / syy - 1), tol) << s;
     EXPECT_LT(std::abs(s(0, 1) - sxy), tol * 0.5 * (sxx + syy)) << s;
@@ -274,9 +273,9 @@ TEST(ConsolidateCell, AnisotropicTargetIsReachedWithinTheStressTolerance)
 // positive definite, and the state is left exactly as it was.
 TEST(PeriodicRve, ProbedTangentIsSymmetricAndPositiveDefinite)
 {
-  PeriodicRve    rve = prepared(true);
+  PeriodicRve    rve    = prepared(true);
   const auto     before = rve.save();
-  const Tangent3 C = rve.tangent();
+  const Tangent3 C      = rve.tangent();
   EXPECT_TRUE(same_state(before.sys, rve.system()));
   const double asym = (C - C.transpose()).cwiseAbs().maxCoeff() / C.cwiseAbs().maxCoeff();
   EXPECT_LT(asym, 0.05) << C;
@@ -291,12 +290,12 @@ TEST(PeriodicRve, ProbedTangentIsSymmetricAndPositiveDefinite)
 // (frictional slip at the few unbonded contacts and the relaxation tolerance).
 TEST(PeriodicRve, SmallIncrementAndItsReverseReturnTheStress)
 {
-  PeriodicRve       rve = prepared(true);
-  const Matrix2     s0  = rve.stress();
+  PeriodicRve       rve    = prepared(true);
+  const Matrix2     s0     = rve.stress();
   const std::size_t intact = rve.system().bonds.intact;
-  const Matrix2     s1  = rve.apply_strain_increment(small_increment());
-  const auto        cost = rve.last_increment();
-  const Matrix2     s2  = rve.apply_strain_increment(-small_increment());
+  const Matrix2     s1     = rve.apply_strain_increment(small_increment());
+  const auto        cost   = rve.last_increment();
+  const Matrix2     s2     = rve.apply_strain_increment(-small_increment());
   EXPECT_EQ(rve.system().bonds.intact, intact);
   const double change = (s1 - s0).cwiseAbs().maxCoeff();
   EXPECT_GT(change, 1e4);
@@ -311,10 +310,10 @@ TEST(PeriodicRve, SmallIncrementAndItsReverseReturnTheStress)
 // save()/restore() and commit()/rollback() continue bitwise identically.
 TEST(PeriodicRve, SaveRestoreAndRollbackContinueBitwise)
 {
-  PeriodicRve   rve   = prepared(true);
-  const auto    saved = rve.save();
+  PeriodicRve rve   = prepared(true);
+  const auto  saved = rve.save();
   rve.commit();
-  const Matrix2 a = rve.apply_strain_increment(small_increment());
+  const Matrix2 a       = rve.apply_strain_increment(small_increment());
   const auto    after_a = rve.save();
   rve.restore(saved);
   const Matrix2 b = rve.apply_strain_increment(small_increment());

@@ -25,7 +25,7 @@ namespace
 TEST(Saturation, SinglePairByHand)
 {
   const double R = 3.8e-3, beta = 0.5, A = 1e-4;
-  const double Ab = R * R * (1.0 - 0.5 * std::sqrt(0.9375) - 2 * std::asin(0.25));
+  const double Ab       = R * R * (1.0 - 0.5 * std::sqrt(0.9375) - 2 * std::asin(0.25));
   const double expected = (1.25 / (0.25 * A)) * Ab + 0.2;
   EXPECT_NEAR(saturation({{R, 0.0}}, beta, {A, 0.25, 0.2}), expected, 1e-14);
 }
@@ -59,8 +59,8 @@ TEST(Saturation, UnreachableTargetIsAnInputError)
 {
   const auto pairs = sample_pairs();
   EXPECT_THROW(beta_for_saturation(pairs, 0.15, sample), mhbs::InputError); // ≤ S_MH0
-  EXPECT_THROW(beta_for_saturation(pairs, 0.9, sample), mhbs::InputError); // beyond β = 2
-  EXPECT_THROW(beta_for_saturation({}, 0.3, sample), mhbs::InputError);      // no bonds
+  EXPECT_THROW(beta_for_saturation(pairs, 0.9, sample), mhbs::InputError);  // beyond β = 2
+  EXPECT_THROW(beta_for_saturation({}, 0.3, sample), mhbs::InputError);     // no bonds
   try
     {
       beta_for_saturation(pairs, 0.9, sample);

@@ -11,7 +11,7 @@ using namespace mhbs;
 
 TEST(StrengthEnvelope, RecoversAKnownLineAndItsLeastSquaresFit)
 {
-  const double phi = 24.0 * M_PI / 180, c = 0.6e6;
+  const double        phi = 24.0 * M_PI / 180, c = 0.6e6;
   std::vector<double> s = {1.5e6, 3e6, 4.5e6}, t;
   for (double x : s)
     t.push_back(x * std::sin(phi) + c * std::cos(phi));

@@ -17,16 +17,16 @@ namespace
   WellboreParameters base(const std::string &model, unsigned refinements, unsigned degree)
   {
     WellboreParameters p;
-    p.material.model      = model;
+    p.material.model             = model;
     p.material.constants.E       = 100e6;
     p.material.constants.nu      = 0.3;
     p.material.constants.c       = 0.6e6;
     p.material.constants.phi_deg = 20.0;
-    p.global_refinements  = refinements;
-    p.fe_degree           = degree;
-    p.outer_boundary      = "exact"; // only discretisation error remains
-    p.verbose             = false;
-    p.pore_pressure       = 10e6;
+    p.global_refinements         = refinements;
+    p.fe_degree                  = degree;
+    p.outer_boundary             = "exact"; // only discretisation error remains
+    p.verbose                    = false;
+    p.pore_pressure              = 10e6;
     p.sigma_H = p.sigma_h = 15e6; // effective 5 MPa
     p.mud_pressure        = 11e6; // effective 1 MPa at the wall
     return p;
@@ -48,8 +48,8 @@ namespace
     const auto r = run_wellbore(p);
     EXPECT_TRUE(r.reference.available);
     std::cout << "Q" << degree << " refinement " << refinements << ": dofs " << r.n_dofs << "  |e_u| "
-              << r.reference.error_displacement_l2 << "  |e_sigma| " << r.reference.error_stress_l2
-              << "  wall " << r.reference.error_wall_displacement << "\n";
+              << r.reference.error_displacement_l2 << "  |e_sigma| " << r.reference.error_stress_l2 << "  wall "
+              << r.reference.error_wall_displacement << "\n";
     return {r.reference.error_displacement_l2, r.reference.error_stress_l2};
   }
 } // namespace
@@ -90,10 +90,10 @@ namespace
   void check_cavity(double psi)
   {
     // Default refinement (4) and degree (2): the issue asks for ≤ 0.5 % error.
-    auto p         = base("mohr_coulomb", 4, 2);
+    auto p                       = base("mohr_coulomb", 4, 2);
     p.material.constants.psi_deg = psi;
-    p.load_steps   = 20;
-    const auto r   = run_wellbore(p);
+    p.load_steps                 = 20;
+    const auto r                 = run_wellbore(p);
     ASSERT_TRUE(r.reference.available);
     EXPECT_EQ(r.reference.name, "mohr_coulomb_cavity");
     std::cout << "psi " << psi << ": Rp " << r.plastic_radius << " (exact " << r.reference.plastic_radius_exact
@@ -132,8 +132,8 @@ TEST(WellboreMohrCoulomb, NewtonConvergesQuadratically)
   // iteration satisfies r_{k+1} ≤ K r_k² + 1e-12 (round-off floor), K = 10. A
   // merely convergent tangent (r_{k+1} ≈ ρ r_k, ρ ~ 0.1) fails it as soon as
   // r_k < 0.01, where ρ r_k > K r_k².
-  auto       p = base("mohr_coulomb", 3, 2);
-  const auto r = run_wellbore(p);
+  auto       p       = base("mohr_coulomb", 3, 2);
+  const auto r       = run_wellbore(p);
   unsigned   checked = 0;
   for (const auto &s : r.steps)
     if (s.yielding_points > 0)
@@ -141,7 +141,7 @@ TEST(WellboreMohrCoulomb, NewtonConvergesQuadratically)
         if (s.residuals[k] < 0.1)
           {
             EXPECT_LT(s.residuals[k + 1], 10 * s.residuals[k] * s.residuals[k] + 1e-12)
-              << "step lambda " << s.lambda << ", iteration " << k;
+                << "step lambda " << s.lambda << ", iteration " << k;
             ++checked;
           }
   EXPECT_GE(checked, 5u);
@@ -155,9 +155,9 @@ TEST(WellboreMohrCoulomb, SofteningLiesBetweenPeakAndResidualCohesion)
   residual.material.constants.c             = 0.3e6;
   soft.material.constants.softening_modulus = -2e6;
   soft.material.constants.c_residual        = 0.3e6;
-  soft.material.softening_length  = 0.01;
+  soft.material.softening_length            = 0.01;
   soft.outer_boundary = peak.outer_boundary = residual.outer_boundary = "in_situ";
-  const double u_peak = run_wellbore(peak).steps.back().wall_closure;
+  const double u_peak                                                 = run_wellbore(peak).steps.back().wall_closure;
   const double u_res  = run_wellbore(residual).steps.back().wall_closure;
   const double u_soft = run_wellbore(soft).steps.back().wall_closure;
   EXPECT_GT(u_soft, u_peak * (1 + 1e-3));
@@ -168,7 +168,7 @@ TEST(WellboreMohrCoulomb, BitwiseForAnyMaterialThreadCount)
 {
   // The material pass updates the Gauss points in parallel; results must not
   // depend on the number of threads (nor on a previous run in the process).
-  auto p = base("mohr_coulomb", 3, 2);
+  auto       p = base("mohr_coulomb", 3, 2);
   const auto a = run_wellbore(p);
   p.threads    = 2;
   const auto b = run_wellbore(p);

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -20,9 +20,8 @@ using mhbs::test::run_mhbs;
 
 namespace
 {
-  const std::string mpirun = "mpirun --oversubscribe --allow-run-as-root";
-  const std::string case_args =
-    "wellbore --set mesh/global_refinements=3 --set loading/load_steps=5 --json";
+  const std::string mpirun    = "mpirun --oversubscribe --allow-run-as-root";
+  const std::string case_args = "wellbore --set mesh/global_refinements=3 --set loading/load_steps=5 --json";
 
   nlohmann::json run_ranks(int n, const std::string &dir)
   {
@@ -60,7 +59,8 @@ TEST(WellboreCli, NonConvergingDrawdownFailsCleanly)
   const auto d = fresh_output_dir("wb_fail");
   const auto r = run_mhbs("wellbore --set loading/mud_pressure=0 --set loading/load_steps=1 "
                           "--set solver/max_cutbacks=0 --set solver/max_newton_iterations=3 "
-                          "--set mesh/global_refinements=2 --output " + d);
+                          "--set mesh/global_refinements=2 --output " +
+                          d);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("Newton did not converge"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("loading/load_steps"), std::string::npos) << "the advice names a real key: " << r.err;
@@ -70,7 +70,8 @@ TEST(WellboreCli, NonConvergingDrawdownFailsCleanly)
 TEST(WellboreCli, ExampleRunsAndWritesCurves)
 {
   const auto d = fresh_output_dir("wb_example");
-  const auto r = run_mhbs("wellbore " + std::string(MHBS_SOURCE_DIR) + "/examples/wellbore_surrogate.prm --json --output " + d);
+  const auto r =
+      run_mhbs("wellbore " + std::string(MHBS_SOURCE_DIR) + "/examples/wellbore_surrogate.prm --json --output " + d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["plastic_radius"].get<double>(), 0.1) << "the example drawdown yields the wall";
@@ -85,14 +86,15 @@ TEST(CompareCli, SpeedErrorTableHasEveryVariant)
 {
   const auto d = fresh_output_dir("compare");
   const auto r = run_mhbs("compare --set compare/variants=mohr_coulomb@1,mohr_coulomb@2,elastic@1 "
-                          "--set loading/outer_boundary=exact --set loading/load_steps=5 --json --output " + d);
+                          "--set loading/outer_boundary=exact --set loading/load_steps=5 --json --output " +
+                          d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["variants"].size(), 3u);
   EXPECT_EQ(j["reference"], "closed_form");
   for (const auto &v : j["variants"])
-    for (const char *k : {"wall_time_s", "speedup", "dem_points", "error_wall_displacement",
-                          "error_plastic_radius", "error_stress_l2"})
+    for (const char *k :
+         {"wall_time_s", "speedup", "dem_points", "error_wall_displacement", "error_plastic_radius", "error_stress_l2"})
       EXPECT_TRUE(v.contains(k)) << k;
   for (const auto &v : j["variants"])
     EXPECT_EQ(v["dem_points"], 0) << "continuum variants have no DEM points";
@@ -111,7 +113,7 @@ TEST(WellboreCli, CheckpointRestartReproducesTheFullRun)
   // stored exactly; only the order of operations is the same, so 1e-12).
   const std::string args = "wellbore --set mesh/global_refinements=2 --set loading/load_steps=6 "
                            "--set output/checkpoint_interval=1 --json";
-  const auto full = run_mhbs(args + " --output " + fresh_output_dir("ck_full"));
+  const auto        full = run_mhbs(args + " --output " + fresh_output_dir("ck_full"));
   ASSERT_EQ(full.code, 0) << full.err;
   const auto d1    = fresh_output_dir("ck_part1");
   const auto part1 = run_mhbs(args + " --set loading/stop_after_steps=3 --output " + d1);
@@ -126,8 +128,8 @@ TEST(WellboreCli, CheckpointRestartReproducesTheFullRun)
   expect_rel(a["plastic_radius"], b["plastic_radius"], 1e-12, "plastic radius");
   EXPECT_EQ(a["newton_iterations"], b["newton_iterations"]);
   // A checkpoint from another mesh is refused with a one-line error.
-  const auto bad = run_mhbs("wellbore --set mesh/global_refinements=3 --set restart/directory=" + d1 +
-                            " --output " + fresh_output_dir("ck_bad"));
+  const auto bad = run_mhbs("wellbore --set mesh/global_refinements=3 --set restart/directory=" + d1 + " --output " +
+                            fresh_output_dir("ck_bad"));
   EXPECT_EQ(bad.code, 2) << bad.err;
   EXPECT_NE(bad.err.find("restart/directory"), std::string::npos) << bad.err;
 }
@@ -192,7 +194,7 @@ TEST(WellboreCli, KilledRunResumesBitwiseWithTheReadmeCommand)
   // uninterrupted run's, file by file (bar deal.II's time stamps).
   const std::string args = "wellbore --set mesh/global_refinements=3 --set loading/load_steps=30 "
                            "--set output/checkpoint_interval=2";
-  const auto full = fresh_output_dir("kill_full"), d = fresh_output_dir("kill_resumed");
+  const auto        full = fresh_output_dir("kill_full"), d = fresh_output_dir("kill_resumed");
   fs::remove_all(working_dir_of(d));
   ASSERT_EQ(run_mhbs(args + " --output " + full).code, 0);
 
@@ -206,7 +208,7 @@ TEST(WellboreCli, KilledRunResumesBitwiseWithTheReadmeCommand)
             (char *)nullptr);
       _exit(127);
     }
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto  until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   std::string work;
   while (std::chrono::steady_clock::now() < until)
     {
@@ -254,12 +256,13 @@ TEST(WellboreCli, RestartRefusesAChangedProblem)
                               fresh_output_dir("changed_b"));
       EXPECT_EQ(r.code, 2) << change << ": " << r.err;
       EXPECT_EQ(r.err.rfind("mhbs: error: " + change.substr(0, change.find('=')) + " = ", 0), 0u)
-        << change << " is named: " << r.err;
+          << change << " is named: " << r.err;
       EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
     }
   // Output options and solver limits may change.
-  const auto ok = run_mhbs(args + " --set output/vtu_interval=2 --set solver/max_cutbacks=8 --set restart/directory=" +
-                           d + " --output " + fresh_output_dir("changed_ok"));
+  const auto ok =
+      run_mhbs(args + " --set output/vtu_interval=2 --set solver/max_cutbacks=8 --set restart/directory=" + d +
+               " --output " + fresh_output_dir("changed_ok"));
   EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
@@ -271,13 +274,14 @@ TEST(WellboreCli, RankLocalCheckpointFailuresAreCollective)
   // into exit code 124.
   const std::string args = "wellbore --set mesh/global_refinements=2 --set loading/load_steps=4";
   const std::string np2  = "timeout 60 " + mpirun + " --quiet -np 2"; // --quiet: no mpirun banner
-  const auto a = fresh_output_dir("mpi_ck_a"), b = fresh_output_dir("mpi_ck_b");
+  const auto        a = fresh_output_dir("mpi_ck_a"), b = fresh_output_dir("mpi_ck_b");
   ASSERT_EQ(run_mhbs(args + " --output " + a, np2).code, 0);
   ASSERT_EQ(run_mhbs(args + " --output " + b, np2).code, 0);
-  const std::string r1 = "/checkpoint.000004.1.h5";
-  auto restart = [&](const std::string &dir) {
+  const std::string r1      = "/checkpoint.000004.1.h5";
+  auto              restart = [&](const std::string &dir) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r  = run_mhbs(args + " --set restart/directory=" + dir + " --output " + fresh_output_dir("mpi_ck_out"), np2);
+    const auto r =
+        run_mhbs(args + " --set restart/directory=" + dir + " --output " + fresh_output_dir("mpi_ck_out"), np2);
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
     return r;
   };

@@ -44,11 +44,12 @@ namespace mhbs::macro::wellbore
       system_matrix = 0;
     system_rhs = 0;
 
-    FEValues<dim>     fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
-    FEFaceValues<dim> fe_face(mapping, fe, face_quadrature, update_values | update_quadrature_points | update_JxW_values);
-    const unsigned    dofs_per_cell = fe.n_dofs_per_cell(), n_q = quadrature.size();
-    FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
-    Vector<double>     cell_rhs(dofs_per_cell);
+    FEValues<dim>                        fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
+    FEFaceValues<dim>                    fe_face(mapping, fe, face_quadrature,
+                                                 update_values | update_quadrature_points | update_JxW_values);
+    const unsigned                       dofs_per_cell = fe.n_dofs_per_cell(), n_q = quadrature.size();
+    FullMatrix<double>                   cell_matrix(dofs_per_cell, dofs_per_cell);
+    Vector<double>                       cell_rhs(dofs_per_cell);
     std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
     std::vector<Eigen::Vector3d>         B(dofs_per_cell), CB(dofs_per_cell); // ε(φ_i) as (xx, yy, √2 xy)
     const FEValuesExtractors::Vector     disp(0);
@@ -58,8 +59,8 @@ namespace mhbs::macro::wellbore
         if (!cell->is_locally_owned())
           continue;
         fe_values.reinit(cell);
-        cell_matrix = 0;
-        cell_rhs    = 0;
+        cell_matrix    = 0;
+        cell_rhs       = 0;
         const auto gps = gauss_points.get_data(cell);
         for (unsigned q = 0; q < n_q; ++q)
           {
@@ -76,7 +77,7 @@ namespace mhbs::macro::wellbore
             for (unsigned i = 0; i < dofs_per_cell; ++i)
               {
                 const SymmetricTensor<2, dim> e = fe_values[disp].symmetric_gradient(i, q);
-                B[i] = Eigen::Vector3d(e[0][0], e[1][1], std::sqrt(2.0) * e[0][1]);
+                B[i]                            = Eigen::Vector3d(e[0][0], e[1][1], std::sqrt(2.0) * e[0][1]);
               }
             // K_ij = ε(φ_i) : C : ε(φ_j); C is unsymmetric for non-associated flow.
             if (with_matrix)

@@ -1,5 +1,5 @@
-#include "macro/wellbore/problem.h"
 #include "macro/state_archive.h"
+#include "macro/wellbore/problem.h"
 #include "micro/hdf5_file.h"
 
 #include <cerrno>
@@ -52,8 +52,7 @@ namespace mhbs::macro::wellbore
     }
   } // namespace
 
-  void WellboreProblem::write_checkpoint(double lambda, double d_lambda, unsigned step,
-                                         const WellboreResult &res) const
+  void WellboreProblem::write_checkpoint(double lambda, double d_lambda, unsigned step, const WellboreResult &res) const
   {
     if (prm.output_directory.empty())
       return;
@@ -113,7 +112,8 @@ namespace mhbs::macro::wellbore
         return;
       std::error_code ec;
       if (!std::filesystem::is_directory(prm.restart_directory, ec))
-        throw InputError("restart/directory", prm.restart_directory, "is not a directory; allowed: an earlier wellbore output");
+        throw InputError("restart/directory", prm.restart_directory,
+                         "is not a directory; allowed: an earlier wellbore output");
       std::map<unsigned, std::vector<unsigned>> ranks_of_step;
       for (const auto &e : std::filesystem::directory_iterator(prm.restart_directory, ec))
         {
@@ -131,14 +131,15 @@ namespace mhbs::macro::wellbore
           else if (!r.empty() && r.back() >= n_ranks)
             throw InputError("restart/directory", prm.restart_directory,
                              "its checkpoint was written by " + std::to_string(r.back() + 1) +
-                               " or more ranks; allowed: the same mpirun -np as the run that wrote it (" +
-                               std::to_string(n_ranks) + " now)");
+                                 " or more ranks; allowed: the same mpirun -np as the run that wrote it (" +
+                                 std::to_string(n_ranks) + " now)");
         }
       if (chosen < 0)
         throw InputError("restart/directory", prm.restart_directory,
-                         ranks_of_step.empty() ? "holds no checkpoint; allowed: an output written with output/checkpoint_interval > 0"
-                                               : "holds no complete checkpoint set for " + std::to_string(n_ranks) +
-                                                   " rank(s); allowed: the same mpirun -np as the run that wrote it");
+                         ranks_of_step.empty()
+                             ? "holds no checkpoint; allowed: an output written with output/checkpoint_interval > 0"
+                             : "holds no complete checkpoint set for " + std::to_string(n_ranks) +
+                                   " rank(s); allowed: the same mpirun -np as the run that wrote it");
     });
     return unsigned(Utilities::MPI::broadcast(comm, chosen, 0));
   }
@@ -148,7 +149,7 @@ namespace mhbs::macro::wellbore
     const unsigned    chosen = newest_complete_checkpoint();
     const std::string dir    = prm.restart_directory;
     std::string       their_run;
-    auto refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
+    auto              refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
     collectively(comm, [&] {
       const std::string name = checkpoint_name(dir, chosen, rank);
       const Hdf5File    f(name, Hdf5File::Mode::read);
@@ -172,23 +173,23 @@ namespace mhbs::macro::wellbore
           if (it == theirs.end() || it->second != value)
             throw InputError(key, value,
                              "the checkpoint in " + dir + " was written with " + key + " = " +
-                               (it == theirs.end() ? "(not set)" : it->second) +
-                               "; a restart continues the same problem: allowed to change are " +
-                               prm.restart_may_change);
+                                 (it == theirs.end() ? "(not set)" : it->second) +
+                                 "; a restart continues the same problem: allowed to change are " +
+                                 prm.restart_may_change);
         }
-      their_run = f.text_attribute("run_id");
-      step      = unsigned(f.attribute("step"));
-      lambda    = f.attribute("lambda");
-      d_lambda  = f.attribute("d_lambda");
+      their_run                   = f.text_attribute("run_id");
+      step                        = unsigned(f.attribute("step"));
+      lambda                      = f.attribute("lambda");
+      d_lambda                    = f.attribute("d_lambda");
       res.cutbacks                = unsigned(f.attribute("cutbacks"));
       res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
-      const auto u = f.read("displacement"), steps = f.read("load_steps");
+      const auto   u = f.read("displacement"), steps = f.read("load_steps");
       StateArchive states;
       states.set_models_text(f.text_attribute("gauss_point_models"));
       states.index    = f.read("gauss_point_index");
       states.reals    = f.read("gauss_point_reals");
       states.integers = f.read("gauss_point_integers");
-      vtu_steps    = f.read("vtu_steps");
+      vtu_steps       = f.read("vtu_steps");
       if (u.size() != locally_owned.n_elements())
         refuse("its checkpoint does not match this rank's mesh part; allowed: the same mesh and -np");
       std::size_t k = 0;

@@ -39,7 +39,7 @@ namespace mhbs::macro::wellbore
     Timer          wall_clock(comm, true);
     WellboreResult res;
     double         lambda = 0, d_lambda = 1.0 / prm.load_steps;
-    unsigned       step   = 0;
+    unsigned       step = 0;
     initialise(res, lambda, d_lambda, step);
     load_stepping(res, lambda, d_lambda, step);
     res.wall_time_s = wall_clock.wall_time();
@@ -122,8 +122,8 @@ namespace mhbs::macro::wellbore
         const double t = clock.wall_time();
         pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda << "  mud pressure "
               << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3 << " mm  Newton " << its
-              << "  yielding " << rec.yielding_points << "  " << int(100 * lambda) << "%  ETA "
-              << std::setprecision(2) << t * (1 - lambda) / lambda << " s\n";
+              << "  yielding " << rec.yielding_points << "  " << int(100 * lambda) << "%  ETA " << std::setprecision(2)
+              << t * (1 - lambda) / lambda << " s\n";
       }
     finish(res, lambda, d_lambda, step, checkpointed_step);
   }
@@ -169,7 +169,7 @@ namespace mhbs::macro
     if (!(p.sigma_H > p.pore_pressure) || !(p.sigma_h > p.pore_pressure))
       throw InputError("in_situ/sigma_H, sigma_h", to_string_exact(p.sigma_H) + ", " + to_string_exact(p.sigma_h),
                        "allowed: total far-field stresses above the pore pressure " + to_string_exact(p.pore_pressure) +
-                         " Pa");
+                           " Pa");
     if (p.outer_boundary != "in_situ" && p.outer_boundary != "exact")
       throw InputError("loading/outer_boundary", p.outer_boundary, "allowed: in_situ|exact");
     material_model(p.material.model); // a registered model

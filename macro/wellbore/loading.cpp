@@ -44,9 +44,10 @@ namespace mhbs::macro::wellbore
     // F = ∫ (t(λ=1) − t(λ=0))·v ds: the load of the whole drawdown. σ0 balances
     // the in-situ tractions, so this is the residual at u = 0, λ = 1 without
     // evaluating any material point.
-    FEFaceValues<dim> fe_face(mapping, fe, face_quadrature, update_values | update_quadrature_points | update_JxW_values);
-    const unsigned    dofs_per_cell = fe.n_dofs_per_cell();
-    Vector<double>    cell_rhs(dofs_per_cell);
+    FEFaceValues<dim>                    fe_face(mapping, fe, face_quadrature,
+                                                 update_values | update_quadrature_points | update_JxW_values);
+    const unsigned                       dofs_per_cell = fe.n_dofs_per_cell();
+    Vector<double>                       cell_rhs(dofs_per_cell);
     std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
     system_rhs = 0;
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -65,8 +66,8 @@ namespace mhbs::macro::wellbore
   }
 
   void WellboreProblem::add_boundary_tractions(
-    const typename DoFHandler<dim>::active_cell_iterator &cell, FEFaceValues<dim> &fe_face, Vector<double> &cell_rhs,
-    const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t) const
+      const typename DoFHandler<dim>::active_cell_iterator &cell, FEFaceValues<dim> &fe_face, Vector<double> &cell_rhs,
+      const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t) const
   {
     for (const auto &face : cell->face_iterators())
       {

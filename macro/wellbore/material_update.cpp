@@ -6,7 +6,7 @@
 #include <deal.II/fe/fe_values.h>
 
 #ifdef _OPENMP
-#  include <omp.h>
+#include <omp.h>
 #endif
 
 namespace mhbs::macro::wellbore
@@ -32,7 +32,7 @@ namespace mhbs::macro::wellbore
   {
     TimerOutput::Scope scope(timer, "material update");
     // Strain increments at the Gauss points: needs FEValues, cheap, serial.
-    FEValues<dim> fe_values(mapping, fe, quadrature, update_gradients);
+    FEValues<dim>                        fe_values(mapping, fe, quadrature, update_gradients);
     std::vector<SymmetricTensor<2, dim>> d_strain(quadrature.size());
     const FEValuesExtractors::Vector     disp(0);
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -50,7 +50,7 @@ namespace mhbs::macro::wellbore
     // leave an OpenMP region) is turned into a failed status of that point.
     const long n = long(points.size());
 #ifdef _OPENMP
-#  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
+#pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
 #endif
     for (long i = 0; i < n; ++i)
       {
@@ -67,7 +67,8 @@ namespace mhbs::macro::wellbore
       }
     unsigned long failed = 0, inaccurate = 0;
     for (const GaussPoint *gp : points)
-      failed += gp->response.status == UpdateStatus::failed, inaccurate += gp->response.status == UpdateStatus::inaccurate;
+      failed += gp->response.status == UpdateStatus::failed,
+          inaccurate += gp->response.status == UpdateStatus::inaccurate;
     failed_updates += failed;
     inaccurate_updates += inaccurate;
     return Utilities::MPI::sum(failed, comm) == 0;
@@ -80,7 +81,7 @@ namespace mhbs::macro::wellbore
   {
     const long n = long(points.size());
 #ifdef _OPENMP
-#  pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
+#pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
 #endif
     for (long i = 0; i < n; ++i)
       f(*points[i]->model);
@@ -106,9 +107,9 @@ namespace mhbs::macro::wellbore
         total += c;
         dem += c.contact_updates > 0;
       }
-    res.material_updates = Utilities::MPI::sum(total.updates, comm);
-    res.contact_updates  = Utilities::MPI::sum(total.contact_updates, comm);
-    res.dem_points       = Utilities::MPI::sum(dem, comm);
+    res.material_updates   = Utilities::MPI::sum(total.updates, comm);
+    res.contact_updates    = Utilities::MPI::sum(total.contact_updates, comm);
+    res.dem_points         = Utilities::MPI::sum(dem, comm);
     res.failed_updates     = Utilities::MPI::sum(failed_updates, comm);
     res.inaccurate_updates = Utilities::MPI::sum(inaccurate_updates, comm);
   }

@@ -94,9 +94,9 @@ namespace mhbs::macro::wellbore
         u_owned.add(1.0, du);
         set_trial(u_owned);
         const double full = residual(lambda, TangentRequest::consistent);
-        res = std::isfinite(full) && full < 10 * res // non-monotone: the active set may still move
-                ? full
-                : line_search(lambda, u_start, du, res, full);
+        res               = std::isfinite(full) && full < 10 * res // non-monotone: the active set may still move
+                                ? full
+                                : line_search(lambda, u_start, du, res, full);
       }
   }
 

@@ -17,8 +17,8 @@ namespace mhbs::macro::wellbore
     TrilinosWrappers::MPI::Vector u_ghost(locally_owned, locally_relevant, comm);
     u_ghost = u_owned;
     // Cell averages of the Gauss-point fields (compression-positive stress).
-    const unsigned n = triangulation.n_active_cells();
-    Vector<float>  sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n);
+    const unsigned     n = triangulation.n_active_cells();
+    Vector<float>      sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n);
     TimerOutput::Scope scope(timer, "output");
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -39,9 +39,9 @@ namespace mhbs::macro::wellbore
         }
     DataOut<dim> data_out;
     data_out.attach_dof_handler(dof_handler);
-    const std::vector<std::string> names(dim, "displacement");
+    const std::vector<std::string>                                              names(dim, "displacement");
     const std::vector<DataComponentInterpretation::DataComponentInterpretation> interp(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
+        dim, DataComponentInterpretation::component_is_part_of_vector);
     data_out.add_data_vector(u_ghost, names, DataOut<dim>::type_dof_data, interp);
     data_out.add_data_vector(sxx, "stress_xx");
     data_out.add_data_vector(syy, "stress_yy");
@@ -88,9 +88,9 @@ namespace mhbs::macro::wellbore
            "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-]\n";
       w << std::setprecision(10);
       for (const auto &s : res.steps)
-        w << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ','
-          << s.wall_closure << ',' << s.wall_closure_x << ',' << s.wall_closure_y << ','
-          << s.newton_iterations << ',' << s.yielding_points << '\n';
+        w << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ',' << s.wall_closure
+          << ',' << s.wall_closure_x << ',' << s.wall_closure_y << ',' << s.newton_iterations << ','
+          << s.yielding_points << '\n';
       check(w, prm.output_directory + "/wall.csv");
       std::ofstream f(prm.output_directory + "/profile.csv");
       f << "# radial profiles at the final load step, Gauss points next to the symmetry lines;"
@@ -100,9 +100,8 @@ namespace mhbs::macro::wellbore
       f << std::setprecision(10);
       for (const auto *prof : {&p0, &p90})
         for (const auto &p : *prof)
-          f << (prof == &p0 ? 0 : 90) << ',' << p.r << ',' << p.theta << ',' << p.sigma_r << ','
-            << p.sigma_theta << ',' << p.tau << ',' << p.sigma_z << ',' << p.eps_p << ','
-            << p.yield_margin << ',' << p.yielding << '\n';
+          f << (prof == &p0 ? 0 : 90) << ',' << p.r << ',' << p.theta << ',' << p.sigma_r << ',' << p.sigma_theta << ','
+            << p.tau << ',' << p.sigma_z << ',' << p.eps_p << ',' << p.yield_margin << ',' << p.yielding << '\n';
       check(f, prm.output_directory + "/profile.csv");
     });
   }

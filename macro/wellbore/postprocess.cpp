@@ -17,8 +17,8 @@ namespace mhbs::macro::wellbore
     FEFaceValues<dim> fe_face(mapping, fe, q_face, update_values | update_quadrature_points | update_JxW_values);
     std::vector<Tensor<1, dim>>      u_q(q_face.size());
     const FEValuesExtractors::Vector disp(0);
-    double sums[6] = {0, 0, 0, 0, 0, 0}; // ∫u_r, ∫ds, u_x(θ=0), count, u_y(θ=90), count
-    const double a = prm.inner_radius;
+    double                           sums[6] = {0, 0, 0, 0, 0, 0}; // ∫u_r, ∫ds, u_x(θ=0), count, u_y(θ=90), count
+    const double                     a       = prm.inner_radius;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         for (const auto &face : cell->face_iterators())
@@ -39,11 +39,11 @@ namespace mhbs::macro::wellbore
             }
     Utilities::MPI::sum(ArrayView<const double>(sums, 6), comm, ArrayView<double>(sums, 6));
     LoadStepRecord r;
-    r.lambda         = lambda;
-    r.mud_pressure   = effective_wall_pressure(lambda) + prm.pore_pressure;
-    r.wall_closure   = sums[0] / sums[1];
-    r.wall_closure_x = sums[3] > 0 ? sums[2] / sums[3] : 0;
-    r.wall_closure_y = sums[5] > 0 ? sums[4] / sums[5] : 0;
+    r.lambda          = lambda;
+    r.mud_pressure    = effective_wall_pressure(lambda) + prm.pore_pressure;
+    r.wall_closure    = sums[0] / sums[1];
+    r.wall_closure_x  = sums[3] > 0 ? sums[2] / sums[3] : 0;
+    r.wall_closure_y  = sums[5] > 0 ? sums[4] / sums[5] : 0;
     unsigned yielding = 0;
     for (const GaussPoint *gp : points)
       yielding += gp->model->yielding() ? 1 : 0;
@@ -54,9 +54,9 @@ namespace mhbs::macro::wellbore
   std::vector<ProfilePoint> WellboreProblem::gather_profile(types::boundary_id line) const
   {
     // The row of Gauss points closest to a symmetry line, in cells touching it.
-    FEValues<dim>             fe_values(mapping, fe, quadrature, update_quadrature_points);
-    std::vector<double>       local;
-    const double              theta_line = line == theta0_id ? 0.0 : 0.5 * M_PI;
+    FEValues<dim>       fe_values(mapping, fe, quadrature, update_quadrature_points);
+    std::vector<double> local;
+    const double        theta_line = line == theta0_id ? 0.0 : 0.5 * M_PI;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned() || !cell->at_boundary())
@@ -67,12 +67,12 @@ namespace mhbs::macro::wellbore
         if (!touches)
           continue;
         fe_values.reinit(cell);
-        const auto gps = gauss_points.get_data(cell);
+        const auto gps  = gauss_points.get_data(cell);
         double     dmin = 1e300;
         for (unsigned q = 0; q < quadrature.size(); ++q)
           {
             const Point<dim> &x = fe_values.quadrature_point(q);
-            dmin = std::min(dmin, std::abs(std::atan2(x[1], x[0]) - theta_line));
+            dmin                = std::min(dmin, std::abs(std::atan2(x[1], x[0]) - theta_line));
           }
         for (unsigned q = 0; q < quadrature.size(); ++q)
           {
@@ -82,19 +82,18 @@ namespace mhbs::macro::wellbore
               continue;
             const Mandel6       s = gps[q]->model->committed_stress();
             const PolarSolution p = polar_compression(s, theta);
-            local.insert(local.end(), {x.norm(), theta, p.sigma_r, p.sigma_theta, p.tau_r_theta,
-                                       p.sigma_z, gps[q]->model->equivalent_plastic_strain(),
-                                       gps[q]->model->yield_margin(), gps[q]->model->yielding() ? 1.0 : 0.0,
-                                       cell->center().norm()});
+            local.insert(local.end(), {x.norm(), theta, p.sigma_r, p.sigma_theta, p.tau_r_theta, p.sigma_z,
+                                       gps[q]->model->equivalent_plastic_strain(), gps[q]->model->yield_margin(),
+                                       gps[q]->model->yielding() ? 1.0 : 0.0, cell->center().norm()});
           }
       }
     // Gather to every rank (small) so that all ranks agree on the plastic radius.
-    const auto all = Utilities::MPI::all_gather(comm, local);
+    const auto                all = Utilities::MPI::all_gather(comm, local);
     std::vector<ProfilePoint> prof;
     for (const auto &v : all)
       for (std::size_t i = 0; i + 10 <= v.size(); i += 10)
-        prof.push_back({v[i], v[i + 1], v[i + 2], v[i + 3], v[i + 4], v[i + 5], v[i + 6], v[i + 7],
-                        int(v[i + 8]), v[i + 9]});
+        prof.push_back(
+            {v[i], v[i + 1], v[i + 2], v[i + 3], v[i + 4], v[i + 5], v[i + 6], v[i + 7], int(v[i + 8]), v[i + 9]});
     std::sort(prof.begin(), prof.end(), [](const ProfilePoint &a, const ProfilePoint &b) { return a.r < b.r; });
     return prof;
   }
@@ -125,7 +124,7 @@ namespace mhbs::macro::wellbore
         S[0] += 1, S[1] += x, S[2] += x * x, S[3] += prof[i].yield_margin, S[4] += x * prof[i].yield_margin;
       }
     const double det = S[0] * S[2] - S[1] * S[1];
-    const double B   = (S[0] * S[4] - S[1] * S[3]) / det, A = (S[3] - B * S[1]) / S[0];
+    const double B = (S[0] * S[4] - S[1] * S[3]) / det, A = (S[3] - B * S[1]) / S[0];
     if (!(A < 0) || !(B > 0))
       return prof[last].r;
     return std::clamp(std::sqrt(-B / A), prof[last].r, prof[first].r);
@@ -143,16 +142,15 @@ namespace mhbs::macro::wellbore
     const auto  &exact       = closed->at;
     ref.name                 = closed->name;
     ref.plastic_radius_exact = closed->plastic_radius;
-    ref.available = true;
+    ref.available            = true;
     // The closed forms are for an infinite medium: with the in-situ outer traction
     // the finite domain adds an O((a/R)²) error, which the error then includes.
     // The cos 2θ part of u_r averages out over the quarter wall: the mean closure
     // is the isotropic part, u_r at θ = 45°.
-    ref.wall_closure_exact      = -exact(a, 0.25 * M_PI).u_r;
-    ref.error_wall_displacement = std::abs(res.steps.back().wall_closure - ref.wall_closure_exact) /
-                                  std::abs(ref.wall_closure_exact);
-    ref.error_plastic_radius =
-      std::abs(res.plastic_radius - ref.plastic_radius_exact) / ref.plastic_radius_exact;
+    ref.wall_closure_exact = -exact(a, 0.25 * M_PI).u_r;
+    ref.error_wall_displacement =
+        std::abs(res.steps.back().wall_closure - ref.wall_closure_exact) / std::abs(ref.wall_closure_exact);
+    ref.error_plastic_radius = std::abs(res.plastic_radius - ref.plastic_radius_exact) / ref.plastic_radius_exact;
 
     // L2 errors of stress (relative to the stress change) and displacement.
     TrilinosWrappers::MPI::Vector u_ghost(locally_owned, locally_relevant, comm);
@@ -160,7 +158,7 @@ namespace mhbs::macro::wellbore
     FEValues<dim> fe_values(mapping, fe, quadrature, update_values | update_quadrature_points | update_JxW_values);
     std::vector<Tensor<1, dim>>      u_q(quadrature.size());
     const FEValuesExtractors::Vector disp(0);
-    double e[4] = {0, 0, 0, 0}; // ∫|Δσ_err|², ∫|σ−σ0|², ∫|Δu|², ∫|u|²
+    double                           e[4] = {0, 0, 0, 0}; // ∫|Δσ_err|², ∫|σ−σ0|², ∫|Δu|², ∫|u|²
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -169,9 +167,9 @@ namespace mhbs::macro::wellbore
           const auto gps = gauss_points.get_data(cell);
           for (unsigned q = 0; q < quadrature.size(); ++q)
             {
-              const Point<dim> &x = fe_values.quadrature_point(q);
-              const double      r = x.norm(), t = std::atan2(x[1], x[0]);
-              const PolarSolution ex = exact(r, t);
+              const Point<dim>    &x = fe_values.quadrature_point(q);
+              const double         r = x.norm(), t = std::atan2(x[1], x[0]);
+              const PolarSolution  ex = exact(r, t);
               const Tensor<2, dim> se = cartesian_tension(ex, t);
               const Tensor<2, dim> sh = in_plane_stress(gps[q]->model->committed_stress());
               const Tensor<2, dim> s0 = in_plane_stress(sigma0);

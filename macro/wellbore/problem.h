@@ -74,8 +74,8 @@ namespace mhbs::macro::wellbore
 
   /// A coarse (ln r, θ) rectangle of square-ish cells mapped to a ≤ r ≤ R,
   /// 0 ≤ θ ≤ 90°, refined `refinements` times on `manifold`.
-  void make_quarter_annulus(parallel::distributed::Triangulation<dim> &tria, const LogPolarManifold &manifold,
-                            double a, double R, unsigned angular_cells, unsigned refinements);
+  void make_quarter_annulus(parallel::distributed::Triangulation<dim> &tria, const LogPolarManifold &manifold, double a,
+                            double R, unsigned angular_cells, unsigned refinements);
 
   /// A Gauss point: its model, the strain increment of the current trial state,
   /// and the model's last response, which assembly reads.
@@ -172,7 +172,7 @@ namespace mhbs::macro::wellbore
     void finish(WellboreResult &res, double lambda, double d_lambda, unsigned step, long checkpointed_step);
 
     // assembly.cpp
-    void   setup_system();
+    void setup_system();
     /// Residual (and, with `with_matrix`, the tangent matrix) from the responses
     /// stored by the last update_material_points(). Returns ‖R‖.
     double assemble_system(double lambda, bool with_matrix);
@@ -193,7 +193,7 @@ namespace mhbs::macro::wellbore
     void add_material_cost(WellboreResult &res) const;
 
     // newton.cpp
-    void   solve_linear(TrilinosWrappers::MPI::Vector &du);
+    void solve_linear(TrilinosWrappers::MPI::Vector &du);
     /// Material update, then assembly: ‖R‖, or NaN if a material point failed.
     double residual(double lambda, TangentRequest tangent);
     bool   solve_load_step(double lambda, unsigned &iterations);
@@ -212,7 +212,7 @@ namespace mhbs::macro::wellbore
     double load_scale();
     /// Adds ∫ t(x, boundary id)·φ_i ds over the cell's wall and outer faces to `cell_rhs`.
     void add_boundary_tractions(const typename DoFHandler<dim>::active_cell_iterator &cell, FEFaceValues<dim> &fe_face,
-                                Vector<double>                                                        &cell_rhs,
+                                Vector<double>                                                              &cell_rhs,
                                 const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t) const;
 
     // postprocess.cpp
@@ -259,9 +259,9 @@ namespace mhbs::macro::wellbore
     Mandel6 sigma0;      // in-situ effective stress, tension positive
     double  force_scale; // ‖F‖ of the drawdown's load vector, for the Newton test
     std::vector<std::pair<double, std::string>> pvd_records;
-    std::vector<double> vtu_steps;        // (step, λ) of every VTU written, for checkpoints
-    std::string         run_id;           // one per process run: a checkpoint set shares it
-    std::vector<double> residual_history; // of the last load step
-    unsigned long       failed_updates = 0, inaccurate_updates = 0;
+    std::vector<double>                         vtu_steps;        // (step, λ) of every VTU written, for checkpoints
+    std::string                                 run_id;           // one per process run: a checkpoint set shares it
+    std::vector<double>                         residual_history; // of the last load step
+    unsigned long                               failed_updates = 0, inaccurate_updates = 0;
   };
 } // namespace mhbs::macro::wellbore

@@ -55,8 +55,8 @@ namespace mhbs::micro::dem
     std::array<double, 4> force{}; ///< compressive normal force on each wall [N/m]
     std::array<int, 4>    contacts{};
     double                kn = 1.0e9; ///< wall–disk normal stiffness [N/m²]
-    double width() const { return pos[wall_right] - pos[wall_left]; }
-    double height() const { return pos[wall_top] - pos[wall_bottom]; }
+    double                width() const { return pos[wall_right] - pos[wall_left]; }
+    double                height() const { return pos[wall_top] - pos[wall_bottom]; }
     /// From the wall forces: σxx = (F_left + F_right)/(2H), σyy = (F_bottom + F_top)/(2W).
     Stress stress() const
     {
@@ -84,8 +84,8 @@ namespace mhbs::micro::dem
     template <class Kick, class Move>
     double kick_and_drift(const DriftArrays &a, const Kick &kick, const Move &move)
     {
-      double             moved2 = 0;
-      const std::int64_t nn     = static_cast<std::int64_t>(a.n);
+      double             moved2  = 0;
+      const std::int64_t nn      = static_cast<std::int64_t>(a.n);
       const int          threads = a.threads;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (a.parallel)
       for (std::int64_t k = 0; k < nn; ++k)
@@ -160,9 +160,9 @@ namespace mhbs::micro::dem
     template <class Kick>
     double drift(const DriftArrays &a, const Kick &kick, double dt)
     {
-      double *const       x = a.x, *const y = a.y, *const th = a.th;
+      double *const x = a.x, *const y = a.y, *const th = a.th;
       const double *const vx = a.vx, *const vy = a.vy, *const om = a.om, *const xr = a.xr, *const yr = a.yr;
-      const double  moved2 = detail::kick_and_drift(a, kick, [&](std::int64_t k) {
+      const double moved2 = detail::kick_and_drift(a, kick, [&](std::int64_t k) {
         x[k] += dt * vx[k];
         y[k] += dt * vy[k];
         th[k] += dt * om[k];
@@ -197,10 +197,18 @@ namespace mhbs::micro::dem
               double ov;
               switch (w)
                 {
-                  case wall_left: ov = r[k] - (x[k] - wp); break;
-                  case wall_right: ov = r[k] - (wp - x[k]); break;
-                  case wall_bottom: ov = r[k] - (y[k] - wp); break;
-                  default: ov = r[k] - (wp - y[k]); break;
+                  case wall_left:
+                    ov = r[k] - (x[k] - wp);
+                    break;
+                  case wall_right:
+                    ov = r[k] - (wp - x[k]);
+                    break;
+                  case wall_bottom:
+                    ov = r[k] - (y[k] - wp);
+                    break;
+                  default:
+                    ov = r[k] - (wp - y[k]);
+                    break;
                 }
               if (ov <= 0)
                 continue;
@@ -208,10 +216,18 @@ namespace mhbs::micro::dem
               F += f, ++nc;
               switch (w)
                 {
-                  case wall_left: Fx[k] += f; break;
-                  case wall_right: Fx[k] -= f; break;
-                  case wall_bottom: Fy[k] += f; break;
-                  default: Fy[k] -= f; break;
+                  case wall_left:
+                    Fx[k] += f;
+                    break;
+                  case wall_right:
+                    Fx[k] -= f;
+                    break;
+                  case wall_bottom:
+                    Fy[k] += f;
+                    break;
+                  default:
+                    Fy[k] -= f;
+                    break;
                 }
             }
           walls.force[w]    = F;
@@ -285,10 +301,7 @@ namespace mhbs::micro::dem
     }
     double area() const { return H[0][0] * H[1][1] - H[0][1] * H[1][0]; }
     /// Distance between the opposite sides parallel to cell vector `c` (0 or 1).
-    double width_across(int c) const
-    {
-      return area() / std::hypot(H[0][c], H[1][c]);
-    }
+    double width_across(int c) const { return area() / std::hypot(H[0][c], H[1][c]); }
     double spin() const { return 0.5 * (L[1][0] - L[0][1]); }
     /// A stored (fluctuating) angular velocity plus the mean spin.
     double spun(double omega) const { return omega + spin(); }
@@ -299,7 +312,10 @@ namespace mhbs::micro::dem
       s1 = Hinv[1][0] * x + Hinv[1][1] * y;
     }
     /// Minimum image of a raw difference.
-    void branch(double &dx, double &dy) const { reduce(dx, dy, [](double s) { return std::nearbyint(s); }); }
+    void branch(double &dx, double &dy) const
+    {
+      reduce(dx, dy, [](double s) { return std::nearbyint(s); });
+    }
     /// Adds L·l to the relative fluctuating velocity (see above).
     void image_velocity(double lx, double ly, double &dvx, double &dvy) const
     {
@@ -314,7 +330,10 @@ namespace mhbs::micro::dem
       cx = xa + 0.5 * dx, cy = ya + 0.5 * dy;
     }
     /// Maps a position into the cell (fractional coordinates in [0, 1)).
-    void wrap(double &x, double &y) const { reduce(x, y, [](double s) { return std::floor(s); }); }
+    void wrap(double &x, double &y) const
+    {
+      reduce(x, y, [](double s) { return std::floor(s); });
+    }
     void wrap(Particles &p) const
     {
       for (std::size_t k = 0; k < p.size(); ++k)
@@ -371,10 +390,10 @@ namespace mhbs::micro::dem
     template <class Kick>
     double drift(const DriftArrays &a, const Kick &kick, double dt)
     {
-      double *const       x = a.x, *const y = a.y, *const th = a.th;
+      double *const x = a.x, *const y = a.y, *const th = a.th;
       const double *const vx = a.vx, *const vy = a.vy, *const om = a.om, *const xr = a.xr, *const yr = a.yr;
-      const double  L00 = L[0][0], L01 = L[0][1], L10 = L[1][0], L11 = L[1][1];
-      const double  sp  = spin();
+      const double L00 = L[0][0], L01 = L[0][1], L10 = L[1][0], L11 = L[1][1];
+      const double sp = spin();
       advance(dt);
       double M[2][2];
       affine_map(M);

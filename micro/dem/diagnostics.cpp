@@ -42,7 +42,7 @@ namespace mhbs::micro::dem
   {
     const Particles &p   = particles;
     double           sxx = 0, syy = 0, sxy = 0, syx = 0;
-    auto add = [&](std::uint32_t a, std::uint32_t b, double fx, double fy) {
+    auto             add = [&](std::uint32_t a, std::uint32_t b, double fx, double fy) {
       double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
       cell.branch(lx, ly);
       sxx += fx * lx, syy += fy * ly, sxy += fx * ly, syx += fy * lx;
@@ -63,7 +63,7 @@ namespace mhbs::micro::dem
   {
     const Particles &p     = particles;
     double           sum_f = 0, sum_c = 0;
-    std::size_t      nc    = 0;
+    std::size_t      nc = 0;
     for (std::size_t k = 0; k < p.size(); ++k)
       sum_f += std::hypot(p.fx[k], p.fy[k]);
     for (std::size_t k = 0; k < pairs.size(); ++k)
@@ -101,17 +101,16 @@ namespace mhbs::micro::dem
     const Particles &p = particles;
     double           e = 0;
     for (std::size_t k = 0; k < p.size(); ++k)
-      e += 0.5 * p.mass[k] * (p.vx[k] * p.vx[k] + p.vy[k] * p.vy[k]) +
-           0.5 * p.omega[k] * p.omega[k] / p.inv_inertia[k];
+      e += 0.5 * p.mass[k] * (p.vx[k] * p.vx[k] + p.vy[k] * p.vy[k]) + 0.5 * p.omega[k] * p.omega[k] / p.inv_inertia[k];
     return e;
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                                     \
-  template double      System<Cell>::critical_time_step(double) const;                             \
-  template Stress      System<Cell>::love_weber_stress() const;                                    \
-  template double      System<Cell>::unbalanced_force_ratio() const;                               \
-  template std::size_t System<Cell>::touching_pairs() const;                                       \
-  template double      System<Cell>::coordination_number() const;                                  \
+#define MHBS_INSTANTIATE(Cell)                                         \
+  template double      System<Cell>::critical_time_step(double) const; \
+  template Stress      System<Cell>::love_weber_stress() const;        \
+  template double      System<Cell>::unbalanced_force_ratio() const;   \
+  template std::size_t System<Cell>::touching_pairs() const;           \
+  template double      System<Cell>::coordination_number() const;      \
   template double      System<Cell>::kinetic_energy() const;
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

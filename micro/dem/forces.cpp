@@ -48,15 +48,15 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::pair_forces(double h)
   {
-    const Particles     &p = particles;
-    const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
-                 *r = p.r.data();
+    const Particles &p = particles;
+    const double    *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
+                 *r                   = p.r.data();
     const ContactLaw     law          = contact;
     const std::int64_t   parallel_min = parallel_min_items;
     const auto           cl           = cell.kernel();
     const std::int64_t   m            = static_cast<std::int64_t>(pairs.size());
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
-    double *fs = pairs.fs.data(), *fn = pairs.fn.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
+    double              *fs = pairs.fs.data(), *fn = pairs.fn.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
            *ti = pairs.ti.data(), *tj = pairs.tj.data();
     std::uint64_t touching = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (threads > 1 && m >= parallel_min)
@@ -72,15 +72,15 @@ namespace mhbs::micro::dem
             continue;
           }
         ++touching;
-        const double       d  = std::sqrt(d2);
-        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
-        const double       f  = contact_force(law, rs - d, c.vt * h, fs[k]);
-        const double       s  = fs[k];
-        fn[k]                 = f;
-        fx[k]                 = f * c.nx - s * c.ny;
-        fy[k]                 = f * c.ny + s * c.nx;
-        ti[k]                 = -r[a] * s;
-        tj[k]                 = -r[b] * s;
+        const double       d = std::sqrt(d2);
+        const ContactFrame c = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
+        const double       f = contact_force(law, rs - d, c.vt * h, fs[k]);
+        const double       s = fs[k];
+        fn[k]                = f;
+        fx[k]                = f * c.nx - s * c.ny;
+        fy[k]                = f * c.ny + s * c.nx;
+        ti[k]                = -r[a] * s;
+        tj[k]                = -r[b] * s;
       }
     contact_updates += touching;
   }
@@ -90,14 +90,14 @@ namespace mhbs::micro::dem
   {
     if (bonds.intact == 0)
       return;
-    const Particles     &p = particles;
-    const double *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
-                 *r = p.r.data();
-    const std::int64_t   parallel_min = parallel_min_items;
-    const auto           cl           = cell.kernel();
-    const std::int64_t   nb           = static_cast<std::int64_t>(bonds.size());
-    Bonds               &B            = bonds;
-    std::uint64_t        evals = 0, broken = 0;
+    const Particles &p = particles;
+    const double    *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
+                 *r                 = p.r.data();
+    const std::int64_t parallel_min = parallel_min_items;
+    const auto         cl           = cell.kernel();
+    const std::int64_t nb           = static_cast<std::int64_t>(bonds.size());
+    Bonds             &B            = bonds;
+    std::uint64_t      evals = 0, broken = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (threads > 1 && nb >= parallel_min)
     for (std::int64_t k = 0; k < nb; ++k)
       {
@@ -108,11 +108,11 @@ namespace mhbs::micro::dem
         const std::uint32_t a = B.i[k], b = B.j[k];
         double              dx = x[b] - x[a], dy = y[b] - y[a];
         cl.branch(dx, dy);
-        const double       d  = std::sqrt(dx * dx + dy * dy);
-        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
-        const double       un = r[a] + r[b] - d;
-        const BreakMode mode  = update_bond(B.params[k], s, un - B.overlap[k], -c.vt * h, (om[b] - om[a]) * h);
-        B.overlap[k]          = un;
+        const double       d    = std::sqrt(dx * dx + dy * dy);
+        const ContactFrame c    = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
+        const double       un   = r[a] + r[b] - d;
+        const BreakMode    mode = update_bond(B.params[k], s, un - B.overlap[k], -c.vt * h, (om[b] - om[a]) * h);
+        B.overlap[k]            = un;
         if (mode != BreakMode::none)
           {
             B.mode[k]        = mode;
@@ -146,12 +146,12 @@ namespace mhbs::micro::dem
     // the same additions in the same order whatever the thread count.
     if (bond_csr_size_ != bonds.size())
       build_bond_csr();
-    Particles   &p  = particles;
-    double      *Fx = p.fx.data(), *Fy = p.fy.data(), *T = p.torque.data();
-    const auto  *ps = pp_start_.data(), *pr = pp_ref_.data(), *bs = bp_start_.data(), *br = bp_ref_.data();
+    Particles    &p  = particles;
+    double       *Fx = p.fx.data(), *Fy = p.fy.data(), *T = p.torque.data();
+    const auto   *ps = pp_start_.data(), *pr = pp_ref_.data(), *bs = bp_start_.data(), *br = bp_ref_.data();
     const double *pfn = pairs.fn.data(), *pfs = pairs.fs.data(), *pfx = pairs.fx.data(), *pfy = pairs.fy.data(),
                  *pti = pairs.ti.data(), *ptj = pairs.tj.data();
-    const double *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
+    const double      *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
     const BondState   *bst          = bonds.state.data();
     const bool         any_bond     = bonds.intact > 0;
     const std::int64_t parallel_min = parallel_min_items;
@@ -185,10 +185,10 @@ namespace mhbs::micro::dem
       }
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                                     \
-  template void System<Cell>::compute_forces(double);                                              \
-  template void System<Cell>::pair_forces(double);                                                 \
-  template void System<Cell>::bond_forces(double);                                                 \
+#define MHBS_INSTANTIATE(Cell)                        \
+  template void System<Cell>::compute_forces(double); \
+  template void System<Cell>::pair_forces(double);    \
+  template void System<Cell>::bond_forces(double);    \
   template void System<Cell>::gather();
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

@@ -25,8 +25,16 @@ namespace mhbs::micro::dem
       const double *fx, *fy, *tq, *im, *ii;
       double        a, h;
       explicit HalfKick(Particles &p, double damping, double half_dt)
-        : vx(p.vx.data()), vy(p.vy.data()), om(p.omega.data()), fx(p.fx.data()), fy(p.fy.data()),
-          tq(p.torque.data()), im(p.inv_mass.data()), ii(p.inv_inertia.data()), a(damping), h(half_dt)
+        : vx(p.vx.data())
+        , vy(p.vy.data())
+        , om(p.omega.data())
+        , fx(p.fx.data())
+        , fy(p.fy.data())
+        , tq(p.torque.data())
+        , im(p.inv_mass.data())
+        , ii(p.inv_inertia.data())
+        , a(damping)
+        , h(half_dt)
       {}
       void operator()(std::size_t k) const
       {
@@ -42,7 +50,7 @@ namespace mhbs::micro::dem
   {
     const HalfKick     kick_k(particles, damping, half_dt);
     const std::int64_t parallel_min = parallel_min_items;
-    const std::int64_t n = static_cast<std::int64_t>(particles.size());
+    const std::int64_t n            = static_cast<std::int64_t>(particles.size());
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && n >= parallel_min)
     for (std::int64_t k = 0; k < n; ++k)
       kick_k(k);
@@ -60,8 +68,8 @@ namespace mhbs::micro::dem
     // First half kick and drift, fused; the largest displacement since the last
     // rebuild comes out of the same pass.
     Particles        &p = particles;
-    const DriftArrays a{p.x.data(),  p.y.data(),     p.theta.data(), p.vx.data(), p.vy.data(), p.omega.data(),
-                        x_ref_.data(), y_ref_.data(), p.size(),      parallel,    threads};
+    const DriftArrays a{p.x.data(),    p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                        x_ref_.data(), y_ref_.data(), p.size(),       parallel,    threads};
     const double      moved2 = cell.drift(a, kick_k, dt);
     time += dt;
     ++steps;
@@ -78,9 +86,9 @@ namespace mhbs::micro::dem
       step();
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                                     \
-  template void System<Cell>::kick(double);                                                        \
-  template void System<Cell>::step();                                                              \
+#define MHBS_INSTANTIATE(Cell)              \
+  template void System<Cell>::kick(double); \
+  template void System<Cell>::step();       \
   template void System<Cell>::run(std::uint64_t);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

@@ -43,8 +43,8 @@ namespace mhbs::micro::dem
       /// Walls: a grid over the particles' bounding box.
       void bin(const WalledCell &, const std::vector<double> &x, const std::vector<double> &y, double h)
       {
-        const std::size_t n = x.size();
-        double xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin;
+        const std::size_t n    = x.size();
+        double            xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin;
         for (std::size_t k = 0; k < n; ++k)
           {
             xmin = std::min(xmin, x[k]), xmax = std::max(xmax, x[k]);
@@ -93,10 +93,9 @@ namespace mhbs::micro::dem
     };
 
     /// Particles sorted by cell (ascending index inside each cell): start/items.
-    void sort_into_cells(const LinkedCells &grid, std::vector<std::uint32_t> &start,
-                         std::vector<std::uint32_t> &items)
+    void sort_into_cells(const LinkedCells &grid, std::vector<std::uint32_t> &start, std::vector<std::uint32_t> &items)
     {
-      const std::size_t n = grid.cell.size();
+      const std::size_t n  = grid.cell.size();
       const long        nc = grid.nx * grid.ny;
       start.assign(nc + 1, 0);
       for (std::size_t k = 0; k < n; ++k)
@@ -227,12 +226,12 @@ namespace mhbs::micro::dem
     build_lists();
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                                     \
-  template void System<Cell>::build_bond_csr();                                                    \
-  template void System<Cell>::rebuild_neighbours();                                                \
-  template void System<Cell>::build_lists();                                                       \
-  template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const;             \
-  template void System<Cell>::set_neighbour_reference(const NeighbourReference &);
+#define MHBS_INSTANTIATE(Cell)                                                         \
+  template void                             System<Cell>::build_bond_csr();            \
+  template void                             System<Cell>::rebuild_neighbours();        \
+  template void                             System<Cell>::build_lists();               \
+  template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const; \
+  template void                             System<Cell>::set_neighbour_reference(const NeighbourReference &);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)
 #undef MHBS_INSTANTIATE

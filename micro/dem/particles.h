@@ -46,8 +46,8 @@ namespace mhbs::micro::dem
     /// Reorders the particles: new particle k is old particle order[k].
     void permute(const std::vector<std::uint32_t> &order)
     {
-      for (std::vector<double> *a : {&x, &y, &vx, &vy, &theta, &omega, &fx, &fy, &torque, &r,
-                                     &mass, &inv_mass, &inv_inertia})
+      for (std::vector<double> *a :
+           {&x, &y, &vx, &vy, &theta, &omega, &fx, &fy, &torque, &r, &mass, &inv_mass, &inv_inertia})
         {
           std::vector<double> b(a->size());
           for (std::size_t k = 0; k < order.size(); ++k)

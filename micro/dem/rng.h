@@ -11,7 +11,9 @@ namespace mhbs::micro::dem
   class Rng
   {
   public:
-    explicit Rng(std::uint64_t seed) : state_(seed) {}
+    explicit Rng(std::uint64_t seed)
+      : state_(seed)
+    {}
 
     std::uint64_t next()
     {

@@ -34,9 +34,9 @@ namespace mhbs::micro::dem
   struct SampleSpec
   {
     std::size_t      particles = 800;
-    double           aspect    = 2.0;   ///< height / width
-    double           density   = 2650;  ///< grain density [kg/m³]
-    double           porosity  = 0.19;  ///< target porosity of the expansion [-]
+    double           aspect    = 2.0;  ///< height / width
+    double           density   = 2650; ///< grain density [kg/m³]
+    double           porosity  = 0.19; ///< target porosity of the expansion [-]
     std::uint64_t    seed      = 1;
     SizeDistribution psd       = SizeDistribution::paper();
   };

@@ -44,8 +44,8 @@ namespace mhbs::micro::dem
     compute_forces(0.0); // no velocity increments: refresh() leaves histories as they are
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                                     \
-  template double System<Cell>::overlap(std::uint32_t, std::uint32_t) const;                       \
+#define MHBS_INSTANTIATE(Cell)                                                                                  \
+  template double System<Cell>::overlap(std::uint32_t, std::uint32_t) const;                                    \
   template void   System<Cell>::add_bond(std::uint32_t, std::uint32_t, const BondParameters &, double, double); \
   template void   System<Cell>::refresh();
   MHBS_INSTANTIATE(WalledCell)

@@ -62,7 +62,7 @@ namespace mhbs::micro::dem
     std::vector<double>         overlap; ///< overlap at the last update [m] (u0 at bonding)
     std::vector<double>         u0;      ///< overlap at bonding, negative for a gap [m]
     std::vector<double>         R_bar, t0;
-    std::vector<BreakMode>      mode; ///< how it broke (none while intact)
+    std::vector<BreakMode>      mode;        ///< how it broke (none while intact)
     std::vector<std::uint8_t>   fresh_break; ///< broke this step, not yet recorded
     std::vector<double>         fx, fy, ti, tj;
     std::vector<BreakRecord>    breaks;
@@ -80,10 +80,10 @@ namespace mhbs::micro::dem
     ContactLaw contact;
     Cell       cell; ///< the boundary: walls (cell.walls) or the periodic cell
 
-    double damping = 0.7;  ///< PFC local damping coefficient α [-]
-    double skin    = 0;    ///< Verlet skin [m]; 0: 0.1 × smallest radius
-    double dt      = 0;    ///< time step [s]
-    int    threads = 1;    ///< OpenMP threads for the force loops
+    double damping = 0.7; ///< PFC local damping coefficient α [-]
+    double skin    = 0;   ///< Verlet skin [m]; 0: 0.1 × smallest radius
+    double dt      = 0;   ///< time step [s]
+    int    threads = 1;   ///< OpenMP threads for the force loops
     /// Loops shorter than this run on one thread: below a few thousand items a
     /// parallel region costs more than it saves (much more on a busy machine).
     std::int64_t parallel_min_items = 8192;

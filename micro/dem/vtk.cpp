@@ -12,8 +12,7 @@ namespace mhbs::micro::dem
       o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
         << "<PolyData>\n<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\""
         << (std::string(cells) == "Verts" ? ncells : 0) << "\" NumberOfLines=\""
-        << (std::string(cells) == "Lines" ? ncells : 0)
-        << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+        << (std::string(cells) == "Lines" ? ncells : 0) << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
     }
     void points(std::ostringstream &o, const Particles &p)
     {
