@@ -5,6 +5,7 @@ add_library(mhbs_app STATIC
   parameter_set.cpp
   output_directory.cpp
   state_parameters.cpp
+  rve_parameters.cpp
   command_laws.cpp
   command_biaxial.cpp
   command_wellbore.cpp

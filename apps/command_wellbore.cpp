@@ -2,6 +2,7 @@
 // linear elastic rock), verified against the closed forms where they apply.
 #include "apps/command_wellbore.h"
 
+#include "apps/rve_parameters.h"
 #include "apps/state_parameters.h"
 #include "macro/analytic_solutions.h"
 #include "macro/mohr_coulomb.h"
@@ -17,6 +18,7 @@ namespace mhbs::app
   {
     declare_state_parameters(prm, false);
     declare_law_constants(prm);
+    declare_rve_parameters(prm);
     prm.declare_real("geometry/inner_radius", 0.1, "m", RealRange::positive(), "wellbore radius a");
     prm.declare_real("geometry/outer_radius_ratio", 20.0, "-", RealRange::closed(2.0, 1000.0),
                      "outer radius of the model over a");
@@ -130,6 +132,18 @@ namespace mhbs::app
                        "allowed: 0 <= psi <= phi = " + to_string_exact(m.constants.phi_deg) + " deg");
     if (m.model == "mohr_coulomb")
       check_in_situ_state(p, prm.string("material/parameters") == "explicit");
+    if (m.model == "dem_rve")
+      {
+        read_rve_parameters(prm, m);
+        if (info)
+          *info = {{"source", "dem_rve (section rve)"},
+                   {"rve_particles", m.rve.base.sample.particles},
+                   {"S_MH", m.rve.base.S_MH},
+                   {"realisations", m.independent_realisations ? "independent" : "shared"},
+                   {"newton_path", m.rve_continue_trial ? "continue" : "rollback"},
+                   {"nu_zz", m.constants.nu}};
+        return p;
+      }
     if (info)
       {
         (*info)["E"]   = m.constants.E;
@@ -231,6 +245,12 @@ namespace mhbs::app
         {"failed_material_updates", r.failed_updates},
         {"inaccurate_material_updates", r.inaccurate_updates},
         {"timings_s", r.timings_s},
+        {"material_time_fraction",
+         r.wall_time_s > 0 && r.timings_s.count("material update")
+             ? (r.timings_s.at("material update") + (r.timings_s.count("commit") ? r.timings_s.at("commit") : 0.0)) /
+                   r.wall_time_s
+             : 0.0},
+        {"contact_updates_per_s", r.wall_time_s > 0 ? r.contact_updates / r.wall_time_s : 0.0},
         {"wall_time_s", r.wall_time_s},
         {"cells", r.n_cells},
         {"dofs", r.n_dofs},
@@ -283,10 +303,11 @@ namespace mhbs::app
     auto       r        = macro::run_wellbore(p);
     const auto warnings = validity_warnings(p, r);
     print_warnings(warnings, ctx);
-    nlohmann::json j = wellbore_summary(p, r);
-    j["warnings"]    = warnings;
-    j["material"]    = material;
-    j["mpi_ranks"]   = ctx.mpi_size;
+    nlohmann::json j     = wellbore_summary(p, r);
+    j["warnings"]        = warnings;
+    j["material"]        = material;
+    j["mpi_ranks"]       = ctx.mpi_size;
+    j["initial_tangent"] = r.initial_tangent;
     return j;
   }
 } // namespace mhbs::app

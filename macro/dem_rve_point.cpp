@@ -2,21 +2,25 @@
 
 #include "macro/mandel.h"
 
+#include "micro/consolidation.h"
 #include "micro/input_error.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mhbs::macro
 {
 
   DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz,
-                           TangentRefresh refresh)
+                           TangentRefresh refresh, NewtonPath path, double max_increment)
     : rve_(prepared)
     , sigma0_(initial_stress)
     , sigma_n_(initial_stress)
     , sigma_(initial_stress)
     , nu_zz_(nu_zz)
     , refresh_(refresh)
+    , path_(path)
+    , max_increment_(max_increment)
   {
     rve_.commit();
     rve_reference_    = rve_.stress();
@@ -29,6 +33,13 @@ namespace mhbs::macro
     // The RVE's 3×3 (xx, yy, √2 xy) tangent relates compression-positive stress to
     // compression-positive strain: the same matrix in the tension-positive convention.
     const micro::Tangent3 c = rve_.tangent();
+    // A probe that breaks bonds or loses contacts can measure a softening or
+    // indefinite response, and Newton then diverges (measured on the wellbore):
+    // after the first probe, keep the previous tangent unless the new one is
+    // clearly positive definite (condition number of its symmetric part < 20).
+    const Eigen::Vector3d eig = Eigen::SelfAdjointEigenSolver<micro::Tangent3>(0.5 * (c + c.transpose())).eigenvalues();
+    if (C_(0, 0) != 0 && !(eig.minCoeff() > 0.05 * eig.maxCoeff()))
+      return;
     C_.setZero();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
@@ -43,20 +54,33 @@ namespace mhbs::macro
   MaterialResponse DemRvePoint::compute(const Mandel6 &d_strain, TangentRequest tangent)
   {
     MaterialResponse r;
-    rve_.rollback();
+    auto             fail = [&](double ratio) {
+      rve_.rollback();
+      applied_ = Mandel6::Zero();
+      r.stress = sigma_ = sigma_n_;
+      r.status          = UpdateStatus::failed;
+      r.step_ratio      = ratio;
+      return r;
+    };
+    // An increment far beyond what one load step of a quasi-static analysis
+    // needs (a wild Newton iterate) would cost steps in proportion: cut back.
+    const double size = to_compression_2d(d_strain).norm();
+    if (!(size <= max_increment_))
+      return fail(std::isfinite(size) ? std::max(0.1, 0.5 * max_increment_ / size) : 0.5);
+    if (path_ == NewtonPath::rollback)
+      {
+        rve_.rollback();
+        applied_ = Mandel6::Zero();
+      }
     micro::Matrix2 s;
     try
       {
-        s = rve_.apply_strain_increment(to_compression_2d(d_strain));
+        s        = rve_.apply_strain_increment(to_compression_2d(d_strain - applied_));
+        applied_ = d_strain;
       }
     catch (const std::exception &)
       {
-        // E.g. a shear beyond the cell's minimum-image reach: a smaller step may pass.
-        rve_.rollback();
-        r.stress = sigma_ = sigma_n_;
-        r.status          = UpdateStatus::failed;
-        r.step_ratio      = 0.5;
-        return r;
+        return fail(0.5); // e.g. a shear beyond the cell's minimum-image reach: a smaller step may pass
       }
     contact_updates_ += rve_.last_increment().contact_updates;
     breaks_last_            = rve_.system().bonds.breaks.size() - breaks_committed_;
@@ -77,6 +101,7 @@ namespace mhbs::macro
   void DemRvePoint::commit()
   {
     rve_.commit();
+    applied_          = Mandel6::Zero();
     sigma_n_          = sigma_;
     breaks_committed_ = rve_.system().bonds.breaks.size();
     if (refresh_ == TangentRefresh::committed)
@@ -86,22 +111,84 @@ namespace mhbs::macro
   void DemRvePoint::rollback()
   {
     rve_.rollback();
+    applied_     = Mandel6::Zero();
     sigma_       = sigma_n_;
     breaks_last_ = 0;
   }
 
   std::unique_ptr<MaterialPoint> DemRvePoint::clone() const { return std::make_unique<DemRvePoint>(*this); }
 
+  MaterialDiagnostics DemRvePoint::diagnostics() const
+  {
+    const auto         &sys = rve_.system();
+    MaterialDiagnostics d;
+    d.intact_bond_fraction = sys.bonds.i.empty() ? 0.0 : double(sys.bonds.intact) / double(sys.bonds.i.size());
+    d.coordination_number  = sys.coordination_number();
+    return d;
+  }
+
   namespace
   {
-    [[noreturn]] void no_checkpoint()
+    std::vector<double> values(const double *p, std::size_t n) { return std::vector<double>(p, p + n); }
+    template <class M>
+    void assign(M &m, const std::vector<double> &v)
     {
-      throw InputError("output/checkpoint_interval", "> 0",
-                       "checkpoints of dem_rve material points are not supported yet; allowed: 0");
+      if (v.size() != std::size_t(m.size()))
+        throw InputError("dem_rve state: an array of the wrong size");
+      std::copy(v.begin(), v.end(), m.data());
     }
   } // namespace
 
-  ModelState DemRvePoint::save_state() const { no_checkpoint(); }
+  ModelState DemRvePoint::save_state() const
+  {
+    micro::PeriodicRve committed(rve_);
+    committed.rollback();
+    micro::FlatState f;
+    committed.save(f);
+    f.write("point_sigma0", values(sigma0_.data(), 6));
+    f.write("point_sigma_n", values(sigma_n_.data(), 6));
+    f.write("point_tangent", values(C_.data(), 36));
+    f.write("point_reference", values(rve_reference_.data(), 4));
+    f.set_attribute("point_nu_zz", nu_zz_);
+    f.set_attribute("point_breaks_committed", double(breaks_committed_));
+    f.set_attribute("point_contact_updates", double(contact_updates_));
+    return {model_name(), f.reals(), f.integers()};
+  }
 
-  void DemRvePoint::restore_state(const ModelState &) { no_checkpoint(); }
+  void DemRvePoint::restore_state(const ModelState &state)
+  {
+    if (state.model != model_name())
+      throw InputError("checkpoint", state.model, "is not a state of model " + std::string(model_name()));
+    const micro::FlatState f(state.reals, state.integers);
+    rve_.load(f);
+    assign(sigma0_, f.read("point_sigma0"));
+    assign(sigma_n_, f.read("point_sigma_n"));
+    assign(C_, f.read("point_tangent"));
+    assign(rve_reference_, f.read("point_reference"));
+    nu_zz_            = f.attribute("point_nu_zz");
+    breaks_committed_ = std::size_t(f.attribute("point_breaks_committed"));
+    contact_updates_  = std::uint64_t(f.attribute("point_contact_updates"));
+    sigma_            = sigma_n_;
+    applied_          = Mandel6::Zero();
+    breaks_last_      = 0;
+  }
+
+  micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0)
+  {
+    const micro::Matrix2 target = to_compression_2d(sigma0); // compression positive, in plane
+    spec.sigma                  = 0.5 * (target(0, 0) + target(1, 1));
+    require(target(0, 0) > 0 && target(1, 1) > 0, "in_situ/sigma_H, in_situ/sigma_h", spec.sigma,
+            "allowed: compressive in-plane effective stresses for a DEM RVE");
+    micro::PeriodicRve rve(spec);
+    rve.prepare();
+    const double deviation = (target - spec.sigma * micro::Matrix2::Identity()).norm();
+    if (deviation > spec.stress_tolerance * spec.sigma)
+      {
+        micro::consolidate_cell(rve.system(), target, spec.servo_gain, spec.servo_max_rate, spec.stress_tolerance,
+                                spec.ufr_tolerance * 10, spec.max_relax_steps);
+        rve.apply_strain_increment(micro::Matrix2::Zero()); // relaxes to the equilibrium tolerance
+        rve.commit();
+      }
+    return rve;
+  }
 } // namespace mhbs::macro

@@ -21,12 +21,24 @@ namespace mhbs::macro
       initial,
       committed
     };
+    /// How successive updates of one load step drive the RVE. rollback: every
+    /// update restarts from the committed state and applies the whole Δε, so σ
+    /// is a function of Δε alone (bond breaks make it a discontinuous one).
+    /// continue_trial: an update applies Δε − Δε_previous to the last trial
+    /// state, so Newton's corrections are small increments (cheap) and σ depends
+    /// on the iterates' path within the step (see the README).
+    enum class NewtonPath
+    {
+      rollback,
+      continue_trial
+    };
 
     /// `prepared`: a PeriodicRve after prepare() (consolidated to the in-situ mean
     /// effective stress). `nu_zz`: the plane-strain out-of-plane stress change is
     /// ν (Δσxx + Δσyy), which a 2D RVE does not give.
     DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz = 0.3,
-                TangentRefresh refresh = TangentRefresh::committed);
+                TangentRefresh refresh = TangentRefresh::committed, NewtonPath path = NewtonPath::rollback,
+                double max_increment = 0.01);
 
     /// Commits the RVE and, with TangentRefresh::committed, probes its tangent again.
     void                           commit() override;
@@ -35,10 +47,14 @@ namespace mhbs::macro
     bool                           yielding() const override { return breaks_last_ > 0; }
     const char                    *model_name() const override { return "dem_rve"; }
     std::unique_ptr<MaterialPoint> clone() const override;
-    /// RVE states are not checkpointed yet (throws InputError).
+    /// The committed RVE (every particle, pair and bond history) and the point's
+    /// own data: a restored point continues bitwise.
     ModelState save_state() const override;
     void       restore_state(const ModelState &state) override;
 
+    MaterialDiagnostics       diagnostics() const override;
+    Tangent6                  elastic_tangent() const override { return C_; }
+    double                    stress_accuracy() const override { return rve_.spec().stress_accuracy; }
     const micro::PeriodicRve &rve() const { return rve_; }
     /// The probed tangent in use (Mandel, tension positive).
     const Tangent6 &probed_tangent() const { return C_; }
@@ -58,10 +74,20 @@ namespace mhbs::macro
     micro::PeriodicRve rve_;
     micro::Matrix2     rve_reference_; ///< RVE stress at construction (compression +)
     Mandel6            sigma0_, sigma_n_, sigma_;
-    Tangent6           C_;
+    Mandel6            applied_ = Mandel6::Zero(); ///< Δε the trial RVE holds since the commit
+    Tangent6           C_       = Tangent6::Zero();
     double             nu_zz_;
     TangentRefresh     refresh_;
+    NewtonPath         path_;
+    double             max_increment_; ///< largest |Δε| (Frobenius, in plane) of one update [-]
     std::size_t        breaks_committed_ = 0, breaks_last_ = 0;
     std::uint64_t      contact_updates_ = 0;
   };
+
+  /// An RVE prepared for a Gauss point at the in-situ effective stress σ0
+  /// (tension positive, in-plane part compressive): prepared (bonded, σw switch)
+  /// and consolidated isotropically to the mean in-plane σ', then, if σ0 is not
+  /// isotropic in plane, consolidated by the cell servo to the full 2×2 tensor
+  /// and relaxed. `spec.sigma` is replaced by the mean.
+  micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0);
 } // namespace mhbs::macro

@@ -25,6 +25,7 @@ namespace mhbs::macro
 
     const Mandel6  &trial_stress() const { return sigma_; }
     const Tangent6 &stiffness() const { return C_; }
+    Tangent6        elastic_tangent() const override { return C_; }
 
   protected:
     /// σ = σ_n + C:Δε, tangent C (elastic and consistent alike).

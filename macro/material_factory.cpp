@@ -1,5 +1,6 @@
 #include "macro/material_factory.h"
 
+#include "macro/dem_rve_point.h"
 #include "macro/linear_elastic.h"
 #include "macro/mohr_coulomb.h"
 #include "micro/input_error.h"
@@ -8,26 +9,40 @@ namespace mhbs::macro
 {
   namespace
   {
-    std::unique_ptr<MaterialPoint> make_elastic(const MaterialSpec &spec, const Mandel6 &sigma0, double)
+    std::unique_ptr<MaterialPoint> make_elastic(const MaterialSpec &spec, const Mandel6 &sigma0, double, std::uint64_t)
     {
       return std::make_unique<LinearElasticPoint>(spec.constants.E, spec.constants.nu, sigma0);
     }
 
-    std::unique_ptr<MaterialPoint> make_mohr_coulomb(const MaterialSpec &spec, const Mandel6 &sigma0, double h)
+    std::unique_ptr<MaterialPoint> make_mohr_coulomb(const MaterialSpec &spec, const Mandel6 &sigma0, double h,
+                                                     std::uint64_t)
     {
       MohrCoulombMaterial m = spec.constants;
       if (spec.softening_length > 0 && h > 0)
         m.softening_modulus *= spec.softening_length / h;
       return std::make_unique<MohrCoulombPoint>(m, sigma0);
     }
+    std::unique_ptr<MaterialPoint> make_dem_rve(const MaterialSpec &spec, const Mandel6 &sigma0, double,
+                                                std::uint64_t realisation)
+    {
+      micro::RveSpec rve = spec.rve;
+      if (spec.independent_realisations)
+        rve.base.sample.seed = rve.base.sample.seed * 0x9E3779B97F4A7C15ull + realisation;
+      return std::make_unique<DemRvePoint>(
+          prepare_rve_at(rve, sigma0), sigma0, spec.constants.nu,
+          spec.refresh_tangent ? DemRvePoint::TangentRefresh::committed : DemRvePoint::TangentRefresh::initial,
+          spec.rve_continue_trial ? DemRvePoint::NewtonPath::continue_trial : DemRvePoint::NewtonPath::rollback,
+          spec.rve_max_increment);
+    }
   } // namespace
 
   const std::vector<MaterialModel> &material_models()
   {
     static const std::vector<MaterialModel> models = {
-        {"elastic", 0, "isotropic linear elasticity (E, nu)", make_elastic, false},
+        {"elastic", 0, "isotropic linear elasticity (E, nu)", make_elastic, false, false},
         {"mohr_coulomb", 1, "Mohr-Coulomb with non-associated flow and optional cohesion softening", make_mohr_coulomb,
-         true},
+         true, false},
+        {"dem_rve", 2, "a periodic bonded DEM RVE at every Gauss point (FE2; section rve)", make_dem_rve, false, true},
     };
     return models;
   }
@@ -53,7 +68,7 @@ namespace mhbs::macro
     for (const auto &m : material_models())
       if (m.name == name)
         return m.id;
-    return name == "dem_rve" ? 2 : -1; // the FE² point, not yet a wellbore material
+    return -1;
   }
 
   MaterialFactory::MaterialFactory(MaterialSpec spec)
@@ -62,27 +77,38 @@ namespace mhbs::macro
     material_model(spec_.model); // validates the name
   }
 
-  std::unique_ptr<MaterialPoint> MaterialFactory::create(const Mandel6 &sigma0, double h) const
+  std::unique_ptr<MaterialPoint> MaterialFactory::create(const Mandel6 &sigma0, double h,
+                                                         std::uint64_t realisation) const
   {
-    return create(spec_.model, sigma0, h);
+    return create(spec_.model, sigma0, h, realisation);
   }
 
-  std::unique_ptr<MaterialPoint> MaterialFactory::create(const std::string &model, const Mandel6 &sigma0,
-                                                         double h) const
+  std::unique_ptr<MaterialPoint> MaterialFactory::create(const std::string &model, const Mandel6 &sigma0, double h,
+                                                         std::uint64_t realisation) const
   {
     const MaterialModel &m       = material_model(model);
     const bool           by_size = m.depends_on_cell_size && spec_.softening_length > 0;
-    Key                  key{model, std::vector<double>(sigma0.data(), sigma0.data() + 6)};
+    const bool           by_seed = m.has_realisations && spec_.independent_realisations;
+    if (by_seed) // one realisation per point: nothing to share
+      return m.create(spec_, sigma0, by_size ? h : 0.0, realisation);
+    Key key{model, std::vector<double>(sigma0.data(), sigma0.data() + 6)};
     if (by_size)
       key.second.push_back(h);
-    auto &proto = prototypes_[key];
-    if (!proto)
-      proto = m.create(spec_, sigma0, by_size ? h : 0.0);
+    std::shared_ptr<const MaterialPoint> proto;
+    {
+      // Callable from threads: the first caller of a key prepares it, the others wait for it.
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto                       &slot = prototypes_[key];
+      if (!slot)
+        slot = m.create(spec_, sigma0, by_size ? h : 0.0, 0);
+      proto = slot;
+    }
     return proto->clone();
   }
 
-  std::unique_ptr<MaterialPoint> make_material_point(const MaterialSpec &spec, const Mandel6 &sigma0, double h)
+  std::unique_ptr<MaterialPoint> make_material_point(const MaterialSpec &spec, const Mandel6 &sigma0, double h,
+                                                     std::uint64_t realisation)
   {
-    return material_model(spec.model).create(spec, sigma0, h);
+    return material_model(spec.model).create(spec, sigma0, h, realisation);
   }
 } // namespace mhbs::macro

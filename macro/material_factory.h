@@ -5,10 +5,13 @@
 
 #include "macro/material_point.h"
 #include "macro/mohr_coulomb.h"
+#include "micro/rve.h"
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +30,23 @@ namespace mhbs::macro
     /// on the mesh (0: no scaling).
     double softening_length = 0.0; ///< [m]
 
+    /// dem_rve: the RVE (sample, contact law, bonding, accuracy knobs) and the
+    /// formation state it is switched to after bonding. Its isotropic σ is
+    /// replaced by the Gauss point's in-situ stress.
+    micro::RveSpec rve;
+    /// dem_rve: one prepared RVE shared by every point of one in-situ stress
+    /// (false), or an independent realisation per point, seeded from the
+    /// point's global position in the mesh (true; never from the rank).
+    bool independent_realisations = false;
+    /// dem_rve: re-probe the RVE tangent at every commit (3 increments per load
+    /// step) or keep the tangent of the prepared state.
+    bool refresh_tangent = false;
+    /// dem_rve: Newton's updates continue from the last trial state (true) or
+    /// restart from the committed state (false); see DemRvePoint::NewtonPath.
+    bool rve_continue_trial = true;
+    /// dem_rve: an update with a larger in-plane |Δε| fails (a cutback) [-].
+    double rve_max_increment = 0.01;
+
     static MohrCoulombMaterial default_constants()
     {
       MohrCoulombMaterial m;
@@ -44,10 +64,15 @@ namespace mhbs::macro
     std::string name;        ///< as in material/model and in VTU output
     int         id;          ///< the material_model field of the VTU files
     std::string description; ///< one line for --help
-    /// A point at the in-situ stress σ0 (tension positive) in a cell of size h.
-    std::function<std::unique_ptr<MaterialPoint>(const MaterialSpec &, const Mandel6 &sigma0, double h)> create;
+    /// A point at the in-situ stress σ0 (tension positive) in a cell of size h;
+    /// `realisation` seeds models with random microstructure (see MaterialFactory).
+    std::function<std::unique_ptr<MaterialPoint>(const MaterialSpec &, const Mandel6 &sigma0, double h,
+                                                 std::uint64_t realisation)>
+        create;
     /// Whether a point depends on the cell size (so that prototypes are per size).
     bool depends_on_cell_size = false;
+    /// Whether points may be independent realisations (MaterialSpec::independent_realisations).
+    bool has_realisations = false;
   };
 
   /// Every model that the FE code can be given, in id order.
@@ -60,16 +85,21 @@ namespace mhbs::macro
   int model_id(const std::string &name);
 
   /// Makes the Gauss points of one problem. Each distinct (in-situ stress, cell
-  /// size where it matters) gets one prepared prototype, shared read-only; a
-  /// point is a clone of it, so an expensive preparation (a DEM RVE) runs once.
+  /// size where it matters, realisation where asked for) gets one prepared
+  /// prototype, shared read-only; a point is a clone of it, so an expensive
+  /// preparation (a DEM RVE) runs once per distinct key.
   class MaterialFactory
   {
   public:
     explicit MaterialFactory(MaterialSpec spec);
-    std::unique_ptr<MaterialPoint> create(const Mandel6 &initial_stress, double cell_size = 0.0) const;
+    /// `realisation`: an id of the point that does not depend on the partition
+    /// (e.g. a hash of the global cell id and the quadrature index); used only
+    /// by models with random microstructure when independent realisations are on.
+    std::unique_ptr<MaterialPoint> create(const Mandel6 &initial_stress, double cell_size = 0.0,
+                                          std::uint64_t realisation = 0) const;
     /// A model of another name (a checkpoint that recorded a model switch).
     std::unique_ptr<MaterialPoint> create(const std::string &model, const Mandel6 &initial_stress,
-                                          double cell_size = 0.0) const;
+                                          double cell_size = 0.0, std::uint64_t realisation = 0) const;
     const MaterialSpec            &spec() const { return spec_; }
     std::size_t                    prototypes() const { return prototypes_.size(); }
 
@@ -77,9 +107,10 @@ namespace mhbs::macro
     MaterialSpec spec_;
     using Key = std::pair<std::string, std::vector<double>>;
     mutable std::map<Key, std::shared_ptr<const MaterialPoint>> prototypes_;
+    mutable std::mutex                                          mutex_;
   };
 
   /// A single point without a factory (tests, the RVE tools).
   std::unique_ptr<MaterialPoint> make_material_point(const MaterialSpec &spec, const Mandel6 &initial_stress,
-                                                     double cell_size = 0.0);
+                                                     double cell_size = 0.0, std::uint64_t realisation = 0);
 } // namespace mhbs::macro

@@ -77,6 +77,14 @@ namespace mhbs::macro
     }
   };
 
+  /// What a model can tell about its microstructure, for output (NaN where a
+  /// model has none).
+  struct MaterialDiagnostics
+  {
+    double intact_bond_fraction = std::numeric_limits<double>::quiet_NaN(); ///< intact / formed bonds [-]
+    double coordination_number  = std::numeric_limits<double>::quiet_NaN(); ///< contacts per particle [-]
+  };
+
   class MaterialPoint
   {
   public:
@@ -107,6 +115,14 @@ namespace mhbs::macro
     /// without strength (linear elasticity).
     virtual double yield_margin() const { return -std::numeric_limits<double>::infinity(); }
     MaterialCost   cost() const { return {updates_, contact_updates()}; }
+    /// The accuracy of the returned stress as a fraction of the stress level (0:
+    /// exact to round-off). A DEM RVE's stress is accurate to its relaxation
+    /// criterion only: Newton cannot reduce the residual below this floor.
+    virtual double stress_accuracy() const { return 0.0; }
+    /// The elastic (for a DEM RVE: the probed) stiffness at the committed state.
+    virtual Tangent6 elastic_tangent() const = 0;
+    /// Microstructure descriptors of the trial state (after commit: the committed one).
+    virtual MaterialDiagnostics diagnostics() const { return {}; }
     /// The registry's name of the model ("elastic", "mohr_coulomb", "dem_rve", ...).
     virtual const char                    *model_name() const = 0;
     virtual std::unique_ptr<MaterialPoint> clone() const      = 0;

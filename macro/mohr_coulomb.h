@@ -114,6 +114,7 @@ namespace mhbs::macro
     /// function of plane strain while σz is the intermediate stress, and smooth in
     /// r across the elastic zone around a wellbore.
     double                         yield_margin() const override;
+    Tangent6                       elastic_tangent() const override { return C_; }
     const char                    *model_name() const override { return "mohr_coulomb"; }
     std::unique_ptr<MaterialPoint> clone() const override;
     /// Committed σ, ε^p, ε̄p and return type: 14 reals.

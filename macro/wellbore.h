@@ -6,6 +6,7 @@
 
 #include "macro/material_factory.h"
 
+#include <array>
 #include <functional>
 #include <map>
 #include <string>
@@ -106,6 +107,9 @@ namespace mhbs::macro
     unsigned long               dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
     unsigned long               material_updates = 0;                ///< MaterialPoint::update() calls, all points
     unsigned long               failed_updates = 0, inaccurate_updates = 0;
+    /// The elastic stiffness of the first Gauss point at the start (Mandel, in
+    /// plane: xx, yy, √2 xy) [Pa]: for a DEM RVE, its probed tangent.
+    std::array<double, 9>         initial_tangent{};
     std::map<std::string, double> timings_s; ///< rank 0's wall time per phase (material update, assembly, ...)
     double                        wall_time_s = 0;
     bool                          complete    = true; ///< false when stopped by stop_after_steps

@@ -17,6 +17,7 @@ add_library(mhbs_micro STATIC
   bonding.cpp
   biaxial_test.cpp
   strength_envelope.cpp
+  flat_state.cpp
   hdf5_file.cpp
   rve.cpp
 )

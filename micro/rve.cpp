@@ -200,7 +200,8 @@ namespace mhbs::micro
     }
   } // namespace
 
-  void write_state(Hdf5File &f, const PeriodicSystem &s)
+  template <class Sink>
+  void write_state(Sink &f, const PeriodicSystem &s)
   {
     for_each_array(s, [&](const char *name, const std::vector<double> &v) { f.write(name, v); });
     f.write("pairs_i", as_doubles(s.pairs.i)), f.write("pairs_j", as_doubles(s.pairs.j));
@@ -237,7 +238,8 @@ namespace mhbs::micro
     f.set_attribute("rebuilds", double(s.rebuilds));
   }
 
-  void read_state(const Hdf5File &f, PeriodicSystem &out)
+  template <class Source>
+  void read_state(const Source &f, PeriodicSystem &out)
   {
     PeriodicSystem s;
     s.threads = out.threads, s.parallel_min_items = out.parallel_min_items; // run settings, not state
@@ -283,6 +285,24 @@ namespace mhbs::micro
       throw InputError("RVE state file with inconsistent array sizes");
     s.set_neighbour_reference(ref);
     out = std::move(s);
+  }
+
+  template void write_state(Hdf5File &, const PeriodicSystem &);
+  template void write_state(FlatState &, const PeriodicSystem &);
+  template void read_state(const Hdf5File &, PeriodicSystem &);
+  template void read_state(const FlatState &, PeriodicSystem &);
+
+  void PeriodicRve::save(FlatState &f) const
+  {
+    write_state(f, sys_);
+    f.set_attribute("beta", beta_), f.set_attribute("S_MH", S_MH_), f.set_attribute("d50", d50_);
+  }
+
+  void PeriodicRve::load(const FlatState &f)
+  {
+    read_state(f, sys_);
+    beta_ = f.attribute("beta"), S_MH_ = f.attribute("S_MH"), d50_ = f.attribute("d50");
+    committed_ = sys_;
   }
 
   void PeriodicRve::write(const std::string &path) const

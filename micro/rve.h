@@ -16,6 +16,7 @@
 #include "micro/biaxial_test.h"
 #include "micro/consolidation.h"
 #include "micro/dem/system.h"
+#include "micro/flat_state.h"
 #include "micro/hdf5_file.h"
 
 #include <Eigen/Dense>
@@ -40,6 +41,9 @@ namespace mhbs::micro
     double        ufr_tolerance    = 2e-4;     ///< equilibrium: unbalanced-force ratio [-]
     std::uint64_t max_relax_steps  = 200000;
     double        probe_strain     = 1e-4; ///< tangent probe size (Mandel component) [-]
+    /// The stress accuracy this RVE promises as a fraction of σ' (its noise floor
+    /// after relaxation to ufr_tolerance) [-]: an FE² Newton stops at this floor.
+    double stress_accuracy = 2e-3;
 
     static BiaxialSpec default_base()
     {
@@ -101,6 +105,9 @@ namespace mhbs::micro
     /// cell H and L, clocks, neighbour reference): read() continues bitwise.
     void write(const std::string &path) const;
     void read(const std::string &path);
+    /// The same full state in memory (a checkpoint of an FE² Gauss point).
+    void save(FlatState &f) const;
+    void load(const FlatState &f);
 
     const dem::PeriodicSystem &system() const { return sys_; }
     dem::PeriodicSystem       &system() { return sys_; }
@@ -122,8 +129,11 @@ namespace mhbs::micro
   /// Homogenised Love–Weber stress of a periodic system as a 2×2 matrix.
   Matrix2 stress_matrix(const dem::PeriodicSystem &sys);
 
-  /// Writes / reads the full state of a periodic system into an HDF5 file
-  /// (datasets particles_*, pairs_*, bonds_*, breaks_*, cell_*, reference_*).
-  void write_state(Hdf5File &f, const dem::PeriodicSystem &sys);
-  void read_state(const Hdf5File &f, dem::PeriodicSystem &sys);
+  /// Writes / reads the full state of a periodic system as named arrays and
+  /// attributes (particles_*, pairs_*, bonds_*, breaks_*, cell_*, reference_*),
+  /// into an Hdf5File or a FlatState.
+  template <class Sink>
+  void write_state(Sink &f, const dem::PeriodicSystem &sys);
+  template <class Source>
+  void read_state(const Source &f, dem::PeriodicSystem &sys);
 } // namespace mhbs::micro

@@ -2,6 +2,7 @@
 // signs and Mandel conversion against the RVE's own tangent, MFront-like
 // commit/rollback semantics (every update starts from the committed state).
 #include "macro/dem_rve_point.h"
+#include "macro/mandel.h"
 #include "micro/input_error.h"
 
 #include <gtest/gtest.h>
@@ -91,18 +92,85 @@ TEST(DemRvePoint, UpdatesStartFromTheCommittedState)
   const auto d    = copy->update(de);
   const auto e    = p.update(de);
   EXPECT_EQ(d.stress, e.stress) << "a clone continues like the original";
-  EXPECT_THROW(p.save_state(), InputError);
+}
+
+TEST(DemRvePoint, ASavedStateContinuesBitwise)
+{
+  // The FE² checkpoint: a point restored from save_state() into a fresh point
+  // (another RVE history) continues exactly like the original.
+  macro::DemRvePoint p(prepared(), insitu());
+  macro::Mandel6     de = macro::Mandel6::Zero();
+  de[1] = -3e-4, de[5] = 1e-4;
+  p.update(de);
+  p.commit();
+  const macro::ModelState s = p.save_state();
+  EXPECT_EQ(s.model, "dem_rve");
+  macro::DemRvePoint q(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  q.restore_state(s);
+  EXPECT_EQ(q.committed_stress(), p.committed_stress());
+  EXPECT_EQ(q.probed_tangent(), p.probed_tangent());
+  EXPECT_EQ(q.cost().contact_updates, p.cost().contact_updates);
+  const auto a = p.update(de), b = q.update(de);
+  EXPECT_EQ(a.stress, b.stress);
+  EXPECT_EQ(q.rve().system().bonds.breaks.size(), p.rve().system().bonds.breaks.size());
+  macro::ModelState wrong = s;
+  wrong.model             = "mohr_coulomb";
+  EXPECT_THROW(q.restore_state(wrong), InputError);
+  wrong = s;
+  wrong.integers.pop_back();
+  EXPECT_THROW(q.restore_state(wrong), InputError) << "a truncated record";
+}
+
+TEST(DemRvePoint, ContinueTrialAppliesOnlyTheCorrectionLikeAStandaloneRve)
+{
+  // Newton path continue_trial: updates Δε1, Δε2 of one load step apply Δε1,
+  // then Δε2 − Δε1, to the trial RVE, so the point's stress change equals that
+  // of the standalone RVE driven by the same two increments, bit for bit.
+  macro::DemRvePoint p(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial,
+                       macro::DemRvePoint::NewtonPath::continue_trial);
+  micro::PeriodicRve rve(prepared());
+  const auto         ref = rve.stress();
+  macro::Mandel6     d1 = macro::Mandel6::Zero(), d2 = macro::Mandel6::Zero();
+  d1[0] = -2e-4, d2[0] = -3e-4, d2[5] = 0.5e-4;
+  p.update(d1);
+  const auto r = p.update(d2);
+  rve.apply_strain_increment(macro::to_compression_2d(d1));
+  const auto s = rve.apply_strain_increment(macro::to_compression_2d(d2 - d1));
+  EXPECT_EQ(r.stress[0], insitu()[0] - (s(0, 0) - ref(0, 0)));
+  EXPECT_EQ(r.stress[1], insitu()[1] - (s(1, 1) - ref(1, 1)));
+  // Rolled back, the next update starts from the committed RVE again.
+  p.rollback();
+  EXPECT_EQ(p.update(d2).stress,
+            macro::DemRvePoint(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial,
+                               macro::DemRvePoint::NewtonPath::rollback)
+                .update(d2)
+                .stress);
+}
+
+TEST(DemRvePoint, AWildIncrementFailsWithAStepRatioInsteadOfRunningForever)
+{
+  // A Newton iterate of 5 % strain would cost ~5e5 DEM steps: the point fails
+  // at once (max_increment 1 %) and suggests the step ratio that fits.
+  macro::DemRvePoint p(prepared(), insitu());
+  macro::Mandel6     de = macro::Mandel6::Zero();
+  de[0]                 = -0.05;
+  const auto r          = p.update(de);
+  EXPECT_EQ(r.status, macro::UpdateStatus::failed);
+  EXPECT_NEAR(r.step_ratio, 0.1, 1e-12);
+  EXPECT_EQ(r.stress, insitu());
+  EXPECT_EQ(p.cost().contact_updates, 0u) << "no DEM step was taken";
 }
 
 TEST(DemRvePoint, TangentIsRefreshedAtCommitUnlessAskedNot)
 {
-  // A committed compression of 0.2 % changes the RVE's stiffness (contacts close,
-  // bonds break); the tangent in use follows it only with TangentRefresh::committed.
+  // A committed compression of 0.05 % changes the RVE's stiffness (contacts
+  // close); the tangent in use follows it only with TangentRefresh::committed,
+  // and only while the probed one is positive definite.
   macro::DemRvePoint refreshed(prepared(), insitu());
   macro::DemRvePoint frozen(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
   EXPECT_EQ(refreshed.probed_tangent(), frozen.probed_tangent()) << "same RVE, same probes";
   macro::Mandel6 de = macro::Mandel6::Zero();
-  de[1]             = -2e-3;
+  de[1]             = -5e-4;
   for (auto *p : {&refreshed, &frozen})
     {
       p->update(de, macro::TangentRequest::none);
@@ -110,6 +178,8 @@ TEST(DemRvePoint, TangentIsRefreshedAtCommitUnlessAskedNot)
     }
   const macro::Tangent6 initial = frozen.probed_tangent();
   EXPECT_GT((refreshed.probed_tangent() - initial).norm(), 1e-3 * initial.norm());
+  const Eigen::Matrix3d c = refreshed.probed_tangent()({0, 1, 5}, {0, 1, 5});
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (c + c.transpose())).eigenvalues().minCoeff(), 0.0);
   EXPECT_EQ(refreshed.update(de).tangent, refreshed.probed_tangent());
   EXPECT_EQ(frozen.update(de).tangent, initial);
   EXPECT_EQ(frozen.update(de, macro::TangentRequest::none).tangent, macro::Tangent6::Zero());

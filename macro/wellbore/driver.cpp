@@ -56,6 +56,15 @@ namespace mhbs::macro::wellbore
       setup_gauss_points();
       force_scale = load_scale();
     }
+    {
+      // The stiffness users compare with (a DEM RVE's probed tangent): rank 0's first point.
+      std::array<double, 9> c{};
+      if (!points.empty())
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            c[3 * i + j] = points.front()->model->elastic_tangent()(plane_index[i], plane_index[j]);
+      res.initial_tangent = Utilities::MPI::broadcast(comm, c, 0);
+    }
     res.n_cells        = triangulation.n_global_active_cells();
     res.n_dofs         = dof_handler.n_dofs();
     res.n_gauss_points = res.n_cells * quadrature.size();

@@ -44,6 +44,18 @@ namespace mhbs::macro::wellbore
     // F = ∫ (t(λ=1) − t(λ=0))·v ds: the load of the whole drawdown. σ0 balances
     // the in-situ tractions, so this is the residual at u = 0, λ = 1 without
     // evaluating any material point.
+    const double drawdown = traction_norm([this](const Point<dim> &x, types::boundary_id b) {
+      return b == wall_id ? wall_traction(x, 1) - wall_traction(x, 0) : outer_traction(x, 1) - outer_traction(x, 0);
+    });
+    // ‖∫ σ0·n v ds‖ over the wall: the scale of a material's stress noise.
+    in_situ_scale = traction_norm([this](const Point<dim> &x, types::boundary_id b) {
+      return b == wall_id ? wall_traction(x, 0) : Tensor<1, dim>();
+    });
+    return std::max(drawdown, 1e-12 * std::abs(sigma0[0]) * prm.inner_radius);
+  }
+
+  double WellboreProblem::traction_norm(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t)
+  {
     FEFaceValues<dim>                    fe_face(mapping, fe, face_quadrature,
                                                  update_values | update_quadrature_points | update_JxW_values);
     const unsigned                       dofs_per_cell = fe.n_dofs_per_cell();
@@ -55,14 +67,12 @@ namespace mhbs::macro::wellbore
         if (!cell->is_locally_owned() || !cell->at_boundary())
           continue;
         cell_rhs = 0;
-        add_boundary_tractions(cell, fe_face, cell_rhs, [this](const Point<dim> &x, types::boundary_id b) {
-          return b == wall_id ? wall_traction(x, 1) - wall_traction(x, 0) : outer_traction(x, 1) - outer_traction(x, 0);
-        });
+        add_boundary_tractions(cell, fe_face, cell_rhs, t);
         cell->get_dof_indices(dof_indices);
         constraints.distribute_local_to_global(cell_rhs, dof_indices, system_rhs);
       }
     system_rhs.compress(VectorOperation::add);
-    return std::max(system_rhs.l2_norm(), 1e-12 * std::abs(sigma0[0]) * prm.inner_radius);
+    return system_rhs.l2_norm();
   }
 
   void WellboreProblem::add_boundary_tractions(

@@ -11,21 +11,55 @@
 
 namespace mhbs::macro::wellbore
 {
+  namespace
+  {
+    /// An id of a Gauss point that does not depend on the partition: FNV-1a of
+    /// the global cell id and the quadrature index (seeds independent RVE realisations).
+    std::uint64_t realisation_id(const CellId &cell, unsigned q)
+    {
+      std::uint64_t h = 1469598103934665603ull;
+      for (const char c : cell.to_string() + "/" + std::to_string(q))
+        h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+      return h >> 11; // < 2^53
+    }
+  } // namespace
+
   void WellboreProblem::setup_gauss_points()
   {
-    // One prepared prototype per distinct (σ0, h where it matters), cloned per point.
+    TimerOutput::Scope                                  scope(timer, "material setup");
+    std::vector<std::pair<GaussPoint *, std::uint64_t>> todo;
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           gauss_points.initialize(cell, quadrature.size());
-          const double h = std::sqrt(cell->measure());
-          for (auto &gp : gauss_points.get_data(cell))
+          const double h   = std::sqrt(cell->measure());
+          const auto   gps = gauss_points.get_data(cell);
+          for (unsigned q = 0; q < gps.size(); ++q)
             {
-              gp->model     = factory.create(sigma0, h);
-              gp->cell_size = h;
-              points.push_back(gp.get());
+              gps[q]->cell_size = h;
+              points.push_back(gps[q].get());
+              todo.emplace_back(gps[q].get(), realisation_id(cell->id(), q));
             }
         }
+    // One prepared prototype per distinct (σ0, h where it matters), cloned per
+    // point; independent realisations are prepared per point, in parallel.
+    const long               n = long(todo.size());
+    std::vector<std::string> errors(todo.size());
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, prm.threads))
+#endif
+    for (long i = 0; i < n; ++i)
+      try
+        {
+          todo[i].first->model = factory.create(sigma0, todo[i].first->cell_size, todo[i].second);
+        }
+      catch (const std::exception &e)
+        {
+          errors[i] = e.what();
+        }
+    for (const auto &e : errors)
+      if (!e.empty())
+        throw InputError(e);
   }
 
   bool WellboreProblem::update_material_points(TangentRequest tangent)
@@ -89,6 +123,7 @@ namespace mhbs::macro::wellbore
 
   void WellboreProblem::commit_gauss_points()
   {
+    TimerOutput::Scope scope(timer, "commit"); // a DEM point re-probes its tangent here
     for_each_point([](MaterialPoint &m) { m.commit(); });
   }
 

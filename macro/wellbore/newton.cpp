@@ -51,6 +51,14 @@ namespace mhbs::macro::wellbore
     return assemble_system(lambda, tangent != TangentRequest::none);
   }
 
+  double WellboreProblem::newton_threshold() const
+  {
+    double noise = 0;
+    for (const GaussPoint *gp : points)
+      noise = std::max(noise, gp->model->stress_accuracy());
+    return std::max(prm.newton_tolerance * force_scale, Utilities::MPI::max(noise, comm) * in_situ_scale);
+  }
+
   bool WellboreProblem::solve_load_step(double lambda, unsigned &iterations)
   {
     // Newton–Raphson from the committed state. Each update δu is damped by a
@@ -58,7 +66,7 @@ namespace mhbs::macro::wellbore
     // yielding points still changes, full steps can overshoot; near the solution
     // α = 1 is accepted and convergence is quadratic.
     TrilinosWrappers::MPI::Vector du(locally_owned, comm), u_start(locally_owned, comm);
-    const double                  tol = prm.newton_tolerance * force_scale;
+    const double                  tol = newton_threshold();
     set_trial(u_owned);
     double res = residual(lambda, TangentRequest::consistent);
     residual_history.clear();

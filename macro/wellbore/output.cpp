@@ -19,6 +19,8 @@ namespace mhbs::macro::wellbore
     // Cell averages of the Gauss-point fields (compression-positive stress).
     const unsigned     n = triangulation.n_active_cells();
     Vector<float>      sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n);
+    Vector<float>      intact(n), coordination(n), contact_updates(n); // DEM points only
+    bool               micro = false;
     TimerOutput::Scope scope(timer, "output");
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -33,6 +35,14 @@ namespace mhbs::macro::wellbore
               sxy[i] -= w * s[5] / std::sqrt(2.0);
               eps_p[i] += w * gp->model->equivalent_plastic_strain();
               plastic[i] += w * (gp->model->yielding() ? 1.0 : 0.0);
+              const MaterialDiagnostics d = gp->model->diagnostics();
+              if (std::isfinite(d.intact_bond_fraction))
+                {
+                  micro = true;
+                  intact[i] += w * d.intact_bond_fraction;
+                  coordination[i] += w * d.coordination_number;
+                }
+              contact_updates[i] += float(gp->model->cost().contact_updates);
             }
           model[i]     = model_id(gps[0]->model->model_name());
           subdomain[i] = triangulation.locally_owned_subdomain();
@@ -51,6 +61,12 @@ namespace mhbs::macro::wellbore
     data_out.add_data_vector(plastic, "plastic_fraction");
     data_out.add_data_vector(model, "material_model");
     data_out.add_data_vector(subdomain, "subdomain");
+    if (Utilities::MPI::logical_or(micro, comm))
+      {
+        data_out.add_data_vector(intact, "intact_bond_fraction");
+        data_out.add_data_vector(coordination, "coordination_number");
+        data_out.add_data_vector(contact_updates, "contact_updates");
+      }
     data_out.build_patches(mapping, prm.fe_degree, DataOut<dim>::curved_inner_cells);
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(prm.output_directory + "/", "wellbore", step, comm, 4);
     pvd_records.emplace_back(lambda, pvtu);

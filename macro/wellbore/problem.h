@@ -210,6 +210,12 @@ namespace mhbs::macro::wellbore
     std::optional<WellboreClosedForm> closed_form(double lambda) const;
     /// ‖F‖ of the whole drawdown's load vector, from the tractions alone.
     double load_scale();
+    /// ‖∫ t(x)·φ_i ds‖ over the wall and outer faces.
+    double traction_norm(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t);
+    /// Newton's absolute tolerance: the larger of newton_tolerance·‖F_drawdown‖
+    /// and the materials' stress noise floor (MaterialPoint::stress_accuracy() ×
+    /// the in-situ wall traction), below which no iteration can reduce ‖R‖.
+    double newton_threshold() const;
     /// Adds ∫ t(x, boundary id)·φ_i ds over the cell's wall and outer faces to `cell_rhs`.
     void add_boundary_tractions(const typename DoFHandler<dim>::active_cell_iterator &cell, FEFaceValues<dim> &fe_face,
                                 Vector<double>                                                              &cell_rhs,
@@ -256,8 +262,9 @@ namespace mhbs::macro::wellbore
     CellDataStorage<typename Triangulation<dim>::cell_iterator, GaussPoint> gauss_points;
     std::vector<GaussPoint *> points; ///< this rank's Gauss points in cell order
 
-    Mandel6 sigma0;      // in-situ effective stress, tension positive
-    double  force_scale; // ‖F‖ of the drawdown's load vector, for the Newton test
+    Mandel6 sigma0;        // in-situ effective stress, tension positive
+    double  force_scale;   // ‖F‖ of the drawdown's load vector, for the Newton test
+    double  in_situ_scale; // ‖F‖ of the in-situ wall traction
     std::vector<std::pair<double, std::string>> pvd_records;
     std::vector<double>                         vtu_steps;        // (step, λ) of every VTU written, for checkpoints
     std::string                                 run_id;           // one per process run: a checkpoint set shares it

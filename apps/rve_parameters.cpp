@@ -1,0 +1,68 @@
+#include "apps/rve_parameters.h"
+
+#include "apps/state_parameters.h"
+
+namespace mhbs::app
+{
+  void declare_rve_parameters(ParameterSet &prm)
+  {
+    const micro::RveSpec     d;
+    const micro::BiaxialSpec &b = d.base;
+    prm.declare_integer("rve/particles", 400, 16, 1000000, "disks of one RVE");
+    prm.declare_integer("rve/seed", 1, 0, 2147483647, "random seed of the RVE generation");
+    prm.declare_choice("rve/realisations", "shared", "shared|independent",
+                       "shared: one prepared RVE copied to every point of one in-situ stress; independent: a "
+                       "realisation per Gauss point, seeded from its global cell id and quadrature index");
+    prm.declare_choice("rve/tangent", "initial", "initial|committed",
+                       "the probed RVE tangent Newton uses: the prepared state's (stiff, positive definite: "
+                       "robust), or re-probed at every committed load step (kept only while positive definite)");
+    prm.declare_choice("rve/newton_path", "continue", "continue|rollback",
+                       "continue: each Newton update applies the correction to the last trial RVE (cheap); "
+                       "rollback: it restarts from the committed RVE and applies the whole step increment");
+    prm.declare_real("rve/max_strain_increment", 0.01, "-", RealRange{0.0, 0.2, false, true},
+                     "an update with a larger in-plane strain increment fails and cuts the load step back");
+    prm.declare_real("rve/porosity", b.sample.porosity, "-", RealRange::open(0.08, 0.5), "target porosity");
+    prm.declare_real("rve/kn", b.contact.kn, "N/m^2", RealRange::positive(), "grain normal stiffness");
+    prm.declare_real("rve/ks", b.contact.ks, "N/m^2", RealRange::non_negative(), "grain tangential stiffness");
+    prm.declare_real("rve/mu", b.contact.mu, "-", RealRange::non_negative(), "grain friction coefficient");
+    prm.declare_real("rve/damping", b.damping, "-", RealRange{0.0, 1.0, true, false}, "PFC local damping");
+    prm.declare_real("rve/sigma_consolidation", b.sigma_consolidation, "Pa", RealRange::positive(),
+                     "effective pressure at bonding");
+    prm.declare_real("rve/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
+                     "cell strain rate of an increment");
+    prm.declare_real("rve/ufr_tolerance", d.ufr_tolerance, "-", RealRange::positive(),
+                     "equilibrium after an increment: unbalanced-force ratio");
+    prm.declare_real("rve/stress_accuracy", d.stress_accuracy, "-", RealRange::open(0.0, 0.1),
+                     "the RVE stress noise after relaxation, as a fraction of the stress: FE2 Newton stops "
+                     "when |R| <= this |F_in-situ wall traction| (or at solver/newton_tolerance)");
+    prm.declare_real("rve/probe_strain", d.probe_strain, "-", RealRange::open(0.0, 0.01),
+                     "size of the three tangent probes (Mandel components)");
+  }
+
+  void read_rve_parameters(const ParameterSet &prm, macro::MaterialSpec &m)
+  {
+    micro::RveSpec      &r = m.rve;
+    micro::BiaxialSpec  &b = r.base;
+    const fit::MacroState s = read_state(prm, false);
+    b.sample.particles      = static_cast<std::size_t>(prm.integer("rve/particles"));
+    b.sample.seed           = static_cast<std::uint64_t>(prm.integer("rve/seed"));
+    b.sample.porosity       = prm.real("rve/porosity");
+    b.contact.kn            = prm.real("rve/kn");
+    b.contact.ks            = prm.real("rve/ks");
+    b.contact.mu            = prm.real("rve/mu");
+    b.damping               = prm.real("rve/damping");
+    b.sigma_consolidation   = prm.real("rve/sigma_consolidation");
+    b.S_MH                  = s.S_MH;
+    r.test_state            = s.hydrate;
+    b.bond_state.rho        = s.hydrate.rho;
+    r.strain_rate           = prm.real("rve/strain_rate");
+    r.ufr_tolerance         = prm.real("rve/ufr_tolerance");
+    r.probe_strain          = prm.real("rve/probe_strain");
+    r.stress_accuracy       = prm.real("rve/stress_accuracy");
+    m.independent_realisations = prm.string("rve/realisations") == "independent";
+    m.refresh_tangent          = prm.string("rve/tangent") == "committed";
+    m.rve_continue_trial       = prm.string("rve/newton_path") == "continue";
+    m.rve_max_increment        = prm.real("rve/max_strain_increment");
+    micro::PeriodicRve check(r); // names the first bad field (rve/..., or the hydrate state)
+  }
+} // namespace mhbs::app

@@ -1,0 +1,103 @@
+// FE²: `mhbs wellbore` with a bonded DEM RVE at every Gauss point, as a user
+// runs it, on a small case (8 Q2 cells, 72 Gauss points, 200-disk RVEs, a small
+// drawdown in two load steps): it converges, its result does not depend on the
+// thread count, a run stopped at a checkpoint and restarted ends bitwise where
+// the uninterrupted run ends, and in the elastic range the wall closure agrees
+// with the closed form computed with the RVE's own probed stiffness.
+#include "tests/cli_runner.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using mhbs::test::fresh_output_dir;
+using mhbs::test::run_mhbs;
+
+namespace
+{
+  const std::string small_case = std::string("wellbore ") + MHBS_SOURCE_DIR +
+                                 "/examples/wellbore_fem_dem.prm --set mesh/global_refinements=0 "
+                                 "--set rve/particles=200 --set loading/load_steps=2 "
+                                 "--set loading/mud_pressure=14e6 --set output/checkpoint_interval=1 --json";
+
+  std::string file(const std::string &path)
+  {
+    std::ifstream     in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  nlohmann::json run(const std::string &extra, const std::string &dir, const std::string &prefix = "")
+  {
+    const auto r = run_mhbs(small_case + " " + extra + " --output " + dir, prefix);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json{};
+  }
+} // namespace
+
+TEST(FemDemCli, SmallWellboreConvergesIndependentOfTheThreadCount)
+{
+  // Every Gauss point is independent and a point's RVE runs serially, so 1 and
+  // 2 threads must give the same files bit for bit.
+  const auto d1 = fresh_output_dir("t1"), d2 = fresh_output_dir("t2");
+  const auto a = run("--set solver/threads=1", d1), b = run("--set solver/threads=2", d2);
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_EQ(a["model"], "dem_rve");
+  EXPECT_EQ(a["dem_points"], 72);
+  EXPECT_EQ(a["gauss_points"], 72);
+  EXPECT_GT(a["contact_updates"].get<double>(), 1e5);
+  EXPECT_EQ(a["cutbacks"], 0);
+  EXPECT_GT(a["wall_displacement"].get<double>(), 0.0) << "a drawdown closes the well";
+  for (const auto &n : a["newton_iterations_per_step"])
+    EXPECT_LE(n.get<int>(), 15);
+  for (const char *f : {"wall.csv", "profile.csv"})
+    EXPECT_EQ(file(d1 + "/" + f), file(d2 + "/" + f)) << f;
+  EXPECT_EQ(a["wall_displacement"], b["wall_displacement"]);
+}
+
+TEST(FemDemCli, StoppedAndRestartedRunEndsBitwiseWhereTheFullRunEnds)
+{
+  // The checkpoint holds every RVE (particles, pair and bond histories, cell):
+  // the second half of a restarted run repeats the full run's exactly.
+  const auto full = fresh_output_dir("full"), part = fresh_output_dir("part"), rest = fresh_output_dir("rest");
+  const auto a = run("", full);
+  run("--set loading/stop_after_steps=1", part);
+  ASSERT_TRUE(fs::exists(part + "/checkpoint.000001.0.h5"));
+  const auto b = run("--set restart/directory=" + part, rest);
+  ASSERT_FALSE(b.empty());
+  for (const char *f : {"wall.csv", "profile.csv"})
+    EXPECT_EQ(file(full + "/" + f), file(rest + "/" + f)) << f;
+  EXPECT_EQ(a["wall_displacement"], b["wall_displacement"]);
+  EXPECT_EQ(a["contact_updates"], b["contact_updates"]) << "the cost counters are part of the RVE state";
+}
+
+TEST(FemDemCli, ElasticRangeWallClosureMatchesKirschWithTheProbedTangent)
+{
+  // Isotropic far field p0' = 5 MPa, wall p' from 5 to 4.5 MPa: Kirsch gives a
+  // wall closure u = Δp a / (2G), independent of ν. G of the RVE from its probed
+  // in-plane tangent (Mandel: C_xy,xy = 2G; an isotropic medium also has
+  // C_xx,xx − C_xx,yy = 2G). Tolerance: the spread of the two G estimates (the
+  // RVE's fabric anisotropy and probe noise), plus 5 % for the bond breaks and
+  // contact changes of the step (the tangent is probed at 1e-4 strain, the wall
+  // strain is a few 1e-4) and the coarse mesh (8 Q2 cells: < 1 % on Kirsch).
+  const auto d = fresh_output_dir("kirsch");
+  const auto j = run("--set loading/mud_pressure=14.5e6", d);
+  ASSERT_FALSE(j.empty());
+  const auto  &C  = j["initial_tangent"];
+  const double G1 = 0.5 * C[8].get<double>(), G2 = 0.25 * (C[0].get<double>() + C[4].get<double>()) -
+                                                    0.25 * (C[1].get<double>() + C[3].get<double>());
+  const double G = 0.5 * (G1 + G2), a = 0.1, dp = 0.5e6;
+  ASSERT_GT(G1, 0.0);
+  ASSERT_GT(G2, 0.0);
+  const double kirsch = dp * a / (2 * G), fe2 = j["wall_displacement"].get<double>();
+  const double tol    = std::abs(G1 - G2) / G + 0.05;
+  EXPECT_NEAR(fe2 / kirsch, 1.0, tol) << "G1 " << G1 << " G2 " << G2 << " FE2 " << fe2 << " Kirsch " << kirsch;
+}
