@@ -1,20 +1,32 @@
-// End-to-end timing of the DEM engine on bonded samples (not a test):
-// contact updates per second (one evaluation of one interacting pair's contact or
-// bond law) and time per step, for several sample sizes and thread counts.
+// End-to-end timing of the DEM engine (not a test): contact updates per second
+// (one evaluation of one interacting pair's contact or bond law) and time per
+// step, for several sample sizes, workloads and thread counts.
 //
-//   dem_throughput [--sizes 2000,10000,50000] [--threads 1,2] [--steps 2000] [--repeat 3]
+//   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
+//                  [--threads 1,2] [--steps 1000] [--repeat 3] [--reorder 0|1]
 //
-// Each sample is generated, consolidated to 0.2 MPa and bonded (S_MH = 0.4,
-// σw = 10 MPa), then sheared by the platens at ε̇ = 1/s with servo lateral walls —
-// the workload of a biaxial test. Prints one line per (size, threads) with the
-// best and median of the repeats.
+// Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
+// damping 0.7, dt = 0.5 √(m/k)_min):
+//   bonded    walled sample consolidated to 0.2 MPa and bonded (S_MH = 0.4), σw switched
+//             to 10 MPa, consolidated to 1 MPa, sheared by the platens at ε̇ = 1/s with
+//             servo lateral walls (the biaxial test's loop: servo_walls + step);
+//   unbonded  the same without bonds (the host sand);
+//   periodic  unbonded, in a periodic cell consolidated to 1 MPa, then constant-volume
+//             simple shear L01 = γ̇ with γ̇ dt = 1e-5 per step — the workload of
+//             ../shared/peers/lammps/bench.in (LAMMPS: erate 10/s × dt 1e-6 s).
+// Prints one line per (mode, size, threads) with the best and median of the repeats
+// (every repeat starts from a copy of the same prepared state), and the best rate
+// per second of process CPU time (upd/cpu-s: with one thread, the rate while it
+// ran — robust on a core shared with other jobs; with two, the rate per core).
 #include "micro/biaxial_test.h"
 #include "micro/consolidation.h"
+#include "micro/dem/sample.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,25 +35,104 @@ using namespace mhbs::micro;
 
 namespace
 {
-  std::vector<long> list(const char *s)
+  std::vector<std::string> words(const char *s)
   {
-    std::vector<long> v;
-    std::string       t(s);
+    std::vector<std::string> v;
+    std::string              t(s);
     for (char &c : t)
       if (c == ',')
         c = ' ';
     std::istringstream in(t);
-    long               x;
+    std::string        x;
     while (in >> x)
       v.push_back(x);
     return v;
+  }
+  std::vector<long> list(const char *s)
+  {
+    std::vector<long> v;
+    for (const auto &w : words(s))
+      v.push_back(std::atol(w.c_str()));
+    return v;
+  }
+
+  using clock_type = std::chrono::steady_clock;
+  double since(clock_type::time_point t0) { return std::chrono::duration<double>(clock_type::now() - t0).count(); }
+  /// CPU time of the process [s]: on a core shared with other jobs, the time this
+  /// process actually ran (one thread: the wall time without the time slices of others).
+  double cpu_seconds()
+  {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+  }
+
+  struct Series
+  {
+    std::vector<double> rate, per_step, cpu_rate;
+    std::uint64_t       updates = 0, rebuilds = 0;
+  };
+
+  /// Times `steps` steps of copies of `base`, `repeat` times; `control(sys)` runs
+  /// before each step (the servo of the walled workloads).
+  template <class Sys, class Control>
+  Series time_runs(const Sys &base, int threads, long steps, long repeat, bool reorder, Control &&control)
+  {
+    Series s;
+    for (long r = 0; r < repeat; ++r)
+      {
+        Sys sys              = base;
+        sys.threads          = threads;
+        sys.reorder_interval = reorder ? 1 : 0;
+        sys.run(50); // warm-up: first rebuild, caches
+        const std::uint64_t u0 = sys.contact_updates, b0 = sys.rebuilds;
+        const auto          a  = clock_type::now();
+        const double        c0 = cpu_seconds();
+        for (long k = 0; k < steps; ++k)
+          {
+            control(sys);
+            sys.step();
+          }
+        const double t = since(a), c = cpu_seconds() - c0;
+        s.updates  = sys.contact_updates - u0;
+        s.rebuilds = sys.rebuilds - b0;
+        s.rate.push_back(s.updates / t);
+        s.per_step.push_back(t / steps);
+        s.cpu_rate.push_back(s.updates / c);
+      }
+    std::sort(s.cpu_rate.begin(), s.cpu_rate.end());
+    std::sort(s.rate.begin(), s.rate.end());
+    std::sort(s.per_step.begin(), s.per_step.end());
+    return s;
+  }
+
+  void print(const char *mode, long n, long th, std::size_t bonds, std::size_t pairs, double phi, long steps,
+             const Series &s, double prep)
+  {
+    std::printf("%-9s %7ld %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode, n, th, bonds,
+                pairs, phi, double(s.updates) / steps, static_cast<unsigned long long>(s.rebuilds), s.rate.back(),
+                s.rate[s.rate.size() / 2], s.cpu_rate.back(), s.per_step.front(), prep);
+    std::fflush(stdout);
+  }
+
+  BiaxialSpec walled_spec(long n, bool bonded)
+  {
+    BiaxialSpec spec;
+    spec.sample.particles      = static_cast<std::size_t>(n);
+    spec.bonded                = bonded;
+    spec.max_equilibrium_steps = 20000; // enough for a representative packing
+    spec.ufr_tolerance         = 0.05;
+    spec.stress_tolerance      = 0.02;
+    return spec;
   }
 } // namespace
 
 int main(int argc, char **argv)
 {
-  std::vector<long> sizes = {2000, 10000, 50000}, threads = {1, 2};
-  long              steps = 2000, repeat = 3;
+  std::vector<long>        sizes = {400, 2000, 10000, 50000}, threads = {1, 2};
+  std::vector<std::string> modes = {"bonded", "unbonded", "periodic"};
+  long                     steps = 1000, repeat = 3;
+  bool                     reorder = false;
   for (int i = 1; i + 1 < argc; i += 2)
     {
       const std::string a = argv[i];
@@ -49,69 +140,92 @@ int main(int argc, char **argv)
         sizes = list(argv[i + 1]);
       else if (a == "--threads")
         threads = list(argv[i + 1]);
+      else if (a == "--modes")
+        modes = words(argv[i + 1]);
       else if (a == "--steps")
         steps = std::atol(argv[i + 1]);
       else if (a == "--repeat")
         repeat = std::atol(argv[i + 1]);
+      else if (a == "--reorder")
+        reorder = std::atol(argv[i + 1]) != 0;
       else
         {
-          std::fprintf(stderr, "usage: %s [--sizes a,b] [--threads a,b] [--steps n] [--repeat n]\n", argv[0]);
+          std::fprintf(stderr,
+                       "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads a,b] [--steps n] "
+                       "[--repeat n] [--reorder 0|1]\n",
+                       argv[0]);
           return 2;
         }
     }
-  std::printf("%8s %7s %8s %9s %9s %12s %12s %12s %10s\n", "disks", "threads", "bonds", "pairs", "updates/st",
-              "best upd/s", "median upd/s", "best s/step", "prep [s]");
-  for (long n : sizes)
-    {
-      BiaxialSpec spec;
-      spec.sample.particles      = static_cast<std::size_t>(n);
-      spec.max_equilibrium_steps = 20000; // enough for a representative packing
-      spec.ufr_tolerance         = 0.05;
-      spec.stress_tolerance      = 0.02;
-      const auto  t0             = std::chrono::steady_clock::now();
-      BiaxialTest test(spec);
-      test.prepare();
-      const double   prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      dem::DemSystem base = test.prepared();
-      // σw switch to 10 MPa and a short isotropic step to 1 MPa.
-      const auto h = checked_hydrate_properties({10e6, 1.0, 900.0});
-      for (std::size_t k = 0; k < base.bonds.size(); ++k)
-        base.bonds.params[k] =
-            bond_parameters(bond_geometry(base.particles.r[base.bonds.i[k]], base.particles.r[base.bonds.j[k]],
-                                          test.beta(), base.bonds.t0[k]),
-                            h);
-      base.dt = base.critical_time_step(spec.dt_safety);
-      consolidate(base, 1e6, 1e6, spec.servo_gain, 0.02, 0.05, 5000);
-      const double v                        = 1.0 * base.cell.walls.height();
-      base.cell.walls.vel[dem::wall_bottom] = 0.5 * v, base.cell.walls.vel[dem::wall_top] = -0.5 * v;
-      for (long th : threads)
-        {
-          std::vector<double> rate, per_step;
-          std::uint64_t       upd = 0;
-          for (long r = 0; r < repeat; ++r)
+  std::printf("%-9s %7s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s\n", "mode", "disks", "thr", "bonds", "pairs",
+              "phi", "upd/step", "rebld", "best upd/s", "med upd/s", "upd/cpu-s", "best s/step", "prep[s]");
+  for (const std::string &mode : modes)
+    for (long n : sizes)
+      {
+        const auto t0 = clock_type::now();
+        if (mode == "bonded" || mode == "unbonded")
+          {
+            const bool  bonded = mode == "bonded";
+            BiaxialSpec spec   = walled_spec(n, bonded);
+            BiaxialTest test(spec);
+            test.prepare();
+            dem::DemSystem base = test.prepared();
+            if (bonded) // σw switch to 10 MPa
+              {
+                const auto h = checked_hydrate_properties({10e6, 1.0, 900.0});
+                for (std::size_t k = 0; k < base.bonds.size(); ++k)
+                  base.bonds.params[k] =
+                      bond_parameters(bond_geometry(base.particles.r[base.bonds.i[k]],
+                                                    base.particles.r[base.bonds.j[k]], test.beta(), base.bonds.t0[k]),
+                                      h);
+                base.dt = base.critical_time_step(spec.dt_safety);
+              }
+            consolidate(base, 1e6, 1e6, spec.servo_gain, 0.02, 0.05, 5000);
+            const double v                        = 1.0 * base.cell.walls.height();
+            base.cell.walls.vel[dem::wall_bottom] = 0.5 * v, base.cell.walls.vel[dem::wall_top] = -0.5 * v;
+            const double prep = since(t0);
+            const double phi  = dem::solid_area(base.particles) / base.cell.area();
+            for (long th : threads)
+              {
+                const Series s = time_runs(base, int(th), steps, repeat, reorder,
+                                           [&](dem::DemSystem &sys) { servo_walls(sys, true, 1e6, spec.servo_gain); });
+                print(mode.c_str(), n, th, base.bonds.size(), base.pairs.size(), phi, steps, s, prep);
+              }
+          }
+        else if (mode == "periodic")
+          {
+            dem::PeriodicSystem base;
+            base.contact.mu = 0.1; // generation friction, as the walled samples
+            base.damping    = 0.7;
+            dem::SampleSpec ss;
+            ss.particles = static_cast<std::size_t>(n);
+            ss.aspect    = 1.0;
             {
-              dem::DemSystem sys = base;
-              sys.threads        = static_cast<int>(th);
-              sys.run(50); // warm-up: first rebuild, caches
-              const std::uint64_t u0 = sys.contact_updates;
-              const auto          a  = std::chrono::steady_clock::now();
-              for (long s = 0; s < steps; ++s)
-                {
-                  servo_walls(sys, true, 1e6, spec.servo_gain);
-                  sys.step();
-                }
-              const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-              upd            = sys.contact_updates - u0;
-              rate.push_back(upd / t);
-              per_step.push_back(t / steps);
+              dem::PeriodicSystem probe;
+              probe.contact = base.contact;
+              probe.particles.add(0, 0, 0.5 * ss.psd.diameters.front(), ss.density);
+              base.dt = probe.critical_time_step(0.5);
             }
-          std::sort(rate.begin(), rate.end());
-          std::sort(per_step.begin(), per_step.end());
-          std::printf("%8ld %7ld %8zu %9zu %9.0f %12.3e %12.3e %12.3e %10.1f\n", n, th, base.bonds.size(),
-                      base.pairs.size(), double(upd) / steps, rate.back(), rate[rate.size() / 2], per_step.front(),
-                      prep);
-          std::fflush(stdout);
-        }
-    }
+            dem::generate_periodic_sample(base, ss);
+            consolidate_cell(base, 0.2e6, 0.5, 1.0, 0.02, 0.05, 20000);
+            base.contact.mu = 0.5;
+            consolidate_cell(base, 1e6, 0.5, 1.0, 0.02, 0.05, 10000);
+            const double rate = 1e-5 / base.dt; // shear strain 1e-5 per step, as LAMMPS's bench.in
+            base.cell.L[0][0] = base.cell.L[1][1] = base.cell.L[1][0] = 0.0;
+            base.cell.L[0][1]                                         = rate;
+            const double prep                                         = since(t0);
+            const double phi = dem::solid_area(base.particles) / base.cell.area();
+            for (long th : threads)
+              {
+                const Series s = time_runs(base, int(th), steps, repeat, reorder, [](dem::PeriodicSystem &) {});
+                print(mode.c_str(), n, th, 0, base.pairs.size(), phi, steps, s, prep);
+              }
+          }
+        else
+          {
+            std::fprintf(stderr, "unknown mode %s\n", mode.c_str());
+            return 2;
+          }
+      }
   return 0;
 }

@@ -13,3 +13,6 @@ mhbs_add_test(test_rve LABELS unit SOURCES test_rve.cpp LIBS mhbs_micro)
 
 # The RVE as a macro material point (FE² plug-in).
 mhbs_add_test(test_dem_rve_point LABELS unit SOURCES test_dem_rve_point.cpp LIBS mhbs_macro_core)
+
+# Renumbering the disks (permute, Morton reordering at rebuilds).
+mhbs_add_test(test_dem_order LABELS unit SOURCES test_dem_order.cpp LIBS mhbs_micro)

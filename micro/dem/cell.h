@@ -314,7 +314,16 @@ namespace mhbs::micro::dem
     /// Minimum image of a raw difference.
     void branch(double &dx, double &dy) const
     {
-      reduce(dx, dy, [](double s) { return std::nearbyint(s); });
+      reduce(dx, dy, [](double s) { return round_nearest(s); });
+    }
+    /// std::nearbyint in the default rounding mode (to nearest, ties to even),
+    /// inline: adding and removing 1.5·2⁵² rounds |s| < 2⁵¹ exactly like it
+    /// (a -0.0 comes out as +0.0, which reduce() treats alike). Without SSE4.1
+    /// std::nearbyint is a library call per pair.
+    static double round_nearest(double s)
+    {
+      constexpr double magic = 6755399441055744.0; // 1.5 × 2⁵²
+      return std::abs(s) < 2251799813685248.0 ? (s + magic) - magic : std::nearbyint(s);
     }
     /// Adds L·l to the relative fluctuating velocity (see above).
     void image_velocity(double lx, double ly, double &dvx, double &dvy) const

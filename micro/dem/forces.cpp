@@ -6,6 +6,7 @@
 // contact geometry once in GranularModel::calculate_forces the same way).
 #include "micro/dem/system.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mhbs::micro::dem
@@ -39,13 +40,30 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::compute_forces(double h)
   {
-    pair_forces(h);
-    bond_forces(h);
-    gather();
+    const std::int64_t most = static_cast<std::int64_t>(std::max({pairs.size(), bonds.size(), particles.size()}));
+    if (threads > 1 && most >= parallel_min_items)
+      {
+        // Parallel: per-pair and per-bond storage, then one ordered gather per particle.
+        pair_forces<false>(h);
+        bond_forces<false>(h);
+        gather();
+      }
+    else
+      {
+        // One thread: the pair and bond loops add straight into the particles, in
+        // pair order then bond order — the gather's additions in the gather's
+        // order, so the sums are bitwise the same as the parallel path's.
+        std::fill(particles.fx.begin(), particles.fx.end(), 0.0);
+        std::fill(particles.fy.begin(), particles.fy.end(), 0.0);
+        std::fill(particles.torque.begin(), particles.torque.end(), 0.0);
+        pair_forces<true>(h);
+        bond_forces<true>(h);
+      }
     cell.boundary_forces(particles, particles.fx.data(), particles.fy.data());
   }
 
   template <class Cell>
+  template <bool scatter>
   void System<Cell>::pair_forces(double h)
   {
     const Particles &p = particles;
@@ -58,8 +76,9 @@ namespace mhbs::micro::dem
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
     double              *fs = pairs.fs.data(), *fn = pairs.fn.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
            *ti = pairs.ti.data(), *tj = pairs.tj.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
     std::uint64_t touching = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (threads > 1 && m >= parallel_min)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (!scatter && threads > 1 && m >= parallel_min)
     for (std::int64_t k = 0; k < m; ++k)
       {
         const std::uint32_t a = pi[k], b = pj[k];
@@ -72,33 +91,37 @@ namespace mhbs::micro::dem
             continue;
           }
         ++touching;
-        const double       d = std::sqrt(d2);
-        const ContactFrame c = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
-        const double       f = contact_force(law, rs - d, c.vt * h, fs[k]);
-        const double       s = fs[k];
-        fn[k]                = f;
-        fx[k]                = f * c.nx - s * c.ny;
-        fy[k]                = f * c.ny + s * c.nx;
-        ti[k]                = -r[a] * s;
-        tj[k]                = -r[b] * s;
+        const double       d  = std::sqrt(d2);
+        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
+        const double       f  = contact_force(law, rs - d, c.vt * h, fs[k]);
+        const double       s  = fs[k];
+        const double       gx = f * c.nx - s * c.ny, gy = f * c.ny + s * c.nx, ta = -r[a] * s, tb = -r[b] * s;
+        fn[k] = f, fx[k] = gx, fy[k] = gy, ti[k] = ta, tj[k] = tb;
+        if constexpr (scatter)
+          {
+            Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+          }
       }
     contact_updates += touching;
   }
 
   template <class Cell>
+  template <bool scatter>
   void System<Cell>::bond_forces(double h)
   {
     if (bonds.intact == 0)
       return;
     const Particles &p = particles;
     const double    *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
-                 *r                 = p.r.data();
+                 *r  = p.r.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
     const std::int64_t parallel_min = parallel_min_items;
     const auto         cl           = cell.kernel();
     const std::int64_t nb           = static_cast<std::int64_t>(bonds.size());
     Bonds             &B            = bonds;
     std::uint64_t      evals = 0, broken = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (threads > 1 && nb >= parallel_min)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (!scatter && threads > 1 && nb >= parallel_min)
     for (std::int64_t k = 0; k < nb; ++k)
       {
         BondState &s = B.state[k];
@@ -119,10 +142,15 @@ namespace mhbs::micro::dem
             B.fresh_break[k] = 1;
             ++broken;
           }
-        B.fx[k] = s.Fn * c.nx - s.Fs * c.ny;
-        B.fy[k] = s.Fn * c.ny + s.Fs * c.nx;
-        B.ti[k] = -r[a] * s.Fs + s.M;
-        B.tj[k] = -r[b] * s.Fs - s.M;
+        const double gx = s.Fn * c.nx - s.Fs * c.ny, gy = s.Fn * c.ny + s.Fs * c.nx;
+        const double ta = -r[a] * s.Fs + s.M, tb = -r[b] * s.Fs - s.M;
+        B.fx[k] = gx, B.fy[k] = gy, B.ti[k] = ta, B.tj[k] = tb;
+        if constexpr (scatter)
+          if (s.intact) // a bond broken this step adds nothing (the gather skips it)
+            {
+              Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+              Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+            }
       }
     contact_updates += evals;
     if (broken > 0) // record in bond order: independent of the thread count
@@ -187,8 +215,6 @@ namespace mhbs::micro::dem
 
 #define MHBS_INSTANTIATE(Cell)                        \
   template void System<Cell>::compute_forces(double); \
-  template void System<Cell>::pair_forces(double);    \
-  template void System<Cell>::bond_forces(double);    \
   template void System<Cell>::gather();
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace mhbs::micro::dem
 {
@@ -146,6 +147,20 @@ namespace mhbs::micro::dem
         }
     }
 
+    /// Interleaves the bits of (cx, cy): the cell's position on the Morton curve.
+    std::uint64_t morton(std::uint32_t cx, std::uint32_t cy)
+    {
+      auto spread = [](std::uint64_t v) {
+        v = (v | v << 16) & 0x0000FFFF0000FFFFull;
+        v = (v | v << 8) & 0x00FF00FF00FF00FFull;
+        v = (v | v << 4) & 0x0F0F0F0F0F0F0F0Full;
+        v = (v | v << 2) & 0x3333333333333333ull;
+        v = (v | v << 1) & 0x5555555555555555ull;
+        return v;
+      };
+      return spread(cx) | spread(cy) << 1;
+    }
+
     /// The shear history of the pairs present in both lists (both sorted by (i, j)).
     void carry_history(const Pairs &old, const std::vector<std::uint32_t> &new_i,
                        const std::vector<std::uint32_t> &new_j, std::vector<double> &new_fs)
@@ -188,6 +203,8 @@ namespace mhbs::micro::dem
 
     cell.wrap(p);
     cell.check_reach(h);
+    if (reorder_interval > 0 && rebuilds % static_cast<std::uint64_t>(reorder_interval) == 0)
+      permute_arrays(spatial_order(h));
     LinkedCells grid;
     grid.bin(cell, p.x, p.y, h);
     cell.save_reference();
@@ -201,6 +218,98 @@ namespace mhbs::micro::dem
       v->assign(m, 0.0);
 
     build_lists();
+  }
+
+  template <class Cell>
+  std::vector<std::uint32_t> System<Cell>::spatial_order(double h) const
+  {
+    const Particles &p = particles;
+    LinkedCells      grid;
+    grid.bin(cell, p.x, p.y, h);
+    std::vector<std::uint64_t> key(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+      key[k] = morton(static_cast<std::uint32_t>(grid.cell[k] % grid.nx),
+                      static_cast<std::uint32_t>(grid.cell[k] / grid.nx));
+    std::vector<std::uint32_t> order(p.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      order[k] = static_cast<std::uint32_t>(k);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    return order;
+  }
+
+  template <class Cell>
+  void System<Cell>::permute(const std::vector<std::uint32_t> &order)
+  {
+    permute_arrays(order);
+    if (x_ref_.size() == particles.size())
+      build_lists();
+  }
+
+  template <class Cell>
+  void System<Cell>::permute_arrays(const std::vector<std::uint32_t> &order)
+  {
+    const std::size_t n = particles.size();
+    if (order.size() != n)
+      throw std::invalid_argument("System::permute: the order must list every particle once");
+    std::vector<std::uint32_t> where(n, std::numeric_limits<std::uint32_t>::max()); // old index -> new
+    for (std::size_t k = 0; k < n; ++k)
+      {
+        if (order[k] >= n || where[order[k]] != std::numeric_limits<std::uint32_t>::max())
+          throw std::invalid_argument("System::permute: the order must list every particle once");
+        where[order[k]] = static_cast<std::uint32_t>(k);
+      }
+    particles.permute(order);
+    if (x_ref_.size() == n)
+      {
+        std::vector<double> b(n);
+        for (std::vector<double> *a : {&x_ref_, &y_ref_})
+          {
+            for (std::size_t k = 0; k < n; ++k)
+              b[k] = (*a)[order[k]];
+            a->swap(b);
+          }
+      }
+    // Bonds: new ends, same order and orientation (the same kinematics, bit for bit).
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      bonds.i[k] = where[bonds.i[k]], bonds.j[k] = where[bonds.j[k]];
+    // Pairs: new ends with i < j (a swapped pair's force on j is minus the old
+    // one, the torques trade places, fn and the shear history fs are frame-free),
+    // sorted by (i, j) again.
+    Pairs                     &q      = pairs;
+    const std::size_t          m      = q.size();
+    const bool                 forces = q.fx.size() == m && q.fy.size() == m && q.ti.size() == m && q.tj.size() == m;
+    std::vector<std::uint64_t> key(m);
+    for (std::size_t k = 0; k < m; ++k)
+      {
+        std::uint32_t a = where[q.i[k]], b = where[q.j[k]];
+        if (a > b)
+          {
+            std::swap(a, b);
+            if (forces)
+              q.fx[k] = -q.fx[k], q.fy[k] = -q.fy[k], std::swap(q.ti[k], q.tj[k]);
+          }
+        q.i[k] = a, q.j[k] = b;
+        key[k] = (std::uint64_t(a) << 32) | b;
+      }
+    std::vector<std::uint32_t> by(m);
+    for (std::size_t k = 0; k < m; ++k)
+      by[k] = static_cast<std::uint32_t>(k);
+    std::sort(by.begin(), by.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    std::vector<std::uint32_t> u(m);
+    for (std::vector<std::uint32_t> *a : {&q.i, &q.j})
+      {
+        for (std::size_t k = 0; k < m; ++k)
+          u[k] = (*a)[by[k]];
+        a->swap(u);
+      }
+    std::vector<double> d(m);
+    for (std::vector<double> *a : {&q.fs, &q.fn, &q.fx, &q.fy, &q.ti, &q.tj})
+      if (a->size() == m)
+        {
+          for (std::size_t k = 0; k < m; ++k)
+            d[k] = (*a)[by[k]];
+          a->swap(d);
+        }
   }
 
   template <class Cell>
@@ -226,11 +335,14 @@ namespace mhbs::micro::dem
     build_lists();
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                         \
-  template void                             System<Cell>::build_bond_csr();            \
-  template void                             System<Cell>::rebuild_neighbours();        \
-  template void                             System<Cell>::build_lists();               \
-  template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const; \
+#define MHBS_INSTANTIATE(Cell)                                                                                \
+  template std::vector<std::uint32_t>       System<Cell>::spatial_order(double) const;                        \
+  template void                             System<Cell>::permute(const std::vector<std::uint32_t> &);        \
+  template void                             System<Cell>::permute_arrays(const std::vector<std::uint32_t> &); \
+  template void                             System<Cell>::build_bond_csr();                                   \
+  template void                             System<Cell>::rebuild_neighbours();                               \
+  template void                             System<Cell>::build_lists();                                      \
+  template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const;                        \
   template void                             System<Cell>::set_neighbour_reference(const NeighbourReference &);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

@@ -87,6 +87,12 @@ namespace mhbs::micro::dem
     /// Loops shorter than this run on one thread: below a few thousand items a
     /// parallel region costs more than it saves (much more on a busy machine).
     std::int64_t parallel_min_items = 8192;
+    /// Every `reorder_interval`-th neighbour rebuild renumbers the disks along a
+    /// Morton (Z-order) curve over the linked cells, so that disks close in space
+    /// are close in memory (permute(); 0: never). The physics is the same; the
+    /// sums of a disk's forces run in another pair order, so the last bits differ
+    /// from an unordered run (still bitwise the same for any thread count).
+    int reorder_interval = 0;
 
     double        time            = 0;
     std::uint64_t steps           = 0;
@@ -135,6 +141,18 @@ namespace mhbs::micro::dem
     NeighbourReference neighbour_reference() const;
     void               set_neighbour_reference(const NeighbourReference &ref);
 
+    /// Renumbers the particles: new particle k is old particle order[k]. Carries
+    /// every per-particle array (particles.id keeps the original numbers), the
+    /// pair list with its shear histories and forces (a pair whose ends swap
+    /// order keeps its history: fs is the same in the swapped frame; re-sorted by
+    /// the new (i, j)), the bonds' ends (bond order, orientation and histories
+    /// unchanged, so break records keep their bond numbers) and the neighbour
+    /// reference. The configuration's forces are unchanged up to summation order.
+    void permute(const std::vector<std::uint32_t> &order);
+    /// The Morton order of the particles over linked cells of size `h` (ties in
+    /// the current order), as permute() takes it.
+    std::vector<std::uint32_t> spatial_order(double h) const;
+
     /// Adds a bond between i and j with the given parameters (u0 = current overlap).
     void add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &p, double R_bar, double t0);
     /// Overlap (positive) or minus the gap between disks i and j [m].
@@ -152,13 +170,18 @@ namespace mhbs::micro::dem
 
     // neighbour_list.cpp
     void rebuild_neighbours();
+    void permute_arrays(const std::vector<std::uint32_t> &order); // permute() without the lists
     void build_lists(); // per-particle pair, bond and wall lists from the pairs and x_ref_
     void build_bond_csr();
     // forces.cpp
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
+    /// One thread: the loops add into the particles directly (`scatter`); else
+    /// they fill the per-pair/per-bond storage and gather() sums it.
     void compute_forces(double h);
+    template <bool scatter>
     void pair_forces(double h);
+    template <bool scatter>
     void bond_forces(double h);
     void gather();
     // integrator.cpp

@@ -1,0 +1,225 @@
+// Renumbering the disks (System::permute, the Morton reordering at neighbour
+// rebuilds): every per-particle, per-pair and per-bond history is carried, so a
+// permuted system is the same physical state and steps to the same state as the
+// unpermuted one, compared disk by disk through the original numbers; outputs
+// list the disks in their original order.
+#include "micro/bond_geometry.h"
+#include "micro/bond_law.h"
+#include "micro/dem/rng.h"
+#include "micro/dem/sample.h"
+#include "micro/dem/system.h"
+#include "micro/dem/vtk.h"
+#include "micro/hydrate_properties.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+using namespace mhbs::micro;
+using namespace mhbs::micro::dem;
+
+namespace
+{
+  /// A small walled sample, half its touching pairs bonded, sheared by the
+  /// platens for a while so that shear histories and bond forces are loaded.
+  DemSystem loaded_sample()
+  {
+    DemSystem s;
+    s.contact.mu = 0.5;
+    SampleSpec spec;
+    spec.particles = 300;
+    {
+      DemSystem probe;
+      probe.particles.add(0, 0, 3e-3, spec.density);
+      s.dt = probe.critical_time_step(0.4);
+    }
+    generate_sample(s, spec, 1500);
+    const auto h = hydrate_properties_eq5({10e6, 1.0, 900.0});
+    for (std::size_t k = 0; k < s.pairs.size(); k += 2)
+      {
+        const std::uint32_t a = s.pairs.i[k], b = s.pairs.j[k];
+        if (s.overlap(a, b) > -1e-4)
+          {
+            const double ra = s.particles.r[a], rb = s.particles.r[b];
+            s.add_bond(a, b, bond_parameters(bond_geometry(ra, rb, 0.8, 0.0), h), equivalent_radius(ra, rb), 0.0);
+          }
+      }
+    s.dt = s.critical_time_step(0.4);
+    s.refresh();
+    const double v                = 5.0 * s.cell.walls.height();
+    s.cell.walls.vel[wall_bottom] = 0.5 * v, s.cell.walls.vel[wall_top] = -0.5 * v;
+    s.run(300);
+    return s;
+  }
+
+  std::vector<std::uint32_t> random_order(std::size_t n, std::uint64_t seed)
+  {
+    std::vector<std::uint32_t> o(n);
+    for (std::size_t k = 0; k < n; ++k)
+      o[k] = static_cast<std::uint32_t>(k);
+    Rng rng(seed);
+    for (std::size_t k = n; k > 1; --k)
+      std::swap(o[k - 1], o[rng.below(k)]);
+    return o;
+  }
+
+  /// Pair shear histories by the original numbers of their disks.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> histories(const DemSystem &s)
+  {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, double> h;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k)
+      {
+        std::uint32_t a = s.particles.original_id(s.pairs.i[k]), b = s.particles.original_id(s.pairs.j[k]);
+        h[{std::min(a, b), std::max(a, b)}] = s.pairs.fs[k];
+      }
+    return h;
+  }
+
+  /// Largest difference of the disks' positions and of their force/torque sums,
+  /// disk by disk through the original numbers, relative to the largest force.
+  void compare(const DemSystem &a, const DemSystem &b, double &dx, double &df)
+  {
+    const auto wa = a.particles.current_index(), wb = b.particles.current_index();
+    double     fmax = 0;
+    dx = df = 0;
+    for (std::size_t q = 0; q < wa.size(); ++q)
+      {
+        const auto &p = a.particles, &r = b.particles;
+        const auto  i = wa[q], j = wb[q];
+        dx   = std::max({dx, std::abs(p.x[i] - r.x[j]), std::abs(p.y[i] - r.y[j])});
+        df   = std::max({df, std::abs(p.fx[i] - r.fx[j]), std::abs(p.fy[i] - r.fy[j])});
+        fmax = std::max({fmax, std::abs(p.fx[i]), std::abs(p.fy[i])});
+      }
+    df /= fmax;
+  }
+} // namespace
+
+TEST(DemOrder, PermuteCarriesEveryHistoryExactly)
+{
+  const DemSystem a = loaded_sample();
+  ASSERT_GT(a.bonds.size(), 50u);
+  DemSystem b = a;
+  b.permute(random_order(a.particles.size(), 7));
+  // The same disks, the same histories, by original number.
+  const auto wb = b.particles.current_index();
+  for (std::size_t q = 0; q < a.particles.size(); ++q)
+    {
+      const auto k = wb[q];
+      EXPECT_EQ(b.particles.original_id(k), q);
+      EXPECT_EQ(a.particles.x[q], b.particles.x[k]);
+      EXPECT_EQ(a.particles.vy[q], b.particles.vy[k]);
+      EXPECT_EQ(a.particles.omega[q], b.particles.omega[k]);
+      EXPECT_EQ(a.particles.r[q], b.particles.r[k]);
+    }
+  const auto ha = histories(a), hb = histories(b);
+  EXPECT_EQ(ha, hb);
+  std::size_t loaded = 0;
+  for (const auto &h : ha)
+    loaded += h.second != 0;
+  EXPECT_GT(loaded, 100u) << "the comparison must see shear histories";
+  // Pairs stay sorted by (i, j) in the new numbering.
+  for (std::size_t k = 0; k < b.pairs.size(); ++k)
+    {
+      EXPECT_LT(b.pairs.i[k], b.pairs.j[k]);
+      if (k > 0)
+        {
+          EXPECT_TRUE(b.pairs.i[k - 1] < b.pairs.i[k] ||
+                      (b.pairs.i[k - 1] == b.pairs.i[k] && b.pairs.j[k - 1] < b.pairs.j[k]));
+        }
+    }
+  // Bonds: same order, same ends by original number, same state.
+  ASSERT_EQ(a.bonds.size(), b.bonds.size());
+  for (std::size_t k = 0; k < a.bonds.size(); ++k)
+    {
+      EXPECT_EQ(b.particles.original_id(b.bonds.i[k]), a.bonds.i[k]);
+      EXPECT_EQ(b.particles.original_id(b.bonds.j[k]), a.bonds.j[k]);
+      EXPECT_EQ(a.bonds.state[k].Fs, b.bonds.state[k].Fs);
+      EXPECT_EQ(a.bonds.state[k].M, b.bonds.state[k].M);
+    }
+  // Outputs list the disks in their original order: the same files.
+  EXPECT_EQ(particles_vtp(a), particles_vtp(b));
+  EXPECT_EQ(bonds_vtp(a), bonds_vtp(b));
+  // The stress of the configuration is the same up to summation order.
+  const Stress sa = a.love_weber_stress(), sb = b.love_weber_stress();
+  EXPECT_NEAR(sa.yy, sb.yy, 1e-12 * std::abs(sa.yy));
+  EXPECT_NEAR(sa.xy, sb.xy, 1e-12 * std::abs(sa.yy));
+}
+
+TEST(DemOrder, PermutedAndReorderedSystemStepsToTheSameState)
+{
+  DemSystem a = loaded_sample();
+  DemSystem b = a;
+  b.permute(random_order(a.particles.size(), 11));
+  b.reorder_interval     = 1; // and the Morton order at every rebuild from here
+  const std::uint64_t r0 = b.rebuilds;
+  a.run(400), b.run(400);
+  ASSERT_GT(b.rebuilds, r0) << "the run must cross rebuilds (reorderings)";
+  double dx, df;
+  compare(a, b, dx, df);
+  EXPECT_LT(dx, 1e-12) << "positions [m]";
+  EXPECT_LT(df, 1e-8) << "forces relative to the largest";
+  EXPECT_EQ(histories(a).size(), histories(b).size());
+  EXPECT_EQ(a.bonds.intact, b.bonds.intact);
+  EXPECT_EQ(a.contact_updates, b.contact_updates);
+  const Stress sa = a.love_weber_stress(), sb = b.love_weber_stress();
+  EXPECT_NEAR(sa.yy, sb.yy, 1e-8 * std::abs(sa.yy));
+}
+
+TEST(DemOrder, ReorderedRunIsBitwiseIndependentOfTheThreadCount)
+{
+  DemSystem base        = loaded_sample();
+  base.reorder_interval = 1;
+  DemSystem one = base, two = base;
+  one.threads = 1, two.threads = 2, two.parallel_min_items = 0;
+  one.run(300), two.run(300);
+  EXPECT_EQ(one.particles.x, two.particles.x);
+  EXPECT_EQ(one.particles.id, two.particles.id);
+  EXPECT_EQ(one.pairs.fs, two.pairs.fs);
+  EXPECT_EQ(one.particles.fx, two.particles.fx);
+}
+
+TEST(DemOrder, PeriodicPermuteKeepsTheState)
+{
+  PeriodicSystem s;
+  SampleSpec     spec;
+  spec.particles = 200;
+  spec.aspect    = 1.0;
+  {
+    PeriodicSystem probe;
+    probe.particles.add(0, 0, 3e-3, spec.density);
+    s.dt = probe.critical_time_step(0.4);
+  }
+  generate_periodic_sample(s, spec, 1000);
+  s.cell.L[0][1] = 1e-5 / s.dt; // simple shear
+  s.run(200);
+  PeriodicSystem b = s;
+  b.permute(random_order(s.particles.size(), 3));
+  b.reorder_interval = 1;
+  s.run(300), b.run(300);
+  const auto wa = s.particles.current_index(), wb = b.particles.current_index();
+  double     dx = 0;
+  for (std::size_t q = 0; q < wa.size(); ++q)
+    {
+      // Wrapped positions may differ by a lattice vector only if a disk sits on the cell edge.
+      double ex = s.particles.x[wa[q]] - b.particles.x[wb[q]], ey = s.particles.y[wa[q]] - b.particles.y[wb[q]];
+      s.cell.branch(ex, ey);
+      dx = std::max({dx, std::abs(ex), std::abs(ey)});
+    }
+  EXPECT_LT(dx, 1e-12);
+  const Stress sa = s.love_weber_stress(), sb = b.love_weber_stress();
+  EXPECT_NEAR(sa.xy, sb.xy, 1e-8 * std::abs(sa.xx));
+}
+
+TEST(DemOrder, PermuteRefusesAnOrderThatIsNoPermutation)
+{
+  DemSystem s;
+  for (int k = 0; k < 3; ++k)
+    s.particles.add(0.01 * k, 0, 4e-3, 2650);
+  EXPECT_THROW(s.permute({0, 1}), std::invalid_argument);
+  EXPECT_THROW(s.permute({0, 1, 1}), std::invalid_argument);
+  s.permute({2, 0, 1});
+  EXPECT_EQ(s.particles.id, (std::vector<std::uint32_t>{2, 0, 1}));
+}
