@@ -3,7 +3,7 @@
 // step, for several sample sizes, workloads and thread counts.
 //
 //   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
-//                  [--threads 1,2] [--steps 1000] [--repeat 3] [--reorder 0|1]
+//                  [--threads 1,2] [--steps 1000] [--repeat 3] [--reorder 0,1]
 //
 // Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
 // damping 0.7, dt = 0.5 √(m/k)_min):
@@ -106,12 +106,12 @@ namespace
     return s;
   }
 
-  void print(const char *mode, long n, long th, std::size_t bonds, std::size_t pairs, double phi, long steps,
-             const Series &s, double prep)
+  void print(const char *mode, long n, long th, long reorder, std::size_t bonds, std::size_t pairs, double phi,
+             long steps, const Series &s, double prep)
   {
-    std::printf("%-9s %7ld %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode, n, th, bonds,
-                pairs, phi, double(s.updates) / steps, static_cast<unsigned long long>(s.rebuilds), s.rate.back(),
-                s.rate[s.rate.size() / 2], s.cpu_rate.back(), s.per_step.front(), prep);
+    std::printf("%-9s %7ld %3ld %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode, n, th,
+                reorder, bonds, pairs, phi, double(s.updates) / steps, static_cast<unsigned long long>(s.rebuilds),
+                s.rate.back(), s.rate[s.rate.size() / 2], s.cpu_rate.back(), s.per_step.front(), prep);
     std::fflush(stdout);
   }
 
@@ -132,7 +132,7 @@ int main(int argc, char **argv)
   std::vector<long>        sizes = {400, 2000, 10000, 50000}, threads = {1, 2};
   std::vector<std::string> modes = {"bonded", "unbonded", "periodic"};
   long                     steps = 1000, repeat = 3;
-  bool                     reorder = false;
+  std::vector<long>        reorders = {0};
   for (int i = 1; i + 1 < argc; i += 2)
     {
       const std::string a = argv[i];
@@ -147,18 +147,18 @@ int main(int argc, char **argv)
       else if (a == "--repeat")
         repeat = std::atol(argv[i + 1]);
       else if (a == "--reorder")
-        reorder = std::atol(argv[i + 1]) != 0;
+        reorders = list(argv[i + 1]);
       else
         {
           std::fprintf(stderr,
                        "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads a,b] [--steps n] "
-                       "[--repeat n] [--reorder 0|1]\n",
+                       "[--repeat n] [--reorder 0,1]\n",
                        argv[0]);
           return 2;
         }
     }
-  std::printf("%-9s %7s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s\n", "mode", "disks", "thr", "bonds", "pairs",
-              "phi", "upd/step", "rebld", "best upd/s", "med upd/s", "upd/cpu-s", "best s/step", "prep[s]");
+  std::printf("%-9s %7s %3s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s\n", "mode", "disks", "thr", "ord", "bonds",
+              "pairs", "phi", "upd/step", "rebld", "best upd/s", "med upd/s", "upd/cpu-s", "best s/step", "prep[s]");
   for (const std::string &mode : modes)
     for (long n : sizes)
       {
@@ -185,12 +185,14 @@ int main(int argc, char **argv)
             base.cell.walls.vel[dem::wall_bottom] = 0.5 * v, base.cell.walls.vel[dem::wall_top] = -0.5 * v;
             const double prep = since(t0);
             const double phi  = dem::solid_area(base.particles) / base.cell.area();
-            for (long th : threads)
-              {
-                const Series s = time_runs(base, int(th), steps, repeat, reorder,
-                                           [&](dem::DemSystem &sys) { servo_walls(sys, true, 1e6, spec.servo_gain); });
-                print(mode.c_str(), n, th, base.bonds.size(), base.pairs.size(), phi, steps, s, prep);
-              }
+            for (long ro : reorders)
+              for (long th : threads)
+                {
+                  const Series s = time_runs(base, int(th), steps, repeat, ro != 0, [&](dem::DemSystem &sys) {
+                    servo_walls(sys, true, 1e6, spec.servo_gain);
+                  });
+                  print(mode.c_str(), n, th, ro, base.bonds.size(), base.pairs.size(), phi, steps, s, prep);
+                }
           }
         else if (mode == "periodic")
           {
@@ -215,11 +217,12 @@ int main(int argc, char **argv)
             base.cell.L[0][1]                                         = rate;
             const double prep                                         = since(t0);
             const double phi = dem::solid_area(base.particles) / base.cell.area();
-            for (long th : threads)
-              {
-                const Series s = time_runs(base, int(th), steps, repeat, reorder, [](dem::PeriodicSystem &) {});
-                print(mode.c_str(), n, th, 0, base.pairs.size(), phi, steps, s, prep);
-              }
+            for (long ro : reorders)
+              for (long th : threads)
+                {
+                  const Series s = time_runs(base, int(th), steps, repeat, ro != 0, [](dem::PeriodicSystem &) {});
+                  print(mode.c_str(), n, th, ro, 0, base.pairs.size(), phi, steps, s, prep);
+                }
           }
         else
           {

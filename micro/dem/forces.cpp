@@ -1,13 +1,19 @@
 // The forces of one configuration: grain contacts (contact_law.h) and hydrate
-// bonds (micro/bond_law.h) into per-pair / per-bond storage, possibly on several
-// threads; one gather per particle in pair order then bond order (the same
-// additions in the same order whatever the thread count); then the boundary.
+// bonds (micro/bond_law.h), every particle adding its pairs in pair order then
+// its bonds in bond order whatever the thread count (one thread: straight from
+// the loops; several: parallel_forces(), each thread adding into its own
+// particle range); then the boundary. Per-pair and per-bond forces are stored
+// too (diagnostics, state files).
 // Pairs and bonds share one relative-kinematics step (LAMMPS computes its
 // contact geometry once in GranularModel::calculate_forces the same way).
 #include "micro/dem/system.h"
 
 #include <algorithm>
 #include <cmath>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace mhbs::micro::dem
 {
@@ -42,17 +48,12 @@ namespace mhbs::micro::dem
   {
     const std::int64_t most = static_cast<std::int64_t>(std::max({pairs.size(), bonds.size(), particles.size()}));
     if (threads > 1 && most >= parallel_min_items)
-      {
-        // Parallel: per-pair and per-bond storage, then one ordered gather per particle.
-        pair_forces<false>(h);
-        bond_forces<false>(h);
-        gather();
-      }
+      parallel_forces(h);
     else
       {
         // One thread: the pair and bond loops add straight into the particles, in
-        // pair order then bond order — the gather's additions in the gather's
-        // order, so the sums are bitwise the same as the parallel path's.
+        // pair order then bond order — the same additions in the same order as
+        // parallel_forces(), so the sums are bitwise the same.
         std::fill(particles.fx.begin(), particles.fx.end(), 0.0);
         std::fill(particles.fy.begin(), particles.fy.end(), 0.0);
         std::fill(particles.torque.begin(), particles.torque.end(), 0.0);
@@ -62,24 +63,22 @@ namespace mhbs::micro::dem
     cell.boundary_forces(particles, particles.fx.data(), particles.fy.data());
   }
 
-  template <class Cell>
-  template <bool scatter>
-  void System<Cell>::pair_forces(double h)
+  namespace
   {
-    const Particles &p = particles;
-    const double    *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
-                 *r                   = p.r.data();
-    const ContactLaw     law          = contact;
-    const std::int64_t   parallel_min = parallel_min_items;
-    const auto           cl           = cell.kernel();
-    const std::int64_t   m            = static_cast<std::int64_t>(pairs.size());
-    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
-    double              *fs = pairs.fs.data(), *fn = pairs.fn.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
-           *ti = pairs.ti.data(), *tj = pairs.tj.data();
-    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    std::uint64_t touching = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (!scatter && threads > 1 && m >= parallel_min)
-    for (std::int64_t k = 0; k < m; ++k)
+    /// One pair's contact of one step, the same instructions for every caller:
+    /// writes the pair's history and forces (per-pair storage) and returns
+    /// whether the disks touch; (gx, gy) is the force on b, ta, tb the torques.
+    template <class Kernel>
+    struct PairKernel
+    {
+      const double        *x, *y, *vx, *vy, *om, *r;
+      const std::uint32_t *pi, *pj;
+      double              *fs, *fn, *fx, *fy, *ti, *tj;
+      ContactLaw           law;
+      Kernel               cl;
+      double               h;
+
+      bool operator()(std::int64_t k, double &gx, double &gy, double &ta, double &tb) const
       {
         const std::uint32_t a = pi[k], b = pj[k];
         double              dx = x[b] - x[a], dy = y[b] - y[a];
@@ -88,17 +87,64 @@ namespace mhbs::micro::dem
         if (d2 >= rs * rs)
           {
             fs[k] = fn[k] = fx[k] = fy[k] = ti[k] = tj[k] = 0.0;
-            continue;
+            return false;
           }
-        ++touching;
-        const double       d  = std::sqrt(d2);
-        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
-        const double       f  = contact_force(law, rs - d, c.vt * h, fs[k]);
-        const double       s  = fs[k];
-        const double       gx = f * c.nx - s * c.ny, gy = f * c.ny + s * c.nx, ta = -r[a] * s, tb = -r[b] * s;
+        const double       d = std::sqrt(d2);
+        const ContactFrame c = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
+        const double       f = contact_force(law, rs - d, c.vt * h, fs[k]);
+        const double       s = fs[k];
+        gx = f * c.nx - s * c.ny, gy = f * c.ny + s * c.nx, ta = -r[a] * s, tb = -r[b] * s;
         fn[k] = f, fx[k] = gx, fy[k] = gy, ti[k] = ta, tj[k] = tb;
+        return true;
+      }
+    };
+
+    template <class Sys>
+    auto pair_kernel(Sys &sys, double h)
+    {
+      const Particles &p = sys.particles;
+      Pairs           &q = sys.pairs;
+      using K            = decltype(sys.cell.kernel());
+      return PairKernel<K>{p.x.data(),
+                           p.y.data(),
+                           p.vx.data(),
+                           p.vy.data(),
+                           p.omega.data(),
+                           p.r.data(),
+                           q.i.data(),
+                           q.j.data(),
+                           q.fs.data(),
+                           q.fn.data(),
+                           q.fx.data(),
+                           q.fy.data(),
+                           q.ti.data(),
+                           q.tj.data(),
+                           sys.contact,
+                           sys.cell.kernel(),
+                           h};
+    }
+  } // namespace
+
+  template <class Cell>
+  template <bool scatter>
+  void System<Cell>::pair_forces(double h)
+  {
+    const auto           eval         = pair_kernel(*this, h);
+    const std::int64_t   parallel_min = parallel_min_items;
+    const std::int64_t   m            = static_cast<std::int64_t>(pairs.size());
+    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
+    std::uint64_t touching = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (!scatter && threads > 1 && m >= parallel_min)
+    for (std::int64_t k = 0; k < m; ++k)
+      {
+        double gx, gy, ta, tb;
+        if (!eval(k, gx, gy, ta, tb))
+          continue;
+        ++touching;
         if constexpr (scatter)
           {
+            const std::uint32_t a = pi[k], b = pj[k];
             Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
             Fx[b] += gx, Fy[b] += gy, T[b] += tb;
           }
@@ -106,116 +152,251 @@ namespace mhbs::micro::dem
     contact_updates += touching;
   }
 
+  namespace
+  {
+    /// One intact bond's update of one step (the same instructions for every
+    /// caller): the bond law, the per-bond forces; (gx, gy) the force on b, ta,
+    /// tb the torques. Returns 0 for a bond broken before, 1 for an update, 2
+    /// for an update that broke it (marked for record_breaks(); adds nothing).
+    template <class Kernel>
+    struct BondKernel
+    {
+      const double *x, *y, *vx, *vy, *om, *r;
+      Bonds        *B;
+      Kernel        cl;
+      double        h;
+
+      int operator()(std::int64_t k, double &gx, double &gy, double &ta, double &tb) const
+      {
+        BondState &s = B->state[k];
+        if (!s.intact)
+          return 0;
+        const std::uint32_t a = B->i[k], b = B->j[k];
+        double              dx = x[b] - x[a], dy = y[b] - y[a];
+        cl.branch(dx, dy);
+        const double       d    = std::sqrt(dx * dx + dy * dy);
+        const ContactFrame c    = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
+        const double       un   = r[a] + r[b] - d;
+        const BreakMode    mode = update_bond(B->params[k], s, un - B->overlap[k], -c.vt * h, (om[b] - om[a]) * h);
+        B->overlap[k]           = un;
+        gx = s.Fn * c.nx - s.Fs * c.ny, gy = s.Fn * c.ny + s.Fs * c.nx;
+        ta = -r[a] * s.Fs + s.M, tb = -r[b] * s.Fs - s.M;
+        B->fx[k] = gx, B->fy[k] = gy, B->ti[k] = ta, B->tj[k] = tb;
+        if (mode != BreakMode::none)
+          {
+            B->mode[k]        = mode;
+            B->fresh_break[k] = 1;
+            return 2;
+          }
+        return 1;
+      }
+    };
+
+    template <class Sys>
+    auto bond_kernel(Sys &sys, double h)
+    {
+      const Particles &p = sys.particles;
+      using K            = decltype(sys.cell.kernel());
+      return BondKernel<K>{p.x.data(),  p.y.data(),        p.vx.data(),
+                           p.vy.data(), p.omega.data(),    p.r.data(),
+                           &sys.bonds,  sys.cell.kernel(), h};
+    }
+
+#ifdef _OPENMP
+    int thread_id() { return omp_get_thread_num(); }
+    int team_size() { return omp_get_num_threads(); }
+#else
+    int thread_id() { return 0; }
+    int team_size() { return 1; }
+#endif
+  } // namespace
+
   template <class Cell>
   template <bool scatter>
   void System<Cell>::bond_forces(double h)
   {
     if (bonds.intact == 0)
       return;
-    const Particles &p = particles;
-    const double    *x = p.x.data(), *y = p.y.data(), *vx = p.vx.data(), *vy = p.vy.data(), *om = p.omega.data(),
-                 *r  = p.r.data();
+    const auto    eval = bond_kernel(*this, h);
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    const std::int64_t parallel_min = parallel_min_items;
-    const auto         cl           = cell.kernel();
-    const std::int64_t nb           = static_cast<std::int64_t>(bonds.size());
-    Bonds             &B            = bonds;
-    std::uint64_t      evals = 0, broken = 0;
+    const std::int64_t   parallel_min = parallel_min_items;
+    const std::int64_t   nb           = static_cast<std::int64_t>(bonds.size());
+    const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
+    std::uint64_t        evals = 0, broken = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (!scatter && threads > 1 && nb >= parallel_min)
     for (std::int64_t k = 0; k < nb; ++k)
       {
-        BondState &s = B.state[k];
-        if (!s.intact)
+        double    gx, gy, ta, tb;
+        const int u = eval(k, gx, gy, ta, tb);
+        if (u == 0)
           continue;
         ++evals;
-        const std::uint32_t a = B.i[k], b = B.j[k];
-        double              dx = x[b] - x[a], dy = y[b] - y[a];
-        cl.branch(dx, dy);
-        const double       d    = std::sqrt(dx * dx + dy * dy);
-        const ContactFrame c    = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
-        const double       un   = r[a] + r[b] - d;
-        const BreakMode    mode = update_bond(B.params[k], s, un - B.overlap[k], -c.vt * h, (om[b] - om[a]) * h);
-        B.overlap[k]            = un;
-        if (mode != BreakMode::none)
-          {
-            B.mode[k]        = mode;
-            B.fresh_break[k] = 1;
-            ++broken;
-          }
-        const double gx = s.Fn * c.nx - s.Fs * c.ny, gy = s.Fn * c.ny + s.Fs * c.nx;
-        const double ta = -r[a] * s.Fs + s.M, tb = -r[b] * s.Fs - s.M;
-        B.fx[k] = gx, B.fy[k] = gy, B.ti[k] = ta, B.tj[k] = tb;
+        broken += u == 2;
         if constexpr (scatter)
-          if (s.intact) // a bond broken this step adds nothing (the gather skips it)
+          if (u == 1) // a bond broken this step adds nothing
             {
+              const std::uint32_t a = bi[k], b = bj[k];
               Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
               Fx[b] += gx, Fy[b] += gy, T[b] += tb;
             }
       }
     contact_updates += evals;
-    if (broken > 0) // record in bond order: independent of the thread count
-      for (std::int64_t k = 0; k < nb; ++k)
-        if (B.fresh_break[k])
-          {
-            B.fresh_break[k]      = 0;
-            const std::uint32_t a = B.i[k], b = B.j[k];
-            double              cx, cy;
-            cl.midpoint(x[a], y[a], x[b], y[b], cx, cy);
-            B.breaks.push_back({steps, time, cx, cy, static_cast<std::uint32_t>(k), B.mode[k]});
-            B.fx[k] = B.fy[k] = B.ti[k] = B.tj[k] = 0.0;
-            --B.intact;
-          }
+    if (broken > 0)
+      record_breaks();
   }
 
   template <class Cell>
-  void System<Cell>::gather()
+  void System<Cell>::record_breaks()
   {
-    // Each particle sums its pairs in pair order, then its bonds in bond order —
-    // the same additions in the same order whatever the thread count.
-    if (bond_csr_size_ != bonds.size())
-      build_bond_csr();
-    Particles    &p  = particles;
-    double       *Fx = p.fx.data(), *Fy = p.fy.data(), *T = p.torque.data();
-    const auto   *ps = pp_start_.data(), *pr = pp_ref_.data(), *bs = bp_start_.data(), *br = bp_ref_.data();
-    const double *pfn = pairs.fn.data(), *pfs = pairs.fs.data(), *pfx = pairs.fx.data(), *pfy = pairs.fy.data(),
-                 *pti = pairs.ti.data(), *ptj = pairs.tj.data();
-    const double      *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
-    const BondState   *bst          = bonds.state.data();
-    const bool         any_bond     = bonds.intact > 0;
-    const std::int64_t parallel_min = parallel_min_items;
-    const std::int64_t np           = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && np >= parallel_min)
-    for (std::int64_t q = 0; q < np; ++q)
-      {
-        double gx = 0.0, gy = 0.0, gt = 0.0;
-        for (std::uint32_t s = ps[q]; s < ps[q + 1]; ++s)
-          {
-            const std::uint32_t ref = pr[s], k = ref >> 1;
-            if (pfn[k] == 0 && pfs[k] == 0)
-              continue;
-            if (ref & 1u)
-              gx += pfx[k], gy += pfy[k], gt += ptj[k];
-            else
-              gx -= pfx[k], gy -= pfy[k], gt += pti[k];
-          }
-        if (any_bond)
-          for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
-            {
-              const std::uint32_t ref = br[s], k = ref >> 1;
-              if (!bst[k].intact)
-                continue;
-              if (ref & 1u)
-                gx += bfx[k], gy += bfy[k], gt += btj[k];
-              else
-                gx -= bfx[k], gy -= bfy[k], gt += bti[k];
-            }
-        Fx[q] = gx, Fy[q] = gy, T[q] = gt;
-      }
+    // In bond order: independent of the thread count.
+    Bonds           &B  = bonds;
+    const Particles &p  = particles;
+    const auto       cl = cell.kernel();
+    for (std::size_t k = 0; k < B.size(); ++k)
+      if (B.fresh_break[k])
+        {
+          B.fresh_break[k]      = 0;
+          const std::uint32_t a = B.i[k], b = B.j[k];
+          double              cx, cy;
+          cl.midpoint(p.x[a], p.y[a], p.x[b], p.y[b], cx, cy);
+          B.breaks.push_back({steps, time, cx, cy, static_cast<std::uint32_t>(k), B.mode[k]});
+          B.fx[k] = B.fy[k] = B.ti[k] = B.tj[k] = 0.0;
+          --B.intact;
+        }
   }
 
-#define MHBS_INSTANTIATE(Cell)                        \
-  template void System<Cell>::compute_forces(double); \
-  template void System<Cell>::gather();
+  template <class Cell>
+  void System<Cell>::build_partition(int nt)
+  {
+    // Particles split into nt contiguous ranges with about m/nt pairs each (pairs
+    // are sorted by i, so a range's own pairs are contiguous too); the cross
+    // pairs of a range are those whose j is in it and whose i is in an earlier one.
+    const std::size_t    n = particles.size(), m = pairs.size();
+    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
+    part_lo_.assign(nt + 1, 0), part_k_.assign(nt + 1, 0);
+    part_lo_[nt] = static_cast<std::uint32_t>(n), part_k_[nt] = static_cast<std::uint32_t>(m);
+    for (int t = 1; t < nt; ++t)
+      {
+        const std::size_t target = m * t / nt;
+        std::uint32_t     lo     = target < m ? pi[target] : static_cast<std::uint32_t>(n);
+        lo                       = std::max(lo, part_lo_[t - 1]);
+        part_lo_[t]              = lo;
+        part_k_[t] = static_cast<std::uint32_t>(std::lower_bound(pairs.i.begin(), pairs.i.end(), lo) - pairs.i.begin());
+      }
+    std::vector<int> owner(n);
+    for (int t = 0; t < nt; ++t)
+      for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
+        owner[q] = t;
+    cross_start_.assign(nt + 1, 0);
+    for (std::size_t k = 0; k < m; ++k)
+      if (pi[k] < part_lo_[owner[pj[k]]])
+        ++cross_start_[owner[pj[k]] + 1];
+    for (int t = 0; t < nt; ++t)
+      cross_start_[t + 1] += cross_start_[t];
+    cross_.resize(cross_start_[nt]);
+    std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
+    for (std::size_t k = 0; k < m; ++k) // ascending k inside each range
+      if (pi[k] < part_lo_[owner[pj[k]]])
+        cross_[fill[owner[pj[k]]]++] = static_cast<std::uint32_t>(k);
+    part_threads_ = nt;
+  }
+
+  template <class Cell>
+  void System<Cell>::parallel_forces(double h)
+  {
+    // Every thread owns a range of particles and adds into them only, in pair
+    // order then bond order (the one-thread order, hence the same bits):
+    //   A  the cross pairs into its range (i in an earlier range: their pair
+    //      index is below every pair of its own), stored for the owner of i;
+    //   B  its own pairs in order, adding a cross pair's stored half for i;
+    //   C  the bonds, split evenly, into per-bond storage; then each thread adds
+    //      its particles' intact bonds in bond order (the bond lists).
+    if (bond_csr_size_ != bonds.size())
+      build_bond_csr();
+    const auto           pair = pair_kernel(*this, h);
+    const auto           bond = bond_kernel(*this, h);
+    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
+    const double        *fn = pairs.fn.data(), *fs = pairs.fs.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
+                 *ti = pairs.ti.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
+    const auto        *bs = bp_start_.data(), *br = bp_ref_.data();
+    const double      *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
+    const BondState   *bst      = bonds.state.data();
+    const bool         any_bond = bonds.intact > 0;
+    const std::int64_t nb       = static_cast<std::int64_t>(bonds.size());
+    std::uint64_t      touching = 0, evals = 0, broken = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
+    {
+      const int nt = team_size(), t = thread_id();
+#pragma omp single
+      if (part_threads_ != nt)
+        build_partition(nt);
+      const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
+      for (std::uint32_t q = lo; q < hi; ++q)
+        Fx[q] = Fy[q] = T[q] = 0.0;
+      double gx, gy, ta, tb;
+      for (std::uint32_t c = cross_start_[t]; c < cross_start_[t + 1]; ++c) // A
+        {
+          const std::uint32_t k = cross_[c];
+          if (!pair(k, gx, gy, ta, tb))
+            continue;
+          ++touching;
+          const std::uint32_t b = pj[k];
+          Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+        }
+#pragma omp barrier
+      for (std::uint32_t k = part_k_[t]; k < part_k_[t + 1]; ++k) // B
+        {
+          const std::uint32_t a = pi[k], b = pj[k];
+          if (b >= hi) // a cross pair, evaluated in A by the owner of b
+            {
+              if (fn[k] != 0 || fs[k] != 0)
+                Fx[a] -= fx[k], Fy[a] -= fy[k], T[a] += ti[k];
+              continue;
+            }
+          if (!pair(k, gx, gy, ta, tb))
+            continue;
+          ++touching;
+          Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+          Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+        }
+      if (any_bond) // C
+        {
+#pragma omp for schedule(static)
+          for (std::int64_t k = 0; k < nb; ++k)
+            {
+              const int u = bond(k, gx, gy, ta, tb);
+              evals += u != 0, broken += u == 2;
+            }
+          for (std::uint32_t q = lo; q < hi; ++q)
+            {
+              double sx = Fx[q], sy = Fy[q], st = T[q];
+              for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
+                {
+                  const std::uint32_t ref = br[s], k = ref >> 1;
+                  if (!bst[k].intact)
+                    continue;
+                  if (ref & 1u)
+                    sx += bfx[k], sy += bfy[k], st += btj[k];
+                  else
+                    sx -= bfx[k], sy -= bfy[k], st += bti[k];
+                }
+              Fx[q] = sx, Fy[q] = sy, T[q] = st;
+            }
+        }
+    }
+    contact_updates += touching + evals;
+    if (broken > 0)
+      record_breaks();
+  }
+
+#define MHBS_INSTANTIATE(Cell)                           \
+  template void System<Cell>::compute_forces(double);    \
+  template void System<Cell>::parallel_forces(double);   \
+  template void System<Cell>::build_partition(int);      \
+  template void System<Cell>::record_breaks();           \
+  template void System<Cell>::pair_forces<true>(double); \
+  template void System<Cell>::bond_forces<true>(double);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)
 #undef MHBS_INSTANTIATE

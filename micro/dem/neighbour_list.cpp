@@ -315,7 +315,7 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::build_lists()
   {
-    build_csr(particles.size(), pairs.i, pairs.j, pp_start_, pp_ref_);
+    part_threads_ = 0; // the thread partition follows the new pairs
     build_bond_csr();
     cell.build_boundary_lists(particles, x_ref_, y_ref_, skin);
   }

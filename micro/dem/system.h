@@ -16,10 +16,11 @@
 // Everything is plain vectors: copying a system copies the whole state
 // (positions, velocities, contact and bond histories, walls or cell, clocks).
 //
-// Determinism: per-pair forces are computed (possibly by several OpenMP threads)
-// into per-pair storage, then each particle gathers its pairs in pair order and
-// its bonds in bond order (also in parallel), so results are bitwise independent
-// of the thread count.
+// Determinism: every particle adds its pairs' forces in pair order, then its
+// bonds' in bond order, whatever the thread count: one thread adds straight from
+// the pair and bond loops; several own contiguous particle ranges and add only
+// into them (parallel_forces() in forces.cpp), so results are bitwise
+// independent of the thread count.
 #pragma once
 
 #include "micro/bond_law.h"
@@ -164,9 +165,13 @@ namespace mhbs::micro::dem
     // Scratch of the rebuild, kept to avoid allocations.
     std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
     std::vector<double>        new_fs_;
-    // Per-particle pair and bond lists of the gather (see compute_forces()).
-    std::vector<std::uint32_t> pp_start_, pp_ref_, bp_start_, bp_ref_;
+    // Per-particle bond lists (bond << 1 | side) of parallel_forces().
+    std::vector<std::uint32_t> bp_start_, bp_ref_;
     std::size_t                bond_csr_size_ = 0;
+    // Thread partition of parallel_forces(): particle ranges, their own pair
+    // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
+    std::vector<std::uint32_t> part_lo_, part_k_, cross_start_, cross_;
+    int                        part_threads_ = 0;
 
     // neighbour_list.cpp
     void rebuild_neighbours();
@@ -176,14 +181,16 @@ namespace mhbs::micro::dem
     // forces.cpp
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
-    /// One thread: the loops add into the particles directly (`scatter`); else
-    /// they fill the per-pair/per-bond storage and gather() sums it.
+    /// One thread: pair_forces<true>, bond_forces<true> add into the particles
+    /// directly; several: parallel_forces() (the same sums in the same order).
     void compute_forces(double h);
     template <bool scatter>
     void pair_forces(double h);
     template <bool scatter>
     void bond_forces(double h);
-    void gather();
+    void parallel_forces(double h);
+    void build_partition(int nt); // particle ranges and cross pairs per thread
+    void record_breaks();
     // integrator.cpp
     void kick(double half_dt);
   };

@@ -1,0 +1,202 @@
+// The walled box: four rigid, frictionless, moving walls (the biaxial test's
+// boundary), as the engine's boundary policy (see cell_common.h for the hooks).
+#pragma once
+
+#include "micro/dem/cell_common.h"
+#include "micro/dem/particles.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace mhbs::micro::dem
+{
+  enum WallId : int
+  {
+    wall_left   = 0,
+    wall_right  = 1,
+    wall_bottom = 2,
+    wall_top    = 3
+  };
+
+  /// Four rigid, frictionless walls: x = pos[left], x = pos[right], y = pos[bottom],
+  /// y = pos[top]; each moves with its prescribed velocity.
+  struct Walls
+  {
+    std::array<double, 4> pos{};
+    std::array<double, 4> vel{};
+    std::array<double, 4> force{}; ///< compressive normal force on each wall [N/m]
+    std::array<int, 4>    contacts{};
+    double                kn = 1.0e9; ///< wall–disk normal stiffness [N/m²]
+    double                width() const { return pos[wall_right] - pos[wall_left]; }
+    double                height() const { return pos[wall_top] - pos[wall_bottom]; }
+    /// From the wall forces: σxx = (F_left + F_right)/(2H), σyy = (F_bottom + F_top)/(2W).
+    Stress stress() const
+    {
+      return {(force[wall_left] + force[wall_right]) / (2 * height()),
+              (force[wall_bottom] + force[wall_top]) / (2 * width()), 0.0};
+    }
+  };
+
+  /// A box bounded by four walls: the branch vector is the plain difference.
+  struct WalledCell
+  {
+    Walls walls;
+
+    /// What the neighbour search remembers of the boundary at the last rebuild.
+    struct Reference
+    {
+      std::array<double, 4> walls{};
+    };
+    Reference ref;
+    /// Particles that may touch each wall before the next rebuild.
+    std::array<std::vector<std::uint32_t>, 4> near_wall;
+
+    /// The part of the cell the contact kernels need (nothing for walls).
+    struct Kernel
+    {
+      void   branch(double &, double &) const {}
+      void   image_velocity(double, double, double &, double &) const {}
+      double spun(double omega) const { return omega; }
+      void   midpoint(double xa, double ya, double xb, double yb, double &cx, double &cy) const
+      {
+        cx = 0.5 * (xa + xb), cy = 0.5 * (ya + yb);
+      }
+    };
+    Kernel kernel() const { return {}; }
+
+    /// Turns the raw difference (xj − xi, yj − yi) into the branch vector.
+    void branch(double &, double &) const {}
+    /// Mean spin added to every particle's stored angular velocity (none).
+    double spin() const { return 0.0; }
+
+    void wrap(Particles &) const {}
+    void check_reach(double) const {}
+    void save_reference() { ref.walls = walls.pos; }
+    void build_boundary_lists(const Particles &p, const std::vector<double> &x_ref, const std::vector<double> &y_ref,
+                              double skin)
+    {
+      for (auto &l : near_wall)
+        l.clear();
+      const std::array<double, 4> &w = ref.walls;
+      for (std::size_t k = 0; k < p.size(); ++k)
+        {
+          const double reach = p.r[k] + skin;
+          const auto   u     = static_cast<std::uint32_t>(k);
+          const double x = x_ref[k], y = y_ref[k];
+          if (x - w[wall_left] < reach)
+            near_wall[wall_left].push_back(u);
+          if (w[wall_right] - x < reach)
+            near_wall[wall_right].push_back(u);
+          if (y - w[wall_bottom] < reach)
+            near_wall[wall_bottom].push_back(u);
+          if (w[wall_top] - y < reach)
+            near_wall[wall_top].push_back(u);
+        }
+    }
+
+    /// First half kick (`kick(k)`, damped with the current velocity's sign) and
+    /// drift, fused; the walls move with walls.vel. Returns the largest squared
+    /// displacement since the last rebuild.
+    template <class Kick>
+    double drift(const DriftArrays &a, const Kick &kick, double dt)
+    {
+      double *const x = a.x, *const y = a.y, *const th = a.th;
+      const double *const vx = a.vx, *const vy = a.vy, *const om = a.om, *const xr = a.xr, *const yr = a.yr;
+      const double moved2 = detail::kick_and_drift(a, kick, [&](std::int64_t k) {
+        x[k] += dt * vx[k];
+        y[k] += dt * vy[k];
+        th[k] += dt * om[k];
+        const double dx = x[k] - xr[k], dy = y[k] - yr[k];
+        return dx * dx + dy * dy;
+      });
+      for (int w = 0; w < 4; ++w)
+        walls.pos[w] += dt * walls.vel[w];
+      return moved2;
+    }
+    /// A disk or a wall has moved more than half the skin since the last rebuild.
+    bool needs_rebuild(double moved2, double /*reach*/, double skin) const
+    {
+      bool rebuild = moved2 > 0.25 * skin * skin;
+      for (int w = 0; w < 4; ++w)
+        rebuild = rebuild || std::abs(walls.pos[w] - ref.walls[w]) > 0.5 * skin;
+      return rebuild;
+    }
+
+    /// Frictionless linear springs on the near-wall particles; adds to (Fx, Fy)
+    /// and sets walls.force and walls.contacts.
+    void boundary_forces(const Particles &p, double *Fx, double *Fy)
+    {
+      const double *x = p.x.data(), *y = p.y.data(), *r = p.r.data();
+      for (int w = 0; w < 4; ++w)
+        {
+          double       F  = 0;
+          int          nc = 0;
+          const double wp = walls.pos[w];
+          for (const std::uint32_t k : near_wall[w])
+            {
+              double ov;
+              switch (w)
+                {
+                  case wall_left:
+                    ov = r[k] - (x[k] - wp);
+                    break;
+                  case wall_right:
+                    ov = r[k] - (wp - x[k]);
+                    break;
+                  case wall_bottom:
+                    ov = r[k] - (y[k] - wp);
+                    break;
+                  default:
+                    ov = r[k] - (wp - y[k]);
+                    break;
+                }
+              if (ov <= 0)
+                continue;
+              const double f = walls.kn * ov;
+              F += f, ++nc;
+              switch (w)
+                {
+                  case wall_left:
+                    Fx[k] += f;
+                    break;
+                  case wall_right:
+                    Fx[k] -= f;
+                    break;
+                  case wall_bottom:
+                    Fy[k] += f;
+                    break;
+                  default:
+                    Fy[k] -= f;
+                    break;
+                }
+            }
+          walls.force[w]    = F;
+          walls.contacts[w] = nc;
+        }
+    }
+    /// Two walls at a corner disk (time step).
+    double boundary_stiffness() const { return 2 * walls.kn; }
+    double area() const { return walls.width() * walls.height(); }
+    /// Wall contacts of the Love–Weber sum: force on the particle ⊗ (centre − contact point).
+    void boundary_stress_term(const Particles &p, double &sxx, double &syy) const
+    {
+      for (std::size_t k = 0; k < p.size(); ++k)
+        {
+          const double ol  = p.r[k] - (p.x[k] - walls.pos[wall_left]);
+          const double orr = p.r[k] - (walls.pos[wall_right] - p.x[k]);
+          const double ob  = p.r[k] - (p.y[k] - walls.pos[wall_bottom]);
+          const double ot  = p.r[k] - (walls.pos[wall_top] - p.y[k]);
+          if (ol > 0)
+            sxx += walls.kn * ol * (p.r[k] - ol);
+          if (orr > 0)
+            sxx += walls.kn * orr * (p.r[k] - orr);
+          if (ob > 0)
+            syy += walls.kn * ob * (p.r[k] - ob);
+          if (ot > 0)
+            syy += walls.kn * ot * (p.r[k] - ot);
+        }
+    }
+  };
+} // namespace mhbs::micro::dem
