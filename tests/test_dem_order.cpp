@@ -170,15 +170,24 @@ TEST(DemOrder, PermutedAndReorderedSystemStepsToTheSameState)
 
 TEST(DemOrder, ReorderedRunIsBitwiseIndependentOfTheThreadCount)
 {
-  DemSystem base        = loaded_sample();
-  base.reorder_interval = 1;
-  DemSystem one = base, two = base;
-  one.threads = 1, two.threads = 2, two.parallel_min_items = 0;
-  one.run(300), two.run(300);
-  EXPECT_EQ(one.particles.x, two.particles.x);
-  EXPECT_EQ(one.particles.id, two.particles.id);
-  EXPECT_EQ(one.pairs.fs, two.pairs.fs);
-  EXPECT_EQ(one.particles.fx, two.particles.fx);
+  DemSystem base                   = loaded_sample();
+  base.reorder_interval            = 1;
+  const double v                   = 50.0 * base.cell.walls.height(); // fast enough to break bonds
+  base.cell.walls.vel[wall_bottom] = 0.5 * v, base.cell.walls.vel[wall_top] = -0.5 * v;
+  for (const int threads : {2, 3})
+    {
+      DemSystem one = base, many = base;
+      many.threads = threads, many.parallel_min_items = 0; // parallel_forces() even on this small sample
+      one.run(300), many.run(300);
+      EXPECT_EQ(one.particles.x, many.particles.x) << threads << " threads";
+      EXPECT_EQ(one.particles.id, many.particles.id);
+      EXPECT_EQ(one.pairs.fs, many.pairs.fs);
+      EXPECT_EQ(one.particles.fx, many.particles.fx);
+      EXPECT_EQ(one.particles.torque, many.particles.torque);
+      EXPECT_EQ(one.bonds.breaks.size(), many.bonds.breaks.size());
+      EXPECT_GT(one.bonds.breaks.size(), 0u) << "the run must break bonds";
+      EXPECT_EQ(one.contact_updates, many.contact_updates);
+    }
 }
 
 TEST(DemOrder, PeriodicPermuteKeepsTheState)
