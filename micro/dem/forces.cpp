@@ -73,6 +73,7 @@ namespace mhbs::micro::dem
     {
       const double        *x, *y, *vx, *vy, *om, *r;
       const std::uint32_t *pi, *pj;
+      const std::int8_t   *k0, *k1; // the pairs' minimum images (periodic), from the last rebuild
       double              *fs, *fn, *fx, *fy, *ti, *tj;
       ContactLaw           law;
       Kernel               cl;
@@ -82,7 +83,10 @@ namespace mhbs::micro::dem
       {
         const std::uint32_t a = pi[k], b = pj[k];
         double              dx = x[b] - x[a], dy = y[b] - y[a];
-        cl.branch(dx, dy);
+        if constexpr (Kernel::cached_images)
+          cl.shift(dx, dy, k0[k], k1[k]); // = cl.branch(dx, dy), bit for bit
+        else
+          cl.branch(dx, dy);
         const double d2 = dx * dx + dy * dy, rs = r[a] + r[b];
         if (d2 >= rs * rs)
           {
@@ -113,6 +117,8 @@ namespace mhbs::micro::dem
                            p.r.data(),
                            q.i.data(),
                            q.j.data(),
+                           sys.pair_images_0(),
+                           sys.pair_images_1(),
                            q.fs.data(),
                            q.fn.data(),
                            q.fx.data(),

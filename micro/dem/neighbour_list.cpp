@@ -318,6 +318,17 @@ namespace mhbs::micro::dem
     part_threads_ = 0; // the thread partition follows the new pairs
     build_bond_csr();
     cell.build_boundary_lists(particles, x_ref_, y_ref_, skin);
+    // The pairs' minimum images: constant until the next rebuild (the reach is
+    // below half the cell widths; positions are wrapped only at rebuilds).
+    using K              = decltype(cell.kernel());
+    const K           cl = cell.kernel();
+    const std::size_t m  = K::cached_images ? pairs.size() : 0;
+    image0_.resize(m), image1_.resize(m);
+    for (std::size_t k = 0; k < m; ++k)
+      {
+        const std::uint32_t a = pairs.i[k], b = pairs.j[k];
+        cl.image(particles.x[b] - particles.x[a], particles.y[b] - particles.y[a], image0_[k], image1_[k]);
+      }
   }
 
   template <class Cell>

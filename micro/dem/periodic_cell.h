@@ -109,7 +109,19 @@ namespace mhbs::micro::dem
     {
       double s0, s1;
       fractional(x, y, s0, s1);
-      const double k0 = round_fn(s0), k1 = round_fn(s1);
+      shift(x, y, round_fn(s0), round_fn(s1));
+    }
+    /// The minimum image's lattice vector of a raw difference, as integers.
+    static constexpr bool cached_images = true;
+    void                  image(double dx, double dy, std::int8_t &k0, std::int8_t &k1) const
+    {
+      double s0, s1;
+      fractional(dx, dy, s0, s1);
+      k0 = static_cast<std::int8_t>(round_nearest(s0)), k1 = static_cast<std::int8_t>(round_nearest(s1));
+    }
+    /// Subtracts the lattice vector H k (what branch() does once k is known).
+    void shift(double &x, double &y, double k0, double k1) const
+    {
       if (k0 != 0 || k1 != 0)
         {
           x -= H[0][0] * k0 + H[0][1] * k1;

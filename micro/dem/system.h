@@ -141,6 +141,11 @@ namespace mhbs::micro::dem
     };
     NeighbourReference neighbour_reference() const;
     void               set_neighbour_reference(const NeighbourReference &ref);
+    /// Each pair's minimum-image lattice vector (periodic cell), fixed from one
+    /// rebuild to the next: the pair loop subtracts it instead of rounding the
+    /// fractional difference every step (the same bits). Walls: empty.
+    const std::int8_t *pair_images_0() const { return image0_.data(); }
+    const std::int8_t *pair_images_1() const { return image1_.data(); }
 
     /// Renumbers the particles: new particle k is old particle order[k]. Carries
     /// every per-particle array (particles.id keeps the original numbers), the
@@ -172,6 +177,7 @@ namespace mhbs::micro::dem
     // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
     std::vector<std::uint32_t> part_lo_, part_k_, cross_start_, cross_;
     int                        part_threads_ = 0;
+    std::vector<std::int8_t>   image0_, image1_; // see pair_images_0()
 
     // neighbour_list.cpp
     void rebuild_neighbours();

@@ -56,10 +56,13 @@ namespace mhbs::micro::dem
     /// The part of the cell the contact kernels need (nothing for walls).
     struct Kernel
     {
-      void   branch(double &, double &) const {}
-      void   image_velocity(double, double, double &, double &) const {}
-      double spun(double omega) const { return omega; }
-      void   midpoint(double xa, double ya, double xb, double yb, double &cx, double &cy) const
+      static constexpr bool cached_images = false;
+      void                  image(double, double, std::int8_t &k0, std::int8_t &k1) const { k0 = k1 = 0; }
+      void                  shift(double &, double &, double, double) const {}
+      void                  branch(double &, double &) const {}
+      void                  image_velocity(double, double, double &, double &) const {}
+      double                spun(double omega) const { return omega; }
+      void                  midpoint(double xa, double ya, double xb, double yb, double &cx, double &cy) const
       {
         cx = 0.5 * (xa + xb), cy = 0.5 * (ya + yb);
       }
