@@ -16,10 +16,11 @@
 // Everything is plain vectors: copying a system copies the whole state
 // (positions, velocities, contact and bond histories, walls or cell, clocks).
 //
-// Determinism: per-pair forces are computed (possibly by several OpenMP threads)
-// into per-pair storage, then each particle gathers its pairs in pair order and
-// its bonds in bond order (also in parallel), so results are bitwise independent
-// of the thread count.
+// Determinism: every particle adds its pairs' forces in pair order, then its
+// bonds' in bond order, whatever the thread count: one thread adds straight from
+// the pair and bond loops; several own contiguous particle ranges and add only
+// into them (parallel_forces() in forces.cpp), so results are bitwise
+// independent of the thread count.
 #pragma once
 
 #include "micro/bond_law.h"
@@ -87,6 +88,12 @@ namespace mhbs::micro::dem
     /// Loops shorter than this run on one thread: below a few thousand items a
     /// parallel region costs more than it saves (much more on a busy machine).
     std::int64_t parallel_min_items = 8192;
+    /// Every `reorder_interval`-th neighbour rebuild renumbers the disks along a
+    /// Morton (Z-order) curve over the linked cells, so that disks close in space
+    /// are close in memory (permute(); 0: never). The physics is the same; the
+    /// sums of a disk's forces run in another pair order, so the last bits differ
+    /// from an unordered run (still bitwise the same for any thread count).
+    int reorder_interval = 0;
 
     double        time            = 0;
     std::uint64_t steps           = 0;
@@ -134,6 +141,23 @@ namespace mhbs::micro::dem
     };
     NeighbourReference neighbour_reference() const;
     void               set_neighbour_reference(const NeighbourReference &ref);
+    /// Each pair's minimum-image lattice vector (periodic cell), fixed from one
+    /// rebuild to the next: the pair loop subtracts it instead of rounding the
+    /// fractional difference every step (the same bits). Walls: empty.
+    const std::int8_t *pair_images_0() const { return image0_.data(); }
+    const std::int8_t *pair_images_1() const { return image1_.data(); }
+
+    /// Renumbers the particles: new particle k is old particle order[k]. Carries
+    /// every per-particle array (particles.id keeps the original numbers), the
+    /// pair list with its shear histories and forces (a pair whose ends swap
+    /// order keeps its history: fs is the same in the swapped frame; re-sorted by
+    /// the new (i, j)), the bonds' ends (bond order, orientation and histories
+    /// unchanged, so break records keep their bond numbers) and the neighbour
+    /// reference. The configuration's forces are unchanged up to summation order.
+    void permute(const std::vector<std::uint32_t> &order);
+    /// The Morton order of the particles over linked cells of size `h` (ties in
+    /// the current order), as permute() takes it.
+    std::vector<std::uint32_t> spatial_order(double h) const;
 
     /// Adds a bond between i and j with the given parameters (u0 = current overlap).
     void add_bond(std::uint32_t i, std::uint32_t j, const BondParameters &p, double R_bar, double t0);
@@ -146,21 +170,33 @@ namespace mhbs::micro::dem
     // Scratch of the rebuild, kept to avoid allocations.
     std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
     std::vector<double>        new_fs_;
-    // Per-particle pair and bond lists of the gather (see compute_forces()).
-    std::vector<std::uint32_t> pp_start_, pp_ref_, bp_start_, bp_ref_;
+    // Per-particle bond lists (bond << 1 | side) of parallel_forces().
+    std::vector<std::uint32_t> bp_start_, bp_ref_;
     std::size_t                bond_csr_size_ = 0;
+    // Thread partition of parallel_forces(): particle ranges, their own pair
+    // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
+    std::vector<std::uint32_t> part_lo_, part_k_, cross_start_, cross_;
+    int                        part_threads_ = 0;
+    std::vector<std::int8_t>   image0_, image1_; // see pair_images_0()
 
     // neighbour_list.cpp
     void rebuild_neighbours();
+    void permute_arrays(const std::vector<std::uint32_t> &order); // permute() without the lists
     void build_lists(); // per-particle pair, bond and wall lists from the pairs and x_ref_
     void build_bond_csr();
     // forces.cpp
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
+    /// One thread: pair_forces<true>, bond_forces<true> add into the particles
+    /// directly; several: parallel_forces() (the same sums in the same order).
     void compute_forces(double h);
+    template <bool scatter>
     void pair_forces(double h);
+    template <bool scatter>
     void bond_forces(double h);
-    void gather();
+    void parallel_forces(double h);
+    void build_partition(int nt); // particle ranges and cross pairs per thread
+    void record_breaks();
     // integrator.cpp
     void kick(double half_dt);
   };
