@@ -101,3 +101,21 @@ TEST(FemDemCli, ElasticRangeWallClosureMatchesKirschWithTheProbedTangent)
   const double tol    = std::abs(G1 - G2) / G + 0.05;
   EXPECT_NEAR(fe2 / kirsch, 1.0, tol) << "G1 " << G1 << " G2 " << G2 << " FE2 " << fe2 << " Kirsch " << kirsch;
 }
+
+TEST(FemDemCli, OneAndTwoRanksAgreeToTheNewtonBound)
+{
+  // Threads cannot change a result (each point is computed alone), but ranks
+  // change the summation order of the assembled residual in the last bits, and
+  // a DEM RVE amplifies a last-bit change of its strain like any chaotic
+  // dynamics, up to its noise level. Both runs stop with ‖R‖ ≤ 2e-3 of the
+  // in-situ wall force, i.e. ≤ 1e-2 of this 1 MPa drawdown's load, which bounds
+  // each closure's error and so their difference (measured: 2.6e-4).
+  const auto d1 = fresh_output_dir("np1"), d2 = fresh_output_dir("np2");
+  const auto a = run("", d1), b = run("", d2, "mpirun --oversubscribe --allow-run-as-root -np 2");
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_EQ(b["mpi_ranks"], 2);
+  EXPECT_EQ(b["dem_points"], 72);
+  const double ua = a["wall_displacement"], ub = b["wall_displacement"];
+  EXPECT_NEAR(ub / ua, 1.0, 1e-2);
+}

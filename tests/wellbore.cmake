@@ -8,6 +8,6 @@ target_compile_definitions(test_wellbore_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_F
 add_dependencies(test_wellbore_cli mhbs)
 
 # FE²: a DEM RVE at every Gauss point (small case, < 1 min).
-mhbs_add_test(test_fem_dem_cli LABELS integration SOURCES test_fem_dem_cli.cpp LIBS nlohmann_json::nlohmann_json)
+mhbs_add_test(test_fem_dem_cli LABELS integration mpi SOURCES test_fem_dem_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_fem_dem_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
 add_dependencies(test_fem_dem_cli mhbs)
