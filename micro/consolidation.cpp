@@ -23,34 +23,6 @@ namespace mhbs::micro
       return gain * (sigma - target) * length / (k_w * sys.dt);
     }
 
-    /// Affine stiffness of the cell along x and y: (1/A) Σ k d² n_i⁴ over the
-    /// touching pairs and the intact bonds — an upper bound of dσii/dεii; with
-    /// `Exy`, also the shear one (2/A) Σ k d² nx² ny².
-    void affine_stiffness(const PeriodicSystem &sys, double &Exx, double &Eyy, double *Exy = nullptr)
-    {
-      const auto &p = sys.particles;
-      Exx = Eyy  = 0;
-      double exy = 0;
-      auto   add = [&](std::uint32_t a, std::uint32_t b, double k) {
-        double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
-        sys.cell.branch(lx, ly);
-        const double d2 = lx * lx + ly * ly;
-        Exx += k * lx * lx * lx * lx / d2, Eyy += k * ly * ly * ly * ly / d2;
-        if (Exy)
-          exy += 2 * k * lx * lx * ly * ly / d2;
-      };
-      for (std::size_t k = 0; k < sys.pairs.size(); ++k)
-        if (sys.pairs.fn[k] > 0)
-          add(sys.pairs.i[k], sys.pairs.j[k], sys.contact.kn);
-      for (std::size_t k = 0; k < sys.bonds.size(); ++k)
-        if (sys.bonds.state[k].intact)
-          add(sys.bonds.i[k], sys.bonds.j[k], sys.bonds.params[k].kn);
-      const double A = sys.cell.area();
-      Exx /= A, Eyy /= A;
-      if (Exy)
-        *Exy = exy / A;
-    }
-
     void set_L(PeriodicSystem &sys, double l00, double l01, double l10, double l11)
     {
       sys.cell.L[0][0] = l00, sys.cell.L[0][1] = l01, sys.cell.L[1][0] = l10, sys.cell.L[1][1] = l11;
@@ -60,21 +32,16 @@ namespace mhbs::micro
     std::uint64_t servo_cell(PeriodicSystem &sys, const Stress &target, bool control_shear, double gain,
                              double max_rate, double tol, double ufr_tol, std::uint64_t max_steps)
     {
-      auto rate = [&](double s, double t, double E) {
-        // Compression positive: σ below target → shorten (negative L).
-        const double r = E > 0 ? gain * (s - t) / (E * sys.dt) : (s < t ? -max_rate : 0.0);
-        return std::clamp(r, -max_rate, max_rate);
-      };
       auto control = [&] {
-        const Stress s = sys.love_weber_stress();
-        double       Exx, Eyy, Exy = 0;
-        affine_stiffness(sys, Exx, Eyy, control_shear ? &Exy : nullptr);
+        const Stress        s = sys.love_weber_stress();
+        const CellStiffness E = affine_cell_stiffness(sys);
         // Shear: L01 = L10 = r lowers the compression-positive σxy by Exy r dt.
         const double rxy =
             control_shear
-                ? (Exy > 0 ? std::clamp(gain * (s.xy - target.xy) / (Exy * sys.dt), -max_rate, max_rate) : 0.0)
+                ? (E.xy > 0 ? std::clamp(gain * (s.xy - target.xy) / (E.xy * sys.dt), -max_rate, max_rate) : 0.0)
                 : 0.0;
-        set_L(sys, rate(s.xx, target.xx, Exx), rxy, rxy, rate(s.yy, target.yy, Eyy));
+        set_L(sys, servo_rate(s.xx, target.xx, E.xx, gain, sys.dt, max_rate), rxy, rxy,
+              servo_rate(s.yy, target.yy, E.yy, gain, sys.dt, max_rate));
       };
       auto converged = [&] {
         const Stress w = sys.love_weber_stress();
@@ -87,6 +54,34 @@ namespace mhbs::micro
       return n;
     }
   } // namespace
+
+  CellStiffness affine_cell_stiffness(const PeriodicSystem &sys)
+  {
+    const auto &p   = sys.particles;
+    double      exx = 0, eyy = 0, exy = 0;
+    auto        add = [&](std::uint32_t a, std::uint32_t b, double k) {
+      double lx = p.x[b] - p.x[a], ly = p.y[b] - p.y[a];
+      sys.cell.branch(lx, ly);
+      const double d2 = lx * lx + ly * ly;
+      exx += k * lx * lx * lx * lx / d2, eyy += k * ly * ly * ly * ly / d2;
+      exy += 2 * k * lx * lx * ly * ly / d2;
+    };
+    for (std::size_t k = 0; k < sys.pairs.size(); ++k)
+      if (sys.pairs.fn[k] > 0)
+        add(sys.pairs.i[k], sys.pairs.j[k], sys.contact.kn);
+    for (std::size_t k = 0; k < sys.bonds.size(); ++k)
+      if (sys.bonds.state[k].intact)
+        add(sys.bonds.i[k], sys.bonds.j[k], sys.bonds.params[k].kn);
+    const double A = sys.cell.area();
+    return {exx / A, eyy / A, exy / A};
+  }
+
+  double servo_rate(double sigma, double target, double E, double gain, double dt, double max_rate)
+  {
+    // Compression positive: σ below target → shorten (negative L).
+    const double r = E > 0 ? gain * (sigma - target) / (E * dt) : (sigma < target ? -max_rate : 0.0);
+    return std::clamp(r, -max_rate, max_rate);
+  }
 
   void servo_walls(DemSystem &sys, bool lateral_only, double target, double gain)
   {

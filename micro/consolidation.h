@@ -49,6 +49,21 @@ namespace mhbs::micro
   /// Sets the lateral (or all four) wall velocities of one servo step.
   void servo_walls(dem::DemSystem &sys, bool lateral, double sigma_target, double gain);
 
+  /// Affine stiffness of the cell, (1/A) Σ k d² n_x⁴, (1/A) Σ k d² n_y⁴ and the
+  /// shear one (2/A) Σ k d² n_x² n_y² over the touching pairs and intact bonds:
+  /// upper bounds of dσxx/dεxx, dσyy/dεyy and dσxy/dγ that scale the cell servo.
+  struct CellStiffness
+  {
+    double xx = 0, yy = 0, xy = 0;
+  };
+  CellStiffness affine_cell_stiffness(const dem::PeriodicSystem &sys);
+
+  /// One servo component of the cell's velocity gradient (tension positive):
+  /// removes `gain` of the stress error σ − target (compression positive) per
+  /// step of the affine stiffness E, capped at ±max_rate; a cell without
+  /// contacts (E = 0) shortens at max_rate while σ is below the target.
+  double servo_rate(double sigma, double target, double E, double gain, double dt, double max_rate);
+
   /// Servo-controls the diagonal of the cell's velocity gradient towards an
   /// isotropic σ (each axis: gain × error / affine stiffness per step, capped at
   /// max_rate) until |σii/σ − 1| < tol and the unbalanced-force ratio < ufr_tol,

@@ -39,8 +39,29 @@ namespace mhbs::micro
     require(spec_.ufr_tolerance > 0, "rve/ufr_tolerance", spec_.ufr_tolerance, "allowed: > 0");
     require(spec_.probe_strain > 0 && spec_.probe_strain < 0.01, "rve/probe_strain", spec_.probe_strain,
             "allowed: (0, 0.01)");
+    require(spec_.stress_tolerance > 0 && spec_.stress_tolerance < 1, "rve/stress_tolerance", spec_.stress_tolerance,
+            "allowed: (0, 1)");
+    require(spec_.stress_change_tolerance > 0 && spec_.stress_change_tolerance < 1, "rve/stress_change_tolerance",
+            spec_.stress_change_tolerance, "allowed: (0, 1)");
+    require(spec_.relax_check_steps >= 1 && spec_.relax_check_steps <= 100000, "rve/relax_check_steps",
+            double(spec_.relax_check_steps), "allowed: 1 ... 100000");
+    require(spec_.max_relax_steps >= 1, "rve/max_relax_steps", double(spec_.max_relax_steps), "allowed: >= 1");
+    require(spec_.prepare_ufr_tolerance > 0, "rve/prepare_ufr_tolerance", spec_.prepare_ufr_tolerance, "allowed: > 0");
     if (spec_.base.bonded)
       checked_hydrate_properties(spec_.test_state);
+  }
+
+  PeriodicRve::PeriodicRve(RveSpec spec, const PeriodicRve &prepared)
+    : PeriodicRve(std::move(spec))
+  {
+    sys_  = prepared.sys_;
+    beta_ = prepared.beta_, S_MH_ = prepared.S_MH_, d50_ = prepared.d50_;
+    sys_.damping            = spec_.base.damping;
+    sys_.threads            = spec_.base.threads;
+    sys_.parallel_min_items = spec_.base.parallel_min_items;
+    if (spec_.base.dt_safety != prepared.spec_.base.dt_safety)
+      sys_.dt = sys_.critical_time_step(spec_.base.dt_safety);
+    commit();
   }
 
   void PeriodicRve::prepare()
@@ -82,54 +103,149 @@ namespace mhbs::micro
         sys.dt = sys.critical_time_step(b.dt_safety);
       }
     consolidate_to(spec_.sigma);
-    last_                 = {};
-    last_.relax_steps     = relax(spec_.max_relax_steps);
+    // A tightly relaxed start (a one-off cost): every increment, and every
+    // accuracy setting compared in bench/rve_accuracy, starts from equilibrium.
+    last_ = {};
+    relax(RelaxRule::unbalanced_force, spec_.prepare_ufr_tolerance, last_.relax_steps, nullptr, stress());
     last_.loading_steps   = sys.steps - steps0 - last_.relax_steps;
     last_.contact_updates = sys.contact_updates - updates0;
     last_.ufr             = sys.unbalanced_force_ratio();
-    last_.converged       = last_.ufr < spec_.ufr_tolerance;
+    last_.converged       = last_.ufr < spec_.prepare_ufr_tolerance;
     commit();
   }
 
-  std::uint64_t PeriodicRve::relax(std::uint64_t max_steps)
+  /// The lateral and shear control of a mixed increment: L00 servos σxx to the
+  /// target and L01 = L10 servo σxy to zero, with the affine stiffness of the
+  /// start of the increment (it changes little within one; computing it every
+  /// step would double the cost of a step).
+  struct PeriodicRve::Servo
+  {
+    double        target_xx = 0, gain = 0, max_rate = 0, tol = 0;
+    CellStiffness E;
+    void          control(PeriodicSystem &sys) const
+    {
+      const dem::Stress s = sys.love_weber_stress();
+      sys.cell.L[0][0]    = servo_rate(s.xx, target_xx, E.xx, gain, sys.dt, max_rate);
+      const double rxy    = E.xy > 0 ? std::clamp(gain * s.xy / (E.xy * sys.dt), -max_rate, max_rate) : 0.0;
+      sys.cell.L[0][1] = sys.cell.L[1][0] = rxy;
+    }
+    bool holds(const Matrix2 &s) const
+    {
+      return std::abs(s(0, 0) / target_xx - 1) < tol && std::abs(s(0, 1)) < tol * target_xx;
+    }
+  };
+
+  bool PeriodicRve::relax(RelaxRule rule, double tol, std::uint64_t &steps, const Servo *servo, const Matrix2 &s_start)
   {
     set_L(sys_, 0, 0, 0, 0);
-    std::uint64_t n = 0;
-    while (n < max_steps && sys_.unbalanced_force_ratio() >= spec_.ufr_tolerance)
+    const std::uint64_t max_steps = spec_.max_relax_steps, w = spec_.relax_check_steps;
+    const double        p0   = std::abs(0.5 * (s_start(0, 0) + s_start(1, 1)));
+    Matrix2             prev = stress();
+    steps                    = 0;
+    auto run                 = [&](std::uint64_t n) {
+      for (std::uint64_t k = 0; k < n; ++k)
+        {
+          if (servo)
+            servo->control(sys_);
+          sys_.step();
+        }
+      steps += n;
+    };
+    auto met = [&]() {
+      const Matrix2 s = stress();
+      if (servo && !servo->holds(s))
+        {
+          prev = s;
+          return false;
+        }
+      if (rule == RelaxRule::unbalanced_force)
+        return sys_.unbalanced_force_ratio() < tol;
+      // The stress still moves by less than tol of the increment's change (or of
+      // 1 % of the mean stress, for increments that change nearly nothing).
+      const double scale = std::max((s - s_start).norm(), 0.01 * p0);
+      const bool   ok    = (s - prev).norm() <= tol * scale;
+      prev               = s;
+      return ok;
+    };
+    bool ok = rule == RelaxRule::unbalanced_force && !servo && met();
+    while (!ok && steps < max_steps)
       {
-        sys_.run(50);
-        n += 50;
+        run(std::min(w, max_steps - steps));
+        ok = met();
       }
-    return n;
+    set_L(sys_, 0, 0, 0, 0);
+    return ok;
+  }
+
+  std::uint64_t PeriodicRve::load(std::uint64_t n, const Servo *servo, const Matrix2 &s_start)
+  {
+    const double  L11 = sys_.cell.L[1][1], L00 = sys_.cell.L[0][0], L01 = sys_.cell.L[0][1], L10 = sys_.cell.L[1][0];
+    std::uint64_t paused = 0;
+    for (std::uint64_t k = 0; k < n; ++k)
+      {
+        if (servo)
+          servo->control(sys_);
+        const std::size_t intact = sys_.bonds.intact;
+        sys_.step();
+        if (spec_.pause_on_break && sys_.bonds.intact != intact && k + 1 < n)
+          {
+            std::uint64_t q = 0;
+            relax(spec_.relax_rule, tol(), q, servo, s_start);
+            paused += q;
+            ++last_.pauses;
+            set_L(sys_, L00, L01, L10, L11); // the servo overwrites its own components
+          }
+      }
+    return paused;
   }
 
   Matrix2 PeriodicRve::stress() const { return stress_matrix(sys_); }
 
-  Matrix2 PeriodicRve::apply_strain_increment(const Matrix2 &d_eps)
+  Matrix2 PeriodicRve::increment(const Matrix2 &E, const Servo *servo)
   {
-    const Matrix2       E        = 0.5 * (d_eps + d_eps.transpose());
     const double        norm     = E.norm();
     const std::uint64_t updates0 = sys_.contact_updates, rebuilds0 = sys_.rebuilds;
-    last_ = {};
+    const std::size_t   breaks0 = sys_.bonds.breaks.size();
+    const Matrix2       s0      = stress();
+    last_                       = {};
+    std::uint64_t paused        = 0;
     if (norm > 0)
       {
         const std::uint64_t n = std::max<std::uint64_t>(1, std::ceil(norm / (spec_.strain_rate * sys_.dt)));
         const double        T = n * sys_.dt;
         // Tension-positive velocity gradient of the compression-positive increment.
         set_L(sys_, -E(0, 0) / T, -E(0, 1) / T, -E(1, 0) / T, -E(1, 1) / T);
-        const Matrix2 s0 = stress();
-        const double  p  = std::max(0.5 * (s0(0, 0) + s0(1, 1)), 1e-3 * spec_.sigma);
+        const double p = std::max(0.5 * (s0(0, 0) + s0(1, 1)), 1e-3 * spec_.sigma);
         last_.inertial_number =
             (norm / T) * d50_ * std::sqrt(spec_.base.sample.density * spec_.base.density_scaling / p);
-        sys_.run(n);
+        paused              = load(n, servo, s0);
         last_.loading_steps = n;
       }
-    last_.relax_steps     = relax(spec_.max_relax_steps);
+    std::uint64_t q       = 0;
+    last_.converged       = relax(spec_.relax_rule, tol(), q, servo, s0);
+    last_.relax_steps     = q + paused;
     last_.contact_updates = sys_.contact_updates - updates0;
     last_.rebuilds        = sys_.rebuilds - rebuilds0;
+    last_.breaks          = sys_.bonds.breaks.size() - breaks0;
     last_.ufr             = sys_.unbalanced_force_ratio();
-    last_.converged       = last_.ufr < spec_.ufr_tolerance;
     return stress();
+  }
+
+  Matrix2 PeriodicRve::apply_strain_increment(const Matrix2 &d_eps)
+  {
+    return increment(0.5 * (d_eps + d_eps.transpose()), nullptr);
+  }
+
+  Matrix2 PeriodicRve::apply_mixed_increment(double d_eps_yy, double sigma_xx)
+  {
+    require(sigma_xx > 0, "rve/lateral_stress", sigma_xx, "allowed: > 0 (compression positive)");
+    Servo servo;
+    servo.target_xx = sigma_xx, servo.gain = spec_.servo_gain, servo.max_rate = spec_.servo_max_rate;
+    servo.tol = spec_.stress_tolerance;
+    servo.E   = affine_cell_stiffness(sys_);
+    Matrix2 E = Matrix2::Zero();
+    E(1, 1)   = d_eps_yy;
+    return increment(E, &servo);
   }
 
   Tangent3 PeriodicRve::tangent() const

@@ -25,21 +25,42 @@
 
 namespace mhbs::micro
 {
+  /// When the relaxation after the loading of an increment stops.
+  enum class RelaxRule
+  {
+    unbalanced_force, ///< unbalanced-force ratio below ufr_tolerance
+    stress_change     ///< stress moved less than stress_change_tolerance over relax_check_steps
+  };
+
   struct RveSpec
   {
     /// Sample, contact law, damping, time step, bonding (S_MH, σw = 4 MPa state,
     /// t0 ratio) and the bonding pressure sigma_consolidation, as in the biaxial
-    /// test. The defaults below make it a small square RVE.
+    /// test. The defaults below make it a small square RVE. The increment
+    /// settings (strain_rate, relax_rule, stress_change_tolerance, pause_on_break)
+    /// are chosen from bench/rve_accuracy (README: "The RVE: accuracy against cost").
     BiaxialSpec   base = default_base();
     HydrateState  test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
     double        sigma            = 1e6;      ///< isotropic effective stress of the material point [Pa]
     double        strain_rate      = 1.0;      ///< cell strain rate of an increment [1/s]
     double        servo_gain       = 0.5;      ///< stress error removed per step, relative to the affine stiffness [-]
     double        servo_max_rate   = 5;        ///< cap on the consolidation strain rate [1/s]
-    double        stress_tolerance = 0.002;    ///< consolidation: |σ/σ' − 1| [-]
+    double        stress_tolerance = 0.002;    ///< consolidation and mixed control: |σ/σ' − 1| [-]
     double        ufr_tolerance    = 2e-4;     ///< equilibrium: unbalanced-force ratio [-]
     std::uint64_t max_relax_steps  = 200000;
     double        probe_strain     = 1e-4; ///< tangent probe size (Mandel component) [-]
+    /// Relaxation after the loading of an increment (see RelaxRule). The stress
+    /// rule stops when ‖σ(n) − σ(n − relax_check_steps)‖ < stress_change_tolerance
+    /// × max(‖σ − σ_start‖, 0.01 p_start): the stress still to come is a small
+    /// fraction of the increment's change (p_start: mean stress at the start).
+    RelaxRule     relax_rule              = RelaxRule::stress_change;
+    double        stress_change_tolerance = 0.01; ///< [-]
+    std::uint64_t relax_check_steps       = 50;   ///< steps between two checks of the relaxation rule
+    /// A bond break during the loading suspends it (L = 0) and relaxes by the same
+    /// rule before the rest of the increment: a break cascade then runs at fixed
+    /// strain, as in the quasi-static limit, instead of under further loading.
+    bool   pause_on_break        = true;
+    double prepare_ufr_tolerance = 1e-6; ///< unbalanced-force ratio that ends prepare() [-]
 
     static BiaxialSpec default_base()
     {
@@ -56,6 +77,8 @@ namespace mhbs::micro
   struct RveIncrementStats
   {
     std::uint64_t loading_steps = 0, relax_steps = 0, contact_updates = 0, rebuilds = 0;
+    std::uint64_t pauses          = 0; ///< loading suspended by a bond break (pause_on_break)
+    std::size_t   breaks          = 0; ///< bonds broken in the increment
     double        inertial_number = 0; ///< I = ε̇ d50 √(ρ/p) of the loading
     double        ufr             = 0; ///< unbalanced-force ratio at the end
     bool          converged       = false;
@@ -72,13 +95,26 @@ namespace mhbs::micro
     /// Checks the specification (throws InputError naming the field).
     explicit PeriodicRve(RveSpec spec);
 
+    /// The state, β, S_MH and d50 of `prepared` with the increment settings of
+    /// `spec` (rate, relaxation, damping; the time step is recomputed only when
+    /// base.dt_safety differs): one preparation, several accuracy settings.
+    PeriodicRve(RveSpec spec, const PeriodicRve &prepared);
+
     /// Generation, consolidation, bonding, σw switch, consolidation to σ'.
     void prepare();
 
     /// Applies the strain increment (compression positive, symmetric part used)
-    /// as a homogeneous cell deformation at spec.strain_rate, then relaxes until
-    /// the unbalanced-force ratio is below spec.ufr_tolerance; returns σ.
+    /// as a homogeneous cell deformation at spec.strain_rate (pausing on bond
+    /// breaks if spec.pause_on_break), then relaxes until spec.relax_rule holds;
+    /// returns σ. last_increment().converged: the rule held within max_relax_steps.
     Matrix2 apply_strain_increment(const Matrix2 &d_eps);
+
+    /// Mixed control (the biaxial stress path): the axial strain increment
+    /// d_eps_yy (compression positive) imposed at spec.strain_rate while the cell
+    /// servo holds σxx at sigma_xx (compression positive) and σxy at zero, then
+    /// relaxation with the servo on until the relaxation rule holds and |σxx/σ'xx
+    /// − 1| < spec.stress_tolerance, |σxy| < spec.stress_tolerance·σ'xx. Returns σ.
+    Matrix2 apply_mixed_increment(double d_eps_yy, double sigma_xx);
 
     /// Tangent by three forward strain probes (Mandel components, size
     /// spec.probe_strain), each on a copy of the current state.
@@ -116,7 +152,17 @@ namespace mhbs::micro
     RveIncrementStats   last_;
     double              beta_ = 0, S_MH_ = 0, d50_ = 0;
 
-    std::uint64_t relax(std::uint64_t max_steps);
+    struct Servo; // the lateral/shear stress control of a mixed increment
+    /// Relaxes with L = 0 (or the servo) until the relaxation rule holds; true if it did.
+    bool relax(RelaxRule rule, double tol, std::uint64_t &steps, const Servo *servo, const Matrix2 &s_start);
+    /// Loads for n steps at the cell's L (the servo's components refreshed each
+    /// step), pausing on bond breaks when asked; returns the pause steps.
+    std::uint64_t load(std::uint64_t n, const Servo *servo, const Matrix2 &s_start);
+    Matrix2       increment(const Matrix2 &E, const Servo *servo);
+    double        tol() const
+    {
+      return spec_.relax_rule == RelaxRule::unbalanced_force ? spec_.ufr_tolerance : spec_.stress_change_tolerance;
+    }
   };
 
   /// Homogenised Love–Weber stress of a periodic system as a 2×2 matrix.

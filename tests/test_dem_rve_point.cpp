@@ -122,9 +122,10 @@ TEST(DemRvePoint, AnUnrelaxedRveSaysInaccurate)
   const micro::RveSpec spec = rve_spec(100);
   micro::PeriodicRve   rve(spec);
   rve.prepare();
-  micro::RveSpec tight  = spec;
-  tight.ufr_tolerance   = 1e-12;
-  tight.max_relax_steps = 10;
+  micro::RveSpec tight          = spec;
+  tight.ufr_tolerance           = 1e-12;
+  tight.stress_change_tolerance = 1e-12;
+  tight.max_relax_steps         = 10;
   micro::PeriodicRve capped(tight);
   capped.restore(rve.save());
   macro::DemRvePoint p(capped, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);

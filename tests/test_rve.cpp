@@ -5,6 +5,7 @@
 // continuation and determinism. Small RVEs (300 disks): seconds per test.
 #include "micro/dem/rng.h"
 #include "micro/dem/sample.h"
+#include "micro/input_error.h"
 #include "micro/rve.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 using namespace mhbs::micro;
 using namespace mhbs::micro::dem;
@@ -62,6 +64,20 @@ namespace
         rve[bonded]->prepare();
       }
     return *rve[bonded];
+  }
+
+  /// A bonded RVE switched to σw = 10 MPa (the case of bench/rve_accuracy):
+  /// stronger bonds, so a few increments of 1e-4 stay elastic.
+  const PeriodicRve &prepared_10MPa()
+  {
+    static const PeriodicRve rve = [] {
+      RveSpec s    = small_rve(true);
+      s.test_state = {10e6, 1.0, 900.0};
+      PeriodicRve r(s);
+      r.prepare();
+      return r;
+    }();
+    return rve;
   }
 
   bool same_state(const PeriodicSystem &a, const PeriodicSystem &b)
@@ -351,4 +367,131 @@ TEST(PeriodicRve, SameSeedTwiceGivesBitwiseSameStress)
   a.prepare(), b.prepare();
   EXPECT_TRUE(bitwise(a.stress(), b.stress()));
   EXPECT_TRUE(bitwise(a.apply_strain_increment(small_increment()), b.apply_strain_increment(small_increment())));
+}
+
+namespace
+{
+  /// Stress after each of `n` axial increments Δεyy = 1e-4 (εxx = εxy = 0).
+  std::vector<Matrix2> axial_path(const PeriodicRve &prepared, const RveSpec &spec, int n, std::size_t &breaks)
+  {
+    PeriodicRve rve(spec, prepared);
+    Matrix2     e = Matrix2::Zero();
+    e(1, 1)       = 1e-4;
+    std::vector<Matrix2> path{rve.stress()};
+    breaks = 0;
+    for (int k = 0; k < n; ++k)
+      {
+        path.push_back(rve.apply_strain_increment(e));
+        breaks += rve.last_increment().breaks;
+      }
+    return path;
+  }
+
+  /// max_k ‖Δσ_k − Δσ_k,ref‖ / ‖Δσ_n,ref‖ (bench/rve_accuracy's e_dsig).
+  double path_error(const std::vector<Matrix2> &p, const std::vector<Matrix2> &ref)
+  {
+    double e = 0;
+    for (std::size_t k = 1; k < p.size(); ++k)
+      e = std::max(e, ((p[k] - p[0]) - (ref[k] - ref[0])).norm() / (ref.back() - ref[0]).norm());
+    return e;
+  }
+} // namespace
+
+// The coarse version of bench/rve_accuracy's reference check: on a short
+// elastic path (three axial increments of 1e-4, lateral strain 0, no bond
+// breaks) the default settings stay within 0.05 % of the stress change of a slow,
+// tight reference (ε̇ = 0.03 /s, ufr < 1e-7). The bench measures ≤ 0.02 % for
+// the defaults on the elastic part of its path (400 disks, three seeds); 0.05 %
+// leaves room for this other sample (300 disks) and still fails a setting that
+// loads ~100× faster and stops after one check window (the negative control,
+// ≈ 0.15 %). Beyond the first bond break the path is not a continuous function
+// of the settings (README), so the check stays on the elastic part.
+TEST(PeriodicRve, DefaultsStayWithinTheirErrorOfASlowTightReference)
+{
+  const PeriodicRve &rve = prepared_10MPa();
+  RveSpec            ref = rve.spec();
+  ref.relax_rule         = RelaxRule::unbalanced_force;
+  ref.ufr_tolerance      = 1e-7;
+  ref.strain_rate        = 0.03;
+  ref.pause_on_break     = false;
+  ref.max_relax_steps    = 2000000;
+  std::size_t breaks_ref = 0, breaks = 0, breaks_bad = 0;
+  const auto  reference = axial_path(rve, ref, 3, breaks_ref);
+  ASSERT_EQ(breaks_ref, 0u); // an elastic path: the reference is well defined
+  const auto   def = axial_path(rve, rve.spec(), 3, breaks);
+  const double e   = path_error(def, reference);
+  RveSpec      bad = rve.spec();
+  bad.strain_rate = 100, bad.relax_rule = RelaxRule::stress_change, bad.stress_change_tolerance = 0.9;
+  bad.pause_on_break = false;
+  const double e_bad = path_error(axial_path(rve, bad, 3, breaks_bad), reference);
+  std::printf("short path: defaults %.3g %%, negative control %.3g %% of the stress change\n", 100 * e, 100 * e_bad);
+  EXPECT_EQ(breaks, 0u);
+  EXPECT_LT(e, 5e-4);
+  EXPECT_GT(e_bad, 5e-4);
+}
+
+// Mixed control (axial strain imposed, σxx held, σxy = 0): after every increment
+// of a short biaxial path σxx is within the stress tolerance of its target and
+// σxy below it (× σ3'), the relaxation has converged, and the deviator grows.
+TEST(PeriodicRve, MixedIncrementHoldsTheLateralStress)
+{
+  PeriodicRve  rve    = prepared_10MPa();
+  const double sigma3 = 1e6, tol = rve.spec().stress_tolerance;
+  double       q = 0;
+  for (int k = 0; k < 4; ++k)
+    {
+      const Matrix2 s = rve.apply_mixed_increment(2e-4, sigma3);
+      EXPECT_TRUE(rve.last_increment().converged);
+      EXPECT_LT(std::abs(s(0, 0) / sigma3 - 1), tol) << s;
+      EXPECT_LT(std::abs(s(0, 1)), tol * sigma3) << s;
+      EXPECT_GT(s(1, 1) - s(0, 0), q) << s;
+      q = s(1, 1) - s(0, 0);
+    }
+  EXPECT_GT(q, 0.3e6);
+  EXPECT_THROW(rve.apply_mixed_increment(1e-4, 0.0), mhbs::InputError);
+}
+
+// Closed form of the mixed increment in the elastic range: holding σxx and σxy
+// is strain control with the lateral strains eliminated (static condensation
+// of the probed tangent C, Mandel xx, yy, √2 xy): with r = (xx, xy),
+//   Δε_r = C_rr⁻¹ (Δσ_r − C_r,yy Δεyy),  Δσyy = C_yy,yy Δεyy + C_yy,r Δε_r,
+// Δσ_xx = 0 and Δσ_xy = −σxy,0 (the servo's targets). The measured Δσyy and the
+// cell's lateral strain agree with it within 3 % of Δσyy and 5 % of Δεyy: C
+// is a forward difference over the same 1e-4 and frictional contacts make the
+// response slightly path dependent (the probed tangent itself is symmetric only
+// to 5 %, test above).
+TEST(PeriodicRve, MixedIncrementEqualsTheCondensedTangent)
+{
+  PeriodicRve    rve = prepared(true);
+  const Tangent3 C   = rve.tangent();
+  const Matrix2  s0  = rve.stress();
+  const double   H00 = rve.system().cell.H[0][0], H01 = rve.system().cell.H[0][1];
+  const double   H10 = rve.system().cell.H[1][0], H11 = rve.system().cell.H[1][1];
+  const double   de = 1e-4;
+  const Matrix2  s1 = rve.apply_mixed_increment(de, s0(0, 0));
+  EXPECT_EQ(rve.last_increment().breaks, 0u);
+  Eigen::Matrix2d Crr;
+  Crr << C(0, 0), C(0, 2), C(2, 0), C(2, 2);
+  const Eigen::Vector2d dsr(0.0, -std::sqrt(2.0) * s0(0, 1));
+  const Eigen::Vector2d der       = Crr.inverse() * (dsr - Eigen::Vector2d(C(0, 1), C(2, 1)) * de);
+  const double          dsyy_pred = C(1, 1) * de + C(1, 0) * der[0] + C(1, 2) * der[1];
+  // Measured strain, compression positive: −sym(ΔH H0⁻¹) to first order.
+  Eigen::Matrix2d H0, H1;
+  H0 << H00, H01, H10, H11;
+  const auto &h = rve.system().cell.H;
+  H1 << h[0][0], h[0][1], h[1][0], h[1][1];
+  const Eigen::Matrix2d F = (H1 - H0) * H0.inverse(), eps = -0.5 * (F + F.transpose());
+  std::printf("mixed: dsyy %.5g (condensed %.5g), deps_xx %.4g (condensed %.4g), deps_yy %.4g\n", s1(1, 1) - s0(1, 1),
+              dsyy_pred, eps(0, 0), der[0], eps(1, 1));
+  EXPECT_NEAR(eps(1, 1), de, 1e-3 * de); // the imposed axial strain
+  EXPECT_NEAR(s1(1, 1) - s0(1, 1), dsyy_pred, 0.03 * std::abs(dsyy_pred));
+  EXPECT_NEAR(eps(0, 0), der[0], 0.05 * de);
+  EXPECT_NEAR(std::sqrt(2.0) * eps(0, 1), der[1], 0.05 * de);
+}
+
+// The mixed increment is deterministic: two copies give bitwise the same stress.
+TEST(PeriodicRve, MixedIncrementIsBitwiseReproducible)
+{
+  PeriodicRve a = prepared(true), b = prepared(true);
+  EXPECT_TRUE(bitwise(a.apply_mixed_increment(2e-4, 1e6), b.apply_mixed_increment(2e-4, 1e6)));
 }

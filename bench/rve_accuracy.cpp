@@ -1,0 +1,308 @@
+// Accuracy against cost of the periodic bonded RVE as a material point (not a
+// test; issue 9 §1). One prepared RVE (400 disks, S_MH = 0.4, σw = 10 MPa,
+// consolidated to 1 MPa and relaxed to an unbalanced-force ratio of 1e-6)
+// takes a strain path of ten axial increments Δεyy = 1e-4 with εxx = εxy = 0
+// (compression positive). Every setting starts from the same prepared state.
+//
+// Reference: slow loading (ε̇ = 0.01 /s) and tight relaxation (ufr < 1e-7);
+// it is shown converged by two further runs, one slower (0.003 /s) and one
+// tighter (ufr < 1e-9). Errors of a setting against the reference, over the
+// path k = 1..10 (norms: Frobenius of the 2×2 tensor):
+//   e_dsig = max_k ‖Δσ_k − Δσ_k,ref‖ / ‖Δσ_10,ref‖,  Δσ_k = σ_k − σ_0 (what FE sees)
+//   e_end  =       ‖Δσ_10 − Δσ_10,ref‖ / ‖Δσ_10,ref‖
+//   e_sig  = max_k ‖σ_k − σ_k,ref‖ / ‖σ_k,ref‖
+//   elastic part: e_dsig over the increments before the reference's first bond
+//   break, relative to the stress change over that part
+// and the cost: wall time per increment, best and median of --repeat runs.
+//
+//   rve_accuracy [--particles 400] [--seeds 1] [--repeat 3] [--only default]
+//                [--no-reference-check] [--detail]   (--detail: error per increment)
+#include "micro/rve.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace mhbs::micro;
+
+namespace
+{
+  constexpr int    increments = 10;
+  constexpr double d_eps      = 1e-4;
+
+  struct Path
+  {
+    std::vector<Matrix2> sigma; // σ_0 .. σ_10
+    std::size_t          intact  = 0;
+    int                  elastic = increments; // increments before the first bond break
+    std::vector<double>  ms;                   // per increment, one value per repeat
+    double               steps     = 0;
+    bool                 converged = true;
+  };
+
+  Path run_path(const PeriodicRve &prepared, const RveSpec &spec, int repeats)
+  {
+    Path path;
+    for (int r = 0; r < std::max(1, repeats); ++r)
+      {
+        PeriodicRve rve(spec, prepared);
+        Matrix2     e = Matrix2::Zero();
+        e(1, 1)       = d_eps;
+        std::vector<Matrix2> sig{rve.stress()};
+        double               steps   = 0;
+        bool                 conv    = true;
+        int                  elastic = increments;
+        const auto           t0      = std::chrono::steady_clock::now();
+        for (int k = 0; k < increments; ++k)
+          {
+            sig.push_back(rve.apply_strain_increment(e));
+            const auto &c = rve.last_increment();
+            steps += c.loading_steps + c.relax_steps;
+            conv = conv && c.converged;
+            if (c.breaks > 0 && elastic == increments)
+              elastic = k;
+          }
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        path.ms.push_back(1e3 * s / increments);
+        path.sigma = sig, path.intact = rve.system().bonds.intact, path.steps = steps / increments;
+        path.converged = conv, path.elastic = elastic;
+      }
+    std::sort(path.ms.begin(), path.ms.end());
+    return path;
+  }
+
+  struct Errors
+  {
+    double              dsig = 0, end = 0, sig = 0, elastic = 0;
+    std::vector<double> per; // ‖Δσ_k − Δσ_k,ref‖ / ‖Δσ_10,ref‖, k = 1..10
+  };
+
+  Errors errors(const Path &p, const Path &ref)
+  {
+    Errors       e;
+    const double scale = (ref.sigma[increments] - ref.sigma[0]).norm();
+    for (int k = 1; k <= increments; ++k)
+      {
+        const Matrix2 d = (p.sigma[k] - p.sigma[0]) - (ref.sigma[k] - ref.sigma[0]);
+        e.dsig          = std::max(e.dsig, d.norm() / scale);
+        e.per.push_back(d.norm() / scale);
+        e.sig = std::max(e.sig, (p.sigma[k] - ref.sigma[k]).norm() / ref.sigma[k].norm());
+      }
+    // The part before the reference's first bond break, against its own change.
+    for (int k = 1; k <= ref.elastic; ++k)
+      {
+        const Matrix2 d = (p.sigma[k] - p.sigma[0]) - (ref.sigma[k] - ref.sigma[0]);
+        e.elastic       = std::max(e.elastic, d.norm() / (ref.sigma[ref.elastic] - ref.sigma[0]).norm());
+      }
+    e.end = ((p.sigma[increments] - p.sigma[0]) - (ref.sigma[increments] - ref.sigma[0])).norm() / scale;
+    return e;
+  }
+
+  struct Row
+  {
+    std::string                    label;
+    std::function<void(RveSpec &)> set;
+  };
+
+  void stress_rule(RveSpec &s, double tol)
+  {
+    s.relax_rule              = RelaxRule::stress_change;
+    s.stress_change_tolerance = tol;
+  }
+  void ufr_rule(RveSpec &s, double tol)
+  {
+    s.relax_rule    = RelaxRule::unbalanced_force;
+    s.ufr_tolerance = tol;
+  }
+
+  std::vector<Row> rows()
+  {
+    std::vector<Row> r;
+    auto             add = [&](std::string l, std::function<void(RveSpec &)> f) { r.push_back({std::move(l), f}); };
+    // The old defaults and the rate / ufr sweep.
+    add("rate 1, ufr 2e-4 (old default)", [](RveSpec &s) { ufr_rule(s, 2e-4), s.strain_rate = 1; });
+    for (double rate : {0.3, 0.1, 0.03})
+      add("rate " + std::to_string(rate).substr(0, 4) + ", ufr 2e-4",
+          [rate](RveSpec &s) { ufr_rule(s, 2e-4), s.strain_rate = rate; });
+    for (double tol : {2e-5, 2e-6})
+      add("rate 1, ufr " + std::to_string(tol).substr(0, 8),
+          [tol](RveSpec &s) { ufr_rule(s, tol), s.strain_rate = 1; });
+    // Stop rule on the stress change.
+    for (double tol : {3e-2, 1e-2, 3e-3, 1e-3})
+      add("rate 1, stress rule " + std::to_string(tol).substr(0, 5),
+          [tol](RveSpec &s) { stress_rule(s, tol), s.strain_rate = 1; });
+    // Loading merged with relaxation: slow loading, one check window after it.
+    for (double rate : {0.1, 0.03})
+      add("merged: rate " + std::to_string(rate).substr(0, 4) + ", stress rule 0.5",
+          [rate](RveSpec &s) { stress_rule(s, 0.5), s.strain_rate = rate; });
+    // Pause on bond breaks (the cascade at fixed strain).
+    for (double rate : {1.0, 0.5, 0.3, 0.1})
+      for (double tol : {3e-2, 1e-2, 1e-3})
+        add("pause, rate " + std::to_string(rate).substr(0, 4) + ", stress rule " + std::to_string(tol).substr(0, 5),
+            [rate, tol](RveSpec &s) { stress_rule(s, tol), s.strain_rate = rate, s.pause_on_break = true; });
+    add("pause, rate 0.3, ufr 2e-5",
+        [](RveSpec &s) { ufr_rule(s, 2e-5), s.strain_rate = 0.3, s.pause_on_break = true; });
+    // Damping and time step around the rate-0.3 stress-rule setting.
+    for (double d : {0.5, 0.9})
+      add("rate 0.3, stress rule 0.001, damping " + std::to_string(d).substr(0, 3),
+          [d](RveSpec &s) { stress_rule(s, 1e-3), s.strain_rate = 0.3, s.base.damping = d; });
+    for (double f : {0.3, 0.8})
+      add("rate 0.3, stress rule 0.001, dt_safety " + std::to_string(f).substr(0, 3),
+          [f](RveSpec &s) { stress_rule(s, 1e-3), s.strain_rate = 0.3, s.base.dt_safety = f; });
+    add("default", [](RveSpec &) {});
+    return r;
+  }
+
+  std::vector<long> list(const char *a)
+  {
+    std::string t(a);
+    for (char &c : t)
+      c = c == ',' ? ' ' : c;
+    std::istringstream in(t);
+    std::vector<long>  v;
+    for (long x; in >> x;)
+      v.push_back(x);
+    return v;
+  }
+
+  RveSpec base_spec(long particles, long seed)
+  {
+    RveSpec s;
+    s.base.sample.particles = particles;
+    s.base.sample.seed      = seed;
+    s.test_state            = {10e6, 1.0, 900.0};
+    s.sigma                 = 1e6;
+    return s;
+  }
+
+  void print_path(const char *name, const Path &p)
+  {
+    std::printf("%-34s", name);
+    for (int k = 1; k <= increments; ++k)
+      std::printf(" %7.4f", 1e-6 * (p.sigma[k](1, 1) - p.sigma[0](1, 1)));
+    std::printf("  intact %zu\n", p.intact);
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  long              particles = 400;
+  std::vector<long> seeds{1};
+  int               repeats = 3;
+  std::string       only;
+  bool              check = true, detail = false;
+  for (int a = 1; a < argc; ++a)
+    {
+      const bool more = a + 1 < argc;
+      if (!std::strcmp(argv[a], "--particles") && more)
+        particles = std::atol(argv[++a]);
+      else if (!std::strcmp(argv[a], "--seeds") && more)
+        seeds = list(argv[++a]);
+      else if (!std::strcmp(argv[a], "--repeat") && more)
+        repeats = std::atoi(argv[++a]);
+      else if (!std::strcmp(argv[a], "--only") && more)
+        only = argv[++a];
+      else if (!std::strcmp(argv[a], "--no-reference-check"))
+        check = false;
+      else if (!std::strcmp(argv[a], "--detail"))
+        detail = true;
+      else
+        {
+          std::fprintf(stderr, "usage: rve_accuracy [--particles N] [--seeds 1,2] [--repeat R] [--only LABEL] "
+                               "[--no-reference-check] [--detail]\n");
+          return 2;
+        }
+    }
+  // Per seed: the prepared RVE, the reference and its check; then every setting.
+  struct Result
+  {
+    std::vector<Errors> e; // per seed
+    std::vector<double> steps, best, median;
+    std::size_t         intact = 0, ref_intact = 0;
+    bool                converged = true;
+  };
+  const std::vector<Row> all = rows();
+  std::vector<Result>    results(all.size());
+  for (long seed : seeds)
+    {
+      const RveSpec spec = base_spec(particles, seed);
+      PeriodicRve   prepared(spec);
+      prepared.prepare();
+      std::printf("# %ld disks, seed %ld, %zu bonds, beta %.3f, dt %.3e s, sigma0 = (%.4f, %.4f, %.4f) MPa\n",
+                  particles, seed, prepared.system().bonds.size(), prepared.beta(), prepared.system().dt,
+                  1e-6 * prepared.stress()(0, 0), 1e-6 * prepared.stress()(1, 1), 1e-6 * prepared.stress()(0, 1));
+      RveSpec r = spec;
+      ufr_rule(r, 1e-7), r.strain_rate = 0.01, r.max_relax_steps = 2000000;
+      const Path ref = run_path(prepared, r, 1);
+      std::printf("# d sigma_yy [MPa] after increments 1..10\n");
+      print_path("reference (rate 0.01, ufr 1e-7)", ref);
+      if (check)
+        {
+          RveSpec slower = r, tighter = r;
+          slower.strain_rate    = 0.003;
+          tighter.ufr_tolerance = 1e-9;
+          const Path   a = run_path(prepared, slower, 1), b = run_path(prepared, tighter, 1);
+          const Errors ea = errors(a, ref), eb = errors(b, ref);
+          print_path("slower (rate 0.003, ufr 1e-7)", a);
+          print_path("tighter (rate 0.01, ufr 1e-9)", b);
+          std::printf("# reference check (elastic part: increments 1..%d): slower e_dsig %.2e (elastic %.2e) e_sig "
+                      "%.2e; tighter e_dsig %.2e (elastic %.2e) e_sig %.2e\n",
+                      ref.elastic, ea.dsig, ea.elastic, ea.sig, eb.dsig, eb.elastic, eb.sig);
+        }
+      for (std::size_t k = 0; k < all.size(); ++k)
+        {
+          if (!only.empty() && all[k].label.find(only) == std::string::npos)
+            continue;
+          RveSpec s = spec;
+          all[k].set(s);
+          const Path   p   = run_path(prepared, s, repeats);
+          const Errors e   = errors(p, ref);
+          Result      &res = results[k];
+          res.e.push_back(e), res.steps.push_back(p.steps);
+          res.best.push_back(p.ms.front()), res.median.push_back(p.ms[p.ms.size() / 2]);
+          res.intact = p.intact, res.ref_intact = ref.intact, res.converged = res.converged && p.converged;
+          if (detail)
+            {
+              std::printf("#   %-48s seed %ld per increment [%%]:", all[k].label.c_str(), seed);
+              for (double x : e.per)
+                std::printf(" %.2f", 100 * x);
+              std::printf("\n");
+              std::fflush(stdout);
+            }
+        }
+    }
+  // The table: the errors of each seed, their maximum, and the cost (means over seeds).
+  std::printf("\n| setting | e_dsig [%%] per seed | e_dsig max [%%] | e_end max [%%] | e_sig max [%%] | elastic part "
+              "e_dsig max [%%] | steps/incr | ms/incr best | median |\n|---|---|---|---|---|---|---|---|---|\n");
+  auto mean = [](const std::vector<double> &v) {
+    double s = 0;
+    for (double x : v)
+      s += x;
+    return v.empty() ? 0.0 : s / v.size();
+  };
+  for (std::size_t k = 0; k < all.size(); ++k)
+    {
+      const Result &res = results[k];
+      if (res.e.empty())
+        continue;
+      std::string per;
+      double      dmax = 0, emax = 0, smax = 0, elmax = 0;
+      for (const Errors &e : res.e)
+        {
+          char b[32];
+          std::snprintf(b, sizeof b, "%s%.2f", per.empty() ? "" : " / ", 100 * e.dsig);
+          per += b;
+          dmax = std::max(dmax, e.dsig), emax = std::max(emax, e.end), smax = std::max(smax, e.sig);
+          elmax = std::max(elmax, e.elastic);
+        }
+      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.3f | %.0f%s | %.1f | %.1f |\n", all[k].label.c_str(), per.c_str(),
+                  100 * dmax, 100 * emax, 100 * smax, 100 * elmax, mean(res.steps), res.converged ? "" : " (cap)",
+                  mean(res.best), mean(res.median));
+    }
+}
