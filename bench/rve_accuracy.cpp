@@ -124,7 +124,14 @@ namespace
   std::vector<Row> rows()
   {
     std::vector<Row> r;
-    auto             add = [&](std::string l, std::function<void(RveSpec &)> f) { r.push_back({std::move(l), f}); };
+    // Every row but "default" states all its increment settings: it starts from
+    // no pause on breaks, then sets what it names.
+    auto add = [&](std::string l, std::function<void(RveSpec &)> f) {
+      r.push_back({std::move(l), [f](RveSpec &s) {
+                     s.pause_on_break = false;
+                     f(s);
+                   }});
+    };
     // The old defaults and the rate / ufr sweep.
     add("rate 1, ufr 2e-4 (old default)", [](RveSpec &s) { ufr_rule(s, 2e-4), s.strain_rate = 1; });
     for (double rate : {0.3, 0.1, 0.03})
@@ -155,7 +162,7 @@ namespace
     for (double f : {0.3, 0.8})
       add("rate 0.3, stress rule 0.001, dt_safety " + std::to_string(f).substr(0, 3),
           [f](RveSpec &s) { stress_rule(s, 1e-3), s.strain_rate = 0.3, s.base.dt_safety = f; });
-    add("default", [](RveSpec &) {});
+    r.push_back({"default", [](RveSpec &) {}});
     return r;
   }
 

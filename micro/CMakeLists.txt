@@ -15,6 +15,7 @@ add_library(mhbs_micro STATIC
   dem/vtk.cpp
   consolidation.cpp
   bonding.cpp
+  bonded_sample.cpp
   biaxial_test.cpp
   strength_envelope.cpp
   hdf5_file.cpp

@@ -19,82 +19,32 @@ namespace mhbs::micro
   BiaxialTest::BiaxialTest(BiaxialSpec s)
     : spec_(std::move(s))
   {
-    const auto &c = spec_.contact;
-    require(spec_.sample.particles >= 4 && spec_.sample.particles <= 5000000, "sample/particles",
-            double(spec_.sample.particles), "allowed: 4 ... 5e6");
     // The prepared sample and the copy each run shears.
-    dem::check_sample_memory(spec_.sample.particles, 2, "sample/particles");
-    require(c.kn > 0, "contact/kn", c.kn, "allowed: > 0");
-    require(c.ks >= 0, "contact/ks", c.ks, "allowed: >= 0");
-    require(c.mu >= 0, "contact/mu", c.mu, "allowed: >= 0");
-    require(spec_.damping >= 0 && spec_.damping < 1, "contact/damping", spec_.damping, "allowed: [0, 1)");
-    require(spec_.dt_safety > 0 && spec_.dt_safety <= 1, "test/dt_safety", spec_.dt_safety, "allowed: (0, 1]");
+    check_bonded_sample_spec(spec_, 2);
     require(spec_.strain_rate > 0, "test/strain_rate", spec_.strain_rate, "allowed: > 0");
     require(spec_.max_strain > 0 && spec_.max_strain < 0.5, "test/max_strain", spec_.max_strain, "allowed: (0, 0.5)");
-    require(spec_.sample.porosity > 0.08 && spec_.sample.porosity < 0.5, "sample/porosity", spec_.sample.porosity,
-            "allowed: (0.08, 0.5)");
     if (spec_.wall_kn <= 0)
-      spec_.wall_kn = c.kn;
-    if (spec_.bonded)
-      {
-        require(spec_.S_MH > spec_.S_MH0 && spec_.S_MH < 1, "state/S_MH", spec_.S_MH,
-                ("allowed: S_MH0 = " + to_string_exact(spec_.S_MH0) + " < S_MH < 1").c_str());
-        checked_hydrate_properties(spec_.bond_state, {"bond/sigma_w", "bond/T", "state/rho"});
-      }
+      spec_.wall_kn = spec_.contact.kn;
   }
 
   void BiaxialTest::prepare(const BiaxialProgress &progress)
   {
     using namespace dem;
-    const auto t0          = std::chrono::steady_clock::now();
-    DemSystem &sys         = prepared_;
-    sys.contact            = spec_.contact;
-    sys.contact.mu         = spec_.mu_generation;
-    sys.damping            = spec_.damping;
-    sys.threads            = spec_.threads;
-    sys.parallel_min_items = spec_.parallel_min_items;
-    sys.cell.walls.kn      = spec_.wall_kn;
-    SampleSpec ss          = spec_.sample;
-    ss.density *= spec_.density_scaling;
-    sys.dt = 0;
-    // dt from the contact stiffness (no bonds yet), at the final masses.
-    {
-      DemSystem probe;
-      probe.contact = sys.contact, probe.cell.walls.kn = sys.cell.walls.kn;
-      const double rmin = 0.5 * ss.psd.diameters.front();
-      probe.particles.add(0, 0, rmin, ss.density);
-      sys.dt = probe.critical_time_step(spec_.dt_safety);
-    }
-    generate_sample(sys, ss, 4000, [&](double f) {
+    const auto t0       = std::chrono::steady_clock::now();
+    DemSystem &sys      = prepared_;
+    sys.cell.walls.kn   = spec_.wall_kn;
+    auto consolidate_to = [&](double p, const char *stage) {
+      consolidate(sys, p, p, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance, spec_.max_equilibrium_steps,
+                  [&](double f) {
+                    if (progress)
+                      progress(stage, f, 0.0);
+                  });
+    };
+    const PreparedSample r = prepare_bonded_sample(sys, spec_, consolidate_to, [&](const std::string &stage, double f) {
       if (progress)
-        progress("generate", f, 0.0);
+        progress(stage, f, 0.0);
     });
-    d50_            = size_statistics(sys.particles.r).d50;
-    const double p0 = spec_.sigma_consolidation;
-    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance, spec_.max_equilibrium_steps,
-                [&](double f) {
-                  if (progress)
-                    progress("settle at 0.2 MPa", f, 0.0);
-                });
-    // Test friction, re-equilibrated at 0.2 MPa.
-    sys.contact.mu = spec_.contact.mu;
-    consolidate(sys, p0, p0, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance, spec_.max_equilibrium_steps,
-                [&](double f) {
-                  if (progress)
-                    progress("consolidate 0.2 MPa", f, 0.0);
-                });
-    const double A  = sys.cell.walls.width() * sys.cell.walls.height();
-    const double As = solid_area(sys.particles);
-    e_p_            = (A - As) / As;
-
-    if (spec_.bonded)
-      {
-        if (progress)
-          progress("bond", 0.0, 0.0);
-        const BondingResult b =
-            bond_sample(sys, spec_.t0_ratio * d50_, spec_.S_MH, spec_.S_MH0, A, e_p_, spec_.bond_state);
-        beta_ = b.beta, S_MH_ = b.S_MH;
-      }
+    d50_ = r.d50, e_p_ = r.e_p, beta_ = r.beta, S_MH_ = r.S_MH;
     prep_steps_   = sys.steps;
     prep_updates_ = sys.contact_updates;
     prep_time_    = seconds_since(t0);

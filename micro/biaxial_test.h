@@ -10,6 +10,7 @@
 // so one sample serves several (σw, σ3') tests.
 #pragma once
 
+#include "micro/bonded_sample.h"
 #include "micro/bonding.h"
 #include "micro/consolidation.h"
 #include "micro/dem/sample.h"
@@ -23,28 +24,14 @@
 
 namespace mhbs::micro
 {
-  struct BiaxialSpec
+  /// The shared bonded sample (BondedSampleSpec: sample, contact, damping, time
+  /// step, bonding) and the test's own settings.
+  struct BiaxialSpec : BondedSampleSpec
   {
-    dem::SampleSpec sample;
-    dem::ContactLaw contact;                  ///< host-sand contact (calibrated defaults: README)
-    double          wall_kn            = 0;   ///< wall stiffness [N/m²]; 0: contact.kn
-    double          mu_generation      = 0.1; ///< friction during generation (sets the density)
-    double          damping            = 0.7; ///< PFC local damping coefficient [-]
-    double          dt_safety          = 0.5; ///< time step = safety × √(m/k)_min
-    double          density_scaling    = 1;   ///< mass scaling factor for quasi-static runs [-]
-    int             threads            = 1;
-    long            parallel_min_items = 8192; ///< see DemSystem::parallel_min_items
-
-    bool         bonded   = true;
-    double       S_MH     = 0.4;              ///< target hydrate saturation [-]
-    double       S_MH0    = 0.2;              ///< Eq 6 threshold [-]
-    double       t0_ratio = 0.05;             ///< t0_th / d50 [-]
-    HydrateState bond_state{4e6, 1.0, 900.0}; ///< hydrate state at bonding
-
-    double sigma_consolidation = 0.2e6; ///< effective pressure of bonding [Pa]
-    double strain_rate         = 1.0;   ///< axial strain rate [1/s]
-    double max_strain          = 0.15;  ///< final axial strain [-]
-    int    curve_points        = 300;   ///< points of the stress–strain curve
+    double wall_kn      = 0;    ///< wall stiffness [N/m²]; 0: contact.kn
+    double strain_rate  = 1.0;  ///< axial strain rate [1/s]
+    double max_strain   = 0.15; ///< final axial strain [-]
+    int    curve_points = 300;  ///< points of the stress–strain curve
     double servo_gain =
         1.5; ///< stress error removed per step, relative to the wall-contact stiffness (the sample behind is softer: > 1 is stable) [-]
     double              stress_tolerance      = 0.005; ///< equilibrium: |σ/σ_target − 1| [-]

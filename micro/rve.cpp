@@ -32,7 +32,7 @@ namespace mhbs::micro
   PeriodicRve::PeriodicRve(RveSpec s)
     : spec_(std::move(s))
   {
-    BiaxialTest check(spec_.base); // the shared fields: sample, contact, bonding state
+    check_bonded_sample_spec(spec_.base, 2); // the shared fields: sample, contact, bonding state
     require(spec_.sigma > 0, "rve/sigma", spec_.sigma, "allowed: > 0");
     require(spec_.strain_rate > 0, "rve/strain_rate", spec_.strain_rate, "allowed: > 0");
     require(spec_.servo_gain > 0 && spec_.servo_gain <= 1, "rve/servo_gain", spec_.servo_gain, "allowed: (0, 1]");
@@ -66,43 +66,21 @@ namespace mhbs::micro
 
   void PeriodicRve::prepare()
   {
-    using namespace dem;
-    const BiaxialSpec &b   = spec_.base;
-    PeriodicSystem    &sys = sys_;
-    sys                    = PeriodicSystem{};
-    sys.contact            = b.contact;
-    sys.contact.mu         = b.mu_generation;
-    sys.damping            = b.damping;
-    sys.threads            = b.threads;
-    sys.parallel_min_items = b.parallel_min_items;
-    SampleSpec ss          = b.sample;
-    ss.density *= b.density_scaling;
-    {
-      PeriodicSystem probe;
-      probe.contact = sys.contact;
-      probe.particles.add(0, 0, 0.5 * ss.psd.diameters.front(), ss.density);
-      sys.dt = probe.critical_time_step(b.dt_safety);
-    }
-    generate_periodic_sample(sys, ss);
-    d50_                       = size_statistics(sys.particles.r).d50;
+    PeriodicSystem &sys        = sys_;
+    sys                        = PeriodicSystem{};
     const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
-    const double        p0             = b.sigma_consolidation;
-    auto                consolidate_to = [&](double s) {
+    auto                consolidate_to = [&](double s, const char *) {
       consolidate_cell(sys, s, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance, spec_.ufr_tolerance * 10,
                                       spec_.max_relax_steps);
     };
-    consolidate_to(p0);
-    sys.contact.mu = b.contact.mu;
-    consolidate_to(p0);
-    if (b.bonded)
+    const PreparedSample r = prepare_bonded_sample(sys, spec_.base, consolidate_to);
+    d50_ = r.d50, beta_ = r.beta, S_MH_ = r.S_MH;
+    if (spec_.base.bonded)
       {
-        const double        A = sys.cell.area(), As = solid_area(sys.particles);
-        const BondingResult r = bond_sample(sys, b.t0_ratio * d50_, b.S_MH, b.S_MH0, A, (A - As) / As, b.bond_state);
-        beta_ = r.beta, S_MH_ = r.S_MH;
         switch_bond_state(sys, beta_, spec_.test_state);
-        sys.dt = sys.critical_time_step(b.dt_safety);
+        sys.dt = sys.critical_time_step(spec_.base.dt_safety);
       }
-    consolidate_to(spec_.sigma);
+    consolidate_to(spec_.sigma, "consolidate");
     // A tightly relaxed start (a one-off cost): every increment, and every
     // accuracy setting compared in bench/rve_accuracy, starts from equilibrium.
     last_ = {};

@@ -4,7 +4,7 @@
 // returns the homogenised Love–Weber stress. Compression positive (SPEC §4),
 // like the rest of micro/: Δε > 0 shortens, σ > 0 compresses.
 //
-// Preparation re-uses the biaxial test's stages on the periodic engine:
+// Preparation is the biaxial test's (prepare_bonded_sample, bonded_sample.h) on the periodic engine:
 // radius expansion in the cell, consolidation to the bonding pressure by a
 // stress-controlled cell, bonding at σw = 4 MPa (β from the Eq 6 inverse for the
 // target S_MH), σw switch, consolidation to the material point's isotropic σ'.
@@ -13,7 +13,7 @@
 // write()/read() put it in an HDF5 file and a read state continues bitwise.
 #pragma once
 
-#include "micro/biaxial_test.h"
+#include "micro/bonded_sample.h"
 #include "micro/consolidation.h"
 #include "micro/dem/system.h"
 #include "micro/hdf5_file.h"
@@ -39,16 +39,16 @@ namespace mhbs::micro
     /// test. The defaults below make it a small square RVE. The increment
     /// settings (strain_rate, relax_rule, stress_change_tolerance, pause_on_break)
     /// are chosen from bench/rve_accuracy (README: "The RVE: accuracy against cost").
-    BiaxialSpec   base = default_base();
-    HydrateState  test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
-    double        sigma            = 1e6;      ///< isotropic effective stress of the material point [Pa]
-    double        strain_rate      = 1.0;      ///< cell strain rate of an increment [1/s]
-    double        servo_gain       = 0.5;      ///< stress error removed per step, relative to the affine stiffness [-]
-    double        servo_max_rate   = 5;        ///< cap on the consolidation strain rate [1/s]
-    double        stress_tolerance = 0.002;    ///< consolidation and mixed control: |σ/σ' − 1| [-]
-    double        ufr_tolerance    = 2e-4;     ///< equilibrium: unbalanced-force ratio [-]
-    std::uint64_t max_relax_steps  = 200000;
-    double        probe_strain     = 1e-4; ///< tangent probe size (Mandel component) [-]
+    BondedSampleSpec base = default_base();
+    HydrateState     test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
+    double           sigma            = 1e6;      ///< isotropic effective stress of the material point [Pa]
+    double           strain_rate      = 1.0;      ///< cell strain rate of an increment [1/s]
+    double           servo_gain       = 0.5;   ///< stress error removed per step, relative to the affine stiffness [-]
+    double           servo_max_rate   = 5;     ///< cap on the consolidation strain rate [1/s]
+    double           stress_tolerance = 0.002; ///< consolidation and mixed control: |σ/σ' − 1| [-]
+    double           ufr_tolerance    = 2e-4;  ///< equilibrium: unbalanced-force ratio [-]
+    std::uint64_t    max_relax_steps  = 200000;
+    double           probe_strain     = 1e-4; ///< tangent probe size (Mandel component) [-]
     /// Relaxation after the loading of an increment (see RelaxRule). The stress
     /// rule stops when ‖σ(n) − σ(n − relax_check_steps)‖ < stress_change_tolerance
     /// × max(‖σ − σ_start‖, 0.01 p_start): the stress still to come is a small
@@ -62,9 +62,9 @@ namespace mhbs::micro
     bool   pause_on_break        = true;
     double prepare_ufr_tolerance = 1e-6; ///< unbalanced-force ratio that ends prepare() [-]
 
-    static BiaxialSpec default_base()
+    static BondedSampleSpec default_base()
     {
-      BiaxialSpec b;
+      BondedSampleSpec b;
       b.sample.particles    = 300;
       b.sample.aspect       = 1.0;
       b.density_scaling     = 1.0;

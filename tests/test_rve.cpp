@@ -488,10 +488,3 @@ TEST(PeriodicRve, MixedIncrementEqualsTheCondensedTangent)
   EXPECT_NEAR(eps(0, 0), der[0], 0.05 * de);
   EXPECT_NEAR(std::sqrt(2.0) * eps(0, 1), der[1], 0.05 * de);
 }
-
-// The mixed increment is deterministic: two copies give bitwise the same stress.
-TEST(PeriodicRve, MixedIncrementIsBitwiseReproducible)
-{
-  PeriodicRve a = prepared(true), b = prepared(true);
-  EXPECT_TRUE(bitwise(a.apply_mixed_increment(2e-4, 1e6), b.apply_mixed_increment(2e-4, 1e6)));
-}

@@ -1,0 +1,61 @@
+// One bonded-sample preparation for both engines (issue 8): the biaxial test
+// (walls) and the periodic RVE (cell) share the specification and the stages
+//   1. generation by radius expansion with the reduced friction mu_generation,
+//   2. consolidation to sigma_consolidation, then the test friction and again,
+//   3. bonding at bond_state (β from the Eq 6 inverse for the target S_MH).
+// Only the boundary differs: the caller passes its consolidation (servo walls
+// or servo cell); generation, the time step and the sample area come from the
+// engine's own boundary policy.
+#pragma once
+
+#include "micro/bonding.h"
+#include "micro/dem/contact_law.h"
+#include "micro/dem/sample.h"
+#include "micro/dem/system.h"
+#include "micro/hydrate_properties.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace mhbs::micro
+{
+  struct BondedSampleSpec
+  {
+    dem::SampleSpec sample;
+    dem::ContactLaw contact;                  ///< host-sand contact (calibrated defaults: README)
+    double          mu_generation      = 0.1; ///< friction during generation (sets the density)
+    double          damping            = 0.7; ///< PFC local damping coefficient [-]
+    double          dt_safety          = 0.5; ///< time step = safety × √(m/k)_min
+    double          density_scaling    = 1;   ///< mass scaling factor for quasi-static runs [-]
+    int             threads            = 1;
+    long            parallel_min_items = 8192; ///< see DemSystem::parallel_min_items
+
+    bool         bonded   = true;
+    double       S_MH     = 0.4;              ///< target hydrate saturation [-]
+    double       S_MH0    = 0.2;              ///< Eq 6 threshold [-]
+    double       t0_ratio = 0.05;             ///< t0_th / d50 [-]
+    HydrateState bond_state{4e6, 1.0, 900.0}; ///< hydrate state at bonding
+
+    double sigma_consolidation = 0.2e6; ///< effective pressure of bonding [Pa]
+  };
+
+  /// Checks the shared fields (throws InputError naming the parameter);
+  /// `copies` is the number of samples held at once (memory check).
+  void check_bonded_sample_spec(const BondedSampleSpec &spec, int copies);
+
+  struct PreparedSample
+  {
+    double beta = 0, S_MH = 0, e_p = 0, d50 = 0;
+  };
+
+  /// Stage progress: stage name and the fraction done.
+  using PreparationProgress = std::function<void(const std::string &stage, double fraction)>;
+
+  /// Stages 1–3 on `sys` (its boundary already set up, e.g. the wall stiffness):
+  /// `consolidate(p, stage)` brings the sample to the isotropic effective stress p.
+  template <class Sys>
+  PreparedSample prepare_bonded_sample(Sys &sys, const BondedSampleSpec &spec,
+                                       const std::function<void(double, const char *)> &consolidate,
+                                       const PreparationProgress                       &progress = {});
+} // namespace mhbs::micro
