@@ -42,7 +42,7 @@ namespace mhbs::micro
     BondedSampleSpec base = default_base();
     HydrateState     test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
     double           sigma            = 1e6;      ///< isotropic effective stress of the material point [Pa]
-    double           strain_rate      = 1.0;      ///< cell strain rate of an increment [1/s]
+    double           strain_rate      = 0.3;      ///< cell strain rate of an increment [1/s]
     double           servo_gain       = 0.5;   ///< stress error removed per step, relative to the affine stiffness [-]
     double           servo_max_rate   = 5;     ///< cap on the consolidation strain rate [1/s]
     double           stress_tolerance = 0.002; ///< consolidation and mixed control: |σ/σ' − 1| [-]

@@ -400,10 +400,10 @@ namespace
 // The coarse version of bench/rve_accuracy's reference check: on a short
 // elastic path (three axial increments of 1e-4, lateral strain 0, no bond
 // breaks) the default settings stay within 0.05 % of the stress change of a slow,
-// tight reference (ε̇ = 0.03 /s, ufr < 1e-7). The bench measures ≤ 0.02 % for
+// tight reference (ε̇ = 0.03 /s, ufr < 1e-7). The bench measures ≤ 0.01 % for
 // the defaults on the elastic part of its path (400 disks, three seeds); 0.05 %
 // leaves room for this other sample (300 disks) and still fails a setting that
-// loads ~100× faster and stops after one check window (the negative control,
+// loads ~300× faster and stops after one check window (the negative control,
 // ≈ 0.15 %). Beyond the first bond break the path is not a continuous function
 // of the settings (README), so the check stays on the elastic part.
 TEST(PeriodicRve, DefaultsStayWithinTheirErrorOfASlowTightReference)
