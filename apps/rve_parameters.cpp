@@ -6,8 +6,8 @@ namespace mhbs::app
 {
   void declare_rve_parameters(ParameterSet &prm)
   {
-    const micro::RveSpec     d;
-    const micro::BiaxialSpec &b = d.base;
+    const micro::RveSpec           d;
+    const micro::BondedSampleSpec &b = d.base;
     prm.declare_integer("rve/particles", 400, 16, 1000000, "disks of one RVE");
     prm.declare_integer("rve/seed", 1, 0, 2147483647, "random seed of the RVE generation");
     prm.declare_choice("rve/realisations", "shared", "shared|independent",
@@ -30,8 +30,16 @@ namespace mhbs::app
                      "effective pressure at bonding");
     prm.declare_real("rve/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
                      "cell strain rate of an increment");
+    prm.declare_choice("rve/relax_rule",
+                       d.relax_rule == micro::RelaxRule::stress_change ? "stress_change" : "unbalanced_force",
+                       "stress_change|unbalanced_force",
+                       "when the relaxation after an increment stops (README: the RVE, accuracy against cost)");
+    prm.declare_real("rve/stress_change_tolerance", d.stress_change_tolerance, "-", RealRange::open(0.0, 1.0),
+                     "stress_change rule: stress still moving per check window over the increment's change");
+    prm.declare_bool("rve/pause_on_break", d.pause_on_break,
+                     "a bond break suspends the loading until the RVE has relaxed");
     prm.declare_real("rve/ufr_tolerance", d.ufr_tolerance, "-", RealRange::positive(),
-                     "equilibrium after an increment: unbalanced-force ratio");
+                     "unbalanced_force rule: the unbalanced-force ratio that ends the relaxation");
     prm.declare_real("rve/stress_accuracy", d.stress_accuracy, "-", RealRange::open(0.0, 0.1),
                      "the RVE stress noise after relaxation, as a fraction of the stress: FE2 Newton stops "
                      "when |R| <= this |F_in-situ wall traction| (or at solver/newton_tolerance)");
@@ -41,24 +49,28 @@ namespace mhbs::app
 
   void read_rve_parameters(const ParameterSet &prm, macro::MaterialSpec &m)
   {
-    micro::RveSpec      &r = m.rve;
-    micro::BiaxialSpec  &b = r.base;
-    const fit::MacroState s = read_state(prm, false);
-    b.sample.particles      = static_cast<std::size_t>(prm.integer("rve/particles"));
-    b.sample.seed           = static_cast<std::uint64_t>(prm.integer("rve/seed"));
-    b.sample.porosity       = prm.real("rve/porosity");
-    b.contact.kn            = prm.real("rve/kn");
-    b.contact.ks            = prm.real("rve/ks");
-    b.contact.mu            = prm.real("rve/mu");
-    b.damping               = prm.real("rve/damping");
-    b.sigma_consolidation   = prm.real("rve/sigma_consolidation");
-    b.S_MH                  = s.S_MH;
-    r.test_state            = s.hydrate;
-    b.bond_state.rho        = s.hydrate.rho;
-    r.strain_rate           = prm.real("rve/strain_rate");
-    r.ufr_tolerance         = prm.real("rve/ufr_tolerance");
-    r.probe_strain          = prm.real("rve/probe_strain");
-    r.stress_accuracy       = prm.real("rve/stress_accuracy");
+    micro::RveSpec          &r = m.rve;
+    micro::BondedSampleSpec &b = r.base;
+    const fit::MacroState    s = read_state(prm, false);
+    b.sample.particles         = static_cast<std::size_t>(prm.integer("rve/particles"));
+    b.sample.seed              = static_cast<std::uint64_t>(prm.integer("rve/seed"));
+    b.sample.porosity          = prm.real("rve/porosity");
+    b.contact.kn               = prm.real("rve/kn");
+    b.contact.ks               = prm.real("rve/ks");
+    b.contact.mu               = prm.real("rve/mu");
+    b.damping                  = prm.real("rve/damping");
+    b.sigma_consolidation      = prm.real("rve/sigma_consolidation");
+    b.S_MH                     = s.S_MH;
+    r.test_state               = s.hydrate;
+    b.bond_state.rho           = s.hydrate.rho;
+    r.strain_rate              = prm.real("rve/strain_rate");
+    r.ufr_tolerance            = prm.real("rve/ufr_tolerance");
+    r.relax_rule               = prm.string("rve/relax_rule") == "stress_change" ? micro::RelaxRule::stress_change
+                                                                                 : micro::RelaxRule::unbalanced_force;
+    r.stress_change_tolerance  = prm.real("rve/stress_change_tolerance");
+    r.pause_on_break           = prm.boolean("rve/pause_on_break");
+    r.probe_strain             = prm.real("rve/probe_strain");
+    r.stress_accuracy          = prm.real("rve/stress_accuracy");
     m.independent_realisations = prm.string("rve/realisations") == "independent";
     m.refresh_tangent          = prm.string("rve/tangent") == "committed";
     m.rve_continue_trial       = prm.string("rve/newton_path") == "continue";

@@ -29,7 +29,7 @@ namespace mhbs::micro
     const std::vector<std::int64_t> &integers() const { return integers_; }
 
   private:
-    void add(const std::string &name, const double *data, std::size_t n, int kind);
+    void                                add(const std::string &name, const double *data, std::size_t n, int kind);
     std::pair<std::size_t, std::size_t> find(const std::string &name, int kind) const;
 
     std::vector<double>                                                  reals_;

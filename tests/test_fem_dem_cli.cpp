@@ -92,13 +92,13 @@ TEST(FemDemCli, ElasticRangeWallClosureMatchesKirschWithTheProbedTangent)
   const auto j = run("--set loading/mud_pressure=14.5e6", d);
   ASSERT_FALSE(j.empty());
   const auto  &C  = j["initial_tangent"];
-  const double G1 = 0.5 * C[8].get<double>(), G2 = 0.25 * (C[0].get<double>() + C[4].get<double>()) -
-                                                    0.25 * (C[1].get<double>() + C[3].get<double>());
+  const double G1 = 0.5 * C[8].get<double>(),
+               G2 = 0.25 * (C[0].get<double>() + C[4].get<double>()) - 0.25 * (C[1].get<double>() + C[3].get<double>());
   const double G = 0.5 * (G1 + G2), a = 0.1, dp = 0.5e6;
   ASSERT_GT(G1, 0.0);
   ASSERT_GT(G2, 0.0);
   const double kirsch = dp * a / (2 * G), fe2 = j["wall_displacement"].get<double>();
-  const double tol    = std::abs(G1 - G2) / G + 0.05;
+  const double tol = std::abs(G1 - G2) / G + 0.05;
   EXPECT_NEAR(fe2 / kirsch, 1.0, tol) << "G1 " << G1 << " G2 " << G2 << " FE2 " << fe2 << " Kirsch " << kirsch;
 }
 

@@ -145,8 +145,9 @@ TEST(MaterialContract, ArchiveHoldsMixedModelsAndDetectsDamage)
 
 TEST(MaterialContract, RegistryAndFactoryShareOnePrototype)
 {
-  EXPECT_EQ(material_model_names(), "elastic|mohr_coulomb");
+  EXPECT_EQ(material_model_names(), "elastic|mohr_coulomb|dem_rve");
   EXPECT_EQ(model_id("mohr_coulomb"), 1);
+  EXPECT_EQ(model_id("dem_rve"), 2);
   EXPECT_EQ(model_id("unknown"), -1);
   try
     {
@@ -155,7 +156,7 @@ TEST(MaterialContract, RegistryAndFactoryShareOnePrototype)
     }
   catch (const InputError &e)
     {
-      EXPECT_NE(std::string(e.what()).find("allowed: elastic|mohr_coulomb"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("allowed: elastic|mohr_coulomb|dem_rve"), std::string::npos) << e.what();
     }
   const MaterialFactory f(mohr_coulomb_spec());
   for (int i = 0; i < 100; ++i)

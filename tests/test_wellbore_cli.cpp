@@ -232,7 +232,8 @@ TEST(WellboreCli, KilledRunResumesBitwiseWithTheReadmeCommand)
     EXPECT_EQ(without_timestamp(full + "/" + f), without_timestamp(d + "/" + f)) << f;
   auto summary = [](const std::string &dir) {
     auto j = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
-    for (const char *k : {"wall_time_s", "timings_s", "material_updates"}) // this run's cost, not the result
+    for (const char *k : {"wall_time_s", "timings_s", "material_updates", "material_time_fraction",
+                          "contact_updates_per_s"}) // this run's cost, not the result
       j.erase(k);
     return j;
   };
