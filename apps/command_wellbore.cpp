@@ -60,6 +60,9 @@ namespace mhbs::app
     prm.declare_integer("solver/threads", 1, 1, 256,
                         "threads of the material-update pass over the Gauss points (results do not depend on it)");
     prm.declare_integer("output/vtu_interval", 1, 0, 100000, "VTU every n-th step (0: last only)");
+    prm.declare_string("output/rve_snapshot_steps", "",
+                       "load steps after which the Gauss point nearest the wall on theta = 0 writes its RVE "
+                       "particles and bonds (rve_wall_<step>_*.vtp; dem_rve only), e.g. 1, 5, 10");
     prm.declare_integer("output/checkpoint_interval", 5, 0, 100000,
                         "HDF5 checkpoint.<rank>.h5 every n-th step and at the end (0: none)");
     prm.declare_string("restart/directory", "",
@@ -89,9 +92,15 @@ namespace mhbs::app
     p.linear_solver         = prm.string("solver/linear_solver");
     p.threads               = prm.integer("solver/threads");
     p.vtu_interval          = prm.integer("output/vtu_interval");
-    p.checkpoint_interval   = prm.integer("output/checkpoint_interval");
-    p.restart_directory     = prm.string("restart/directory");
-    p.stop_after_steps      = prm.integer("loading/stop_after_steps");
+    for (const double s : prm.real_list("output/rve_snapshot_steps", RealRange::closed(1, 100000)))
+      {
+        if (s != std::floor(s))
+          throw InputError("output/rve_snapshot_steps", to_string_exact(s), "allowed: whole load-step numbers >= 1");
+        p.snapshot_steps.push_back(unsigned(s));
+      }
+    p.checkpoint_interval = prm.integer("output/checkpoint_interval");
+    p.restart_directory   = prm.string("restart/directory");
+    p.stop_after_steps    = prm.integer("loading/stop_after_steps");
 
     // Effective in-situ stresses must be compressive: name the keys, not the
     // sigma3' derived from them.

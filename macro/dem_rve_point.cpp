@@ -3,10 +3,12 @@
 #include "macro/mandel.h"
 
 #include "micro/consolidation.h"
+#include "micro/dem/vtk.h"
 #include "micro/input_error.h"
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 namespace mhbs::macro
 {
@@ -117,6 +119,24 @@ namespace mhbs::macro
   }
 
   std::unique_ptr<MaterialPoint> DemRvePoint::clone() const { return std::make_unique<DemRvePoint>(*this); }
+
+  std::vector<std::string> DemRvePoint::write_snapshot(const std::string &stem) const
+  {
+    std::vector<std::string> files;
+    for (const auto &[suffix, text] :
+         {std::pair<const char *, std::string>{"_particles.vtp", micro::dem::particles_vtp(rve_.system())},
+          std::pair<const char *, std::string>{"_bonds.vtp", micro::dem::bonds_vtp(rve_.system())}})
+      {
+        const std::string path = stem + suffix;
+        std::ofstream     f(path);
+        f << text;
+        f.close();
+        if (!f)
+          throw InputError("cannot write " + path + " (disk full or not writable?)");
+        files.push_back(path);
+      }
+    return files;
+  }
 
   MaterialDiagnostics DemRvePoint::diagnostics() const
   {

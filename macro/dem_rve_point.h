@@ -52,7 +52,9 @@ namespace mhbs::macro
     ModelState save_state() const override;
     void       restore_state(const ModelState &state) override;
 
-    MaterialDiagnostics       diagnostics() const override;
+    MaterialDiagnostics diagnostics() const override;
+    /// `stem`_particles.vtp and `stem`_bonds.vtp of the current RVE (cell coordinates).
+    std::vector<std::string>  write_snapshot(const std::string &stem) const override;
     Tangent6                  elastic_tangent() const override { return C_; }
     double                    stress_accuracy() const override { return rve_.spec().stress_accuracy; }
     const micro::PeriodicRve &rve() const { return rve_; }

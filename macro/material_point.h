@@ -121,6 +121,10 @@ namespace mhbs::macro
     virtual double stress_accuracy() const { return 0.0; }
     /// The elastic (for a DEM RVE: the probed) stiffness at the committed state.
     virtual Tangent6 elastic_tangent() const = 0;
+    /// Writes a picture of the model's microstructure (a DEM RVE: particles and
+    /// bonds as VTP) to files `stem`_*.vtp; returns the paths written (none for
+    /// continuum models). Throws on an I/O error.
+    virtual std::vector<std::string> write_snapshot(const std::string &stem) const { return {}; }
     /// Microstructure descriptors of the trial state (after commit: the committed one).
     virtual MaterialDiagnostics diagnostics() const { return {}; }
     /// The registry's name of the model ("elastic", "mohr_coulomb", "dem_rve", ...).

@@ -52,6 +52,9 @@ namespace mhbs::macro
     // Output (all written into output_directory; empty: no files).
     std::string output_directory;
     unsigned    vtu_interval = 1; ///< write VTU every n-th load step (0: only the last)
+    /// Load steps after which the Gauss point nearest the wall on θ = 0 writes a
+    /// picture of its microstructure (DEM RVE: rve_wall_<step>_{particles,bonds}.vtp).
+    std::vector<unsigned> snapshot_steps;
     /// Write checkpoint.<step>.<rank>.h5 every n-th load step and at the end (0:
     /// never); only the newest complete set of all ranks is kept.
     unsigned checkpoint_interval = 5;

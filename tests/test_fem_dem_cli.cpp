@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -47,7 +48,8 @@ TEST(FemDemCli, SmallWellboreConvergesIndependentOfTheThreadCount)
   // Every Gauss point is independent and a point's RVE runs serially, so 1 and
   // 2 threads must give the same files bit for bit.
   const auto d1 = fresh_output_dir("t1"), d2 = fresh_output_dir("t2");
-  const auto a = run("--set solver/threads=1", d1), b = run("--set solver/threads=2", d2);
+  const auto a = run("--set solver/threads=1 --set output/rve_snapshot_steps=1,2", d1),
+             b = run("--set solver/threads=2", d2);
   ASSERT_FALSE(a.empty());
   ASSERT_FALSE(b.empty());
   EXPECT_EQ(a["model"], "dem_rve");
@@ -61,6 +63,13 @@ TEST(FemDemCli, SmallWellboreConvergesIndependentOfTheThreadCount)
   for (const char *f : {"wall.csv", "profile.csv"})
     EXPECT_EQ(file(d1 + "/" + f), file(d2 + "/" + f)) << f;
   EXPECT_EQ(a["wall_displacement"], b["wall_displacement"]);
+  // The RVE at the wall on θ = 0 as particles and bonds, at the asked steps only.
+  for (const char *f : {"rve_wall_0001_particles.vtp", "rve_wall_0002_particles.vtp", "rve_wall_0002_bonds.vtp"})
+    {
+      EXPECT_NE(file(d1 + "/" + f).find("<Piece NumberOfPoints=\"200\""), std::string::npos) << f;
+      EXPECT_NE(std::find(a["files"].begin(), a["files"].end(), f), a["files"].end()) << f << " listed";
+    }
+  EXPECT_FALSE(fs::exists(d2 + "/rve_wall_0002_bonds.vtp")) << "not asked for";
 }
 
 TEST(FemDemCli, StoppedAndRestartedRunEndsBitwiseWhereTheFullRunEnds)

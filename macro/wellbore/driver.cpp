@@ -125,6 +125,7 @@ namespace mhbs::macro::wellbore
         const bool last = lambda >= 1.0 - 1e-12;
         if (last || (prm.vtu_interval > 0 && step % prm.vtu_interval == 0))
           write_vtu(step, lambda, res);
+        write_snapshot(step, res);
         if (prm.checkpoint_interval > 0 &&
             (step % prm.checkpoint_interval == 0 || last || steps_this_run == prm.stop_after_steps))
           write_checkpoint(lambda, d_lambda, step, res), checkpointed_step = step;

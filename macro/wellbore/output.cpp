@@ -76,6 +76,40 @@ namespace mhbs::macro::wellbore
       res.files.push_back(pvtu);
   }
 
+  void WellboreProblem::write_snapshot(unsigned step, WellboreResult &res)
+  {
+    if (prm.output_directory.empty() ||
+        std::find(prm.snapshot_steps.begin(), prm.snapshot_steps.end(), step) == prm.snapshot_steps.end())
+      return;
+    TimerOutput::Scope scope(timer, "output");
+    FEValues<dim>      fe_values(mapping, fe, quadrature, update_quadrature_points);
+    const Point<dim>   target(prm.inner_radius, 0.0);
+    double             best  = std::numeric_limits<double>::max();
+    const GaussPoint  *point = nullptr;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          const auto gps = gauss_points.get_data(cell);
+          for (unsigned q = 0; q < quadrature.size(); ++q)
+            if (const double d = fe_values.quadrature_point(q).distance(target); d < best)
+              best = d, point = gps[q].get();
+        }
+    // The nearest point over all ranks; on a tie the lowest rank's.
+    const double             nearest = Utilities::MPI::min(best, comm);
+    const unsigned           owner   = Utilities::MPI::min(best == nearest ? rank : ~0u, comm);
+    std::vector<std::string> written;
+    collectively(comm, [&] {
+      if (rank == owner && point)
+        for (const auto &path :
+             point->model->write_snapshot(prm.output_directory + "/rve_wall_" + Utilities::int_to_string(step, 4)))
+          written.push_back(std::filesystem::path(path).filename().string());
+    });
+    written = Utilities::MPI::broadcast(comm, written, owner);
+    if (rank == 0)
+      res.files.insert(res.files.end(), written.begin(), written.end());
+  }
+
   void WellboreProblem::write_pvd() const
   {
     if (rank != 0 || prm.output_directory.empty())

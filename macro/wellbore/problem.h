@@ -230,6 +230,9 @@ namespace mhbs::macro::wellbore
     // output.cpp
     void write_vtu(unsigned step, double lambda, WellboreResult &res);
     void write_pvd() const;
+    /// At the load steps of prm.snapshot_steps: the microstructure picture of the
+    /// Gauss point nearest (a, 0), written by the rank that owns it.
+    void write_snapshot(unsigned step, WellboreResult &res);
     void write_csv(const WellboreResult &res) const;
 
     // checkpoint.cpp

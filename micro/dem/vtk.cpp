@@ -26,7 +26,8 @@ namespace mhbs::micro::dem
     void footer(std::ostringstream &o) { o << "</Piece>\n</PolyData>\n</VTKFile>\n"; }
   } // namespace
 
-  std::string particles_vtp(const DemSystem &sys)
+  template <class Cell>
+  std::string particles_vtp(const System<Cell> &sys)
   {
     const Particles                 &p  = sys.particles;
     const std::vector<std::uint32_t> at = p.current_index();
@@ -54,7 +55,8 @@ namespace mhbs::micro::dem
     return o.str();
   }
 
-  std::string bonds_vtp(const DemSystem &sys)
+  template <class Cell>
+  std::string bonds_vtp(const System<Cell> &sys)
   {
     const Bonds       &b = sys.bonds;
     std::ostringstream o;
@@ -77,4 +79,9 @@ namespace mhbs::micro::dem
     footer(o);
     return o.str();
   }
+
+  template std::string particles_vtp(const DemSystem &);
+  template std::string particles_vtp(const PeriodicSystem &);
+  template std::string bonds_vtp(const DemSystem &);
+  template std::string bonds_vtp(const PeriodicSystem &);
 } // namespace mhbs::micro::dem

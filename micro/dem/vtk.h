@@ -9,8 +9,10 @@
 namespace mhbs::micro::dem
 {
   /// VTK XML PolyData text of the particles (one vertex per disk).
-  std::string particles_vtp(const DemSystem &sys);
+  template <class Cell>
+  std::string particles_vtp(const System<Cell> &sys);
   /// VTK XML PolyData text of the bonds (one line per bond, cell data
   /// `state`: 0 intact, 1 tension, 2 compression, 3 shear–moment).
-  std::string bonds_vtp(const DemSystem &sys);
+  template <class Cell>
+  std::string bonds_vtp(const System<Cell> &sys);
 } // namespace mhbs::micro::dem
