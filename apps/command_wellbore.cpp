@@ -51,6 +51,9 @@ namespace mhbs::app
     prm.declare_real("material/softening_length", 0.0, "m", RealRange::non_negative(),
                      "regularisation: softening_modulus holds for cells of this size, scaled by "
                      "length/h elsewhere (0: off)");
+    prm.declare_real("adaptive/switch_margin", macro::MaterialSpec{}.switch_margin, "-", RealRange::closed(0.0, 1.0),
+                     "model adaptive: a Gauss point switches from the surrogate to a DEM RVE (section rve) when "
+                     "its mobilised strength t/t_f reaches 1 - margin (1: every point at the first step)");
     prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
@@ -139,11 +142,13 @@ namespace mhbs::app
     if (m.constants.psi_deg > m.constants.phi_deg)
       throw InputError("material/dilatancy_angle", to_string_exact(m.constants.psi_deg),
                        "allowed: 0 <= psi <= phi = " + to_string_exact(m.constants.phi_deg) + " deg");
-    if (m.model == "mohr_coulomb")
+    if (m.model == "mohr_coulomb" || m.model == "adaptive")
       check_in_situ_state(p, prm.string("material/parameters") == "explicit");
+    m.switch_margin = prm.real("adaptive/switch_margin");
+    if (m.model == "dem_rve" || m.model == "adaptive")
+      read_rve_parameters(prm, m);
     if (m.model == "dem_rve")
       {
-        read_rve_parameters(prm, m);
         if (info)
           *info = {{"source", "dem_rve (section rve)"},
                    {"rve_particles", m.rve.base.sample.particles},
@@ -160,6 +165,8 @@ namespace mhbs::app
         (*info)["phi"] = m.constants.phi_deg;
         (*info)["psi"] = m.constants.psi_deg;
         (*info)["nu"]  = m.constants.nu;
+        if (m.model == "adaptive")
+          (*info)["switch_margin"] = m.switch_margin;
       }
     return p;
   }
@@ -233,9 +240,10 @@ namespace mhbs::app
 
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)
   {
-    std::vector<unsigned> its;
+    std::vector<unsigned>      its;
+    std::vector<unsigned long> dem;
     for (std::size_t i = 1; i < r.steps.size(); ++i)
-      its.push_back(r.steps[i].newton_iterations);
+      its.push_back(r.steps[i].newton_iterations), dem.push_back(r.steps[i].dem_points);
     nlohmann::json j = {
         {"wall_displacement", r.steps.back().wall_closure},
         {"wall_displacement_theta0", r.steps.back().wall_closure_x},
@@ -249,6 +257,8 @@ namespace mhbs::app
         {"complete", r.complete},
         {"final_load_factor", r.steps.back().lambda},
         {"dem_points", r.dem_points},
+        {"dem_points_per_step", dem},
+        {"model_switches", r.switches},
         {"contact_updates", r.contact_updates},
         {"material_updates", r.material_updates},
         {"failed_material_updates", r.failed_updates},

@@ -193,6 +193,51 @@ namespace mhbs::macro
     breaks_last_      = 0;
   }
 
+  namespace
+  {
+    /// Consolidates a prepared RVE by the cell servo to the full 2×2 stress
+    /// `target` (compression positive) unless it is there already, then relaxes
+    /// and commits. False if the servo did not reach it within max_relax_steps.
+    bool consolidate_rve_to(micro::PeriodicRve &rve, const micro::Matrix2 &target)
+    {
+      const micro::RveSpec &spec = rve.spec();
+      const double          mean = 0.5 * (target(0, 0) + target(1, 1));
+      if ((target - rve.stress()).norm() <= 0.5 * spec.stress_tolerance * mean)
+        return true;
+      const std::uint64_t n =
+          micro::consolidate_cell(rve.system(), target, spec.servo_gain, spec.servo_max_rate, spec.stress_tolerance,
+                                  spec.ufr_tolerance * 10, spec.max_relax_steps);
+      if (n >= spec.max_relax_steps)
+        return false;
+      rve.apply_strain_increment(micro::Matrix2::Zero()); // relaxes to the equilibrium tolerance
+      rve.commit();
+      return true;
+    }
+  } // namespace
+
+  std::unique_ptr<DemRvePoint> DemRvePoint::at_stress(const Mandel6 &sigma) const
+  {
+    const micro::Matrix2 target = to_compression_2d(sigma);
+    if (!(target(0, 0) > 0) || !(target(1, 1) > 0))
+      throw InputError("dem_rve: an RVE cannot start at the non-compressive in-plane stress (" +
+                       to_string_exact(-sigma[0]) + ", " + to_string_exact(-sigma[1]) +
+                       ") Pa (compression positive); allowed: compressive normal stresses");
+    micro::PeriodicRve rve(rve_);
+    rve.rollback();
+    const std::uint64_t updates0 = rve.system().contact_updates;
+    // The RVE stress that this point maps to σ (σ = σ0 + σ_RVE − σ_RVE,ref):
+    // σ = σ0 asks for the committed RVE unchanged.
+    const micro::Matrix2 rve_target = rve_reference_ + (target - to_compression_2d(sigma0_));
+    if (!consolidate_rve_to(rve, rve_target))
+      throw InputError("dem_rve: the RVE's cell servo cannot reach the stress (" + to_string_exact(target(0, 0)) +
+                       ", " + to_string_exact(target(1, 1)) + ", " + to_string_exact(target(0, 1)) +
+                       ") Pa (xx, yy, xy, compression positive) within rve max_relax_steps: it lies beyond the "
+                       "RVE's strength");
+    auto p              = std::make_unique<DemRvePoint>(rve, sigma, nu_zz_, refresh_, path_, max_increment_);
+    p->contact_updates_ = rve.system().contact_updates - updates0;
+    return p;
+  }
+
   micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0)
   {
     const micro::Matrix2 target = to_compression_2d(sigma0); // compression positive, in plane
@@ -203,12 +248,7 @@ namespace mhbs::macro
     rve.prepare();
     const double deviation = (target - spec.sigma * micro::Matrix2::Identity()).norm();
     if (deviation > spec.stress_tolerance * spec.sigma)
-      {
-        micro::consolidate_cell(rve.system(), target, spec.servo_gain, spec.servo_max_rate, spec.stress_tolerance,
-                                spec.ufr_tolerance * 10, spec.max_relax_steps);
-        rve.apply_strain_increment(micro::Matrix2::Zero()); // relaxes to the equilibrium tolerance
-        rve.commit();
-      }
+      consolidate_rve_to(rve, target);
     return rve;
   }
 } // namespace mhbs::macro

@@ -60,6 +60,14 @@ namespace mhbs::macro
     const micro::PeriodicRve &rve() const { return rve_; }
     /// The probed tangent in use (Mandel, tension positive).
     const Tangent6 &probed_tangent() const { return C_; }
+    /// A point of the same RVE and settings that starts at the stress σ (tension
+    /// positive): the committed RVE consolidated by the cell servo to σ's in-plane
+    /// part (skipped when it is already there within the stress tolerance, so
+    /// that σ = this point's σ0 gives an identical point), relaxed, its tangent
+    /// probed. The consolidation's contact updates are the new point's first
+    /// cost. Throws InputError if the servo cannot reach σ (beyond the RVE's
+    /// strength, or not compressive).
+    std::unique_ptr<DemRvePoint> at_stress(const Mandel6 &sigma) const;
 
   protected:
     /// Rolls the RVE back to the committed state and applies Δε as a homogeneous

@@ -1,5 +1,6 @@
 #include "macro/material_factory.h"
 
+#include "macro/adaptive_point.h"
 #include "macro/dem_rve_point.h"
 #include "macro/linear_elastic.h"
 #include "macro/mohr_coulomb.h"
@@ -14,16 +15,22 @@ namespace mhbs::macro
       return std::make_unique<LinearElasticPoint>(spec.constants.E, spec.constants.nu, sigma0);
     }
 
-    std::unique_ptr<MaterialPoint> make_mohr_coulomb(const MaterialSpec &spec, const Mandel6 &sigma0, double h,
-                                                     std::uint64_t)
+    std::unique_ptr<MohrCoulombPoint> mohr_coulomb_point(const MaterialSpec &spec, const Mandel6 &sigma0, double h)
     {
       MohrCoulombMaterial m = spec.constants;
       if (spec.softening_length > 0 && h > 0)
         m.softening_modulus *= spec.softening_length / h;
       return std::make_unique<MohrCoulombPoint>(m, sigma0);
     }
-    std::unique_ptr<MaterialPoint> make_dem_rve(const MaterialSpec &spec, const Mandel6 &sigma0, double,
-                                                std::uint64_t realisation)
+
+    std::unique_ptr<MaterialPoint> make_mohr_coulomb(const MaterialSpec &spec, const Mandel6 &sigma0, double h,
+                                                     std::uint64_t)
+    {
+      return mohr_coulomb_point(spec, sigma0, h);
+    }
+
+    std::unique_ptr<DemRvePoint> dem_rve_point(const MaterialSpec &spec, const Mandel6 &sigma0,
+                                               std::uint64_t realisation)
     {
       micro::RveSpec rve = spec.rve;
       if (spec.independent_realisations)
@@ -34,6 +41,21 @@ namespace mhbs::macro
           spec.rve_continue_trial ? DemRvePoint::NewtonPath::continue_trial : DemRvePoint::NewtonPath::rollback,
           spec.rve_max_increment);
     }
+
+    std::unique_ptr<MaterialPoint> make_dem_rve(const MaterialSpec &spec, const Mandel6 &sigma0, double,
+                                                std::uint64_t realisation)
+    {
+      return dem_rve_point(spec, sigma0, realisation);
+    }
+
+    // The RVE is prepared only when the first point of this prototype switches.
+    std::unique_ptr<MaterialPoint> make_adaptive(const MaterialSpec &spec, const Mandel6 &sigma0, double h,
+                                                 std::uint64_t realisation)
+    {
+      auto dem = std::make_shared<DemPrototypeSource>(
+          [spec, sigma0, realisation] { return dem_rve_point(spec, sigma0, realisation); });
+      return std::make_unique<AdaptivePoint>(mohr_coulomb_point(spec, sigma0, h), std::move(dem), spec.switch_margin);
+    }
   } // namespace
 
   const std::vector<MaterialModel> &material_models()
@@ -43,6 +65,10 @@ namespace mhbs::macro
         {"mohr_coulomb", 1, "Mohr-Coulomb with non-associated flow and optional cohesion softening", make_mohr_coulomb,
          true, false},
         {"dem_rve", 2, "a periodic bonded DEM RVE at every Gauss point (FE2; section rve)", make_dem_rve, false, true},
+        {"adaptive", 3,
+         "Mohr-Coulomb surrogate, switched to a DEM RVE where its mobilised strength exceeds 1 - "
+         "adaptive/switch_margin",
+         make_adaptive, true, true},
     };
     return models;
   }

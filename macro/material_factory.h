@@ -46,6 +46,10 @@ namespace mhbs::macro
     bool rve_continue_trial = true;
     /// dem_rve: an update with a larger in-plane |Δε| fails (a cutback) [-].
     double rve_max_increment = 0.01;
+    /// adaptive: a point switches from the surrogate (`constants`) to a DEM RVE
+    /// (`rve`) when its mobilised strength t/t_f reaches 1 − switch_margin (see
+    /// macro/adaptive_point.h); 1: every point switches at the first load step.
+    double switch_margin = 0.3;
 
     static MohrCoulombMaterial default_constants()
     {

@@ -124,12 +124,23 @@ namespace mhbs::macro
     /// Writes a picture of the model's microstructure (a DEM RVE: particles and
     /// bonds as VTP) to files `stem`_*.vtp; returns the paths written (none for
     /// continuum models). Throws on an I/O error.
-    virtual std::vector<std::string> write_snapshot(const std::string &stem) const { return {}; }
+    virtual std::vector<std::string> write_snapshot(const std::string & /*stem*/) const { return {}; }
     /// Microstructure descriptors of the trial state (after commit: the committed one).
     virtual MaterialDiagnostics diagnostics() const { return {}; }
     /// The registry's name of the model ("elastic", "mohr_coulomb", "dem_rve", ...).
-    virtual const char                    *model_name() const = 0;
-    virtual std::unique_ptr<MaterialPoint> clone() const      = 0;
+    virtual const char *model_name() const = 0;
+    /// The model that computes the stress now: model_name(), except for a
+    /// composite model (adaptive: its surrogate or its DEM RVE).
+    virtual const char *active_model() const { return model_name(); }
+    /// Adaptive modelling, called between load steps on the converged trial
+    /// state: a model may decide that it is no longer accurate enough and switch
+    /// to a finer one that starts from the committed state. Returns true if it
+    /// switched; its trial state is then discarded and the caller must recompute
+    /// the load step. Throws InputError if the finer model cannot start there.
+    virtual bool refine_if_needed() { return false; }
+    /// The load step (1-based) whose recomputation first ran the finer model; −1: never switched.
+    virtual int                            switch_step() const { return -1; }
+    virtual std::unique_ptr<MaterialPoint> clone() const = 0;
 
     /// The committed state, tagged with model_name().
     virtual ModelState save_state() const = 0;

@@ -81,7 +81,8 @@ namespace mhbs::macro
     double              wall_closure_y    = 0; ///< at θ = 90° [m]
     unsigned            newton_iterations = 0;
     unsigned            yielding_points   = 0;
-    std::vector<double> residuals; ///< ‖R‖/‖F_drawdown‖ at each Newton iteration
+    unsigned long       dem_points        = 0; ///< Gauss points that have run a DEM RVE (adaptive: switched so far)
+    std::vector<double> residuals;             ///< ‖R‖/‖F_drawdown‖ at each Newton iteration
   };
 
   /// Error against the closed form, where one applies (isotropic far field for
@@ -103,13 +104,17 @@ namespace mhbs::macro
     std::vector<LoadStepRecord> steps;
     double                      plastic_radius   = 0; ///< along θ = 0, from the yield function [m]
     double                      plastic_radius_y = 0; ///< along θ = 90° [m]
-    ReferenceError              reference;
-    unsigned                    total_newton_iterations = 0;
-    unsigned                    cutbacks                = 0;
-    unsigned long               n_dofs = 0, n_cells = 0, n_gauss_points = 0;
-    unsigned long               dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
-    unsigned long               material_updates = 0;                ///< MaterialPoint::update() calls, all points
-    unsigned long               failed_updates = 0, inaccurate_updates = 0;
+    /// Along θ = 0 at the last step, Gauss points next to the line, by radius:
+    /// (r [m], σr', σθ' [Pa], effective, compression positive).
+    std::vector<std::array<double, 3>> profile;
+    ReferenceError                     reference;
+    unsigned                           total_newton_iterations = 0;
+    unsigned                           cutbacks                = 0;
+    unsigned long switches = 0; ///< adaptive: surrogate → DEM switches (each recomputed its step)
+    unsigned long n_dofs = 0, n_cells = 0, n_gauss_points = 0;
+    unsigned long dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
+    unsigned long material_updates = 0;                ///< MaterialPoint::update() calls, all points
+    unsigned long failed_updates = 0, inaccurate_updates = 0;
     /// The elastic stiffness of the first Gauss point at the start (Mandel, in
     /// plane: xx, yy, √2 xy) [Pa]: for a DEM RVE, its probed tangent.
     std::array<double, 9>         initial_tangent{};

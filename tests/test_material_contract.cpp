@@ -145,7 +145,7 @@ TEST(MaterialContract, ArchiveHoldsMixedModelsAndDetectsDamage)
 
 TEST(MaterialContract, RegistryAndFactoryShareOnePrototype)
 {
-  EXPECT_EQ(material_model_names(), "elastic|mohr_coulomb|dem_rve");
+  EXPECT_EQ(material_model_names(), "elastic|mohr_coulomb|dem_rve|adaptive");
   EXPECT_EQ(model_id("mohr_coulomb"), 1);
   EXPECT_EQ(model_id("dem_rve"), 2);
   EXPECT_EQ(model_id("unknown"), -1);

@@ -22,8 +22,8 @@ namespace mhbs::macro::wellbore
 
   namespace
   {
-    constexpr int    record_size       = 7; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding
-    constexpr double checkpoint_format = 3; // 3: tagged Gauss-point states (2: step-numbered sets, run id, parameters)
+    constexpr int    record_size       = 8; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding, DEM points
+    constexpr double checkpoint_format = 4; // 4: DEM points per step, switches (3: tagged Gauss-point states)
 
     std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {
@@ -65,7 +65,7 @@ namespace mhbs::macro::wellbore
       states.add(gp->model->save_state());
     for (const auto &r : res.steps)
       steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y,
-                                 double(r.newton_iterations), double(r.yielding_points)});
+                                 double(r.newton_iterations), double(r.yielding_points), double(r.dem_points)});
     const std::string name = checkpoint_name(prm.output_directory, step, rank);
     collectively(comm, [&] {
       {
@@ -80,6 +80,7 @@ namespace mhbs::macro::wellbore
         f.set_attribute("lambda", lambda);
         f.set_attribute("d_lambda", d_lambda);
         f.set_attribute("cutbacks", res.cutbacks);
+        f.set_attribute("switches", double(res.switches));
         f.set_attribute("newton_iterations", res.total_newton_iterations);
         f.write("displacement", u);
         f.set_text_attribute("gauss_point_models", states.models_text());
@@ -182,6 +183,7 @@ namespace mhbs::macro::wellbore
       lambda                      = f.attribute("lambda");
       d_lambda                    = f.attribute("d_lambda");
       res.cutbacks                = unsigned(f.attribute("cutbacks"));
+      res.switches                = static_cast<unsigned long>(f.attribute("switches"));
       res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
       const auto   u = f.read("displacement"), steps = f.read("load_steps");
       StateArchive states;
@@ -213,6 +215,7 @@ namespace mhbs::macro::wellbore
           r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
           r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
           r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
+          r.dem_points = static_cast<unsigned long>(steps[i + 7]);
           res.steps.push_back(r);
         }
     });

@@ -112,12 +112,24 @@ namespace mhbs::macro::wellbore
             pcerr << "wellbore: no convergence at lambda " << target << ", cutting the step to " << d_lambda << "\n";
             continue;
           }
+        // Adaptive models check the converged step; a point that switched to a
+        // finer model starts from the committed state, so the step is recomputed.
+        if (const unsigned long switched = refine_gauss_points(); switched > 0)
+          {
+            rollback_gauss_points();
+            u_owned = u_committed_owned;
+            res.switches += switched;
+            pcerr << "wellbore: " << switched << " Gauss point(s) switched to a finer model at step " << step + 1
+                  << "; recomputing the step\n";
+            continue;
+          }
         commit_gauss_points();
         u_committed_owned = u_owned;
         lambda            = target;
         ++step;
         LoadStepRecord rec    = measure_wall(lambda);
         rec.newton_iterations = its;
+        rec.dem_points        = count_dem_points();
         rec.residuals         = residual_history;
         res.total_newton_iterations += its;
         res.steps.push_back(rec);
@@ -132,8 +144,8 @@ namespace mhbs::macro::wellbore
         const double t = clock.wall_time();
         pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda << "  mud pressure "
               << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3 << " mm  Newton " << its
-              << "  yielding " << rec.yielding_points << "  " << int(100 * lambda) << "%  ETA " << std::setprecision(2)
-              << t * (1 - lambda) / lambda << " s\n";
+              << "  yielding " << rec.yielding_points << "  DEM points " << rec.dem_points << "  " << int(100 * lambda)
+              << "%  ETA " << std::setprecision(2) << t * (1 - lambda) / lambda << " s\n";
       }
     finish(res, lambda, d_lambda, step, checkpointed_step);
   }
@@ -146,7 +158,11 @@ namespace mhbs::macro::wellbore
       write_checkpoint(lambda, d_lambda, step, res);
     {
       TimerOutput::Scope scope(timer, "post-processing");
-      res.plastic_radius   = plastic_radius_from_profile(gather_profile(theta0_id));
+      const auto         profile = gather_profile(theta0_id);
+      res.plastic_radius         = plastic_radius_from_profile(profile);
+      res.profile.clear();
+      for (const auto &q : profile)
+        res.profile.push_back({q.r, q.sigma_r, q.sigma_theta});
       res.plastic_radius_y = plastic_radius_from_profile(gather_profile(theta90_id));
       compute_reference_error(res);
     }
@@ -156,7 +172,7 @@ namespace mhbs::macro::wellbore
     }
     add_material_cost(res);
     if (!prm.output_directory.empty())
-      res.files.insert(res.files.end(), {"wellbore.pvd", "wall.csv", "profile.csv"});
+      res.files.insert(res.files.end(), {"wellbore.pvd", "wall.csv", "profile.csv", "cells.csv"});
     if (!prm.output_directory.empty() && prm.checkpoint_interval > 0)
       res.files.push_back("checkpoint.<step>.<rank>.h5");
     for (const auto &[section, seconds] : timer.get_summary_data(TimerOutput::total_wall_time))

@@ -132,19 +132,51 @@ namespace mhbs::macro::wellbore
     for_each_point([](MaterialPoint &m) { m.rollback(); });
   }
 
-  void WellboreProblem::add_material_cost(WellboreResult &res) const
+  unsigned long WellboreProblem::refine_gauss_points()
   {
-    MaterialCost  total;
+    TimerOutput::Scope       scope(timer, "model switches");
+    const long               n = long(points.size());
+    std::vector<char>        switched(points.size(), 0);
+    std::vector<std::string> errors(points.size());
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, prm.threads))
+#endif
+    for (long i = 0; i < n; ++i)
+      try
+        {
+          switched[i] = points[i]->model->refine_if_needed();
+        }
+      catch (const std::exception &e)
+        {
+          errors[i] = e.what();
+        }
+    collectively(comm, [&] {
+      for (const auto &e : errors)
+        if (!e.empty())
+          throw InputError(e);
+    });
+    unsigned long count = 0;
+    for (const char s : switched)
+      count += s;
+    return Utilities::MPI::sum(count, comm);
+  }
+
+  unsigned long WellboreProblem::count_dem_points() const
+  {
     unsigned long dem = 0;
     for (const GaussPoint *gp : points)
-      {
-        const MaterialCost c = gp->model->cost();
-        total += c;
-        dem += c.contact_updates > 0;
-      }
+      dem += gp->model->cost().contact_updates > 0;
+    return Utilities::MPI::sum(dem, comm);
+  }
+
+  void WellboreProblem::add_material_cost(WellboreResult &res) const
+  {
+    MaterialCost total;
+    for (const GaussPoint *gp : points)
+      total += gp->model->cost();
     res.material_updates   = Utilities::MPI::sum(total.updates, comm);
     res.contact_updates    = Utilities::MPI::sum(total.contact_updates, comm);
-    res.dem_points         = Utilities::MPI::sum(dem, comm);
+    res.dem_points         = count_dem_points();
     res.failed_updates     = Utilities::MPI::sum(failed_updates, comm);
     res.inaccurate_updates = Utilities::MPI::sum(inaccurate_updates, comm);
   }

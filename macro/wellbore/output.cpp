@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 
 namespace mhbs::macro::wellbore
 {
@@ -18,16 +19,17 @@ namespace mhbs::macro::wellbore
     u_ghost = u_owned;
     // Cell averages of the Gauss-point fields (compression-positive stress).
     const unsigned     n = triangulation.n_active_cells();
-    Vector<float>      sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n);
+    Vector<float>      sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n), switched(n);
     Vector<float>      intact(n), coordination(n), contact_updates(n); // DEM points only
     bool               micro = false;
     TimerOutput::Scope scope(timer, "output");
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const auto   gps = gauss_points.get_data(cell);
-          const auto   i   = cell->active_cell_index();
-          const double w   = 1.0 / gps.size();
+          const auto   gps          = gauss_points.get_data(cell);
+          const auto   i            = cell->active_cell_index();
+          const double w            = 1.0 / gps.size();
+          int          micro_points = 0, first_switch = -1, id = -1;
           for (const auto &gp : gps)
             {
               const Mandel6 s = gp->model->committed_stress();
@@ -39,12 +41,22 @@ namespace mhbs::macro::wellbore
               if (std::isfinite(d.intact_bond_fraction))
                 {
                   micro = true;
-                  intact[i] += w * d.intact_bond_fraction;
-                  coordination[i] += w * d.coordination_number;
+                  ++micro_points;
+                  intact[i] += d.intact_bond_fraction;
+                  coordination[i] += d.coordination_number;
                 }
               contact_updates[i] += float(gp->model->cost().contact_updates);
+              // A cell shows its finest model in use and its earliest switch.
+              id = std::max(id, model_id(gp->model->active_model()));
+              if (const int s = gp->model->switch_step(); s > 0)
+                first_switch = first_switch < 0 ? s : std::min(first_switch, s);
             }
-          model[i]     = model_id(gps[0]->model->model_name());
+          if (micro_points > 0) // averages over the cell's points that have a microstructure
+            intact[i] /= micro_points, coordination[i] /= micro_points;
+          else
+            intact[i] = coordination[i] = std::numeric_limits<float>::quiet_NaN();
+          model[i]     = float(id);
+          switched[i]  = float(first_switch);
           subdomain[i] = triangulation.locally_owned_subdomain();
         }
     DataOut<dim> data_out;
@@ -60,6 +72,7 @@ namespace mhbs::macro::wellbore
     data_out.add_data_vector(eps_p, "equivalent_plastic_strain");
     data_out.add_data_vector(plastic, "plastic_fraction");
     data_out.add_data_vector(model, "material_model");
+    data_out.add_data_vector(switched, "switch_step"); // −1: never switched
     data_out.add_data_vector(subdomain, "subdomain");
     if (Utilities::MPI::logical_or(micro, comm))
       {
@@ -124,6 +137,31 @@ namespace mhbs::macro::wellbore
   {
     const auto p0 = gather_profile(theta0_id), p90 = gather_profile(theta90_id);
     // Rank 0 writes; a write error becomes every rank's error (no rank left waiting).
+    // Per cell at the last step, for maps: centre, finest model in use, first
+    // switch, intact-bond fraction of its DEM points (NaN: none), yielding fraction.
+    std::vector<double> cells;
+    if (!prm.output_directory.empty())
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            const auto gps = gauss_points.get_data(cell);
+            int        id = -1, first = -1, dem = 0;
+            double     intact = 0, plastic = 0;
+            for (const auto &gp : gps)
+              {
+                id = std::max(id, model_id(gp->model->active_model()));
+                if (const int s = gp->model->switch_step(); s > 0)
+                  first = first < 0 ? s : std::min(first, s);
+                const double f = gp->model->diagnostics().intact_bond_fraction;
+                if (std::isfinite(f))
+                  intact += f, ++dem;
+                plastic += gp->model->yielding() ? 1.0 / gps.size() : 0.0;
+              }
+            const Point<dim> c = cell->center();
+            cells.insert(cells.end(), {c[0], c[1], double(id), double(first),
+                                       dem > 0 ? intact / dem : std::numeric_limits<double>::quiet_NaN(), plastic});
+          }
+    const auto all_cells = Utilities::MPI::gather(comm, cells, 0);
     collectively(comm, [&] {
       if (rank != 0 || prm.output_directory.empty())
         return;
@@ -135,12 +173,12 @@ namespace mhbs::macro::wellbore
       std::ofstream w(prm.output_directory + "/wall.csv");
       w << "# wall displacement vs mud pressure; closure = inward radial displacement (positive toward the axis)\n"
         << "load_factor[-],mud_pressure[Pa],effective_wall_pressure[Pa],closure_mean[m],closure_theta0[m],"
-           "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-]\n";
+           "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-],dem_gauss_points[-]\n";
       w << std::setprecision(10);
       for (const auto &s : res.steps)
         w << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ',' << s.wall_closure
           << ',' << s.wall_closure_x << ',' << s.wall_closure_y << ',' << s.newton_iterations << ','
-          << s.yielding_points << '\n';
+          << s.yielding_points << ',' << s.dem_points << '\n';
       check(w, prm.output_directory + "/wall.csv");
       std::ofstream f(prm.output_directory + "/profile.csv");
       f << "# radial profiles at the final load step, Gauss points next to the symmetry lines;"
@@ -153,6 +191,16 @@ namespace mhbs::macro::wellbore
           f << (prof == &p0 ? 0 : 90) << ',' << p.r << ',' << p.theta << ',' << p.sigma_r << ',' << p.sigma_theta << ','
             << p.tau << ',' << p.sigma_z << ',' << p.eps_p << ',' << p.yield_margin << ',' << p.yielding << '\n';
       check(f, prm.output_directory + "/profile.csv");
+      std::ofstream c(prm.output_directory + "/cells.csv");
+      c << "# every cell at the final load step; model ids: see material_model in the VTU files; "
+           "switch_step -1: never switched\n"
+        << "x[m],y[m],material_model[-],switch_step[-],intact_bond_fraction[-],yielding_fraction[-]\n";
+      c << std::setprecision(8);
+      for (const auto &part : all_cells)
+        for (std::size_t i = 0; i + 6 <= part.size(); i += 6)
+          c << part[i] << ',' << part[i + 1] << ',' << int(part[i + 2]) << ',' << int(part[i + 3]) << ',' << part[i + 4]
+            << ',' << part[i + 5] << '\n';
+      check(c, prm.output_directory + "/cells.csv");
     });
   }
 } // namespace mhbs::macro::wellbore

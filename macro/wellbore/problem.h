@@ -185,7 +185,13 @@ namespace mhbs::macro::wellbore
     /// any point on any rank failed.
     bool update_material_points(TangentRequest tangent);
     void commit_gauss_points();
-    void rollback_gauss_points();
+    /// MaterialPoint::refine_if_needed() at every point (in parallel); the number
+    /// of points that switched, summed over the ranks. Throws the lowest failing
+    /// point's InputError on every rank if a finer model cannot start.
+    unsigned long refine_gauss_points();
+    /// Points whose model has run a DEM RVE (cost().contact_updates > 0), all ranks.
+    unsigned long count_dem_points() const;
+    void          rollback_gauss_points();
     /// f(model) for every point of the rank, in parallel (points are independent).
     template <class F>
     void for_each_point(F &&f);

@@ -1,0 +1,87 @@
+#include "macro/adaptive_point.h"
+
+#include "micro/input_error.h"
+
+namespace mhbs::macro
+{
+  const DemRvePoint &DemPrototypeSource::get() const
+  {
+    std::call_once(once_, [this] { prototype_ = prepare_(); });
+    return *prototype_;
+  }
+
+  AdaptivePoint::AdaptivePoint(std::unique_ptr<MohrCoulombPoint> surrogate, std::shared_ptr<const DemPrototypeSource> dem,
+                               double switch_margin)
+    : surrogate_(std::move(surrogate))
+    , source_(std::move(dem))
+    , margin_(switch_margin)
+  {
+    require(margin_ >= 0 && margin_ <= 1, "adaptive/switch_margin", margin_, "allowed: 0 <= margin <= 1");
+  }
+
+  AdaptivePoint::AdaptivePoint(const AdaptivePoint &o)
+    : MaterialPoint(o)
+    , surrogate_(std::make_unique<MohrCoulombPoint>(*o.surrogate_))
+    , dem_(o.dem_ ? std::make_unique<DemRvePoint>(*o.dem_) : nullptr)
+    , source_(o.source_)
+    , margin_(o.margin_)
+    , steps_committed_(o.steps_committed_)
+    , switch_step_(o.switch_step_)
+  {}
+
+  MaterialResponse AdaptivePoint::compute(const Mandel6 &d_strain, TangentRequest tangent)
+  {
+    return active().update(d_strain, tangent);
+  }
+
+  bool AdaptivePoint::refine_if_needed()
+  {
+    if (dem_)
+      return false;
+    // The mobilised strength of the trial state: the surrogate's margin is of
+    // its committed stress, so ask a committed copy.
+    MohrCoulombPoint trial(*surrogate_);
+    trial.commit();
+    if (!(trial.yielding() || trial.yield_margin() >= -margin_))
+      return false;
+    surrogate_->rollback();
+    dem_         = source_->get().at_stress(surrogate_->committed_stress());
+    switch_step_ = steps_committed_ + 1;
+    return true;
+  }
+
+  void AdaptivePoint::commit()
+  {
+    active().commit();
+    ++steps_committed_;
+  }
+
+  ModelState AdaptivePoint::save_state() const
+  {
+    const ModelState inner = active().save_state();
+    ModelState       st{model_name(), inner.reals, {dem_ ? 1 : 0, steps_committed_, switch_step_}};
+    st.integers.insert(st.integers.end(), inner.integers.begin(), inner.integers.end());
+    return st;
+  }
+
+  void AdaptivePoint::restore_state(const ModelState &st)
+  {
+    if (st.model != model_name() || st.integers.size() < 3 || (st.integers[0] != 0 && st.integers[0] != 1))
+      throw InputError("checkpoint", "a " + st.model + " state", "allowed: a state of the model of this point, adaptive");
+    const bool dem = st.integers[0] == 1;
+    ModelState inner{dem ? "dem_rve" : "mohr_coulomb", st.reals, {st.integers.begin() + 3, st.integers.end()}};
+    if (dem)
+      {
+        auto p = std::make_unique<DemRvePoint>(source_->get()); // the RVE's spec; its state comes next
+        p->restore_state(inner);
+        dem_ = std::move(p);
+      }
+    else
+      {
+        dem_.reset();
+        surrogate_->restore_state(inner);
+      }
+    steps_committed_ = int(st.integers[1]);
+    switch_step_     = int(st.integers[2]);
+  }
+} // namespace mhbs::macro
