@@ -3,6 +3,7 @@
 // Thin: parse, dispatch, report. Bad input → one line on stderr, exit code 2.
 #include "apps/command.h"
 #include "apps/command_biaxial.h"
+#include "apps/command_calibrate.h"
 #include "apps/command_campaign.h"
 #include "apps/command_compare.h"
 #include "apps/command_fit.h"
@@ -35,6 +36,9 @@ namespace mhbs::app
          declare_campaign, run_campaign},
         {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm", declare_fit,
          run_fit},
+        {"calibrate",
+         "Mohr-Coulomb surrogate fitted to the FE2 RVE (biaxial paths at several sigma3') -> surrogate.prm",
+         declare_calibrate, run_calibrate},
         {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",
          declare_compare, run_compare},
     };

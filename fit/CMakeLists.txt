@@ -3,5 +3,6 @@ add_library(mhbs_fit STATIC
   macroscopic_laws.cpp
   least_squares.cpp
   law_fits.cpp
+  rve_calibration.cpp
 )
 target_link_libraries(mhbs_fit PUBLIC mhbs_micro)
