@@ -28,7 +28,7 @@ namespace mhbs::app
     /// The settings of one run of biaxial paths.
     struct PathSettings
     {
-      double max_strain = 0, increment = 0, stop_after_peak = 0;
+      double max_strain = 0, increment = 0, stop_after_peak = 0, stop_window = 0;
     };
 
     /// One biaxial path on a freshly prepared RVE, and what it cost.
@@ -85,7 +85,7 @@ namespace mhbs::app
       path.curve.push_back(measure(rve, H0_inv));
       path.steps.push_back(0);
       const long n    = std::lround(std::ceil(set.max_strain / set.increment - 1e-9));
-      double     peak = path.curve[0].t();
+      double     peak = path.curve[0].t(), peak_strain = 0;
       for (long k = 1; k <= n; ++k)
         {
           throw_if_interrupted();
@@ -97,8 +97,11 @@ namespace mhbs::app
           path.lateral_max_deviation =
               std::max(path.lateral_max_deviation, std::abs(path.curve.back().sigma3 / sigma3 - 1));
           const double t = path.curve.back().t();
-          peak           = std::max(peak, t);
-          if (t < (1 - set.stop_after_peak) * peak)
+          if (t > peak)
+            peak = t, peak_strain = path.curve.back().eps_a;
+          // A bond-break cascade of a small RVE drops t for a few increments: only
+          // a drop that persists stop_window past the peak ends the path.
+          if (t < (1 - set.stop_after_peak) * peak && path.curve.back().eps_a >= peak_strain + set.stop_window)
             {
               path.stopped_after_peak = true;
               break;
@@ -190,7 +193,11 @@ namespace mhbs::app
     prm.declare_real("calibrate/strain_increment", 2.5e-4, "-", RealRange{0.0, 0.01, false, true},
                      "axial strain of one mixed increment (sigma_xx held at sigma3')");
     prm.declare_real("calibrate/stop_after_peak", 0.1, "-", RealRange{0.0, 1.0, false, true},
-                     "a path ends once t has dropped this fraction below its peak so far (1: at max_strain only)");
+                     "a path ends once t is this fraction below its peak so far, calibrate/stop_window past the "
+                     "peak (1: at max_strain only)");
+    prm.declare_real("calibrate/stop_window", 0.005, "-", RealRange::non_negative(),
+                     "axial strain past the peak before a drop ends the path (a bond-break cascade of a small RVE "
+                     "drops t for a few increments and recovers)");
     prm.declare_choice("calibrate/modulus", "E50", "E50|initial",
                        "the surrogate's E: from E50, the plane-strain secant to half the peak, or from M, the "
                        "axial modulus of the probed initial tangent with sigma_xx held; E = (mean over the paths) "
@@ -211,7 +218,7 @@ namespace mhbs::app
     const std::vector<double> sigma3s = confining_stresses(prm, sigma3_source);
     PathSettings              set;
     set.max_strain = prm.real("calibrate/max_strain"), set.increment = prm.real("calibrate/strain_increment");
-    set.stop_after_peak = prm.real("calibrate/stop_after_peak");
+    set.stop_after_peak = prm.real("calibrate/stop_after_peak"), set.stop_window = prm.real("calibrate/stop_window");
     if (!(set.increment < set.max_strain))
       throw InputError("calibrate/strain_increment", to_string_exact(set.increment),
                        "allowed: < calibrate/max_strain = " + to_string_exact(set.max_strain));
@@ -431,6 +438,7 @@ namespace mhbs::app
              {{"max_strain", set.max_strain},
               {"strain_increment", set.increment},
               {"stop_after_peak", set.stop_after_peak},
+              {"stop_window", set.stop_window},
               {"modulus", modulus},
               {"poisson_ratio", nu_source},
               {"threads", threads}}},
