@@ -374,7 +374,7 @@ namespace mhbs::app
             << " degC, rho = " << m.rve.test_state.rho << " kg/m^3\n"
             << "# biaxial paths (plane strain, sigma_xx held): sigma3' = " << list << " Pa (" << sigma3_source
             << "), increments " << set.increment << " to " << set.max_strain << " or a drop of " << set.stop_after_peak
-            << " below the peak\n"
+            << " below the peak " << set.stop_window << " past it\n"
             << "# peak t-s line t = c cos(phi) + s sin(phi), " << line.points << " points: c = " << sig(line.c / 1e6)
             << " MPa (standard error " << se(line.c_standard_error, 1e-6) << "), phi = " << sig(line.phi_deg)
             << " deg (standard error " << se(line.phi_standard_error_deg, 1) << "), R^2 = " << sig(line.r2, 6)
