@@ -10,8 +10,8 @@ namespace mhbs::macro
     return *prototype_;
   }
 
-  AdaptivePoint::AdaptivePoint(std::unique_ptr<MohrCoulombPoint> surrogate, std::shared_ptr<const DemPrototypeSource> dem,
-                               double switch_margin)
+  AdaptivePoint::AdaptivePoint(std::unique_ptr<MohrCoulombPoint>         surrogate,
+                               std::shared_ptr<const DemPrototypeSource> dem, double switch_margin)
     : surrogate_(std::move(surrogate))
     , source_(std::move(dem))
     , margin_(switch_margin)
@@ -67,7 +67,8 @@ namespace mhbs::macro
   void AdaptivePoint::restore_state(const ModelState &st)
   {
     if (st.model != model_name() || st.integers.size() < 3 || (st.integers[0] != 0 && st.integers[0] != 1))
-      throw InputError("checkpoint", "a " + st.model + " state", "allowed: a state of the model of this point, adaptive");
+      throw InputError("checkpoint", "a " + st.model + " state",
+                       "allowed: a state of the model of this point, adaptive");
     const bool dem = st.integers[0] == 1;
     ModelState inner{dem ? "dem_rve" : "mohr_coulomb", st.reals, {st.integers.begin() + 3, st.integers.end()}};
     if (dem)

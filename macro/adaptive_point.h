@@ -58,16 +58,16 @@ namespace mhbs::macro
     int  switch_step() const override { return switch_step_; }
     bool runs_dem() const { return dem_ != nullptr; }
 
-    void        commit() override;
-    void        rollback() override { active().rollback(); }
-    Mandel6     committed_stress() const override { return active().committed_stress(); }
-    double      equivalent_plastic_strain() const override { return active().equivalent_plastic_strain(); }
-    bool        yielding() const override { return active().yielding(); }
-    double      yield_margin() const override { return active().yield_margin(); }
-    double      stress_accuracy() const override { return active().stress_accuracy(); }
-    Tangent6    elastic_tangent() const override { return active().elastic_tangent(); }
-    const char *model_name() const override { return "adaptive"; }
-    const char *active_model() const override { return active().model_name(); }
+    void                     commit() override;
+    void                     rollback() override { active().rollback(); }
+    Mandel6                  committed_stress() const override { return active().committed_stress(); }
+    double                   equivalent_plastic_strain() const override { return active().equivalent_plastic_strain(); }
+    bool                     yielding() const override { return active().yielding(); }
+    double                   yield_margin() const override { return active().yield_margin(); }
+    double                   stress_accuracy() const override { return active().stress_accuracy(); }
+    Tangent6                 elastic_tangent() const override { return active().elastic_tangent(); }
+    const char              *model_name() const override { return "adaptive"; }
+    const char              *active_model() const override { return active().model_name(); }
     std::vector<std::string> write_snapshot(const std::string &stem) const override
     {
       return active().write_snapshot(stem);
@@ -89,10 +89,10 @@ namespace mhbs::macro
     MaterialPoint       &active() { return dem_ ? static_cast<MaterialPoint &>(*dem_) : *surrogate_; }
     const MaterialPoint &active() const { return dem_ ? static_cast<const MaterialPoint &>(*dem_) : *surrogate_; }
 
-    std::unique_ptr<MohrCoulombPoint>        surrogate_;
-    std::unique_ptr<DemRvePoint>             dem_; ///< null until the switch
+    std::unique_ptr<MohrCoulombPoint>         surrogate_;
+    std::unique_ptr<DemRvePoint>              dem_; ///< null until the switch
     std::shared_ptr<const DemPrototypeSource> source_;
-    double                                   margin_;
-    int                                      steps_committed_ = 0, switch_step_ = -1;
+    double                                    margin_;
+    int                                       steps_committed_ = 0, switch_step_ = -1;
   };
 } // namespace mhbs::macro

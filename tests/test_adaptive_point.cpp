@@ -16,17 +16,17 @@ namespace
   macro::MaterialSpec spec(double margin)
   {
     macro::MaterialSpec s;
-    s.model                      = "adaptive";
-    s.constants.E                = 500e6;
-    s.constants.c                = 0.3e6;
-    s.constants.phi_deg          = 25;
-    s.switch_margin              = margin;
-    s.rve.base.sample.particles  = 200;
-    s.rve.test_state             = {10e6, 1.0, 900.0};
-    s.rve.base.S_MH              = 0.4;
-    s.rve.base.bond_state.rho    = 900.0;
-    s.rve.base.sample.seed       = 3;
-    s.rve_max_increment          = 0.01;
+    s.model                     = "adaptive";
+    s.constants.E               = 500e6;
+    s.constants.c               = 0.3e6;
+    s.constants.phi_deg         = 25;
+    s.switch_margin             = margin;
+    s.rve.base.sample.particles = 200;
+    s.rve.test_state            = {10e6, 1.0, 900.0};
+    s.rve.base.S_MH             = 0.4;
+    s.rve.base.bond_state.rho   = 900.0;
+    s.rve.base.sample.seed      = 3;
+    s.rve_max_increment         = 0.01;
     return s;
   }
 
@@ -57,7 +57,7 @@ TEST(AdaptivePoint, StaysOnTheSurrogateBelowTheMobilisedStrengthThreshold)
   // shear (2G e), t_f = c cos φ + s sin φ at s = 1 MPa: 0.272 + 0.423 = 0.694 MPa.
   const double G = 500e6 / (2 * 1.3), tf = 0.3e6 * std::cos(25 * M_PI / 180) + 1e6 * std::sin(25 * M_PI / 180);
   const double e_low = 0.5 * tf / (2 * G), e_high = 0.8 * tf / (2 * G); // t/t_f = 0.5 and 0.8
-  const auto   r     = p->update(shear(e_low));
+  const auto   r = p->update(shear(e_low));
   EXPECT_NEAR(0.5 * (r.stress[0] - r.stress[1]), 0.5 * tf, 1e-6 * tf) << "the surrogate's elastic response";
   EXPECT_FALSE(p->refine_if_needed()) << "t/t_f = 0.5 < 1 - 0.3";
   EXPECT_EQ(p->switch_step(), -1);
@@ -79,7 +79,7 @@ TEST(AdaptivePoint, MarginOneSwitchesAtOnceAndEqualsTheDemModelBitwise)
   auto                         p = factory.create(insitu());
   p->update(macro::Mandel6::Zero());
   ASSERT_TRUE(p->refine_if_needed()) << "margin 1: t/t_f >= 0 always";
-  s.model = "dem_rve";
+  s.model  = "dem_rve";
   auto dem = macro::MaterialFactory(s).create(insitu());
   // σ = σ0: the RVE is not consolidated again, so both points are the same RVE.
   for (const double e : {1e-4, 3e-4})
