@@ -71,6 +71,16 @@ namespace mhbs::app
               {"axial_strain_at_peak", r.axial_strain_at_peak},
               {"peak_s", 0.0},
               {"E50", r.E50},
+              {"E50_curve", r.E50_curve},
+              {"E_secant", r.E_secant},
+              {"E_tangent", r.E_tangent},
+              {"peak_t_step", r.peak_t_step},
+              {"axial_strain_at_peak_step", r.axial_strain_at_peak_step},
+              {"step_record_max", r.step_record_max},
+              {"consolidation_broken_fraction", r.consolidation_broken_fraction},
+              {"kinetic_energy_fraction_peak", r.kinetic_energy_fraction_peak},
+              {"hold_t_drop", r.hold_t_drop},
+              {"hold_broken_fraction", r.hold_broken_fraction},
               {"residual_t", r.residual_t},
               {"max_dilation", r.max_dilation},
               {"max_dilation_rate", r.max_dilation_rate},
@@ -124,12 +134,24 @@ namespace mhbs::app
     prm.declare_real("bond/T", d.bond_state.T, "degC", RealRange::open(-273.15, 100.0), "temperature at bonding");
     prm.declare_real("bond/S_MH0", d.S_MH0, "-", RealRange::closed(0, 1), "Eq 6 threshold saturation");
     prm.declare_real("bond/t0_ratio", d.t0_ratio, "-", RealRange::non_negative(), "bonding gap threshold t0_th / d50");
+    prm.declare_real("bond/stiffness_factor", d.bond_stiffness_factor, "-", RealRange::positive(),
+                     "multiplies the Eq 2 bond stiffness Kn, Ks, Kr, not the strength (1: the paper as printed; "
+                     "README: calibration against the paper)");
 
     prm.declare_real("test/sigma_consolidation", d.sigma_consolidation, "Pa", RealRange::positive(),
                      "isotropic effective pressure of bonding");
     prm.declare_real("test/strain_rate", d.strain_rate, "1/s", RealRange::positive(), "axial strain rate");
     prm.declare_real("test/max_strain", d.max_strain, "-", RealRange::open(0, 0.5), "final axial strain");
     prm.declare_integer("test/curve_points", d.curve_points, 10, 100000, "points of curve.csv per run");
+    prm.declare_real("test/secant_strain", d.secant_strain, "-", RealRange::open(0, 0.5),
+                     "axial strain of the secant modulus E_secant (step level)");
+    prm.declare_real("test/tangent_from", d.tangent_from, "-", RealRange{0.0, 0.5, true, false},
+                     "initial tangent E_tangent: least-squares slope of sigma_y - sigma_x from this axial strain "
+                     "(after the platen start-up transient) ...");
+    prm.declare_real("test/tangent_to", d.tangent_to, "-", RealRange::open(0, 0.5), "... to this one");
+    prm.declare_integer("test/hold_steps", static_cast<long>(d.hold_steps), 0, 100000000,
+                        "rate indicator: steps of a hold at the peak with the platens stopped, on a copy of the "
+                        "state (0: none); hold_t_drop is the relative drop of t");
     prm.declare_real("test/servo_gain", d.servo_gain, "-", RealRange{0.0, 2.0, false, true},
                      "wall stress error removed per step, relative to the wall-contact stiffness");
     prm.declare_real("test/dt_safety", d.dt_safety, "-", RealRange{0.0, 1.0, false, true},
@@ -172,10 +194,15 @@ namespace mhbs::app
     spec.S_MH                       = prm.real("state/S_MH");
     spec.S_MH0                      = prm.real("bond/S_MH0");
     spec.t0_ratio                   = prm.real("bond/t0_ratio");
+    spec.bond_stiffness_factor      = prm.real("bond/stiffness_factor");
     spec.sigma_consolidation        = prm.real("test/sigma_consolidation");
     spec.strain_rate                = prm.real("test/strain_rate");
     spec.max_strain                 = prm.real("test/max_strain");
     spec.curve_points               = static_cast<int>(prm.integer("test/curve_points"));
+    spec.secant_strain              = prm.real("test/secant_strain");
+    spec.tangent_from               = prm.real("test/tangent_from");
+    spec.tangent_to                 = prm.real("test/tangent_to");
+    spec.hold_steps                 = static_cast<std::uint64_t>(prm.integer("test/hold_steps"));
     spec.servo_gain                 = prm.real("test/servo_gain");
     spec.dt_safety                  = prm.real("test/dt_safety");
     spec.stress_tolerance           = prm.real("test/stress_tolerance");

@@ -28,6 +28,9 @@ namespace mhbs::app
     prm.declare_real("rve/damping", b.damping, "-", RealRange{0.0, 1.0, true, false}, "PFC local damping");
     prm.declare_real("rve/sigma_consolidation", b.sigma_consolidation, "Pa", RealRange::positive(),
                      "effective pressure at bonding");
+    prm.declare_real("rve/bond_stiffness_factor", b.bond_stiffness_factor, "-", RealRange::positive(),
+                     "multiplies the Eq 2 bond stiffness Kn, Ks, Kr, not the strength (as bond/stiffness_factor of "
+                     "mhbs biaxial; 1: the paper as printed)");
     prm.declare_real("rve/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
                      "cell strain rate of an increment");
     prm.declare_choice("rve/relax_rule",
@@ -60,6 +63,7 @@ namespace mhbs::app
     b.contact.mu               = prm.real("rve/mu");
     b.damping                  = prm.real("rve/damping");
     b.sigma_consolidation      = prm.real("rve/sigma_consolidation");
+    b.bond_stiffness_factor    = prm.real("rve/bond_stiffness_factor");
     b.S_MH                     = s.S_MH;
     r.test_state               = s.hydrate;
     b.bond_state.rho           = s.hydrate.rho;

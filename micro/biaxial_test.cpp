@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace mhbs::micro
 {
@@ -14,7 +15,104 @@ namespace mhbs::micro
     {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
+
+    /// Elastic energy stored in the grain contacts, the intact bonds and the wall
+    /// contacts [J/m]: ½f²/k for every spring.
+    double stored_elastic_energy(const dem::DemSystem &sys)
+    {
+      using namespace dem;
+      double      e = 0;
+      const auto &c = sys.contact;
+      for (std::size_t k = 0; k < sys.pairs.size(); ++k)
+        if (sys.pairs.fn[k] != 0)
+          e += 0.5 * sys.pairs.fn[k] * sys.pairs.fn[k] / c.kn +
+               (c.ks > 0 ? 0.5 * sys.pairs.fs[k] * sys.pairs.fs[k] / c.ks : 0.0);
+      for (std::size_t k = 0; k < sys.bonds.size(); ++k)
+        if (sys.bonds.state[k].intact)
+          {
+            const BondParameters &p = sys.bonds.params[k];
+            const BondState      &b = sys.bonds.state[k];
+            e += 0.5 * (b.Fn * b.Fn / p.kn + b.Fs * b.Fs / p.ks + b.M * b.M / p.kr);
+          }
+      const Walls     &w = sys.cell.walls;
+      const Particles &p = sys.particles;
+      for (std::size_t k = 0; k < p.size(); ++k)
+        {
+          const double ov[4] = {p.r[k] - (p.x[k] - w.pos[wall_left]), p.r[k] - (w.pos[wall_right] - p.x[k]),
+                                p.r[k] - (p.y[k] - w.pos[wall_bottom]), p.r[k] - (w.pos[wall_top] - p.y[k])};
+          for (double o : ov)
+            if (o > 0)
+              e += 0.5 * w.kn * o * o;
+        }
+      return e;
+    }
   } // namespace
+
+  StepResponse::StepResponse(double eps0, double q0, double secant_strain, double tangent_from, double tangent_to)
+    : eps0_(eps0)
+    , q0_(q0)
+    , eps_s_(secant_strain)
+    , t_from_(tangent_from)
+    , t_to_(tangent_to)
+    , eps_last_(eps0)
+    , q_last_(q0)
+    , q_max_(q0)
+    , eps_max_(eps0)
+  {}
+
+  void StepResponse::add(double eps, double q)
+  {
+    const double x = eps - eps0_;
+    if (secant_ == 0 && x >= eps_s_ && eps > eps_last_)
+      {
+        const double f  = (eps0_ + eps_s_ - eps_last_) / (eps - eps_last_);
+        const double qs = q_last_ + f * (q - q_last_);
+        secant_         = (qs - q0_) / eps_s_;
+      }
+    if (x >= t_from_ && x <= t_to_)
+      {
+        // Welford's update of the means and co-moments of (x, q − q0).
+        const double y = q - q0_;
+        n_ += 1;
+        const double dx = x - mx_;
+        mx_ += dx / n_;
+        my_ += (y - my_) / n_;
+        cxx_ += dx * (x - mx_);
+        cxy_ += dx * (y - my_);
+      }
+    if (q > q_max_)
+      {
+        rec_.push_back({eps_last_, q_last_, eps, q});
+        q_max_ = q, eps_max_ = eps;
+        // A final peak is ≥ q_max_: its half level is ≥ this one, so the
+        // records below it are never the first crossing of a half level.
+        const double level = q0_ + 0.5 * (q_max_ - q0_);
+        while (rec_[head_].q < level)
+          ++head_;
+        if (head_ > 1024 && 2 * head_ > rec_.size())
+          rec_.erase(rec_.begin(), rec_.begin() + static_cast<std::ptrdiff_t>(head_)), head_ = 0;
+        max_stored_ = std::max(max_stored_, rec_.size() - head_);
+      }
+    eps_last_ = eps, q_last_ = q;
+  }
+
+  double StepResponse::E50() const
+  {
+    if (!(q_max_ > q0_))
+      return 0.0;
+    const double level = q0_ + 0.5 * (q_max_ - q0_);
+    for (std::size_t k = head_; k < rec_.size(); ++k)
+      if (rec_[k].q >= level)
+        {
+          const Record &r = rec_[k];
+          const double  f = (level - r.q_prev) / (r.q - r.q_prev); // q_prev < level <= q
+          const double  e = r.eps_prev + f * (r.eps - r.eps_prev) - eps0_;
+          return e > 0 ? (level - q0_) / e : 0.0;
+        }
+    return 0.0;
+  }
+
+  double StepResponse::tangent() const { return n_ >= 2 && cxx_ > 0 ? cxy_ / cxx_ : 0.0; }
 
   BiaxialTest::BiaxialTest(BiaxialSpec s)
     : spec_(std::move(s))
@@ -23,6 +121,10 @@ namespace mhbs::micro
     check_bonded_sample_spec(spec_, 2);
     require(spec_.strain_rate > 0, "test/strain_rate", spec_.strain_rate, "allowed: > 0");
     require(spec_.max_strain > 0 && spec_.max_strain < 0.5, "test/max_strain", spec_.max_strain, "allowed: (0, 0.5)");
+    require(spec_.secant_strain > 0 && spec_.secant_strain < 0.5, "test/secant_strain", spec_.secant_strain,
+            "allowed: (0, 0.5)");
+    require(spec_.tangent_from >= 0 && spec_.tangent_from < spec_.tangent_to, "test/tangent_from", spec_.tangent_from,
+            "allowed: 0 <= test/tangent_from < test/tangent_to = " + to_string_exact(spec_.tangent_to));
     if (spec_.wall_kn <= 0)
       spec_.wall_kn = spec_.contact.kn;
   }
@@ -65,7 +167,7 @@ namespace mhbs::micro
 
     // 4. σw switch: stiffness and strength from Eq 5 at the test state, forces kept.
     if (spec_.bonded)
-      switch_bond_state(sys, beta_, test_state);
+      switch_bond_state(sys, beta_, test_state, spec_.bond_stiffness_factor);
     res.bonds_formed = sys.bonds.size();
     sys.dt           = sys.critical_time_step(spec_.dt_safety);
     res.dt           = sys.dt;
@@ -76,6 +178,8 @@ namespace mhbs::micro
                   if (progress)
                     progress("consolidate", f, 0.0);
                 });
+    res.consolidation_broken_fraction =
+        res.bonds_formed ? double(res.bonds_formed - sys.bonds.intact) / res.bonds_formed : 0.0;
 
     // 6. Shear: platens close at ε̇·H0, lateral walls hold σ3'.
     const double        H0 = sys.cell.walls.height(), A0 = sys.cell.walls.width() * H0;
@@ -86,7 +190,11 @@ namespace mhbs::micro
     std::sort(snaps.begin(), snaps.end());
     std::size_t next_snap = 0;
     double      ufr_sum   = 0;
-    auto        record    = [&]() {
+    // The state at the best curve point so far: the hold of the rate indicator
+    // starts from it (a copy, so the test itself is untouched).
+    DemSystem peak_state;
+    double    peak_curve_t = -std::numeric_limits<double>::infinity();
+    auto      record       = [&]() {
       CurvePoint   c;
       const Stress w  = sys.cell.walls.stress();
       const Stress lw = sys.love_weber_stress();
@@ -98,6 +206,8 @@ namespace mhbs::micro
       c.coordination    = sys.coordination_number();
       c.ufr             = sys.unbalanced_force_ratio();
       res.curve.push_back(c);
+      if (spec_.hold_steps > 0 && c.t > peak_curve_t)
+        peak_state = sys, peak_curve_t = c.t;
       if (res.curve.size() > 1)
         {
           ufr_sum += c.ufr;
@@ -108,11 +218,15 @@ namespace mhbs::micro
         snapshot(snaps[next_snap++], sys);
     };
     record();
+    const auto   q_of = [](const Stress &w) { return w.yy - w.xx; };
+    StepResponse fine(res.curve.front().eps_a, q_of(sys.cell.walls.stress()), spec_.secant_strain, spec_.tangent_from,
+                      spec_.tangent_to);
     sys.cell.walls.vel[wall_bottom] = 0.5 * v, sys.cell.walls.vel[wall_top] = -0.5 * v;
     for (std::uint64_t n = 1; n <= total; ++n)
       {
         servo_walls(sys, true, sigma3, spec_.servo_gain);
         sys.step();
+        fine.add((H0 - sys.cell.walls.height()) / H0, q_of(sys.cell.walls.stress()));
         if (n % every == 0 || n == total)
           {
             record();
@@ -134,8 +248,32 @@ namespace mhbs::micro
     res.inertial_number   = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
     res.steps             = prep_steps_ + (sys.steps - steps0);
     res.contact_updates   = prep_updates_ + (sys.contact_updates - updates0);
-    res.wall_time_s       = prep_time_ + seconds_since(t0);
     evaluate_curve(res);
+    res.E50                       = fine.E50();
+    res.E_secant                  = fine.secant();
+    res.E_tangent                 = fine.tangent();
+    res.peak_t_step               = 0.5 * fine.peak_q();
+    res.axial_strain_at_peak_step = fine.strain_at_peak();
+    res.step_record_max           = fine.max_stored();
+
+    // Rate indicators at the curve's peak, on the copy of that state.
+    if (spec_.hold_steps > 0 && std::isfinite(peak_curve_t))
+      {
+        DemSystem   &h  = peak_state;
+        const double ek = h.kinetic_energy(), ee = stored_elastic_energy(h);
+        res.kinetic_energy_fraction_peak = ee > 0 ? ek / ee : 0.0;
+        const std::size_t intact0        = h.bonds.intact;
+        h.cell.walls.vel[wall_bottom] = 0, h.cell.walls.vel[wall_top] = 0;
+        for (std::uint64_t n = 0; n < spec_.hold_steps; ++n)
+          {
+            servo_walls(h, true, sigma3, spec_.servo_gain);
+            h.step();
+          }
+        const Stress w           = h.cell.walls.stress();
+        res.hold_t_drop          = peak_curve_t > 0 ? 1 - 0.5 * (w.yy - w.xx) / peak_curve_t : 0.0;
+        res.hold_broken_fraction = res.bonds_formed ? double(intact0 - h.bonds.intact) / res.bonds_formed : 0.0;
+      }
+    res.wall_time_s = prep_time_ + seconds_since(t0);
     return res;
   }
 
@@ -159,7 +297,7 @@ namespace mhbs::micro
           {
             const double f = qb > qa ? (qh - qa) / (qb - qa) : 1.0;
             const double e = c[k - 1].eps_a + f * (c[k].eps_a - c[k - 1].eps_a);
-            r.E50          = e > c[0].eps_a ? (qh - q0) / (e - c[0].eps_a) : 0.0;
+            r.E50_curve    = e > c[0].eps_a ? (qh - q0) / (e - c[0].eps_a) : 0.0;
             break;
           }
       }

@@ -38,6 +38,14 @@ namespace mhbs::micro
     double              ufr_tolerance         = 0.01;  ///< equilibrium: unbalanced-force ratio [-]
     std::uint64_t       max_equilibrium_steps = 400000;
     std::vector<double> snapshot_strains; ///< axial strains of the VTK snapshots
+    /// Step-level stiffness (StepResponse): the secant at this axial strain, and
+    /// the initial tangent as the least-squares slope of q over this strain range
+    /// (it starts after the platen start-up transient, README) [-].
+    double secant_strain = 1e-3;
+    double tangent_from = 3e-4, tangent_to = 6e-4;
+    /// Rate indicator: steps of a hold at the peak (platens stopped, servo lateral
+    /// walls on) run on a copy of the state at the peak of the curve; 0: no hold.
+    std::uint64_t hold_steps = 2000;
   };
 
   struct CurvePoint
@@ -46,6 +54,42 @@ namespace mhbs::micro
     double sxx = 0, syy = 0, s = 0, t = 0; ///< wall stresses and invariants [Pa]
     double sxx_lw = 0, syy_lw = 0;         ///< Love–Weber [Pa]
     double intact_fraction = 0, coordination = 0, ufr = 0;
+  };
+
+  /// The step-level response q(ε_a) of one shear, q = σyy − σxx, fed at every
+  /// step: E50 (secant from the start to the first crossing of half the peak,
+  /// interpolated between the two steps that bracket it), the secant at a fixed
+  /// strain and the least-squares tangent over a strain range. The peak is known
+  /// only at the end, so it keeps the steps at which q reached a new maximum, each
+  /// with the step before it, and drops those below half the running maximum: no
+  /// final peak can have its half-crossing there. Memory: the record steps between
+  /// half the running maximum and the maximum (max_stored()).
+  class StepResponse
+  {
+  public:
+    StepResponse() = default;
+    /// Strains are taken relative to eps0, stresses to q0.
+    StepResponse(double eps0, double q0, double secant_strain, double tangent_from, double tangent_to);
+    void add(double eps, double q);
+
+    double      peak_q() const { return q_max_; }
+    double      strain_at_peak() const { return eps_max_ - eps0_; }
+    double      E50() const;                       ///< 0 while q has not risen above q0
+    double      secant() const { return secant_; } ///< (q(ε_s) − q0)/ε_s; 0 before ε_s
+    double      tangent() const;                   ///< 0 with fewer than 2 steps in range
+    std::size_t stored() const { return rec_.size() - head_; }
+    std::size_t max_stored() const { return max_stored_; }
+
+  private:
+    struct Record
+    {
+      double eps_prev, q_prev, eps, q;
+    };
+    double              eps0_ = 0, q0_ = 0, eps_s_ = 0, t_from_ = 0, t_to_ = 0;
+    double              eps_last_ = 0, q_last_ = 0, q_max_ = 0, eps_max_ = 0, secant_ = 0;
+    std::vector<Record> rec_;
+    std::size_t         head_ = 0, max_stored_ = 0;
+    double              n_ = 0, mx_ = 0, my_ = 0, cxx_ = 0, cxy_ = 0; // online covariance
   };
 
   struct BiaxialResult
@@ -63,6 +107,18 @@ namespace mhbs::micro
     double                        wall_time_s = 0, dt = 0, inertial_number = 0, ufr_mean = 0, ufr_max = 0;
     double                        sigma3_max_deviation = 0; ///< max |σxx/σ3' − 1| over the curve
     std::vector<dem::BreakRecord> breaks;
+    /// Step-level (StepResponse): E50, secant at spec.secant_strain, initial
+    /// tangent; the peak of q/2 at step level and its strain (≥ the curve's).
+    double      E50_curve = 0; ///< E50 from the curve points (depends on curve_points)
+    double      E_secant = 0, E_tangent = 0, peak_t_step = 0, axial_strain_at_peak_step = 0;
+    std::size_t step_record_max = 0; ///< most records StepResponse held at once
+    /// Bonds broken by the σw switch and the isotropic consolidation to σ3'
+    /// (before shearing), over bonds_formed.
+    double consolidation_broken_fraction = 0;
+    /// Rate indicators at the curve's peak: kinetic over stored elastic energy,
+    /// and the hold (spec.hold_steps with the platens stopped, on a copy): the
+    /// relative drop of t and the bonds it breaks (over bonds_formed).
+    double kinetic_energy_fraction_peak = 0, hold_t_drop = 0, hold_broken_fraction = 0;
   };
 
   /// What the test reports while it runs: stage, its fraction done, the strain.
@@ -100,8 +156,8 @@ namespace mhbs::micro
     double         prep_time_ = 0;
   };
 
-  /// Post-processing shared by the test and its checks: peak, E50 (secant of
-  /// σyy − σxx at half its peak), residual t (mean over the last 10 % of strain),
+  /// Post-processing shared by the test and its checks: peak, E50_curve (secant of
+  /// σyy − σxx at half its peak, from the curve points), residual t (mean over the last 10 % of strain),
   /// max dilation and max dilation rate (dε_v/dε_a over 1 % strain windows).
   void evaluate_curve(BiaxialResult &r);
 } // namespace mhbs::micro

@@ -4,11 +4,11 @@
 
 namespace mhbs::micro
 {
-  BondParameters bond_parameters(const BondGeometry &g, const HydrateProperties &h)
+  BondParameters bond_parameters(const BondGeometry &g, const HydrateProperties &h, double stiffness_factor)
   {
     BondParameters p;
     p.width = g.width;
-    p.kn    = g.width * h.E / g.thickness;
+    p.kn    = g.width * h.E / g.thickness * stiffness_factor;
     p.ks    = 2.0 / 3.0 * p.kn;
     p.kr    = p.kn * g.width * g.width / 12.0;
     p.R_tb  = g.width * h.sigma_t;

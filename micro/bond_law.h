@@ -20,8 +20,10 @@ namespace mhbs::micro
     double width = 0; ///< B [m], the lever arm that turns Eq 4b into a moment
   };
 
-  /// Eq 2 and Eq 4c–d from the bond geometry and the hydrate properties.
-  BondParameters bond_parameters(const BondGeometry &g, const HydrateProperties &h);
+  /// Eq 2 and Eq 4c–d from the bond geometry and the hydrate properties;
+  /// `stiffness_factor` multiplies the Eq 2 stiffnesses Kn, Ks, Kr (a calibration
+  /// knob, README; 1: the paper as printed), never the strengths.
+  BondParameters bond_parameters(const BondGeometry &g, const HydrateProperties &h, double stiffness_factor = 1.0);
 
   /// Shear strength without moment, Eq 4a: 1.38·0.38·(Fn+Rtb)·ln((Rcb+Rtb)/(Fn+Rtb))^0.59.
   /// Zero outside −Rtb < Fn < Rcb.

@@ -2,6 +2,8 @@
 
 #include "micro/input_error.h"
 
+#include <cmath>
+
 namespace mhbs::micro
 {
   void check_bonded_sample_spec(const BondedSampleSpec &s, int copies)
@@ -22,6 +24,8 @@ namespace mhbs::micro
         require(s.S_MH > s.S_MH0 && s.S_MH < 1, "state/S_MH", s.S_MH,
                 ("allowed: S_MH0 = " + to_string_exact(s.S_MH0) + " < S_MH < 1").c_str());
         checked_hydrate_properties(s.bond_state, {"bond/sigma_w", "bond/T", "state/rho"});
+        require(s.bond_stiffness_factor > 0 && std::isfinite(s.bond_stiffness_factor), "bond/stiffness_factor",
+                s.bond_stiffness_factor, "allowed: > 0");
       }
   }
 
@@ -76,7 +80,8 @@ namespace mhbs::micro
       {
         if (progress)
           progress("bond", 0.0);
-        const BondingResult br = bond_sample(sys, b.t0_ratio * r.d50, b.S_MH, b.S_MH0, A, r.e_p, b.bond_state);
+        const BondingResult br =
+            bond_sample(sys, b.t0_ratio * r.d50, b.S_MH, b.S_MH0, A, r.e_p, b.bond_state, b.bond_stiffness_factor);
         r.beta = br.beta, r.S_MH = br.S_MH;
       }
     return r;

@@ -36,6 +36,9 @@ namespace mhbs::micro
     double       S_MH0    = 0.2;              ///< Eq 6 threshold [-]
     double       t0_ratio = 0.05;             ///< t0_th / d50 [-]
     HydrateState bond_state{4e6, 1.0, 900.0}; ///< hydrate state at bonding
+    /// Multiplies the Eq 2 bond stiffnesses (Kn, Ks, Kr), not the strengths:
+    /// 1 is the paper as printed (README: calibration against the paper) [-].
+    double bond_stiffness_factor = 1.0;
 
     double sigma_consolidation = 0.2e6; ///< effective pressure of bonding [Pa]
   };

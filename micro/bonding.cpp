@@ -11,7 +11,7 @@ namespace mhbs::micro
 {
   template <class Sys>
   BondingResult bond_sample(Sys &sys, double t0_th, double S_MH, double S_MH0, double area, double e_p,
-                            const HydrateState &state)
+                            const HydrateState &state, double stiffness_factor)
   {
     // Candidate pairs within the bonding gap: widen the skin for the search.
     const double skin = sys.skin;
@@ -42,7 +42,7 @@ namespace mhbs::micro
     for (std::size_t k = 0; k < bi.size(); ++k)
       {
         const auto g = bond_geometry(sys.particles.r[bi[k]], sys.particles.r[bj[k]], res.beta, gaps[k]);
-        sys.add_bond(bi[k], bj[k], bond_parameters(g, h), pairs[k].R_bar, gaps[k]);
+        sys.add_bond(bi[k], bj[k], bond_parameters(g, h, stiffness_factor), pairs[k].R_bar, gaps[k]);
       }
     res.bonds = bi.size();
     sys.skin  = skin;
@@ -51,20 +51,21 @@ namespace mhbs::micro
   }
 
   template <class Sys>
-  void switch_bond_state(Sys &sys, double beta, const HydrateState &state)
+  void switch_bond_state(Sys &sys, double beta, const HydrateState &state, double stiffness_factor)
   {
     const HydrateProperties h = checked_hydrate_properties(state);
     for (std::size_t k = 0; k < sys.bonds.size(); ++k)
       {
         const auto g =
             bond_geometry(sys.particles.r[sys.bonds.i[k]], sys.particles.r[sys.bonds.j[k]], beta, sys.bonds.t0[k]);
-        sys.bonds.params[k] = bond_parameters(g, h);
+        sys.bonds.params[k] = bond_parameters(g, h, stiffness_factor);
       }
   }
 
-  template BondingResult bond_sample(dem::DemSystem &, double, double, double, double, double, const HydrateState &);
+  template BondingResult bond_sample(dem::DemSystem &, double, double, double, double, double, const HydrateState &,
+                                     double);
   template BondingResult bond_sample(dem::PeriodicSystem &, double, double, double, double, double,
-                                     const HydrateState &);
-  template void          switch_bond_state(dem::DemSystem &, double, const HydrateState &);
-  template void          switch_bond_state(dem::PeriodicSystem &, double, const HydrateState &);
+                                     const HydrateState &, double);
+  template void          switch_bond_state(dem::DemSystem &, double, const HydrateState &, double);
+  template void          switch_bond_state(dem::PeriodicSystem &, double, const HydrateState &, double);
 } // namespace mhbs::micro

@@ -20,13 +20,14 @@ namespace mhbs::micro
   /// Stage 3 on any engine (walled or periodic): bonds every pair in contact or
   /// with a gap below t0_th at the hydrate state `state`, β from the Eq 6
   /// inverse for `S_MH` in a sample of total `area` and planar void ratio `e_p`.
-  /// Throws InputError when S_MH cannot be reached.
+  /// Throws InputError when S_MH cannot be reached. `stiffness_factor`
+  /// multiplies the Eq 2 bond stiffness (bond_parameters()).
   template <class Sys>
   BondingResult bond_sample(Sys &sys, double t0_th, double S_MH, double S_MH0, double area, double e_p,
-                            const HydrateState &state);
+                            const HydrateState &state, double stiffness_factor = 1.0);
 
   /// Stage 4, the σw switch: bond stiffness and strength from Eq 5 at `state`,
   /// stored bond forces kept.
   template <class Sys>
-  void switch_bond_state(Sys &sys, double beta, const HydrateState &state);
+  void switch_bond_state(Sys &sys, double beta, const HydrateState &state, double stiffness_factor = 1.0);
 } // namespace mhbs::micro

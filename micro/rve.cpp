@@ -77,7 +77,7 @@ namespace mhbs::micro
     d50_ = r.d50, beta_ = r.beta, S_MH_ = r.S_MH;
     if (spec_.base.bonded)
       {
-        switch_bond_state(sys, beta_, spec_.test_state);
+        switch_bond_state(sys, beta_, spec_.test_state, spec_.base.bond_stiffness_factor);
         sys.dt = sys.critical_time_step(spec_.base.dt_safety);
       }
     consolidate_to(spec_.sigma, "consolidate");

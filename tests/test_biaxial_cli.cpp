@@ -47,6 +47,11 @@ TEST(BiaxialCli, RunsEndToEndAndWritesCurveSummaryAndSnapshots)
                         "bonds_formed", "intact_bond_fraction_end", "particles", "steps", "contact_updates",
                         "wall_time_s", "contact_updates_per_s", "breaks"})
     EXPECT_TRUE(j.contains(k)) << k;
+  // Issue 11: step-level stiffness, consolidation damage, rate indicators.
+  for (const char *k : {"E50_curve", "E_secant", "E_tangent", "peak_t_step", "consolidation_broken_fraction",
+                        "kinetic_energy_fraction_peak", "hold_t_drop", "hold_broken_fraction"})
+    EXPECT_TRUE(j.contains(k) && j["runs"][1].contains(k)) << k;
+  EXPECT_GE(j["peak_t_step"].get<double>(), j["peak_t"].get<double>()) << "the steps include the curve points";
   EXPECT_EQ(j["particles"], 120);
   EXPECT_EQ(j["runs"].size(), 2u);
   EXPECT_EQ(j["runs"][1]["sigma_w"], 20e6);
@@ -133,4 +138,19 @@ TEST(BiaxialCli, AnExplicitSingleValueIsNeverSilentlyOverridden)
   EXPECT_EQ(run(tiny + " --set test/sigma_w_values= --set state/sigma_w=10e6 --json --output " + dir, out, err), 0)
       << err;
   EXPECT_EQ(nlohmann::json::parse(out)["runs"][0]["sigma_w"].get<double>(), 10e6);
+}
+
+// bond/stiffness_factor must be > 0: one line naming it, exit 2, no output.
+TEST(BiaxialCli, NonPositiveBondStiffnessFactorIsOneLineExitTwo)
+{
+  const std::string dir = testing::TempDir() + "mhbs_biaxial_bad_factor";
+  fs::remove_all(dir);
+  std::string out, err;
+  for (const char *v : {"0", "-0.5"})
+    {
+      EXPECT_EQ(run(tiny + " --set bond/stiffness_factor=" + v + " --output " + dir, out, err), 2) << v;
+      EXPECT_NE(err.find("bond/stiffness_factor"), std::string::npos) << err;
+      EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+      EXPECT_FALSE(fs::exists(dir));
+    }
 }

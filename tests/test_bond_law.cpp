@@ -30,6 +30,27 @@ TEST(BondLaw, StiffnessFromEq2)
   EXPECT_NEAR(p.kr, p.kn * 1.9e-3 * 1.9e-3 / 12.0, 1e-12 * p.kr);
 }
 
+// bond/stiffness_factor (issue 11 §3): Kn, Ks, Kr scale by the factor, the
+// strengths and the width do not. Kn = (B E/t)·f is the same product as the
+// unscaled Kn times f (bitwise); Ks and Kr are derived from Kn (a few ulps).
+TEST(BondLaw, StiffnessFactorScalesStiffnessNotStrength)
+{
+  const auto g = bond_geometry(3.8e-3, 3.2e-3, 0.9, 1e-4);
+  const auto h = hydrate_properties_eq5({10e6, 1.0, 900.0});
+  const auto p = bond_parameters(g, h);
+  EXPECT_EQ(bond_parameters(g, h, 1.0).kn, p.kn) << "factor 1: the paper as printed, bitwise";
+  for (double f : {1.0 / 65.0, 1.0 / 30.0, 3.0})
+    {
+      const auto q = bond_parameters(g, h, f);
+      EXPECT_EQ(q.kn, p.kn * f) << f;
+      EXPECT_DOUBLE_EQ(q.ks, p.ks * f) << f;
+      EXPECT_DOUBLE_EQ(q.kr, p.kr * f) << f;
+      EXPECT_EQ(q.R_tb, p.R_tb) << f;
+      EXPECT_EQ(q.R_cb, p.R_cb) << f;
+      EXPECT_EQ(q.width, p.width) << f;
+    }
+}
+
 TEST(BondLaw, StrengthLimitsFromEq4cd)
 {
   const auto p = reference_bond();

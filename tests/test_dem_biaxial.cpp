@@ -101,3 +101,70 @@ TEST(DemBiaxial, HigherPeakAtTwentyThanAtFiveMPaBackpressure)
   EXPECT_GT(r20.intact_bond_fraction_end, r5.intact_bond_fraction_end);
   EXPECT_EQ(r5.bonds_formed, r20.bonds_formed);
 }
+
+// StepResponse on a synthetic record with hand-computed answers (issue 11 §2).
+// Steps h = 0.25 (exact binary fractions), q = 0, 3, 5, 2, 6, 9, 4, 1: the peak
+// is 9, half of it 4.5 is first crossed between (0.25, 3) and (0.5, 5) — before
+// the dip to 2, not on the rise after it — at 0.25 + 0.25·(4.5 − 3)/(5 − 3) =
+// 0.4375: E50 = 4.5/0.4375. Secant at 0.625, between (0.5, 5) and (0.75, 2):
+// q = 3.5, 3.5/0.625 = 5.6. Tangent over [0.75, 1.25]: the points (0.75, 2),
+// (1, 6), (1.25, 9), least-squares slope (−0.25·(2 − 17/3) + 0.25·(9 − 17/3)) /
+// (2·0.25²) = 14. The records below half the running maximum are dropped.
+TEST(DemBiaxial, StepResponseHalfPeakSecantAndTangentOnASyntheticCurve)
+{
+  StepResponse r(0.0, 0.0, 0.625, 0.75, 1.25);
+  const double q[] = {3, 5, 2, 6, 9, 4, 1};
+  for (int k = 0; k < 7; ++k)
+    r.add(0.25 * (k + 1), q[k]);
+  EXPECT_EQ(r.peak_q(), 9.0);
+  EXPECT_EQ(r.strain_at_peak(), 1.25);
+  EXPECT_NEAR(r.E50(), 4.5 / 0.4375, 1e-14 * r.E50());
+  EXPECT_NEAR(r.secant(), 5.6, 1e-14);
+  EXPECT_NEAR(r.tangent(), 14.0, 1e-13);
+  EXPECT_EQ(r.stored(), 3u) << "records 5, 6, 9 (>= 4.5); 3 dropped";
+  EXPECT_EQ(r.max_stored(), 3u);
+
+  // Relative to a start (eps0, q0) ≠ 0: the same curve shifted gives the same moduli.
+  StepResponse s(0.5, 1e6, 0.625, 0.75, 1.25);
+  for (int k = 0; k < 7; ++k)
+    s.add(0.5 + 0.25 * (k + 1), 1e6 + q[k]);
+  EXPECT_NEAR(s.E50(), 4.5 / 0.4375, 1e-9 * r.E50());
+  EXPECT_NEAR(s.secant(), 5.6, 1e-9);
+  // A curve that never rises: no E50.
+  StepResponse flat(0.0, 1.0, 0.1, 0.0, 0.2);
+  flat.add(0.1, 0.5);
+  EXPECT_EQ(flat.E50(), 0.0);
+}
+
+// E50, the secant and the tangent are computed from every step, so two runs of
+// the same sample with other curve sampling (curve_points) and another end
+// strain (max_strain, both beyond the peak) give the same values: the steps up to
+// the peak are the same computation (the curve points and the end strain only
+// choose where to record), so the step-level moduli are bitwise equal; the test
+// allows 1e-12 relative. E50 from the curve points (the old definition) differs by
+// percents between these two samplings: this test fails against it.
+TEST(DemBiaxial, StepLevelE50IndependentOfCurveSamplingAndEndStrain)
+{
+  BiaxialSpec a = small_spec(300, 0.02), b = a;
+  a.curve_points = 300;
+  b.max_strain   = 0.03;
+  b.curve_points = 37;
+  BiaxialTest ta(a), tb(b);
+  ta.prepare(), tb.prepare();
+  const auto ra = ta.shear({10e6, 1.0, 900.0}, 1e6), rb = tb.shear({10e6, 1.0, 900.0}, 1e6);
+  ASSERT_LT(ra.axial_strain_at_peak_step, 0.02) << "the peak lies within both runs";
+  EXPECT_EQ(ra.peak_t_step, rb.peak_t_step);
+  EXPECT_NEAR(ra.E50, rb.E50, 1e-12 * ra.E50);
+  EXPECT_NEAR(ra.E_secant, rb.E_secant, 1e-12 * ra.E_secant);
+  EXPECT_NEAR(ra.E_tangent, rb.E_tangent, 1e-12 * ra.E_tangent);
+  EXPECT_GT(ra.E50, 0.0);
+  EXPECT_GT(std::abs(ra.E50_curve / rb.E50_curve - 1), 1e-3)
+      << "the curve-point E50 depends on the sampling (else this test could not fail)";
+  // The step-level peak is at least the best curve point.
+  EXPECT_GE(ra.peak_t_step, ra.peak_t);
+  // The consolidation damage and the rate indicators are reported.
+  EXPECT_GE(ra.consolidation_broken_fraction, 0.0);
+  EXPECT_LT(ra.consolidation_broken_fraction, 1.0);
+  EXPECT_GT(ra.kinetic_energy_fraction_peak, 0.0);
+  EXPECT_GT(ra.step_record_max, 0u);
+}
