@@ -13,6 +13,7 @@
 #include "apps/command_compare.h"
 
 #include "apps/command_wellbore.h"
+#include "apps/rve_parameters.h"
 #include "macro/analytic_solutions.h"
 #include "micro/input_error.h"
 #include "micro/input_text.h"
@@ -206,6 +207,8 @@ namespace mhbs::app
         p.global_refinements = v.refinements;
         if (std::isfinite(v.margin))
           p.material.switch_margin = v.margin;
+        if (v.model == "dem_rve" || v.model == "adaptive") // section rve, whatever material/model says
+          read_rve_parameters(prm, p.material);
         if (p.material.model == "mohr_coulomb" || p.material.model == "adaptive")
           check_in_situ_state(p, v.fitted || prm.string("material/parameters") == "explicit");
         if (v.closed_form() && !macro::wellbore_closed_form(p.material, p.inner_radius, sH, sh, pw))
@@ -302,22 +305,25 @@ namespace mhbs::app
       {
         const Outcome &o = out[i];
         const auto    &r = o.run;
-        nlohmann::json e = {{"variant", variants[i].text},
-                            {"model", variants[i].model},
-                            {"constants", variants[i].fitted ? "fitted" : "material"},
-                            {"global_refinements",
-                             variants[i].closed_form() ? nlohmann::json() : nlohmann::json(variants[i].refinements)},
-                            {"dofs", r.n_dofs},
-                            {"gauss_points", r.n_gauss_points},
-                            {"wall_time_s", o.wall_time},
-                            {"speedup", (reference >= 0 ? ref_time : slowest) / std::max(o.wall_time, 1e-9)},
-                            {"newton_iterations", r.total_newton_iterations},
-                            {"cutbacks", r.cutbacks},
-                            {"dem_points", r.dem_points},
-                            {"model_switches", r.switches},
-                            {"contact_updates", r.contact_updates},
-                            {"wall_displacement", o.closure},
-                            {"plastic_radius", o.plastic_radius}};
+        nlohmann::json e = {
+            {"variant", variants[i].text},
+            {"model", variants[i].model},
+            {"constants", variants[i].fitted ? "fitted" : "material"},
+            {"global_refinements",
+             variants[i].closed_form() ? nlohmann::json() : nlohmann::json(variants[i].refinements)},
+            {"dofs", r.n_dofs},
+            {"gauss_points", r.n_gauss_points},
+            {"wall_time_s", o.wall_time},
+            {"speedup", variants[i].closed_form()
+                            ? nlohmann::json() // no mesh, no solve: not a speedup
+                            : nlohmann::json((reference >= 0 ? ref_time : slowest) / std::max(o.wall_time, 1e-9))},
+            {"newton_iterations", r.total_newton_iterations},
+            {"cutbacks", r.cutbacks},
+            {"dem_points", r.dem_points},
+            {"model_switches", r.switches},
+            {"contact_updates", r.contact_updates},
+            {"wall_displacement", o.closure},
+            {"plastic_radius", o.plastic_radius}};
         if (std::isfinite(variants[i].margin))
           e["switch_margin"] = variants[i].margin;
         if (analytic)
@@ -397,12 +403,13 @@ namespace mhbs::app
             std::ostringstream row;
             row << std::fixed << "| " << e["variant"].get<std::string>() << " | " << e["gauss_points"].get<long>()
                 << " | " << std::setprecision(2) << e["wall_time_s"].get<double>() << " | " << std::setprecision(1)
-                << e["speedup"].get<double>() << " | " << e["newton_iterations"].get<long>() << " | "
-                << e["dem_points"].get<long>() << " | " << std::scientific << std::setprecision(2)
-                << double(e["contact_updates"].get<unsigned long>()) << " | " << std::fixed << std::setprecision(4)
-                << 1e3 * e["wall_displacement"].get<double>() << " | " << std::setprecision(3)
-                << e["plastic_radius"].get<double>() << " | " << sci(e["error_wall_displacement"]) << " | "
-                << sci(e["error_plastic_radius"]) << " | " << sci(e["error_stress_l2"]) << " |\n";
+                << (e["speedup"].is_null() ? std::string("-") : number(e["speedup"])) << " | "
+                << e["newton_iterations"].get<long>() << " | " << e["dem_points"].get<long>() << " | "
+                << std::scientific << std::setprecision(2) << double(e["contact_updates"].get<unsigned long>()) << " | "
+                << std::fixed << std::setprecision(4) << 1e3 * e["wall_displacement"].get<double>() << " | "
+                << std::setprecision(3) << e["plastic_radius"].get<double>() << " | "
+                << sci(e["error_wall_displacement"]) << " | " << sci(e["error_plastic_radius"]) << " | "
+                << sci(e["error_stress_l2"]) << " |\n";
             md << row.str();
           }
         std::ofstream(ctx.output->file("comparison.md")) << md.str();

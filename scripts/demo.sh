@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The README's demo command: install dependencies, build, run the main demo:
 # the hydrate and surrogate laws over the paper's backpressure range, then the
-# wellbore speed-vs-error comparison (`mhbs compare examples/compare.prm`; the
-# DEM-RVE and adaptive variants join it once the periodic RVE exists).
+# surrogate-vs-DEM speed-vs-error comparison of the FE2 wellbore
+# (`mhbs compare examples/compare_demo.prm`: closed form, paper and fitted
+# surrogates, adaptive at three thresholds, full DEM; <= 5 minutes on 2 cores)
+# and its pictures (front.png, profiles.png, maps.png).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
@@ -25,5 +27,9 @@ for sw in 5 10 15 20; do
                sw, peq/1e6, e/1e6, sc/1e6, st/1e6, e50/1e6, c/1e6, phi }'
 done
 echo
-"$mhbs" compare "$root/examples/compare.prm" --output "$out/compare"
-echo "Each run's summary.json is under $out/; the comparison table is $out/compare/comparison.csv."
+cd "$root" # compare_demo.prm names examples/surrogate_rve.prm relative to the checkout
+"$mhbs" compare examples/compare_demo.prm --output "$out/compare" --overwrite
+py=/usr/bin/python3 # Debian's python3-matplotlib belongs to the system interpreter
+[[ -x "$py" ]] || py=python3
+"$py" scripts/plot_compare.py "$out/compare"
+echo "Each run's summary.json is under $out/; the comparison table is $out/compare/comparison.{csv,md}."

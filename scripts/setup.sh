@@ -13,9 +13,8 @@ PACKAGES=(
   nlohmann-json3-dev
   clang-format            # the format test (scripts/format.sh --check)
   git
+  python3-matplotlib      # the demo's pictures (scripts/plot_compare.py, scripts/plot.py)
 )
-# Optional extras: plots (scripts/plot.py) — set MHBS_WITH_PLOTS=1 to install.
-if [[ "${MHBS_WITH_PLOTS:-0}" == "1" ]]; then PACKAGES+=(python3-matplotlib); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

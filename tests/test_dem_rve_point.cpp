@@ -205,3 +205,28 @@ TEST(DemRvePoint, AnUnrelaxedRveSaysInaccurate)
   macro::DemRvePoint relaxed(rve, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
   EXPECT_EQ(relaxed.update(de).status, macro::UpdateStatus::ok);
 }
+
+TEST(DemRvePoint, AnRveWhoseBondsHaveAllBrokenGoesOnAsSand)
+{
+  // Pure shear at constant volume far past the peak (8 %): the bonds break, the
+  // point goes on as a frictional packing: every update returns a finite,
+  // compressive stress and the probed tangent stays positive definite.
+  macro::DemRvePoint p(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::committed,
+                       macro::DemRvePoint::NewtonPath::rollback);
+  macro::Mandel6     de = macro::Mandel6::Zero();
+  de[0] = 5e-3, de[1] = -5e-3;
+  for (int k = 0; k < 16; ++k)
+    {
+      const auto r = p.update(de);
+      ASSERT_NE(r.status, macro::UpdateStatus::failed) << "increment " << k;
+      ASSERT_TRUE(r.stress.allFinite());
+      ASSERT_LT(r.stress[0] + r.stress[1], 0.0) << "compressive mean stress, increment " << k;
+      p.commit();
+    }
+  EXPECT_LT(p.diagnostics().intact_bond_fraction, 0.02) << "the bonds have (nearly) all broken";
+  const Eigen::SelfAdjointEigenSolver<macro::Tangent6> eig(0.5 * (p.probed_tangent() + p.probed_tangent().transpose()));
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+  const auto r = p.update(macro::Mandel6::Zero());
+  EXPECT_NE(r.status, macro::UpdateStatus::failed);
+  EXPECT_NEAR(r.stress[0], p.committed_stress()[0], 0.05 * std::abs(p.committed_stress()[0]));
+}

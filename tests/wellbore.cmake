@@ -11,3 +11,7 @@ add_dependencies(test_wellbore_cli mhbs)
 mhbs_add_test(test_fem_dem_cli LABELS integration mpi SOURCES test_fem_dem_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_fem_dem_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
 add_dependencies(test_fem_dem_cli mhbs)
+# Adaptive surrogate -> DEM wellbore and the FE2 hard cases (issue 10 §4).
+mhbs_add_test(test_adaptive_cli LABELS integration SOURCES test_adaptive_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_adaptive_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
+add_dependencies(test_adaptive_cli mhbs)

@@ -1,0 +1,128 @@
+// Adaptive surrogate → DEM wellbore and the hard cases of issue 10 §4, as a user
+// runs them, on the small FE² case (8 Q2 cells, 72 Gauss points, 200-disk RVEs).
+// Each case converges or fails with one line naming the cause (exit code 2).
+#include "tests/cli_runner.h"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+using mhbs::test::fresh_output_dir;
+using mhbs::test::run_mhbs;
+
+namespace
+{
+  const std::string examples   = std::string(MHBS_SOURCE_DIR) + "/examples/";
+  const std::string small_case = "wellbore " + examples + "wellbore_fem_dem.prm " + examples +
+                                 "surrogate_rve.prm --set mesh/global_refinements=0 --set rve/particles=200 "
+                                 "--set output/checkpoint_interval=0 --json";
+
+  nlohmann::json run(const std::string &extra, const std::string &dir)
+  {
+    const auto r = run_mhbs(small_case + " " + extra + " --output " + dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json{};
+  }
+
+  struct Cell
+  {
+    double r;
+    int    model, switch_step;
+  };
+
+  std::vector<Cell> cells(const std::string &dir)
+  {
+    std::ifstream     in(dir + "/cells.csv");
+    std::string       line;
+    std::vector<Cell> c;
+    while (std::getline(in, line))
+      {
+        if (line.empty() || line[0] == '#' || line[0] == 'x')
+          continue;
+        std::stringstream s(line);
+        double            x, y, m, k;
+        char              comma;
+        s >> x >> comma >> y >> comma >> m >> comma >> k;
+        c.push_back({std::hypot(x, y), int(m), int(k)});
+      }
+    return c;
+  }
+} // namespace
+
+TEST(AdaptiveCli, MarginOneIsTheFullDemRunBitwise)
+{
+  // Every point switches at the first step, from the in-situ stress: the RVE is
+  // not consolidated again, so the run is the dem_rve run.
+  const std::string steps = "--set loading/load_steps=2 --set loading/mud_pressure=14e6";
+  const auto        dem = run(steps + " --set material/model=dem_rve", fresh_output_dir("adaptive_dem"));
+  const auto        ad  = run(steps + " --set material/model=adaptive --set adaptive/switch_margin=1",
+                              fresh_output_dir("adaptive_one"));
+  ASSERT_FALSE(dem.empty());
+  ASSERT_FALSE(ad.empty());
+  EXPECT_EQ(ad["model_switches"], 72);
+  EXPECT_EQ(ad["dem_points_per_step"], nlohmann::json({72, 72}));
+  EXPECT_EQ(ad["wall_displacement"].get<double>(), dem["wall_displacement"].get<double>());
+  EXPECT_EQ(ad["newton_iterations"], dem["newton_iterations"]);
+}
+
+TEST(AdaptiveCli, OnlyPointsNearTheWallSwitchAndTheyStayDem)
+{
+  // Isotropic far field: the surrogate's mobilised strength falls with r, so the
+  // switched cells form a ring at the wall, growing with the drawdown.
+  const auto dir = fresh_output_dir("adaptive_ring");
+  const auto j   = run("--set material/model=adaptive --set adaptive/switch_margin=0.8 --set loading/load_steps=3 "
+                           "--set rve/particles=400 --set solver/threads=2",
+                           dir); // 200-disk RVEs cannot carry the switched wall stresses: 400
+  ASSERT_FALSE(j.empty());
+  const auto per_step = j["dem_points_per_step"].get<std::vector<long>>();
+  ASSERT_EQ(per_step.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(per_step.begin(), per_step.end())) << j["dem_points_per_step"];
+  EXPECT_GT(per_step.back(), 0) << "t/t_f reaches 0.2 at the innermost Gauss points at 13.5 MPa";
+  EXPECT_LT(per_step.back(), 72) << "the far field stays on the surrogate";
+  EXPECT_EQ(j["model_switches"].get<long>(), per_step.back());
+  double max_dem = 0, min_surrogate = 1e9;
+  for (const auto &c : cells(dir))
+    if (c.model == 2)
+      {
+        max_dem = std::max(max_dem, c.r);
+        EXPECT_GE(c.switch_step, 1);
+      }
+    else
+      {
+        min_surrogate = std::min(min_surrogate, c.r);
+        EXPECT_EQ(c.switch_step, -1);
+      }
+  EXPECT_LT(max_dem, min_surrogate) << "DEM cells lie inside the surrogate cells";
+}
+
+TEST(AdaptiveCli, DrawdownBeyondCollapseWithDemPointsFailsNamingTheMudPressure)
+{
+  const auto r = run_mhbs(small_case +
+                          " --set material/model=dem_rve --set loading/mud_pressure=10.5e6 --set loading/load_steps=1 "
+                          "--set solver/max_cutbacks=1 --set solver/max_newton_iterations=8 --output " +
+                          fresh_output_dir("collapse"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  // Progress lines may precede it; the error is one line, the last.
+  const auto at = r.err.find("mhbs: error: wellbore: no equilibrium at mud pressure");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("mhbs: error", at + 1), std::string::npos) << "one error line";
+  EXPECT_EQ(r.err.find('\n', at), r.err.size() - 1) << r.err;
+}
+
+TEST(AdaptiveCli, AVeryLargeLoadStepIsCutBackAndConverges)
+{
+  // One load step whose RVE increments exceed rve/max_strain_increment: the
+  // update fails, the step is halved until the increments fit.
+  const auto j = run("--set material/model=dem_rve --set loading/load_steps=1 --set loading/mud_pressure=14e6 "
+                     "--set rve/max_strain_increment=4e-4",
+                     fresh_output_dir("big_step"));
+  ASSERT_FALSE(j.empty());
+  EXPECT_GT(j["cutbacks"].get<long>(), 0);
+  EXPECT_EQ(j["final_load_factor"], 1.0);
+  EXPECT_TRUE(j["complete"].get<bool>());
+}
