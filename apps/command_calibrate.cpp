@@ -28,7 +28,7 @@ namespace mhbs::app
     /// The settings of one run of biaxial paths.
     struct PathSettings
     {
-      double max_strain = 0, increment = 0, stop_after_peak = 0, stop_window = 0;
+      double max_strain = 0, increment = 0, stop_after_peak = 0, stop_window = 0, secant_strain = 1e-3;
     };
 
     /// One biaxial path on a freshly prepared RVE, and what it cost.
@@ -108,7 +108,7 @@ namespace mhbs::app
             }
         }
       path.contact_updates = rve.system().contact_updates - updates0;
-      path.summary         = fit::summarise_path(path.curve);
+      path.summary         = fit::summarise_path(path.curve, set.secant_strain);
       path.wall_s          = seconds_since(t0);
       return path;
     }
@@ -198,10 +198,14 @@ namespace mhbs::app
     prm.declare_real("calibrate/stop_window", 0.005, "-", RealRange::non_negative(),
                      "axial strain past the peak before a drop ends the path (a bond-break cascade of a small RVE "
                      "drops t for a few increments and recovers)");
-    prm.declare_choice("calibrate/modulus", "E50", "E50|initial",
-                       "the surrogate's E: from E50, the plane-strain secant to half the peak, or from M, the "
-                       "axial modulus of the probed initial tangent with sigma_xx held; E = (mean over the paths) "
-                       "x (1 - nu^2), so that the surrogate's own plane-strain biaxial modulus is that value");
+    prm.declare_choice("calibrate/modulus", "E50", "E50|initial|secant",
+                       "the surrogate's E: from E50, the plane-strain secant to half the peak, from M, the "
+                       "axial modulus of the probed initial tangent with sigma_xx held, or from the secant to "
+                       "calibrate/secant_strain; E = (mean over the paths) x (1 - nu^2), so that the surrogate's own "
+                       "plane-strain biaxial modulus is that value");
+    prm.declare_real("calibrate/secant_strain", 1e-3, "-", RealRange{0.0, 0.1, false, true},
+                     "axial strain of the secant modulus (modulus = secant: the strain level of the scene, e.g. "
+                     "the wellbore's wall strain)");
     prm.declare_choice("calibrate/poisson_ratio", "material", "material|tangent",
                        "the surrogate's nu: material/poisson_ratio (the nu_zz of the FE2 model), or the mean nu "
                        "of the paths' isotropic tangent fits (must lie in [0, 0.5))");
@@ -219,6 +223,7 @@ namespace mhbs::app
     PathSettings              set;
     set.max_strain = prm.real("calibrate/max_strain"), set.increment = prm.real("calibrate/strain_increment");
     set.stop_after_peak = prm.real("calibrate/stop_after_peak"), set.stop_window = prm.real("calibrate/stop_window");
+    set.secant_strain = prm.real("calibrate/secant_strain");
     if (!(set.increment < set.max_strain))
       throw InputError("calibrate/strain_increment", to_string_exact(set.increment),
                        "allowed: < calibrate/max_strain = " + to_string_exact(set.max_strain));
@@ -264,11 +269,12 @@ namespace mhbs::app
       if (e)
         std::rethrow_exception(e);
 
-    std::vector<double> s, t, E50s, Ms, nus, psis;
+    std::vector<double> s, t, E50s, Ms, nus, psis, secants;
     for (const Path &p : paths)
       {
         s.push_back(p.summary.peak_s), t.push_back(p.summary.peak_t);
         E50s.push_back(p.summary.E50), Ms.push_back(p.elastic.M), nus.push_back(p.elastic.nu);
+        secants.push_back(p.summary.E_secant);
         if (std::isfinite(p.summary.psi_deg))
           psis.push_back(p.summary.psi_deg);
         if (!std::isfinite(p.summary.E50) || !(p.summary.E50 > 0))
@@ -292,11 +298,16 @@ namespace mhbs::app
                            " Pa, phi = " + to_string_exact(line.phi_deg) +
                            " deg, not a Mohr-Coulomb material (c >= 0, 0 < phi < 90); allowed: more or more widely "
                            "spaced confining stresses, or a larger rve/particles");
-    const std::string modulus    = prm.string("calibrate/modulus");
-    const double      E          = young * (modulus == "E50" ? mean(E50s) : mean(Ms));
-    const bool        fitted_psi = prm.string("calibrate/dilatancy") == "fitted";
-    const double      psi        = fitted_psi && !psis.empty() ? std::clamp(mean(psis), 0.0, line.phi_deg) : 0.0;
-    const double      wall       = seconds_since(t0);
+    const std::string modulus = prm.string("calibrate/modulus");
+    const double      E = young * (modulus == "E50" ? mean(E50s) : modulus == "initial" ? mean(Ms) : mean(secants));
+    if (!(E > 0) || !std::isfinite(E))
+      throw InputError("calibrate/modulus", modulus,
+                       "gives E = " + to_string_exact(E) +
+                           " Pa (a path shorter than calibrate/secant_strain, or a softening start); allowed: E50, "
+                           "or a secant_strain inside every path");
+    const bool   fitted_psi = prm.string("calibrate/dilatancy") == "fitted";
+    const double psi        = fitted_psi && !psis.empty() ? std::clamp(mean(psis), 0.0, line.phi_deg) : 0.0;
+    const double wall       = seconds_since(t0);
 
     // ---- outputs
     std::ostringstream table, curves, prmfile;
@@ -339,6 +350,7 @@ namespace mhbs::app
                         {"axial_strain_at_peak", r.strain_at_peak},
                         {"E50", r.E50},
                         {"E50_young", young * r.E50},
+                        {"E_secant", r.E_secant},
                         {"E_initial", p.elastic.E},
                         {"nu", p.elastic.nu},
                         {"M_initial", p.elastic.M},
@@ -379,7 +391,11 @@ namespace mhbs::app
             << " MPa (standard error " << se(line.c_standard_error, 1e-6) << "), phi = " << sig(line.phi_deg)
             << " deg (standard error " << se(line.phi_standard_error_deg, 1) << "), R^2 = " << sig(line.r2, 6)
             << ", max |residual| = " << sig(line.max_abs_residual / 1e6) << " MPa\n"
-            << "# E = " << (modulus == "E50" ? "mean E50" : "mean M_initial (the initial tangents' axial modulus)")
+            << "# E = "
+            << (modulus == "E50" ? "mean E50"
+                : modulus == "initial"
+                    ? "mean M_initial (the initial tangents' axial modulus)"
+                    : "mean secant to calibrate/secant_strain = " + to_string_exact(set.secant_strain))
             << " over the paths x (1 - nu^2); nu = "
             << (nu_source == "material" ? "material/poisson_ratio of the input (the FE2 nu_zz)"
                                         : "mean of the tangents' nu")

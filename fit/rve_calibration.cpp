@@ -31,7 +31,21 @@ namespace mhbs::fit
     return nan;
   }
 
-  PathSummary summarise_path(const std::vector<PathPoint> &path)
+  double secant_modulus_at_strain(const std::vector<double> &strain, const std::vector<double> &q, double d_strain)
+  {
+    if (strain.size() != q.size() || q.size() < 2 || !(d_strain > 0))
+      return nan;
+    const double target = strain[0] + d_strain;
+    for (std::size_t k = 1; k < q.size(); ++k)
+      if (strain[k] >= target)
+        {
+          const double f = strain[k] > strain[k - 1] ? (target - strain[k - 1]) / (strain[k] - strain[k - 1]) : 1.0;
+          return (q[k - 1] + f * (q[k] - q[k - 1]) - q[0]) / d_strain;
+        }
+    return nan;
+  }
+
+  PathSummary summarise_path(const std::vector<PathPoint> &path, double secant_strain)
   {
     PathSummary r;
     if (path.empty())
@@ -45,6 +59,7 @@ namespace mhbs::fit
     for (const PathPoint &x : path)
       e.push_back(x.eps_a), q.push_back(x.sigma1 - x.sigma3);
     r.E50                = secant_modulus_at_half_peak(e, q);
+    r.E_secant           = secant_modulus_at_strain(e, q, secant_strain);
     const PathPoint &end = path.back();
     const double     dg  = (end.eps_a - p.eps_a) - (end.eps_lat - p.eps_lat);
     r.psi_deg            = r.peak_index + 1 < path.size() && dg > 0

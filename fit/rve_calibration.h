@@ -26,7 +26,8 @@ namespace mhbs::fit
   {
     std::size_t peak_index = 0;
     double      peak_t = 0, peak_s = 0, strain_at_peak = 0, intact_at_peak = 1;
-    double      E50 = 0; ///< secant of q = σ1 − σ3 to half its peak [Pa] (NaN: not reached)
+    double      E50      = 0; ///< secant of q = σ1 − σ3 to half its peak [Pa] (NaN: not reached)
+    double      E_secant = 0; ///< secant of q to the axial strain secant_strain [Pa] (NaN: not reached)
     /// Dilation angle from peak to the end: sin ψ = Δε_v / (Δε_a − Δε_lat) (NaN
     /// without points after the peak).
     double psi_deg = 0;
@@ -39,8 +40,14 @@ namespace mhbs::fit
   /// peak at the start.
   double secant_modulus_at_half_peak(const std::vector<double> &strain, const std::vector<double> &q);
 
-  /// Peak (largest t), E50, strain and intact-bond fraction at the peak, ψ.
-  PathSummary summarise_path(const std::vector<PathPoint> &path);
+  /// The secant (q(ε0 + Δε) − q0)/Δε from the start ε0 to the strain ε0 + Δε,
+  /// q linearly interpolated between the two points that bracket it. NaN if the
+  /// curve ends before it, or Δε ≤ 0.
+  double secant_modulus_at_strain(const std::vector<double> &strain, const std::vector<double> &q, double d_strain);
+
+  /// Peak (largest t), E50, the secant at `secant_strain`, strain and intact-bond
+  /// fraction at the peak, ψ.
+  PathSummary summarise_path(const std::vector<PathPoint> &path, double secant_strain = 1e-3);
 
   /// Isotropic elastic constants of a plane-strain tangent (3×3 Mandel: xx, yy,
   /// √2·xy). With a = (C_xx,xx + C_yy,yy)/2 = λ + 2G and b = (C_xx,yy + C_yy,xx)/2

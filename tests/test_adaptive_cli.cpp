@@ -59,9 +59,9 @@ TEST(AdaptiveCli, MarginOneIsTheFullDemRunBitwise)
   // Every point switches at the first step, from the in-situ stress: the RVE is
   // not consolidated again, so the run is the dem_rve run.
   const std::string steps = "--set loading/load_steps=2 --set loading/mud_pressure=14e6";
-  const auto        dem = run(steps + " --set material/model=dem_rve", fresh_output_dir("adaptive_dem"));
-  const auto        ad  = run(steps + " --set material/model=adaptive --set adaptive/switch_margin=1",
-                              fresh_output_dir("adaptive_one"));
+  const auto        dem   = run(steps + " --set material/model=dem_rve", fresh_output_dir("adaptive_dem"));
+  const auto        ad =
+      run(steps + " --set material/model=adaptive --set adaptive/switch_margin=1", fresh_output_dir("adaptive_one"));
   ASSERT_FALSE(dem.empty());
   ASSERT_FALSE(ad.empty());
   EXPECT_EQ(ad["model_switches"], 72);
@@ -76,8 +76,8 @@ TEST(AdaptiveCli, OnlyPointsNearTheWallSwitchAndTheyStayDem)
   // switched cells form a ring at the wall, growing with the drawdown.
   const auto dir = fresh_output_dir("adaptive_ring");
   const auto j   = run("--set material/model=adaptive --set adaptive/switch_margin=0.8 --set loading/load_steps=3 "
-                           "--set rve/particles=400 --set solver/threads=2",
-                           dir); // 200-disk RVEs cannot carry the switched wall stresses: 400
+                         "--set rve/particles=400 --set solver/threads=2",
+                       dir); // 200-disk RVEs cannot carry the switched wall stresses: 400
   ASSERT_FALSE(j.empty());
   const auto per_step = j["dem_points_per_step"].get<std::vector<long>>();
   ASSERT_EQ(per_step.size(), 3u);
@@ -125,4 +125,55 @@ TEST(AdaptiveCli, AVeryLargeLoadStepIsCutBackAndConverges)
   EXPECT_GT(j["cutbacks"].get<long>(), 0);
   EXPECT_EQ(j["final_load_factor"], 1.0);
   EXPECT_TRUE(j["complete"].get<bool>());
+}
+
+namespace
+{
+  /// A small full-DEM drawdown (200-disk RVEs, 14 MPa in two steps) with `extra` settings.
+  mhbs::test::CliResult dem_case(const std::string &extra, const std::string &name)
+  {
+    return run_mhbs(small_case +
+                    " --set material/model=dem_rve --set loading/load_steps=2 "
+                    "--set loading/mud_pressure=14e6 " +
+                    extra + " --output " + fresh_output_dir(name));
+  }
+
+  /// Converged (exit 0, a drawdown that closes the well) or one clean error line (exit 2).
+  void expect_converged_or_one_line(const mhbs::test::CliResult &r, const std::string &what)
+  {
+    if (r.code == 0)
+      {
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_TRUE(j["complete"].get<bool>()) << what;
+        EXPECT_GT(j["wall_displacement"].get<double>(), 0.0) << what;
+        return;
+      }
+    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+    const auto at = r.err.find("mhbs: error:");
+    ASSERT_NE(at, std::string::npos) << what << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n', at), r.err.size() - 1) << what << ": one line, the last: " << r.err;
+  }
+} // namespace
+
+TEST(AdaptiveCli, StronglyAnisotropicFarFieldWithDemPointsConverges)
+{
+  // σH'/σh' = 6/4 MPa: every RVE is consolidated to the full 2×2 in-situ tensor first.
+  const auto r = dem_case("--set in_situ/sigma_H=16e6 --set in_situ/sigma_h=14e6", "aniso");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // The load is the change of the wall traction, σH' − p_w along x and σh' − p_w
+  // along y: as in Kirsch's solution the wall closes most along the major stress
+  // (θ = 0) and least, here even outwards, across it.
+  EXPECT_GT(j["wall_displacement_theta0"].get<double>(), 2 * std::abs(j["wall_displacement_theta90"].get<double>()));
+}
+
+TEST(AdaptiveCli, BarelyStableHydrateAndBarelyBondedSandEitherRunOrFailInOneLine)
+{
+  // σw just above P_eq(1 °C) = 2.9 MPa (the hydrate's stiffness and strength at
+  // their lowest), and S_MH just above the bonding threshold S_MH0 = 0.2 (β → 0).
+  expect_converged_or_one_line(dem_case("--set state/sigma_w=2.95e6 --set in_situ/sigma_H=7.95e6 "
+                                        "--set in_situ/sigma_h=7.95e6 --set loading/mud_pressure=6.95e6",
+                                        "near_peq"),
+                               "sigma_w = 2.95 MPa");
+  expect_converged_or_one_line(dem_case("--set state/S_MH=0.205", "near_smh0"), "S_MH = 0.205");
 }

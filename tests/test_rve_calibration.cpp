@@ -120,3 +120,21 @@ TEST(RveCalibration, PeakLineRecoversCohesionAndFriction)
   EXPECT_THROW(fit_peak_line({3e6}, {2e6}), mhbs::InputError);
   EXPECT_THROW(fit_peak_line({3e6, 3e6}, {2e6, 2.1e6}), mhbs::InputError);
 }
+
+TEST(RveCalibration, SecantAtAFixedStrainIsTheHandValueAtAnySampling)
+{
+  // q = 1 MPa + E1 ε up to ε1 = 5e-4, then E2 slope: the secant to Δε = 1e-3 is
+  // (E1 ε1 + E2 (1e-3 − ε1)) / 1e-3 = 750 MPa for E1 = 1 GPa, E2 = 0.5 GPa.
+  for (const int n : {7, 40, 401})
+    {
+      std::vector<double> e, q;
+      for (int k = 0; k < n; ++k)
+        {
+          const double x = 0.004 * k / (n - 1);
+          e.push_back(x);
+          q.push_back(1e6 + (x <= 5e-4 ? 1e9 * x : 1e9 * 5e-4 + 0.5e9 * (x - 5e-4)));
+        }
+      EXPECT_NEAR(mhbs::fit::secant_modulus_at_strain(e, q, 1e-3), 750e6, 1e-6 * 750e6) << n << " samples";
+    }
+  EXPECT_TRUE(std::isnan(mhbs::fit::secant_modulus_at_strain({0, 1e-4}, {0, 1e5}, 1e-3))) << "curve too short";
+}
