@@ -28,7 +28,7 @@ for sw in 5 10 15 20; do
 done
 echo
 cd "$root" # compare_demo.prm names examples/surrogate_rve.prm relative to the checkout
-"$mhbs" compare examples/compare_demo.prm --output "$out/compare" --overwrite
+"$mhbs" compare examples/compare_demo.prm --output "$out/compare"
 py=/usr/bin/python3 # Debian's python3-matplotlib belongs to the system interpreter
 [[ -x "$py" ]] || py=python3
 "$py" scripts/plot_compare.py "$out/compare"
