@@ -177,3 +177,25 @@ TEST(AdaptiveCli, BarelyStableHydrateAndBarelyBondedSandEitherRunOrFailInOneLine
                                "sigma_w = 2.95 MPa");
   expect_converged_or_one_line(dem_case("--set state/S_MH=0.205", "near_smh0"), "S_MH = 0.205");
 }
+
+TEST(AdaptiveCli, StoppedAndRestartedAdaptiveRunEndsBitwiseWhereTheFullRunEnds)
+{
+  // The checkpoint records which points run DEM (and their RVEs), so the restart
+  // continues the switched points and switches the others as the full run did.
+  const std::string setup = "--set material/model=adaptive --set adaptive/switch_margin=0.8 --set loading/load_steps=3 "
+                            "--set rve/particles=400 --set solver/threads=2 --set output/checkpoint_interval=1";
+  const auto        full = fresh_output_dir("adaptive_full"), part = fresh_output_dir("adaptive_part"),
+             rest = fresh_output_dir("adaptive_rest");
+  const auto a    = run(setup, full);
+  run(setup + " --set loading/stop_after_steps=2", part);
+  const auto b = run(setup + " --set restart/directory=" + part, rest);
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  EXPECT_EQ(a["wall_displacement"], b["wall_displacement"]);
+  EXPECT_EQ(a["dem_points_per_step"], b["dem_points_per_step"]);
+  EXPECT_EQ(a["model_switches"], b["model_switches"]);
+  std::ifstream     fa(full + "/cells.csv"), fb(rest + "/cells.csv");
+  std::stringstream sa, sb;
+  sa << fa.rdbuf(), sb << fb.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str()) << "models in use and switch steps per cell";
+}
