@@ -181,6 +181,7 @@ namespace mhbs::app
       double                wall_time = 0, closure = 0, plastic_radius = 0;
       Profile               profile;
       bool                  has_closed_form = false; ///< run.reference is valid
+      std::string           failure;                 ///< the run's one-line error (no equilibrium, ...); empty: it ran
     };
   } // namespace
 
@@ -234,8 +235,24 @@ namespace mhbs::app
         if (ctx.mpi_rank == 0)
           std::cerr << "compare: variant " << i + 1 << "/" << variants.size() << " " << variants[i].text << " ..."
                     << std::flush;
-        Outcome &o = out[i];
-        o.run      = macro::run_wellbore(params[i]);
+        Outcome   &o     = out[i];
+        const auto start = std::chrono::steady_clock::now();
+        try
+          {
+            o.run = macro::run_wellbore(params[i]);
+          }
+        catch (const InputError &e) // collective: every rank has the same error
+          {
+            // A variant that finds no equilibrium is a result of the comparison
+            // (the model cannot carry the load), not a reason to lose the others.
+            o.failure   = e.what();
+            o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            o.closure = o.plastic_radius = nan;
+            warnings.push_back(variants[i].text + ": failed: " + o.failure);
+            if (ctx.mpi_rank == 0)
+              std::cerr << " failed after " << std::setprecision(3) << o.wall_time << " s\n";
+            continue;
+          }
         for (const auto &w : validity_warnings(params[i], o.run))
           warnings.push_back(variants[i].text + ": " + w);
         o.wall_time       = o.run.wall_time_s;
@@ -256,20 +273,26 @@ namespace mhbs::app
             reference = long(i);
         if (reference < 0)
           throw InputError("compare/reference", "'" + r + "'", "allowed: auto or one of compare/variants");
+        if (!out[reference].failure.empty())
+          throw InputError("compare/reference", "'" + r + "'",
+                           "this variant failed (" + out[reference].failure +
+                               "); the other results are in the variants' directories; allowed: a reference that runs");
       }
     else
       for (std::size_t i = 0; i < variants.size(); ++i)
-        if (variants[i].model == "dem_rve" && (reference < 0 || out[i].wall_time > out[reference].wall_time))
+        if (variants[i].model == "dem_rve" && out[i].failure.empty() &&
+            (reference < 0 || out[i].wall_time > out[reference].wall_time))
           reference = long(i);
     bool analytic = false; // errors from each run's own closed form (mesh convergence)
     if (reference < 0)
       {
         analytic = true;
         for (std::size_t i = 0; i < variants.size(); ++i)
-          analytic = analytic && (variants[i].closed_form() || out[i].has_closed_form);
+          analytic = analytic && (variants[i].closed_form() || out[i].has_closed_form || !out[i].failure.empty());
         if (!analytic)
           for (std::size_t i = 0; i < variants.size(); ++i)
-            if (!variants[i].closed_form() && (reference < 0 || out[i].wall_time > out[reference].wall_time))
+            if (!variants[i].closed_form() && out[i].failure.empty() &&
+                (reference < 0 || out[i].wall_time > out[reference].wall_time))
               reference = long(i);
       }
 
@@ -326,6 +349,17 @@ namespace mhbs::app
             {"plastic_radius", o.plastic_radius}};
         if (std::isfinite(variants[i].margin))
           e["switch_margin"] = variants[i].margin;
+        e["status"] = o.failure.empty() ? "ok" : "failed: " + o.failure;
+        if (!o.failure.empty() || (reference < 0 && !analytic))
+          {
+            for (const char *k : {"error_wall_displacement", "error_plastic_radius", "error_stress_l2"})
+              e[k] = nullptr;
+            if (!o.failure.empty())
+              for (const char *k : {"wall_displacement", "plastic_radius", "speedup"})
+                e[k] = nullptr;
+            table.push_back(e);
+            continue;
+          }
         if (analytic)
           {
             const bool cf                = variants[i].closed_form();
@@ -343,7 +377,9 @@ namespace mhbs::app
           }
         table.push_back(e);
       }
-    const std::string reference_name = analytic ? "the closed form of each run" : "variant " + variants[reference].text;
+    const std::string reference_name = analytic         ? "the closed form of each run"
+                                       : reference >= 0 ? "variant " + variants[reference].text
+                                                        : "nothing (every variant failed)";
 
     if (ctx.mpi_rank == 0)
       {
@@ -365,7 +401,7 @@ namespace mhbs::app
                "change from in situ\n"
             << "variant,model,constants,global_refinements,dofs,gauss_points,wall_time[s],speedup[-],"
                "newton_iterations[-],dem_points[-],contact_updates[-],wall_displacement[m],plastic_radius[m],"
-               "error_wall_displacement[-],error_plastic_radius[-],error_stress_l2[-]\n";
+               "error_wall_displacement[-],error_plastic_radius[-],error_stress_l2[-],status\n";
         for (const auto &e : table)
           {
             csv << e["variant"].get<std::string>() << ',' << e["model"].get<std::string>() << ','
@@ -375,7 +411,9 @@ namespace mhbs::app
                 << ',' << e["dofs"] << ',' << e["gauss_points"];
             for (const char *c : columns)
               csv << ',' << number(e[c]);
-            csv << '\n';
+            std::string status = e["status"].get<std::string>();
+            std::replace(status.begin(), status.end(), ',', ';'); // one CSV field
+            csv << ',' << status << '\n';
           }
         std::ofstream prof(ctx.output->file("profiles.csv"));
         prof << "# radial profiles along theta = 0 at the final load step; effective, compression positive\n"
@@ -401,6 +439,14 @@ namespace mhbs::app
         for (const auto &e : table)
           {
             std::ostringstream row;
+            if (e["status"] != "ok")
+              {
+                row << "| " << e["variant"].get<std::string>() << " | " << e["gauss_points"].get<long>() << " | "
+                    << std::fixed << std::setprecision(2) << e["wall_time_s"].get<double>() << " | "
+                    << e["status"].get<std::string>().substr(0, 160) << " ||||||||\n";
+                md << row.str();
+                continue;
+              }
             row << std::fixed << "| " << e["variant"].get<std::string>() << " | " << e["gauss_points"].get<long>()
                 << " | " << std::setprecision(2) << e["wall_time_s"].get<double>() << " | " << std::setprecision(1)
                 << (e["speedup"].is_null() ? std::string("-") : number(e["speedup"])) << " | "
@@ -425,7 +471,9 @@ namespace mhbs::app
     return {
         {"variants", table},
         {"warnings", warnings},
-        {"reference", analytic ? "closed_form" : variants[reference].text},
+        {"reference", analytic         ? "closed_form"
+                      : reference >= 0 ? variants[reference].text
+                                       : ""},
         {"material", material},
         {"files", {"comparison.csv", "comparison.md", "profiles.csv", "<variant>/"}},
         {"units",

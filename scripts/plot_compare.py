@@ -50,6 +50,8 @@ def main():
     # The speed-error front.
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     for row in table:
+        if not row.get("status", "ok").startswith("ok"):
+            continue  # a variant that found no equilibrium: in the table, not on the front
         t, e = number(row["wall_time"]), number(row["error_wall_displacement"])
         if not (t > 0):
             t = 1e-4  # the closed form: no measurable time

@@ -333,3 +333,32 @@ TEST(WellboreCli, MaterialPassIsThreadCountIndependentAndTimed)
   EXPECT_EQ(j["dem_points"], 0) << "a continuum model has no contacts";
   EXPECT_EQ(j["failed_material_updates"], 0);
 }
+
+TEST(CompareCli, AVariantWithoutEquilibriumIsAResultNotALossOfTheOthers)
+{
+  // mohr_coulomb@1 cannot carry a drawdown to 0 MPa in one step without cutbacks;
+  // the elastic variants run, one of them is the reference (the costliest run).
+  const auto d = fresh_output_dir("compare_fail");
+  const auto r = run_mhbs("compare --set compare/variants=mohr_coulomb@1,elastic@1,elastic@2 "
+                          "--set loading/mud_pressure=0 --set loading/load_steps=1 --set solver/max_cutbacks=0 "
+                          "--set solver/max_newton_iterations=3 --json --output " +
+                          d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["variants"].size(), 3u);
+  EXPECT_EQ(j["variants"][0]["status"].get<std::string>().rfind("failed: ", 0), 0u) << j["variants"][0];
+  EXPECT_NE(j["variants"][0]["status"].get<std::string>().find("no equilibrium at mud pressure"), std::string::npos);
+  EXPECT_TRUE(j["variants"][0]["wall_displacement"].is_null());
+  EXPECT_EQ(j["variants"][1]["status"], "ok");
+  EXPECT_EQ(j["variants"][2]["status"], "ok");
+  EXPECT_NE(j["reference"], "mohr_coulomb@1") << "a failed variant is never the reference";
+  EXPECT_TRUE(fs::exists(d + "/comparison.md"));
+  // Variant syntax errors name the key and the grammar.
+  for (const char *bad : {"adaptive:1.5@1", "mohr_coulomb:0.3@1", "mohr_coulomb/paper@1", "elastic@1,elastic@1"})
+    {
+      const auto b = run_mhbs(std::string("compare --set compare/variants=") + bad + " --output " +
+                              fresh_output_dir("compare_syntax"));
+      EXPECT_EQ(b.code, 2) << bad;
+      EXPECT_NE(b.err.find("compare/variants"), std::string::npos) << b.err;
+    }
+}
