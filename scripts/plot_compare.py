@@ -113,9 +113,11 @@ def main():
                                      cmap="coolwarm", vmin=0, vmax=1, s=40, marker="s")
             dem = sum(1 for m in model if m >= 2)
             axes[0][k].set_title("%s\nDEM cells (red): %d" % (name, dem), fontsize=8)
-            bottom = axes[1][k].scatter(xs, ys, c=intact, cmap="viridis", vmin=0, vmax=1, s=40, marker="s",
-                                        plotnonfinite=True)
-            axes[1][k].set_title("intact-bond fraction", fontsize=8)
+            cmap = plt.get_cmap("viridis").copy()
+            cmap.set_under("lightgrey")  # cells without DEM points
+            bottom = axes[1][k].scatter(xs, ys, c=[v if math.isfinite(v) else -1.0 for v in intact], cmap=cmap,
+                                        vmin=0, vmax=1, s=40, marker="s")
+            axes[1][k].set_title("intact-bond fraction (grey: surrogate)", fontsize=8)
             for ax in (axes[0][k], axes[1][k]):
                 ax.set_aspect("equal")
                 ax.add_patch(plt.Circle((0, 0), a, color="k", fill=False))
