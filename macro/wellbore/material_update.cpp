@@ -22,6 +22,33 @@ namespace mhbs::macro::wellbore
         h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
       return h >> 11; // < 2^53
     }
+
+    /// f(i) for every i < n on `threads` threads, one item at a time (items of
+    /// very different cost: RVE preparations, model switches). An exception of
+    /// item i is kept as its message (it must not leave the OpenMP region); the
+    /// first one in item order is returned, empty if none: the same for any
+    /// thread count.
+    template <class F>
+    std::string for_each_item(long n, unsigned threads, F &&f)
+    {
+      std::vector<std::string> errors(n);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, threads))
+#endif
+      for (long i = 0; i < n; ++i)
+        try
+          {
+            f(i);
+          }
+        catch (const std::exception &e)
+          {
+            errors[i] = *e.what() ? e.what() : "error";
+          }
+      for (auto &e : errors)
+        if (!e.empty())
+          return e;
+      return {};
+    }
   } // namespace
 
   void WellboreProblem::setup_gauss_points()
@@ -42,24 +69,15 @@ namespace mhbs::macro::wellbore
             }
         }
     // One prepared prototype per distinct (σ0, h where it matters), cloned per
-    // point; independent realisations are prepared per point, in parallel.
-    const long               n = long(todo.size());
-    std::vector<std::string> errors(todo.size());
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, prm.threads))
-#endif
-    for (long i = 0; i < n; ++i)
-      try
-        {
-          todo[i].first->model = factory.create(sigma0, todo[i].first->cell_size, todo[i].second);
-        }
-      catch (const std::exception &e)
-        {
-          errors[i] = e.what();
-        }
-    for (const auto &e : errors)
-      if (!e.empty())
-        throw InputError(e);
+    // point; independent realisations are prepared per point, in parallel. A
+    // failure on one rank stops every rank.
+    const std::string error = for_each_item(long(todo.size()), prm.threads, [&](long i) {
+      todo[i].first->model = factory.create(sigma0, todo[i].first->cell_size, todo[i].second);
+    });
+    collectively(comm, [&] {
+      if (!error.empty())
+        throw InputError(error);
+    });
   }
 
   bool WellboreProblem::update_material_points(TangentRequest tangent)
@@ -134,26 +152,13 @@ namespace mhbs::macro::wellbore
 
   unsigned long WellboreProblem::refine_gauss_points()
   {
-    TimerOutput::Scope       scope(timer, "model switches");
-    const long               n = long(points.size());
-    std::vector<char>        switched(points.size(), 0);
-    std::vector<std::string> errors(points.size());
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, prm.threads))
-#endif
-    for (long i = 0; i < n; ++i)
-      try
-        {
-          switched[i] = points[i]->model->refine_if_needed();
-        }
-      catch (const std::exception &e)
-        {
-          errors[i] = e.what();
-        }
+    TimerOutput::Scope scope(timer, "model switches");
+    std::vector<char>  switched(points.size(), 0);
+    const std::string  error = for_each_item(long(points.size()), prm.threads,
+                                             [&](long i) { switched[i] = points[i]->model->refine_if_needed(); });
     collectively(comm, [&] {
-      for (const auto &e : errors)
-        if (!e.empty())
-          throw InputError(e);
+      if (!error.empty())
+        throw InputError(error);
     });
     unsigned long count = 0;
     for (const char s : switched)
