@@ -49,7 +49,9 @@ namespace mhbs::macro
     /// adaptive: a point switches from the surrogate (`constants`) to a DEM RVE
     /// (`rve`) when its mobilised strength t/t_f reaches 1 − switch_margin (see
     /// macro/adaptive_point.h); 1: every point switches at the first load step.
-    double switch_margin = 0.3;
+    /// 0.9: the margin of the measured table (README) that keeps the closure
+    /// error near 2 %; smaller margins trade error for speed.
+    double switch_margin = 0.9;
 
     static MohrCoulombMaterial default_constants()
     {

@@ -11,6 +11,38 @@
 
 namespace mhbs::macro::wellbore
 {
+  namespace
+  {
+    /// What the maps show of one cell: its finest model in use, its earliest
+    /// switch (−1: none), and the means over its points with a microstructure
+    /// (NaN: none).
+    struct CellModels
+    {
+      int    model = -1, first_switch = -1, micro_points = 0;
+      double intact = 0, coordination = 0;
+    };
+
+    template <class Points>
+    CellModels cell_models(const Points &gps)
+    {
+      CellModels c;
+      for (const auto &gp : gps)
+        {
+          c.model = std::max(c.model, model_id(gp->model->active_model()));
+          if (const int s = gp->model->switch_step(); s > 0)
+            c.first_switch = c.first_switch < 0 ? s : std::min(c.first_switch, s);
+          const MaterialDiagnostics d = gp->model->diagnostics();
+          if (std::isfinite(d.intact_bond_fraction))
+            c.intact += d.intact_bond_fraction, c.coordination += d.coordination_number, ++c.micro_points;
+        }
+      if (c.micro_points > 0)
+        c.intact /= c.micro_points, c.coordination /= c.micro_points;
+      else
+        c.intact = c.coordination = std::numeric_limits<double>::quiet_NaN();
+      return c;
+    }
+  } // namespace
+
   void WellboreProblem::write_vtu(unsigned step, double lambda, WellboreResult &res)
   {
     if (prm.output_directory.empty())
@@ -26,10 +58,9 @@ namespace mhbs::macro::wellbore
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
         {
-          const auto   gps          = gauss_points.get_data(cell);
-          const auto   i            = cell->active_cell_index();
-          const double w            = 1.0 / gps.size();
-          int          micro_points = 0, first_switch = -1, id = -1;
+          const auto   gps = gauss_points.get_data(cell);
+          const auto   i   = cell->active_cell_index();
+          const double w   = 1.0 / gps.size();
           for (const auto &gp : gps)
             {
               const Mandel6 s = gp->model->committed_stress();
@@ -37,26 +68,13 @@ namespace mhbs::macro::wellbore
               sxy[i] -= w * s[5] / std::sqrt(2.0);
               eps_p[i] += w * gp->model->equivalent_plastic_strain();
               plastic[i] += w * (gp->model->yielding() ? 1.0 : 0.0);
-              const MaterialDiagnostics d = gp->model->diagnostics();
-              if (std::isfinite(d.intact_bond_fraction))
-                {
-                  micro = true;
-                  ++micro_points;
-                  intact[i] += d.intact_bond_fraction;
-                  coordination[i] += d.coordination_number;
-                }
               contact_updates[i] += float(gp->model->cost().contact_updates);
-              // A cell shows its finest model in use and its earliest switch.
-              id = std::max(id, model_id(gp->model->active_model()));
-              if (const int s = gp->model->switch_step(); s > 0)
-                first_switch = first_switch < 0 ? s : std::min(first_switch, s);
             }
-          if (micro_points > 0) // averages over the cell's points that have a microstructure
-            intact[i] /= micro_points, coordination[i] /= micro_points;
-          else
-            intact[i] = coordination[i] = std::numeric_limits<float>::quiet_NaN();
-          model[i]     = float(id);
-          switched[i]  = float(first_switch);
+          const CellModels c = cell_models(gps);
+          micro              = micro || c.micro_points > 0;
+          intact[i] = float(c.intact), coordination[i] = float(c.coordination);
+          model[i]     = float(c.model);
+          switched[i]  = float(c.first_switch);
           subdomain[i] = triangulation.locally_owned_subdomain();
         }
     DataOut<dim> data_out;
@@ -144,22 +162,13 @@ namespace mhbs::macro::wellbore
       for (const auto &cell : triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           {
-            const auto gps = gauss_points.get_data(cell);
-            int        id = -1, first = -1, dem = 0;
-            double     intact = 0, plastic = 0;
+            const auto gps     = gauss_points.get_data(cell);
+            double     plastic = 0;
             for (const auto &gp : gps)
-              {
-                id = std::max(id, model_id(gp->model->active_model()));
-                if (const int s = gp->model->switch_step(); s > 0)
-                  first = first < 0 ? s : std::min(first, s);
-                const double f = gp->model->diagnostics().intact_bond_fraction;
-                if (std::isfinite(f))
-                  intact += f, ++dem;
-                plastic += gp->model->yielding() ? 1.0 / gps.size() : 0.0;
-              }
+              plastic += gp->model->yielding() ? 1.0 / gps.size() : 0.0;
+            const CellModels m = cell_models(gps);
             const Point<dim> c = cell->center();
-            cells.insert(cells.end(), {c[0], c[1], double(id), double(first),
-                                       dem > 0 ? intact / dem : std::numeric_limits<double>::quiet_NaN(), plastic});
+            cells.insert(cells.end(), {c[0], c[1], double(m.model), double(m.first_switch), m.intact, plastic});
           }
     const auto all_cells = Utilities::MPI::gather(comm, cells, 0);
     collectively(comm, [&] {
