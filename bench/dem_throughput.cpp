@@ -4,6 +4,7 @@
 //
 //   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
 //                  [--threads 1,2] [--steps 1000] [--repeat 3] [--reorder 0,1]
+//                  [--series 1] [--between 'peer command, %n = disks']
 //
 // Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
 // damping 0.7, dt = 0.5 √(m/k)_min):
@@ -18,6 +19,10 @@
 // (every repeat starts from a copy of the same prepared state), and the best rate
 // per second of process CPU time (upd/cpu-s: with one thread, the rate while it
 // ran — robust on a core shared with other jobs; with two, the rate per core).
+// Each size is prepared once; `--series k` times every workload k times, and
+// `--between CMD` runs CMD (a peer's timed run, "%n" replaced by the disks)
+// before each series, on the same pinned core: bench/side_by_side.sh uses it to
+// interleave LAMMPS and this engine, so that their ratio comes from one series.
 #include "micro/biaxial_test.h"
 #include "micro/consolidation.h"
 #include "micro/dem/sample.h"
@@ -27,6 +32,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <functional>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -106,12 +113,13 @@ namespace
     return s;
   }
 
-  void print(const char *mode, long n, long th, long reorder, std::size_t bonds, std::size_t pairs, double phi,
-             long steps, const Series &s, double prep)
+  void print(const char *mode, long series, long n, long th, long reorder, std::size_t bonds, std::size_t pairs,
+             double phi, long steps, const Series &s, double prep)
   {
-    std::printf("%-9s %7ld %3ld %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode, n, th,
-                reorder, bonds, pairs, phi, double(s.updates) / steps, static_cast<unsigned long long>(s.rebuilds),
-                s.rate.back(), s.rate[s.rate.size() / 2], s.cpu_rate.back(), s.per_step.front(), prep);
+    std::printf("%-9s %3ld %7ld %3ld %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode,
+                series, n, th, reorder, bonds, pairs, phi, double(s.updates) / steps,
+                static_cast<unsigned long long>(s.rebuilds), s.rate.back(), s.rate[s.rate.size() / 2],
+                s.cpu_rate.back(), s.per_step.front(), prep);
     std::fflush(stdout);
   }
 
@@ -125,14 +133,97 @@ namespace
     spec.stress_tolerance      = 0.02;
     return spec;
   }
+  /// One prepared workload: its name, sizes of what is timed, and how to time it.
+  struct Workload
+  {
+    std::string                                  mode;
+    std::size_t                                  bonds = 0, pairs = 0;
+    double                                       phi = 0, prep = 0;
+    std::function<Series(int, long, long, bool)> time; // (threads, steps, repeat, reorder)
+  };
+
+  Workload walled_workload(long n, bool bonded)
+  {
+    const auto  t0   = clock_type::now();
+    BiaxialSpec spec = walled_spec(n, bonded);
+    BiaxialTest test(spec);
+    test.prepare();
+    auto base = std::make_shared<dem::DemSystem>(test.prepared());
+    if (bonded) // σw switch to 10 MPa
+      {
+        const auto h = checked_hydrate_properties({10e6, 1.0, 900.0});
+        for (std::size_t k = 0; k < base->bonds.size(); ++k)
+          base->bonds.params[k] =
+              bond_parameters(bond_geometry(base->particles.r[base->bonds.i[k]], base->particles.r[base->bonds.j[k]],
+                                            test.beta(), base->bonds.t0[k]),
+                              h);
+        base->dt = base->critical_time_step(spec.dt_safety);
+      }
+    consolidate(*base, 1e6, 1e6, spec.servo_gain, 0.02, 0.05, 5000);
+    const double v                         = 1.0 * base->cell.walls.height();
+    base->cell.walls.vel[dem::wall_bottom] = 0.5 * v, base->cell.walls.vel[dem::wall_top] = -0.5 * v;
+    Workload w;
+    w.mode  = bonded ? "bonded" : "unbonded";
+    w.bonds = base->bonds.size(), w.pairs = base->pairs.size();
+    w.phi             = dem::solid_area(base->particles) / base->cell.area();
+    const double gain = spec.servo_gain;
+    w.time            = [base, gain](int th, long steps, long repeat, bool ro) {
+      return time_runs(*base, th, steps, repeat, ro,
+                                  [gain](dem::DemSystem &sys) { servo_walls(sys, true, 1e6, gain); });
+    };
+    w.prep = since(t0);
+    return w;
+  }
+
+  Workload periodic_workload(long n)
+  {
+    const auto t0    = clock_type::now();
+    auto       base  = std::make_shared<dem::PeriodicSystem>();
+    base->contact.mu = 0.1; // generation friction, as the walled samples
+    base->damping    = 0.7;
+    dem::SampleSpec ss;
+    ss.particles = static_cast<std::size_t>(n);
+    ss.aspect    = 1.0;
+    {
+      dem::PeriodicSystem probe;
+      probe.contact = base->contact;
+      probe.particles.add(0, 0, 0.5 * ss.psd.diameters.front(), ss.density);
+      base->dt = probe.critical_time_step(0.5);
+    }
+    dem::generate_periodic_sample(*base, ss);
+    consolidate_cell(*base, 0.2e6, 0.5, 1.0, 0.02, 0.05, 20000);
+    base->contact.mu = 0.5;
+    consolidate_cell(*base, 1e6, 0.5, 1.0, 0.02, 0.05, 10000);
+    const double rate  = 1e-5 / base->dt; // shear strain 1e-5 per step, as LAMMPS's bench.in
+    base->cell.L[0][0] = base->cell.L[1][1] = base->cell.L[1][0] = 0.0;
+    base->cell.L[0][1]                                           = rate;
+    Workload w;
+    w.mode  = "periodic";
+    w.pairs = base->pairs.size();
+    w.phi   = dem::solid_area(base->particles) / base->cell.area();
+    w.time  = [base](int th, long steps, long repeat, bool ro) {
+      return time_runs(*base, th, steps, repeat, ro, [](dem::PeriodicSystem &) {});
+    };
+    w.prep = since(t0);
+    return w;
+  }
+
+  /// `cmd` with every "%n" replaced by the number of disks.
+  std::string with_size(std::string cmd, long n)
+  {
+    for (std::size_t p; (p = cmd.find("%n")) != std::string::npos;)
+      cmd.replace(p, 2, std::to_string(n));
+    return cmd;
+  }
 } // namespace
 
 int main(int argc, char **argv)
 {
   std::vector<long>        sizes = {400, 2000, 10000, 50000}, threads = {1, 2};
   std::vector<std::string> modes = {"bonded", "unbonded", "periodic"};
-  long                     steps = 1000, repeat = 3;
+  long                     steps = 1000, repeat = 3, series = 1;
   std::vector<long>        reorders = {0};
+  std::string              between; // a peer's run, interleaved before every series
   for (int i = 1; i + 1 < argc; i += 2)
     {
       const std::string a = argv[i];
@@ -146,89 +237,54 @@ int main(int argc, char **argv)
         steps = std::atol(argv[i + 1]);
       else if (a == "--repeat")
         repeat = std::atol(argv[i + 1]);
+      else if (a == "--series")
+        series = std::atol(argv[i + 1]);
+      else if (a == "--between")
+        between = argv[i + 1];
       else if (a == "--reorder")
         reorders = list(argv[i + 1]);
       else
         {
           std::fprintf(stderr,
                        "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads a,b] [--steps n] "
-                       "[--repeat n] [--reorder 0,1]\n",
+                       "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1]\n",
                        argv[0]);
           return 2;
         }
     }
-  std::printf("%-9s %7s %3s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s\n", "mode", "disks", "thr", "ord", "bonds",
-              "pairs", "phi", "upd/step", "rebld", "best upd/s", "med upd/s", "upd/cpu-s", "best s/step", "prep[s]");
   for (const std::string &mode : modes)
-    for (long n : sizes)
+    if (mode != "bonded" && mode != "unbonded" && mode != "periodic")
       {
-        const auto t0 = clock_type::now();
-        if (mode == "bonded" || mode == "unbonded")
-          {
-            const bool  bonded = mode == "bonded";
-            BiaxialSpec spec   = walled_spec(n, bonded);
-            BiaxialTest test(spec);
-            test.prepare();
-            dem::DemSystem base = test.prepared();
-            if (bonded) // σw switch to 10 MPa
-              {
-                const auto h = checked_hydrate_properties({10e6, 1.0, 900.0});
-                for (std::size_t k = 0; k < base.bonds.size(); ++k)
-                  base.bonds.params[k] =
-                      bond_parameters(bond_geometry(base.particles.r[base.bonds.i[k]],
-                                                    base.particles.r[base.bonds.j[k]], test.beta(), base.bonds.t0[k]),
-                                      h);
-                base.dt = base.critical_time_step(spec.dt_safety);
-              }
-            consolidate(base, 1e6, 1e6, spec.servo_gain, 0.02, 0.05, 5000);
-            const double v                        = 1.0 * base.cell.walls.height();
-            base.cell.walls.vel[dem::wall_bottom] = 0.5 * v, base.cell.walls.vel[dem::wall_top] = -0.5 * v;
-            const double prep = since(t0);
-            const double phi  = dem::solid_area(base.particles) / base.cell.area();
-            for (long ro : reorders)
-              for (long th : threads)
-                {
-                  const Series s = time_runs(base, int(th), steps, repeat, ro != 0, [&](dem::DemSystem &sys) {
-                    servo_walls(sys, true, 1e6, spec.servo_gain);
-                  });
-                  print(mode.c_str(), n, th, ro, base.bonds.size(), base.pairs.size(), phi, steps, s, prep);
-                }
-          }
-        else if (mode == "periodic")
-          {
-            dem::PeriodicSystem base;
-            base.contact.mu = 0.1; // generation friction, as the walled samples
-            base.damping    = 0.7;
-            dem::SampleSpec ss;
-            ss.particles = static_cast<std::size_t>(n);
-            ss.aspect    = 1.0;
-            {
-              dem::PeriodicSystem probe;
-              probe.contact = base.contact;
-              probe.particles.add(0, 0, 0.5 * ss.psd.diameters.front(), ss.density);
-              base.dt = probe.critical_time_step(0.5);
-            }
-            dem::generate_periodic_sample(base, ss);
-            consolidate_cell(base, 0.2e6, 0.5, 1.0, 0.02, 0.05, 20000);
-            base.contact.mu = 0.5;
-            consolidate_cell(base, 1e6, 0.5, 1.0, 0.02, 0.05, 10000);
-            const double rate = 1e-5 / base.dt; // shear strain 1e-5 per step, as LAMMPS's bench.in
-            base.cell.L[0][0] = base.cell.L[1][1] = base.cell.L[1][0] = 0.0;
-            base.cell.L[0][1]                                         = rate;
-            const double prep                                         = since(t0);
-            const double phi = dem::solid_area(base.particles) / base.cell.area();
-            for (long ro : reorders)
-              for (long th : threads)
-                {
-                  const Series s = time_runs(base, int(th), steps, repeat, ro != 0, [](dem::PeriodicSystem &) {});
-                  print(mode.c_str(), n, th, ro, 0, base.pairs.size(), phi, steps, s, prep);
-                }
-          }
-        else
-          {
-            std::fprintf(stderr, "unknown mode %s\n", mode.c_str());
-            return 2;
-          }
+        std::fprintf(stderr, "unknown mode '%s' (allowed: bonded, unbonded, periodic)\n", mode.c_str());
+        return 2;
       }
+  std::printf("%-9s %3s %7s %3s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s\n", "mode", "ser", "disks", "thr",
+              "ord", "bonds", "pairs", "phi", "upd/step", "rebld", "best upd/s", "med upd/s", "upd/cpu-s",
+              "best s/step", "prep[s]");
+  for (long n : sizes)
+    {
+      // Prepared once per size; the series interleave the peer's run (--between)
+      // with every workload's repeats, so ratios come from the same minutes.
+      std::vector<Workload> work;
+      for (const std::string &mode : modes)
+        work.push_back(mode == "periodic" ? periodic_workload(n) : walled_workload(n, mode == "bonded"));
+      for (long s = 0; s < series; ++s)
+        {
+          if (!between.empty())
+            {
+              std::fflush(stdout);
+              if (std::system(with_size(between, n).c_str()) != 0)
+                {
+                  std::fprintf(stderr, "the --between command failed: %s\n", with_size(between, n).c_str());
+                  return 2;
+                }
+            }
+          for (const Workload &w : work)
+            for (long ro : reorders)
+              for (long th : threads)
+                print(w.mode.c_str(), s, n, th, ro, w.bonds, w.pairs, w.phi, steps,
+                      w.time(int(th), steps, repeat, ro != 0), w.prep);
+        }
+    }
   return 0;
 }
