@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
   esac
   shift 2
 done
-command -v lmp >/dev/null || { echo "side_by_side.sh: no 'lmp' on PATH (apt-get install lammps)" >&2; exit 2; }
+command -v lmp >/dev/null || { echo "side_by_side.sh: no 'lmp' on PATH (scripts/setup.sh --bench installs LAMMPS)" >&2; exit 2; }
 [ -x "$bin" ] || { echo "side_by_side.sh: $bin not built (bash scripts/build.sh)" >&2; exit 2; }
 [ -f "$peer/bench.in" ] || { echo "side_by_side.sh: no $peer/bench.in" >&2; exit 2; }
 mkdir -p "$out"

@@ -286,8 +286,7 @@ namespace mhbs::micro
       f("particles_fy", p.fy), f("particles_torque", p.torque), f("particles_r", p.r);
       f("particles_mass", p.mass), f("particles_inv_mass", p.inv_mass), f("particles_inv_inertia", p.inv_inertia);
       auto &q = s.pairs;
-      f("pairs_fs", q.fs), f("pairs_fn", q.fn), f("pairs_fx", q.fx), f("pairs_fy", q.fy);
-      f("pairs_ti", q.ti), f("pairs_tj", q.tj);
+      f("pairs_fs", q.fs), f("pairs_fn", q.fn); // the force vectors follow from these (pair_force.h)
       auto &b = s.bonds;
       f("bonds_overlap", b.overlap), f("bonds_u0", b.u0), f("bonds_R_bar", b.R_bar), f("bonds_t0", b.t0);
       f("bonds_fx", b.fx), f("bonds_fy", b.fy), f("bonds_ti", b.ti), f("bonds_tj", b.tj);

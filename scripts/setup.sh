@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Idempotent setup of everything mhbs needs on Debian 12 (run as root, or with sudo available).
 # Installs only missing packages; a second run takes a second.
+#   scripts/setup.sh           what the build, the tests and the demo need
+#   scripts/setup.sh --bench   also LAMMPS (`lmp`), the peer of bench/side_by_side.sh
 set -euo pipefail
 
 PACKAGES=(
@@ -15,6 +17,11 @@ PACKAGES=(
   git
   python3-matplotlib      # the demo's pictures (scripts/plot_compare.py, scripts/plot.py)
 )
+case "${1:-}" in
+  "") ;;
+  --bench) PACKAGES+=(lammps) ;; # LAMMPS 20220106 (gran/hooke/history), bench/side_by_side.sh
+  *) echo "setup.sh: unknown option '$1' (allowed: --bench)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -5,6 +5,7 @@
 // list the disks in their original order.
 #include "micro/bond_geometry.h"
 #include "micro/bond_law.h"
+#include "micro/dem/pair_force.h"
 #include "micro/dem/rng.h"
 #include "micro/dem/sample.h"
 #include "micro/dem/system.h"
@@ -52,6 +53,24 @@ namespace
     const double v                = 5.0 * s.cell.walls.height();
     s.cell.walls.vel[wall_bottom] = 0.5 * v, s.cell.walls.vel[wall_top] = -0.5 * v;
     s.run(300);
+    return s;
+  }
+
+  /// A 200-disk periodic sample in simple shear (1e-5 per step) for `steps` steps.
+  PeriodicSystem sheared_periodic_sample(std::uint64_t steps)
+  {
+    PeriodicSystem s;
+    SampleSpec     spec;
+    spec.particles = 200;
+    spec.aspect    = 1.0;
+    {
+      PeriodicSystem probe;
+      probe.particles.add(0, 0, 3e-3, spec.density);
+      s.dt = probe.critical_time_step(0.4);
+    }
+    generate_periodic_sample(s, spec, 1000);
+    s.cell.L[0][1] = 1e-5 / s.dt;
+    s.run(steps);
     return s;
   }
 
@@ -192,18 +211,7 @@ TEST(DemOrder, ReorderedRunIsBitwiseIndependentOfTheThreadCount)
 
 TEST(DemOrder, PeriodicPermuteKeepsTheState)
 {
-  PeriodicSystem s;
-  SampleSpec     spec;
-  spec.particles = 200;
-  spec.aspect    = 1.0;
-  {
-    PeriodicSystem probe;
-    probe.particles.add(0, 0, 3e-3, spec.density);
-    s.dt = probe.critical_time_step(0.4);
-  }
-  generate_periodic_sample(s, spec, 1000);
-  s.cell.L[0][1] = 1e-5 / s.dt; // simple shear
-  s.run(200);
+  PeriodicSystem s = sheared_periodic_sample(200);
   PeriodicSystem b = s;
   b.permute(random_order(s.particles.size(), 3));
   b.reorder_interval = 1;
@@ -220,6 +228,62 @@ TEST(DemOrder, PeriodicPermuteKeepsTheState)
   EXPECT_LT(dx, 1e-12);
   const Stress sa = s.love_weber_stress(), sb = b.love_weber_stress();
   EXPECT_NEAR(sa.xy, sb.xy, 1e-8 * std::abs(sa.xx));
+}
+
+namespace
+{
+  /// The disks' force sums rebuilt from what the system stores — each pair's
+  /// vector from pair_force_view() (the pair list keeps fn and fs only), the
+  /// intact bonds' stored forces, then the boundary — in the step's order.
+  template <class Sys>
+  void rebuilt_forces(Sys s, std::vector<double> &Fx, std::vector<double> &Fy, std::vector<double> &T)
+  {
+    const std::size_t n = s.particles.size();
+    Fx.assign(n, 0.0), Fy.assign(n, 0.0), T.assign(n, 0.0);
+    const auto  view = mhbs::micro::dem::detail::pair_force_view(s);
+    const auto &r    = s.particles.r;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k)
+      {
+        double gx, gy, lx, ly;
+        if (!view(static_cast<std::int64_t>(k), gx, gy, lx, ly))
+          continue;
+        const auto   a = s.pairs.i[k], b = s.pairs.j[k];
+        const double fs = s.pairs.fs[k];
+        Fx[a] -= gx, Fy[a] -= gy, T[a] += -r[a] * fs;
+        Fx[b] += gx, Fy[b] += gy, T[b] += -r[b] * fs;
+      }
+    const auto &B = s.bonds;
+    for (std::size_t k = 0; k < B.size(); ++k)
+      if (B.state[k].intact)
+        {
+          Fx[B.i[k]] -= B.fx[k], Fy[B.i[k]] -= B.fy[k], T[B.i[k]] += B.ti[k];
+          Fx[B.j[k]] += B.fx[k], Fy[B.j[k]] += B.fy[k], T[B.j[k]] += B.tj[k];
+        }
+    s.cell.boundary_forces(s.particles, Fx.data(), Fy.data());
+  }
+} // namespace
+
+// A pair stores fn and fs only; pair_force_view() (stress, unbalanced force,
+// the parallel loop's cross pairs) recomputes its force vector. Re-adding those
+// vectors in the step's order must give the disks' force sums bit for bit, for
+// walls (bonded, sheared) and for the periodic cell (cached minimum images):
+// any difference between the view and the pair loop's arithmetic shows here.
+TEST(DemOrder, PairForceViewGivesTheStepsForcesBitwise)
+{
+  std::vector<double> Fx, Fy, T;
+  DemSystem           w = loaded_sample();
+  ASSERT_GT(w.touching_pairs(), 100u);
+  rebuilt_forces(w, Fx, Fy, T);
+  EXPECT_EQ(Fx, w.particles.fx);
+  EXPECT_EQ(Fy, w.particles.fy);
+  EXPECT_EQ(T, w.particles.torque);
+
+  const PeriodicSystem p = sheared_periodic_sample(300); // pairs across the moving images
+  ASSERT_GT(p.touching_pairs(), 100u);
+  rebuilt_forces(p, Fx, Fy, T);
+  EXPECT_EQ(Fx, p.particles.fx);
+  EXPECT_EQ(Fy, p.particles.fy);
+  EXPECT_EQ(T, p.particles.torque);
 }
 
 TEST(DemOrder, PermuteRefusesAnOrderThatIsNoPermutation)

@@ -55,10 +55,21 @@ namespace mhbs::micro::dem
     template <class Kick, class Move>
     double kick_and_drift(const DriftArrays &a, const Kick &kick, const Move &move)
     {
-      double             moved2  = 0;
-      const std::int64_t nn      = static_cast<std::int64_t>(a.n);
-      const int          threads = a.threads;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (a.parallel)
+      double             moved2 = 0;
+      const std::int64_t nn     = static_cast<std::int64_t>(a.n);
+      if (!a.parallel) // no OpenMP region at all: an outlined loop body runs slower on one thread
+        {
+          // Independent particles: vectorized (the pointers do not alias).
+#pragma omp simd              reduction(max : moved2)
+          for (std::int64_t k = 0; k < nn; ++k)
+            {
+                           kick(k);
+                           moved2 = std::max(moved2, move(k));
+            }
+          return moved2;
+                     }
+                   const int threads = a.threads;
+#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : moved2)
       for (std::int64_t k = 0; k < nn; ++k)
         {
           kick(k);

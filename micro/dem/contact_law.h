@@ -3,6 +3,7 @@
 // shear history; the engine's loops call it, nothing here allocates.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 namespace mhbs::micro::dem
@@ -28,12 +29,9 @@ namespace mhbs::micro::dem
       }
     const double fn  = c.kn * overlap;
     const double cap = c.mu * fn;
-    double       t   = fs - c.ks * d_us;
-    if (t > cap)
-      t = cap;
-    else if (t < -cap)
-      t = -cap;
-    fs = t;
+    // The Coulomb cap without branches (min/max: the same value as the two
+    // comparisons; a sliding contact is no longer a mispredicted branch).
+    fs = std::min(std::max(fs - c.ks * d_us, -cap), cap);
     return fn;
   }
 } // namespace mhbs::micro::dem

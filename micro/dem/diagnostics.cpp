@@ -1,6 +1,7 @@
 // Read-only measurements of a system: the critical time step, the Love–Weber
 // stress, the unbalanced-force ratio, touching pairs, coordination, kinetic
 // energy. (The wall stress is Walls::stress(), cell.h.)
+#include "micro/dem/pair_force.h"
 #include "micro/dem/system.h"
 
 #include <algorithm>
@@ -47,9 +48,13 @@ namespace mhbs::micro::dem
       cell.branch(lx, ly);
       sxx += fx * lx, syy += fy * ly, sxy += fx * ly, syx += fy * lx;
     };
+    const auto pair = detail::pair_force_view(*this);
     for (std::size_t k = 0; k < pairs.size(); ++k)
-      if (pairs.fn[k] != 0 || pairs.fs[k] != 0)
-        add(pairs.i[k], pairs.j[k], pairs.fx[k], pairs.fy[k]);
+      {
+        double fx, fy, lx, ly;
+        if (pair(k, fx, fy, lx, ly))
+          sxx += fx * lx, syy += fy * ly, sxy += fx * ly, syx += fy * lx;
+      }
     for (std::size_t k = 0; k < bonds.size(); ++k)
       if (bonds.state[k].intact)
         add(bonds.i[k], bonds.j[k], bonds.fx[k], bonds.fy[k]);
@@ -66,9 +71,14 @@ namespace mhbs::micro::dem
     std::size_t      nc = 0;
     for (std::size_t k = 0; k < p.size(); ++k)
       sum_f += std::hypot(p.fx[k], p.fy[k]);
+    const auto pair = detail::pair_force_view(*this);
     for (std::size_t k = 0; k < pairs.size(); ++k)
       if (pairs.fn[k] != 0)
-        sum_c += std::hypot(pairs.fx[k], pairs.fy[k]), ++nc;
+        {
+          double fx, fy, lx, ly;
+          pair(k, fx, fy, lx, ly);
+          sum_c += std::hypot(fx, fy), ++nc;
+        }
     for (std::size_t k = 0; k < bonds.size(); ++k)
       if (bonds.state[k].intact)
         sum_c += std::hypot(bonds.fx[k], bonds.fy[k]), ++nc;

@@ -2,10 +2,12 @@
 // bonds (micro/bond_law.h), every particle adding its pairs in pair order then
 // its bonds in bond order whatever the thread count (one thread: straight from
 // the loops; several: parallel_forces(), each thread adding into its own
-// particle range); then the boundary. Per-pair and per-bond forces are stored
-// too (diagnostics, state files).
+// particle range); then the boundary. Per-bond forces are stored too
+// (diagnostics, state files); a pair stores its normal and tangential force
+// only, pair_force() gives its vector.
 // Pairs and bonds share one relative-kinematics step (LAMMPS computes its
 // contact geometry once in GranularModel::calculate_forces the same way).
+#include "micro/dem/pair_force.h"
 #include "micro/dem/system.h"
 
 #include <algorithm>
@@ -34,9 +36,9 @@ namespace mhbs::micro::dem
                                             const double *r, std::uint32_t a, std::uint32_t b, double dx, double dy,
                                             double d)
     {
-      const double inv = 1.0 / d;
-      const double nx = dx * inv, ny = dy * inv; // normal from a to b
-      double       dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
+      double nx, ny; // normal from a to b
+      detail::unit_normal(dx, dy, d, nx, ny);
+      double dvx = vx[b] - vx[a], dvy = vy[b] - vy[a];
       cl.image_velocity(dx, dy, dvx, dvy);
       const double vt = -dvx * ny + dvy * nx - cl.spun(om[a]) * r[a] - cl.spun(om[b]) * r[b];
       return {nx, ny, vt};
@@ -57,8 +59,8 @@ namespace mhbs::micro::dem
         std::fill(particles.fx.begin(), particles.fx.end(), 0.0);
         std::fill(particles.fy.begin(), particles.fy.end(), 0.0);
         std::fill(particles.torque.begin(), particles.torque.end(), 0.0);
-        pair_forces<true>(h);
-        bond_forces<true>(h);
+        pair_forces(h);
+        bond_forces(h);
       }
     cell.boundary_forces(particles, particles.fx.data(), particles.fy.data());
   }
@@ -66,15 +68,15 @@ namespace mhbs::micro::dem
   namespace
   {
     /// One pair's contact of one step, the same instructions for every caller:
-    /// writes the pair's history and forces (per-pair storage) and returns
-    /// whether the disks touch; (gx, gy) is the force on b, ta, tb the torques.
+    /// writes the pair's history fs and normal force fn (per-pair storage) and
+    /// returns whether the disks touch; (gx, gy) is the force on b, ta, tb the torques.
     template <class Kernel>
     struct PairKernel
     {
       const double        *x, *y, *vx, *vy, *om, *r;
       const std::uint32_t *pi, *pj;
       const std::int8_t   *k0, *k1; // the pairs' minimum images (periodic), from the last rebuild
-      double              *fs, *fn, *fx, *fy, *ti, *tj;
+      double              *fs, *fn;
       ContactLaw           law;
       Kernel               cl;
       double               h;
@@ -83,22 +85,20 @@ namespace mhbs::micro::dem
       {
         const std::uint32_t a = pi[k], b = pj[k];
         double              dx = x[b] - x[a], dy = y[b] - y[a];
-        if constexpr (Kernel::cached_images)
-          cl.shift(dx, dy, k0[k], k1[k]); // = cl.branch(dx, dy), bit for bit
-        else
-          cl.branch(dx, dy);
+        detail::pair_branch(cl, k0, k1, k, dx, dy);
         const double d2 = dx * dx + dy * dy, rs = r[a] + r[b];
         if (d2 >= rs * rs)
           {
-            fs[k] = fn[k] = fx[k] = fy[k] = ti[k] = tj[k] = 0.0;
+            fs[k] = fn[k] = 0.0;
             return false;
           }
         const double       d = std::sqrt(d2);
         const ContactFrame c = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
         const double       f = contact_force(law, rs - d, c.vt * h, fs[k]);
         const double       s = fs[k];
-        gx = f * c.nx - s * c.ny, gy = f * c.ny + s * c.nx, ta = -r[a] * s, tb = -r[b] * s;
-        fn[k] = f, fx[k] = gx, fy[k] = gy, ti[k] = ta, tj[k] = tb;
+        detail::contact_vector(f, s, c.nx, c.ny, gx, gy);
+        ta = -r[a] * s, tb = -r[b] * s;
+        fn[k] = f;
         return true;
       }
     };
@@ -109,51 +109,29 @@ namespace mhbs::micro::dem
       const Particles &p = sys.particles;
       Pairs           &q = sys.pairs;
       using K            = decltype(sys.cell.kernel());
-      return PairKernel<K>{p.x.data(),
-                           p.y.data(),
-                           p.vx.data(),
-                           p.vy.data(),
-                           p.omega.data(),
-                           p.r.data(),
-                           q.i.data(),
-                           q.j.data(),
-                           sys.pair_images_0(),
-                           sys.pair_images_1(),
-                           q.fs.data(),
-                           q.fn.data(),
-                           q.fx.data(),
-                           q.fy.data(),
-                           q.ti.data(),
-                           q.tj.data(),
-                           sys.contact,
-                           sys.cell.kernel(),
-                           h};
+      return PairKernel<K>{p.x.data(),  p.y.data(),  p.vx.data(), p.vy.data(),         p.omega.data(),
+                           p.r.data(),  q.i.data(),  q.j.data(),  sys.pair_images_0(), sys.pair_images_1(),
+                           q.fs.data(), q.fn.data(), sys.contact, sys.cell.kernel(),   h};
     }
   } // namespace
 
   template <class Cell>
-  template <bool scatter>
   void System<Cell>::pair_forces(double h)
   {
-    const auto           eval         = pair_kernel(*this, h);
-    const std::int64_t   parallel_min = parallel_min_items;
-    const std::int64_t   m            = static_cast<std::int64_t>(pairs.size());
+    const auto           eval = pair_kernel(*this, h);
+    const std::int64_t   m    = static_cast<std::int64_t>(pairs.size());
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
     std::uint64_t touching = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : touching) if (!scatter && threads > 1 && m >= parallel_min)
     for (std::int64_t k = 0; k < m; ++k)
       {
         double gx, gy, ta, tb;
         if (!eval(k, gx, gy, ta, tb))
           continue;
         ++touching;
-        if constexpr (scatter)
-          {
-            const std::uint32_t a = pi[k], b = pj[k];
-            Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
-            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
-          }
+        const std::uint32_t a = pi[k], b = pj[k];
+        Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+        Fx[b] += gx, Fy[b] += gy, T[b] += tb;
       }
     contact_updates += touching;
   }
@@ -218,18 +196,15 @@ namespace mhbs::micro::dem
   } // namespace
 
   template <class Cell>
-  template <bool scatter>
   void System<Cell>::bond_forces(double h)
   {
     if (bonds.intact == 0)
       return;
     const auto    eval = bond_kernel(*this, h);
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    const std::int64_t   parallel_min = parallel_min_items;
-    const std::int64_t   nb           = static_cast<std::int64_t>(bonds.size());
+    const std::int64_t   nb = static_cast<std::int64_t>(bonds.size());
     const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
     std::uint64_t        evals = 0, broken = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : evals, broken) if (!scatter && threads > 1 && nb >= parallel_min)
     for (std::int64_t k = 0; k < nb; ++k)
       {
         double    gx, gy, ta, tb;
@@ -238,13 +213,12 @@ namespace mhbs::micro::dem
           continue;
         ++evals;
         broken += u == 2;
-        if constexpr (scatter)
-          if (u == 1) // a bond broken this step adds nothing
-            {
-              const std::uint32_t a = bi[k], b = bj[k];
-              Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
-              Fx[b] += gx, Fy[b] += gy, T[b] += tb;
-            }
+        if (u == 1) // a bond broken this step adds nothing
+          {
+            const std::uint32_t a = bi[k], b = bj[k];
+            Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+          }
       }
     contact_updates += evals;
     if (broken > 0)
@@ -310,99 +284,110 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::parallel_forces(double h)
   {
-    // Every thread owns a range of particles and adds into them only, in pair
-    // order then bond order (the one-thread order, hence the same bits):
-    //   A  the cross pairs into its range (i in an earlier range: their pair
-    //      index is below every pair of its own), stored for the owner of i;
-    //   B  its own pairs in order, adding a cross pair's stored half for i;
-    //   C  the bonds, split evenly, into per-bond storage; then each thread adds
-    //      its particles' intact bonds in bond order (the bond lists).
-    if (bond_csr_size_ != bonds.size())
-      build_bond_csr();
-    const auto           pair = pair_kernel(*this, h);
-    const auto           bond = bond_kernel(*this, h);
-    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
-    const double        *fn = pairs.fn.data(), *fs = pairs.fs.data(), *fx = pairs.fx.data(), *fy = pairs.fy.data(),
-                 *ti = pairs.ti.data();
-    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    const auto        *bs = bp_start_.data(), *br = bp_ref_.data();
-    const double      *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
-    const BondState   *bst      = bonds.state.data();
-    const bool         any_bond = bonds.intact > 0;
-    const std::int64_t nb       = static_cast<std::int64_t>(bonds.size());
-    std::uint64_t      touching = 0, evals = 0, broken = 0;
+    std::uint64_t touching = 0, evals = 0, broken = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
-    {
-      const int nt = team_size(), t = thread_id();
-#pragma omp single
-      if (part_threads_ != nt)
-        build_partition(nt);
-      const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
-      for (std::uint32_t q = lo; q < hi; ++q)
-        Fx[q] = Fy[q] = T[q] = 0.0;
-      double gx, gy, ta, tb;
-      for (std::uint32_t c = cross_start_[t]; c < cross_start_[t + 1]; ++c) // A
-        {
-          const std::uint32_t k = cross_[c];
-          if (!pair(k, gx, gy, ta, tb))
-            continue;
-          ++touching;
-          const std::uint32_t b = pj[k];
-          Fx[b] += gx, Fy[b] += gy, T[b] += tb;
-        }
-#pragma omp barrier
-      for (std::uint32_t k = part_k_[t]; k < part_k_[t + 1]; ++k) // B
-        {
-          const std::uint32_t a = pi[k], b = pj[k];
-          if (b >= hi) // a cross pair, evaluated in A by the owner of b
-            {
-              if (fn[k] != 0 || fs[k] != 0)
-                Fx[a] -= fx[k], Fy[a] -= fy[k], T[a] += ti[k];
-              continue;
-            }
-          if (!pair(k, gx, gy, ta, tb))
-            continue;
-          ++touching;
-          Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
-          Fx[b] += gx, Fy[b] += gy, T[b] += tb;
-        }
-      if (any_bond) // C
-        {
-#pragma omp for schedule(static)
-          for (std::int64_t k = 0; k < nb; ++k)
-            {
-              const int u = bond(k, gx, gy, ta, tb);
-              evals += u != 0, broken += u == 2;
-            }
-          for (std::uint32_t q = lo; q < hi; ++q)
-            {
-              double sx = Fx[q], sy = Fy[q], st = T[q];
-              for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
-                {
-                  const std::uint32_t ref = br[s], k = ref >> 1;
-                  if (!bst[k].intact)
-                    continue;
-                  if (ref & 1u)
-                    sx += bfx[k], sy += bfy[k], st += btj[k];
-                  else
-                    sx -= bfx[k], sy -= bfy[k], st += bti[k];
-                }
-              Fx[q] = sx, Fy[q] = sy, T[q] = st;
-            }
-        }
-    }
+    force_pass(h, touching, evals, broken);
     contact_updates += touching + evals;
     if (broken > 0)
       record_breaks();
   }
 
-#define MHBS_INSTANTIATE(Cell)                           \
-  template void System<Cell>::compute_forces(double);    \
-  template void System<Cell>::parallel_forces(double);   \
-  template void System<Cell>::build_partition(int);      \
-  template void System<Cell>::record_breaks();           \
-  template void System<Cell>::pair_forces<true>(double); \
-  template void System<Cell>::bond_forces<true>(double);
+  template <class Cell>
+  void System<Cell>::force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken)
+  {
+    // Called by every thread of a parallel region (parallel_forces(), or the
+    // one-region step). Every thread owns a range of particles and adds into
+    // them only, in pair order then bond order (the one-thread order, hence the
+    // same bits):
+    //   A  the cross pairs into its range (i in an earlier range: their pair
+    //      index is below every pair of its own), stored for the owner of i;
+    //   B  its own pairs in order, adding a cross pair's force (recomputed from
+    //      its stored fn, fs) for i;
+    //   C  the bonds, split evenly, into per-bond storage; then each thread adds
+    //      its particles' intact bonds in bond order (the bond lists).
+    const int nt = team_size(), t = thread_id();
+#pragma omp single
+    {
+      if (bond_csr_size_ != bonds.size())
+        build_bond_csr();
+      if (part_threads_ != nt)
+        build_partition(nt);
+    }
+    const auto           pair   = pair_kernel(*this, h);
+    const auto           bond   = bond_kernel(*this, h);
+    const auto           stored = detail::pair_force_view(*this);
+    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
+    const double        *fs = pairs.fs.data(), *r = particles.r.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
+    const auto         *bs = bp_start_.data(), *br = bp_ref_.data();
+    const double       *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
+    const BondState    *bst      = bonds.state.data();
+    const bool          any_bond = bonds.intact > 0;
+    const std::int64_t  nb       = static_cast<std::int64_t>(bonds.size());
+    const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
+    for (std::uint32_t q = lo; q < hi; ++q)
+      Fx[q] = Fy[q] = T[q] = 0.0;
+    double gx, gy, ta, tb;
+    for (std::uint32_t c = cross_start_[t]; c < cross_start_[t + 1]; ++c) // A
+      {
+        const std::uint32_t k = cross_[c];
+        if (!pair(k, gx, gy, ta, tb))
+          continue;
+        ++touching;
+        const std::uint32_t b = pj[k];
+        Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+      }
+#pragma omp barrier
+    for (std::uint32_t k = part_k_[t]; k < part_k_[t + 1]; ++k) // B
+      {
+        const std::uint32_t a = pi[k], b = pj[k];
+        if (b >= hi) // a cross pair, evaluated in A by the owner of b
+          {
+            double fx, fy, lx, ly;
+            if (stored(k, fx, fy, lx, ly))
+              Fx[a] -= fx, Fy[a] -= fy, T[a] += -r[a] * fs[k];
+            continue;
+          }
+        if (!pair(k, gx, gy, ta, tb))
+          continue;
+        ++touching;
+        Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+        Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+      }
+    if (any_bond) // C
+      {
+#pragma omp for schedule(static)
+        for (std::int64_t k = 0; k < nb; ++k)
+          {
+            const int u = bond(k, gx, gy, ta, tb);
+            evals += u != 0, broken += u == 2;
+          }
+        for (std::uint32_t q = lo; q < hi; ++q)
+          {
+            double sx = Fx[q], sy = Fy[q], st = T[q];
+            for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
+              {
+                const std::uint32_t ref = br[s], k = ref >> 1;
+                if (!bst[k].intact)
+                  continue;
+                if (ref & 1u)
+                  sx += bfx[k], sy += bfy[k], st += btj[k];
+                else
+                  sx -= bfx[k], sy -= bfy[k], st += bti[k];
+              }
+            Fx[q] = sx, Fy[q] = sy, T[q] = st;
+          }
+      }
+  }
+
+#define MHBS_INSTANTIATE(Cell)                                                                       \
+  template void System<Cell>::compute_forces(double);                                                \
+  template void System<Cell>::parallel_forces(double);                                               \
+  template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &); \
+  template void System<Cell>::build_partition(int);                                                  \
+  template void System<Cell>::record_breaks();                                                       \
+  template void System<Cell>::pair_forces(double);                                                   \
+  template void System<Cell>::bond_forces(double);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)
 #undef MHBS_INSTANTIATE

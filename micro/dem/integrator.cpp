@@ -5,12 +5,24 @@
 #include "micro/dem/system.h"
 #include "micro/interrupt.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace mhbs::micro::dem
 {
   namespace
   {
+#ifdef _OPENMP
+    int omp_thread() { return omp_get_thread_num(); }
+#else
+    int omp_thread() { return 0; }
+#endif
+
     /// PFC local damping: F − α|F| sign(v), written branch-free (vectorizes).
     inline double damped(double F, double v, double a)
     {
@@ -51,9 +63,18 @@ namespace mhbs::micro::dem
     const HalfKick     kick_k(particles, damping, half_dt);
     const std::int64_t parallel_min = parallel_min_items;
     const std::int64_t n            = static_cast<std::int64_t>(particles.size());
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1 && n >= parallel_min)
-    for (std::int64_t k = 0; k < n; ++k)
-      kick_k(k);
+    if (threads > 1 && n >= parallel_min)
+      {
+#pragma omp parallel for simd num_threads(threads) schedule(static)
+        for (std::int64_t k = 0; k < n; ++k)
+          kick_k(k);
+      }
+    else // no OpenMP region: its outlined body would run slower on one thread
+      {
+#pragma omp simd
+        for (std::int64_t k = 0; k < n; ++k)
+          kick_k(k);
+      }
   }
 
   template <class Cell>
@@ -65,6 +86,9 @@ namespace mhbs::micro::dem
     const HalfKick     kick_k(particles, damping, 0.5 * dt);
     const std::int64_t n        = static_cast<std::int64_t>(particles.size());
     const bool         parallel = threads > 1 && n >= parallel_min_items;
+    const std::int64_t most     = static_cast<std::int64_t>(std::max({pairs.size(), bonds.size(), particles.size()}));
+    if (parallel && most >= parallel_min_items)
+      return parallel_step();
     // First half kick and drift, fused; the largest displacement since the last
     // rebuild comes out of the same pass.
     Particles        &p = particles;
@@ -80,15 +104,77 @@ namespace mhbs::micro::dem
   }
 
   template <class Cell>
+  void System<Cell>::parallel_step()
+  {
+    // One parallel region per step (three fork/joins before): the same
+    // per-particle operations and the same sums in the same order as step() on
+    // one thread, so the same bits.
+    const HalfKick     kick_k(particles, damping, 0.5 * dt);
+    const std::int64_t n = static_cast<std::int64_t>(particles.size());
+    Particles         &p = particles;
+    const DriftArrays  a{p.x.data(),    p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(), p.omega.data(),
+                        x_ref_.data(), y_ref_.data(), p.size(),       true,        threads};
+    const auto         move = cell.begin_drift(a, dt);
+    time += dt;
+    ++steps;
+    double             moved2   = 0;
+    std::uint64_t      touching = 0, evals = 0, broken = 0;
+    std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
+#pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
+    {
+#pragma omp for simd schedule(static) reduction(max : moved2)
+      for (std::int64_t k = 0; k < n; ++k)
+        {
+          kick_k(k);
+          moved2 = std::max(moved2, move(k));
+        }
+#pragma omp single
+      try
+        {
+          if (cell.needs_rebuild(moved2, reach_, skin))
+            rebuild_neighbours();
+        }
+      catch (...)
+        {
+          failure = std::current_exception();
+        }
+      if (!failure) // the same for every thread (read after the single's barrier)
+        {
+          force_pass(dt, touching, evals, broken);
+          if constexpr (Cell::has_boundary_forces)
+            {
+#pragma omp barrier
+#pragma omp single
+              cell.boundary_forces(particles, particles.fx.data(), particles.fy.data());
+            }
+          // Second half kick of this thread's particles, complete after its force
+          // pass (a new HalfKick: a rebuild may have renumbered the arrays).
+          const HalfKick      second(particles, damping, 0.5 * dt);
+          const int           t  = omp_thread();
+          const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
+#pragma omp simd
+          for (std::uint32_t k = lo; k < hi; ++k)
+            second(k);
+        }
+    }
+    if (failure)
+      std::rethrow_exception(failure);
+    contact_updates += touching + evals;
+    if (broken > 0)
+      record_breaks();
+  }
+
+  template <class Cell>
   void System<Cell>::run(std::uint64_t n)
   {
     for (std::uint64_t k = 0; k < n; ++k)
       step();
   }
 
-#define MHBS_INSTANTIATE(Cell)              \
-  template void System<Cell>::kick(double); \
-  template void System<Cell>::step();       \
+#define MHBS_INSTANTIATE(Cell)                 \
+  template void System<Cell>::kick(double);    \
+  template void System<Cell>::step();          \
+  template void System<Cell>::parallel_step(); \
   template void System<Cell>::run(std::uint64_t);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

@@ -214,8 +214,7 @@ namespace mhbs::micro::dem
     carry_history(pairs, new_i_, new_j_, new_fs_);
     pairs.i.swap(new_i_), pairs.j.swap(new_j_), pairs.fs.swap(new_fs_);
     const std::size_t m = pairs.size();
-    for (auto *v : {&pairs.fn, &pairs.fx, &pairs.fy, &pairs.ti, &pairs.tj})
-      v->assign(m, 0.0);
+    pairs.fn.assign(m, 0.0);
 
     build_lists();
   }
@@ -272,22 +271,17 @@ namespace mhbs::micro::dem
     // Bonds: new ends, same order and orientation (the same kinematics, bit for bit).
     for (std::size_t k = 0; k < bonds.size(); ++k)
       bonds.i[k] = where[bonds.i[k]], bonds.j[k] = where[bonds.j[k]];
-    // Pairs: new ends with i < j (a swapped pair's force on j is minus the old
-    // one, the torques trade places, fn and the shear history fs are frame-free),
-    // sorted by (i, j) again.
-    Pairs                     &q      = pairs;
-    const std::size_t          m      = q.size();
-    const bool                 forces = q.fx.size() == m && q.fy.size() == m && q.ti.size() == m && q.tj.size() == m;
+    // Pairs: new ends with i < j (fn and the shear history fs are frame-free: a
+    // swapped pair's force vector, recomputed from the reversed branch vector, is
+    // exactly minus the old one), sorted by (i, j) again.
+    Pairs                     &q = pairs;
+    const std::size_t          m = q.size();
     std::vector<std::uint64_t> key(m);
     for (std::size_t k = 0; k < m; ++k)
       {
         std::uint32_t a = where[q.i[k]], b = where[q.j[k]];
         if (a > b)
-          {
-            std::swap(a, b);
-            if (forces)
-              q.fx[k] = -q.fx[k], q.fy[k] = -q.fy[k], std::swap(q.ti[k], q.tj[k]);
-          }
+          std::swap(a, b);
         q.i[k] = a, q.j[k] = b;
         key[k] = (std::uint64_t(a) << 32) | b;
       }
@@ -303,7 +297,7 @@ namespace mhbs::micro::dem
         a->swap(u);
       }
     std::vector<double> d(m);
-    for (std::vector<double> *a : {&q.fs, &q.fn, &q.fx, &q.fy, &q.ti, &q.tj})
+    for (std::vector<double> *a : {&q.fs, &q.fn})
       if (a->size() == m)
         {
           for (std::size_t k = 0; k < m; ++k)

@@ -166,23 +166,30 @@ namespace mhbs::micro::dem
     template <class Kick>
     double drift(const DriftArrays &a, const Kick &kick, double dt)
     {
-      double *const x = a.x, *const y = a.y, *const th = a.th;
-      const double *const vx = a.vx, *const vy = a.vy, *const om = a.om, *const xr = a.xr, *const yr = a.yr;
+      return detail::kick_and_drift(a, kick, begin_drift(a, dt));
+    }
+    /// The cell's part of a drift (H advances; the map M = H H_ref⁻¹ of the new
+    /// cell) and the per-particle move, returning its squared displacement
+    /// against M: what drift() and the one-region parallel step share.
+    auto begin_drift(const DriftArrays &a, double dt)
+    {
       const double L00 = L[0][0], L01 = L[0][1], L10 = L[1][0], L11 = L[1][1];
       const double sp = spin();
       advance(dt);
       double M[2][2];
       affine_map(M);
-      return detail::kick_and_drift(a, kick, [&](std::int64_t k) {
+      return [x = a.x, y = a.y, th = a.th, vx = a.vx, vy = a.vy, om = a.om, xr = a.xr, yr = a.yr, dt, L00, L01, L10,
+              L11, sp, M00 = M[0][0], M01 = M[0][1], M10 = M[1][0], M11 = M[1][1]](std::int64_t k) {
         const double x0 = x[k], y0 = y[k];
         x[k] += dt * (vx[k] + L00 * x0 + L01 * y0);
         y[k] += dt * (vy[k] + L10 * x0 + L11 * y0);
         th[k] += dt * (om[k] + sp);
-        const double dx = x[k] - (M[0][0] * xr[k] + M[0][1] * yr[k]);
-        const double dy = y[k] - (M[1][0] * xr[k] + M[1][1] * yr[k]);
+        const double dx = x[k] - (M00 * xr[k] + M01 * yr[k]);
+        const double dy = y[k] - (M10 * xr[k] + M11 * yr[k]);
         return dx * dx + dy * dy;
-      });
+      };
     }
+    static constexpr bool has_boundary_forces = false;
     /// Two disks approach by at most 2 max|d| + |M − I| · reach before the next rebuild.
     bool needs_rebuild(double moved2, double reach, double skin) const
     {

@@ -34,14 +34,14 @@
 namespace mhbs::micro::dem
 {
   /// Candidate neighbour pairs (i < j, sorted) with their contact history and the
-  /// force of the current step (force on j; on i it is the opposite).
+  /// normal force of the current step. The force vector is not stored (the pair
+  /// loop writes two doubles per pair instead of six): detail::pair_force_view()
+  /// (pair_force.h) recomputes it, bit for bit, from fn, fs and the branch vector.
   struct Pairs
   {
     std::vector<std::uint32_t> i, j;
-    std::vector<double>        fs;     ///< stored tangential force (history) [N/m]
-    std::vector<double>        fn;     ///< normal force of the step [N/m]
-    std::vector<double>        fx, fy; ///< force on j [N/m]
-    std::vector<double>        ti, tj; ///< torques on i and j [N]
+    std::vector<double>        fs; ///< tangential force (history; its value this step) [N/m]
+    std::vector<double>        fn; ///< normal force of the step, 0 when not touching [N/m]
     std::size_t                size() const { return i.size(); }
   };
 
@@ -187,18 +187,23 @@ namespace mhbs::micro::dem
     // forces.cpp
     /// Forces of the current configuration; `h` is the time over which the
     /// velocities give the tangential and rotational increments (dt, or 0).
-    /// One thread: pair_forces<true>, bond_forces<true> add into the particles
-    /// directly; several: parallel_forces() (the same sums in the same order).
+    /// One thread: pair_forces(), bond_forces() add into the particles directly
+    /// (plain loops, no OpenMP region); several: parallel_forces() (the same
+    /// sums in the same order).
     void compute_forces(double h);
-    template <bool scatter>
     void pair_forces(double h);
-    template <bool scatter>
     void bond_forces(double h);
     void parallel_forces(double h);
+    /// parallel_forces()'s work for the calling thread of an enclosing region.
+    void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken);
     void build_partition(int nt); // particle ranges and cross pairs per thread
     void record_breaks();
     // integrator.cpp
     void kick(double half_dt);
+    /// step() on several threads in one parallel region: kick and drift, the
+    /// rebuild check (and rebuild) on one thread, force_pass(), the boundary,
+    /// the second half kick of each thread's own particles.
+    void parallel_step();
   };
 
   using DemSystem      = System<WalledCell>;

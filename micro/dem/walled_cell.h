@@ -105,19 +105,24 @@ namespace mhbs::micro::dem
     template <class Kick>
     double drift(const DriftArrays &a, const Kick &kick, double dt)
     {
-      double *const x = a.x, *const y = a.y, *const th = a.th;
-      const double *const vx = a.vx, *const vy = a.vy, *const om = a.om, *const xr = a.xr, *const yr = a.yr;
-      const double moved2 = detail::kick_and_drift(a, kick, [&](std::int64_t k) {
+      return detail::kick_and_drift(a, kick, begin_drift(a, dt));
+    }
+    /// The boundary's part of a drift (the walls move; the disks do not see them
+    /// during it) and the per-particle move, returning its squared displacement
+    /// since the last rebuild: what drift() and the one-region parallel step share.
+    auto begin_drift(const DriftArrays &a, double dt)
+    {
+      for (int w = 0; w < 4; ++w)
+        walls.pos[w] += dt * walls.vel[w];
+      return [x = a.x, y = a.y, th = a.th, vx = a.vx, vy = a.vy, om = a.om, xr = a.xr, yr = a.yr, dt](std::int64_t k) {
         x[k] += dt * vx[k];
         y[k] += dt * vy[k];
         th[k] += dt * om[k];
         const double dx = x[k] - xr[k], dy = y[k] - yr[k];
         return dx * dx + dy * dy;
-      });
-      for (int w = 0; w < 4; ++w)
-        walls.pos[w] += dt * walls.vel[w];
-      return moved2;
+      };
     }
+    static constexpr bool has_boundary_forces = true;
     /// A disk or a wall has moved more than half the skin since the last rebuild.
     bool needs_rebuild(double moved2, double /*reach*/, double skin) const
     {
