@@ -7,6 +7,7 @@ import statistics as st
 import sys
 
 lmp_csv, eng_txt = sys.argv[1], sys.argv[2]
+threads = sys.argv[3] if len(sys.argv) > 3 else '1'  # the engine's thread count (LAMMPS: MPI ranks)
 lmp = {}  # disks -> [(rate, contacts per step)] in series order
 for line in open(lmp_csv):
     f = line.strip().split(',')
@@ -15,7 +16,7 @@ for line in open(lmp_csv):
 eng = {}  # (disks, mode) -> {series: (best rate, updates per step)}
 for line in open(eng_txt):
     f = line.split()
-    if len(f) < 15 or f[0] == 'mode' or f[3] != '1':
+    if len(f) < 15 or f[0] == 'mode' or f[3] != threads:
         continue
     eng.setdefault((int(f[2]), f[0]), {})[int(f[1])] = (float(f[10]), float(f[8]))
 

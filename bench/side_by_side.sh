@@ -3,6 +3,7 @@
 #
 #   bench/side_by_side.sh [--sizes 400,2000,10000,50000] [--series 3] [--core 0]
 #                         [--modes periodic,unbonded,bonded] [--out build/side_by_side]
+#                         [--threads 1|2]
 #
 # For each size the engine's workloads are prepared once (bench/dem_throughput);
 # then, for every series, LAMMPS runs ../shared/peers/lammps/bench.in on the
@@ -11,24 +12,31 @@
 # generated once with the peer's gen.in (untimed) into --out. Writes
 # lammps.csv (parse_log.py rows), engine.txt, and prints the table of
 # bench/side_by_side.py (best and median over the series, engine/LAMMPS ratio
-# per series). Needs `lmp` (Debian package lammps; scripts/setup.sh --bench).
+# per series). --threads 2: both cores (--core is then ignored), LAMMPS on two MPI
+# ranks, the engine on two threads. Needs `lmp` (Debian package lammps;
+# scripts/setup.sh --bench).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
-sizes=400,2000,10000,50000 series=3 core=0 modes=periodic,unbonded,bonded
+sizes=400,2000,10000,50000 series=3 core=0 modes=periodic,unbonded,bonded threads=1
 out=$root/build/side_by_side peer=$root/../shared/peers/lammps
 bin=${MHBS_BUILD_DIR:-$root/build}/bench/dem_throughput
 while [ $# -gt 0 ]; do
   case $1 in
     --sizes) sizes=$2 ;; --series) series=$2 ;; --core) core=$2 ;; --modes) modes=$2 ;;
-    --out) out=$2 ;; --peer) peer=$2 ;;
-    *) echo "side_by_side.sh: unknown option '$1' (allowed: --sizes --series --core --modes --out --peer)" >&2; exit 2 ;;
+    --out) out=$2 ;; --peer) peer=$2 ;; --threads) threads=$2 ;;
+    *) echo "side_by_side.sh: unknown option '$1' (allowed: --sizes --series --core --modes --out --peer --threads)" >&2; exit 2 ;;
   esac
   shift 2
 done
 command -v lmp >/dev/null || { echo "side_by_side.sh: no 'lmp' on PATH (scripts/setup.sh --bench installs LAMMPS)" >&2; exit 2; }
 [ -x "$bin" ] || { echo "side_by_side.sh: $bin not built (bash scripts/build.sh)" >&2; exit 2; }
 [ -f "$peer/bench.in" ] || { echo "side_by_side.sh: no $peer/bench.in" >&2; exit 2; }
+case $threads in
+  1) cpus=$core lmp_run="lmp" ;;
+  2) cpus=0,1 lmp_run="mpirun --allow-run-as-root --bind-to none -np 2 lmp" ;;
+  *) echo "side_by_side.sh: --threads $threads (allowed: 1, 2)" >&2; exit 2 ;;
+esac
 mkdir -p "$out"
 cp "$peer/bench.in" "$peer/gen.in" "$peer/parse_log.py" "$out/"
 cd "$out"
@@ -51,12 +59,13 @@ for n in ${sizes//,/ }; do
   fi
 done
 
-: > lammps.csv
-: > engine.txt
+tag=""; [ "$threads" = 2 ] && tag=_2
+: > "lammps$tag.csv"
+: > "engine$tag.txt"
 for n in ${sizes//,/ }; do
   # The peer's run as the engine's --between command: same core (inherited affinity).
-  between="lmp -in bench.in -var data pack_$n.data -var steps $(lmp_steps "$n") -log lmp_$n.log -screen none && python3 parse_log.py lmp_$n.log $n 1 1 >> lammps.csv"
-  taskset -c "$core" "$bin" --sizes "$n" --modes "$modes" --threads 1 --steps "$(eng_steps "$n")" --repeat 3 \
-    --series "$series" --between "$between" | tee -a engine.txt
+  between="$lmp_run -in bench.in -var data pack_$n.data -var steps $(lmp_steps "$n") -log lmp${tag}_$n.log -screen none && python3 parse_log.py lmp${tag}_$n.log $n $threads 1 >> lammps$tag.csv"
+  taskset -c "$cpus" "$bin" --sizes "$n" --modes "$modes" --threads "$threads" --steps "$(eng_steps "$n")" --repeat 3 \
+    --series "$series" --between "$between" | tee -a "engine$tag.txt"
 done
-python3 "$here/side_by_side.py" lammps.csv engine.txt
+python3 "$here/side_by_side.py" "lammps$tag.csv" "engine$tag.txt" "$threads"
