@@ -49,27 +49,37 @@ namespace mhbs::micro::dem
 
   namespace detail
   {
+    /// One thread, no OpenMP region (its outlined body runs slower): the
+    /// particles are independent, so the loop is vectorised.
+    template <class Kick, class Move>
+    double serial_kick_and_drift(std::int64_t n, const Kick &kick, const Move &move)
+    {
+      double moved2 = 0;
+      // clang-format off (version 14 mangles the reduction clause)
+#pragma omp simd reduction(max : moved2)
+      // clang-format on
+      for (std::int64_t k = 0; k < n; ++k)
+        {
+          kick(k);
+          moved2 = std::max(moved2, move(k));
+        }
+      return moved2;
+    }
+
     /// The fused first half kick and drift of the cells' drift(): kick(k), then
     /// move(k) advances particle k and returns its squared displacement against
     /// the neighbour reference; returns the largest.
     template <class Kick, class Move>
     double kick_and_drift(const DriftArrays &a, const Kick &kick, const Move &move)
     {
-      double             moved2 = 0;
-      const std::int64_t nn     = static_cast<std::int64_t>(a.n);
-      if (!a.parallel) // no OpenMP region at all: an outlined loop body runs slower on one thread
-        {
-          // Independent particles: vectorized (the pointers do not alias).
-#pragma omp simd              reduction(max : moved2)
-          for (std::int64_t k = 0; k < nn; ++k)
-            {
-                           kick(k);
-                           moved2 = std::max(moved2, move(k));
-            }
-          return moved2;
-                     }
-                   const int threads = a.threads;
+      const std::int64_t nn = static_cast<std::int64_t>(a.n);
+      if (!a.parallel)
+        return serial_kick_and_drift(nn, kick, move);
+      double    moved2  = 0;
+      const int threads = a.threads;
+      // clang-format off
 #pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : moved2)
+      // clang-format on
       for (std::int64_t k = 0; k < nn; ++k)
         {
           kick(k);

@@ -70,8 +70,8 @@ namespace mhbs::micro::dem::detail
   auto pair_force_view(const Sys &sys)
   {
     using K = decltype(sys.cell.kernel());
-    return PairForceView<K>{sys.particles.x.data(), sys.particles.y.data(), sys.pairs.fn.data(), sys.pairs.fs.data(),
-                            sys.pairs.i.data(),     sys.pairs.j.data(),     sys.pair_images_0(),  sys.pair_images_1(),
-                            sys.cell.kernel()};
+    return PairForceView<K>{sys.particles.x.data(), sys.particles.y.data(), sys.pairs.fn.data(),
+                            sys.pairs.fs.data(),    sys.pairs.i.data(),     sys.pairs.j.data(),
+                            sys.pair_images_0(),    sys.pair_images_1(),    sys.cell.kernel()};
   }
 } // namespace mhbs::micro::dem::detail
