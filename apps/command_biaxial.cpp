@@ -81,6 +81,11 @@ namespace mhbs::app
               {"kinetic_energy_fraction_peak", r.kinetic_energy_fraction_peak},
               {"hold_t_drop", r.hold_t_drop},
               {"hold_broken_fraction", r.hold_broken_fraction},
+              {"loading_steps", r.loading_steps},
+              {"relax_steps", r.relax_steps},
+              {"pauses", r.pauses},
+              {"unrelaxed_pauses", r.unrelaxed_pauses},
+              {"mean_strain_rate", r.mean_strain_rate},
               {"residual_t", r.residual_t},
               {"max_dilation", r.max_dilation},
               {"max_dilation_rate", r.max_dilation_rate},
@@ -140,7 +145,9 @@ namespace mhbs::app
 
     prm.declare_real("test/sigma_consolidation", d.sigma_consolidation, "Pa", RealRange::positive(),
                      "isotropic effective pressure of bonding");
-    prm.declare_real("test/strain_rate", d.strain_rate, "1/s", RealRange::positive(), "axial strain rate");
+    prm.declare_real("test/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
+                     "axial strain rate of the platens (the default with test/pause_on_break is rate-converged "
+                     "within ~2 %: README, rate convergence; 1 with pause_on_break=false is 7-23 % too strong)");
     prm.declare_real("test/max_strain", d.max_strain, "-", RealRange::open(0, 0.5), "final axial strain");
     prm.declare_integer("test/curve_points", d.curve_points, 10, 100000, "points of curve.csv per run");
     prm.declare_real("test/secant_strain", d.secant_strain, "-", RealRange::open(0, 0.5),
@@ -152,6 +159,23 @@ namespace mhbs::app
     prm.declare_integer("test/hold_steps", static_cast<long>(d.hold_steps), 0, 100000000,
                         "rate indicator: steps of a hold at the peak with the platens stopped, on a copy of the "
                         "state (0: none); hold_t_drop is the relative drop of t");
+    prm.declare_bool("test/pause_on_break", d.pause_on_break,
+                     "a bond break during the shear stops the platens until the sample has relaxed "
+                     "(test/relax_ufr_tolerance): break cascades run at fixed strain (README: rate convergence)");
+    prm.declare_real("test/relax_increment", d.relax_increment, "-", RealRange{0.0, 0.5, true, false},
+                     "pause as after a break after every such axial strain increment (0: never)");
+    prm.declare_real("test/relax_ufr_tolerance", d.relax_ufr_tolerance, "-", RealRange::positive(),
+                     "a pause ends when the unbalanced-force ratio is below this");
+    prm.declare_integer("test/relax_check_steps", static_cast<long>(d.relax_check_steps), 1, 100000000,
+                        "steps between two checks of the unbalanced-force ratio in a pause");
+    prm.declare_integer("test/max_relax_steps", static_cast<long>(d.max_relax_steps), 1, 100000000,
+                        "step limit of one pause (counted in unrelaxed_pauses when reached)");
+    prm.declare_real("test/adaptive_ufr", d.adaptive_ufr, "-", RealRange::non_negative(),
+                     "adaptive rate: the platen rate is halved when the unbalanced-force ratio (checked every "
+                     "test/relax_check_steps) exceeds this and raised by 1/4 below half of it, between "
+                     "test/min_strain_rate and test/strain_rate (0: constant test/strain_rate)");
+    prm.declare_real("test/min_strain_rate", d.min_strain_rate, "1/s", RealRange::positive(),
+                     "lowest rate of the adaptive rate");
     prm.declare_real("test/servo_gain", d.servo_gain, "-", RealRange{0.0, 2.0, false, true},
                      "wall stress error removed per step, relative to the wall-contact stiffness");
     prm.declare_real("test/dt_safety", d.dt_safety, "-", RealRange{0.0, 1.0, false, true},
@@ -203,6 +227,13 @@ namespace mhbs::app
     spec.tangent_from               = prm.real("test/tangent_from");
     spec.tangent_to                 = prm.real("test/tangent_to");
     spec.hold_steps                 = static_cast<std::uint64_t>(prm.integer("test/hold_steps"));
+    spec.pause_on_break             = prm.boolean("test/pause_on_break");
+    spec.relax_increment            = prm.real("test/relax_increment");
+    spec.relax_ufr_tolerance        = prm.real("test/relax_ufr_tolerance");
+    spec.relax_check_steps          = static_cast<std::uint64_t>(prm.integer("test/relax_check_steps"));
+    spec.max_relax_steps            = static_cast<std::uint64_t>(prm.integer("test/max_relax_steps"));
+    spec.adaptive_ufr               = prm.real("test/adaptive_ufr");
+    spec.min_strain_rate            = prm.real("test/min_strain_rate");
     spec.servo_gain                 = prm.real("test/servo_gain");
     spec.dt_safety                  = prm.real("test/dt_safety");
     spec.stress_tolerance           = prm.real("test/stress_tolerance");

@@ -120,6 +120,13 @@ namespace mhbs::micro
     // The prepared sample and the copy each run shears.
     check_bonded_sample_spec(spec_, 2);
     require(spec_.strain_rate > 0, "test/strain_rate", spec_.strain_rate, "allowed: > 0");
+    require(spec_.relax_ufr_tolerance > 0, "test/relax_ufr_tolerance", spec_.relax_ufr_tolerance, "allowed: > 0");
+    require(spec_.relax_check_steps > 0, "test/relax_check_steps", double(spec_.relax_check_steps), "allowed: > 0");
+    require(spec_.adaptive_ufr >= 0, "test/adaptive_ufr", spec_.adaptive_ufr, "allowed: >= 0 (0: constant rate)");
+    if (spec_.adaptive_ufr > 0)
+      require(spec_.min_strain_rate > 0 && spec_.min_strain_rate <= spec_.strain_rate, "test/min_strain_rate",
+              spec_.min_strain_rate, "allowed: 0 < x <= test/strain_rate = " + to_string_exact(spec_.strain_rate));
+    require(spec_.relax_increment >= 0, "test/relax_increment", spec_.relax_increment, "allowed: >= 0 (0: none)");
     require(spec_.max_strain > 0 && spec_.max_strain < 0.5, "test/max_strain", spec_.max_strain, "allowed: (0, 0.5)");
     require(spec_.secant_strain > 0 && spec_.secant_strain < 0.5, "test/secant_strain", spec_.secant_strain,
             "allowed: (0, 0.5)");
@@ -221,19 +228,82 @@ namespace mhbs::micro
     const auto   q_of = [](const Stress &w) { return w.yy - w.xx; };
     StepResponse fine(res.curve.front().eps_a, q_of(sys.cell.walls.stress()), spec_.secant_strain, spec_.tangent_from,
                       spec_.tangent_to);
-    sys.cell.walls.vel[wall_bottom] = 0.5 * v, sys.cell.walls.vel[wall_top] = -0.5 * v;
-    for (std::uint64_t n = 1; n <= total; ++n)
+    const auto   feed = [&] { fine.add((H0 - sys.cell.walls.height()) / H0, q_of(sys.cell.walls.stress())); };
+    const auto   move = [&](double vp) {
+      sys.cell.walls.vel[wall_bottom] = 0.5 * vp, sys.cell.walls.vel[wall_top] = -0.5 * vp;
+    };
+    // A pause: platens stopped, lateral servo on, until the unbalanced-force ratio
+    // is below its tolerance (checked every relax_check_steps) or max_relax_steps.
+    const auto pause = [&](double v_after) {
+      move(0);
+      std::uint64_t k       = 0;
+      bool          relaxed = false;
+      while (k < spec_.max_relax_steps && !relaxed)
+        {
+          const std::uint64_t m = std::min(spec_.relax_check_steps, spec_.max_relax_steps - k);
+          for (std::uint64_t j = 0; j < m; ++j)
+            {
+              servo_walls(sys, true, sigma3, spec_.servo_gain);
+              sys.step();
+              feed();
+            }
+          k += m;
+          relaxed = sys.unbalanced_force_ratio() < spec_.relax_ufr_tolerance;
+        }
+      res.relax_steps += k, ++res.pauses;
+      if (!relaxed)
+        ++res.unrelaxed_pauses;
+      move(v_after);
+    };
+    const double        eps_step = v * sys.dt / H0; // axial strain of one loading step at the full rate
+    const std::uint64_t incr_steps =
+        spec_.relax_increment > 0 ? std::max<std::uint64_t>(1, std::llround(spec_.relax_increment / eps_step)) : 0;
+    // The loading progress p counts steps at the full rate (exact integers at a
+    // constant rate, so those runs record where they always did): a curve point
+    // every `every` of them, the end at `total`. f is the platen rate over
+    // strain_rate; the adaptive rule halves it when the unbalanced-force ratio
+    // exceeds adaptive_ufr and raises it by 1/4 below half of that.
+    const bool    adaptive = spec_.adaptive_ufr > 0;
+    const double  f_min    = adaptive ? spec_.min_strain_rate / spec_.strain_rate : 1.0;
+    double        f = 1, p = 0;
+    std::uint64_t n = 0, next_record = every, next_increment = incr_steps;
+    move(v);
+    while (p < double(total))
       {
         servo_walls(sys, true, sigma3, spec_.servo_gain);
+        const std::size_t intact = sys.bonds.intact;
         sys.step();
-        fine.add((H0 - sys.cell.walls.height()) / H0, q_of(sys.cell.walls.stress()));
-        if (n % every == 0 || n == total)
+        feed();
+        ++n, p += f;
+        const bool broke = sys.bonds.intact != intact;
+        if (adaptive && n % spec_.relax_check_steps == 0)
           {
+            const double u = sys.unbalanced_force_ratio();
+            if (u > spec_.adaptive_ufr)
+              f = std::max(f_min, 0.5 * f);
+            else if (u < 0.5 * spec_.adaptive_ufr)
+              f = std::min(1.0, 1.25 * f);
+            move(f * v);
+          }
+        const bool end = p >= double(total);
+        if (!end && spec_.pause_on_break && broke)
+          pause(f * v);
+        if (incr_steps && p >= double(next_increment))
+          {
+            next_increment += incr_steps;
+            if (!end)
+              pause(f * v);
+          }
+        if (p >= double(next_record) || end)
+          {
+            next_record += every;
             record();
             if (progress)
-              progress("shear", double(n) / total, res.curve.back().eps_a);
+              progress("shear", std::min(1.0, p / double(total)), res.curve.back().eps_a);
           }
       }
+    res.loading_steps    = n;
+    res.mean_strain_rate = res.curve.back().eps_a / (double(n + res.relax_steps) * sys.dt);
     while (snapshot && next_snap < snaps.size()) // strains beyond the end
       snapshot(snaps[next_snap++], sys);
 

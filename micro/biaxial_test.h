@@ -28,8 +28,12 @@ namespace mhbs::micro
   /// step, bonding) and the test's own settings.
   struct BiaxialSpec : BondedSampleSpec
   {
-    double wall_kn      = 0;    ///< wall stiffness [N/m²]; 0: contact.kn
-    double strain_rate  = 1.0;  ///< axial strain rate [1/s]
+    double wall_kn = 0; ///< wall stiffness [N/m²]; 0: contact.kn
+    /// Axial strain rate of the platens [1/s]. The default loading (0.1 s⁻¹ with
+    /// pause_on_break) is the cheapest measured to give peak t and E50 within ~2 % of
+    /// a ten times slower run (README "Rate convergence"); 1 s⁻¹ without pauses (the
+    /// earlier default) inflates the peak by 7–23 %.
+    double strain_rate  = 0.05;
     double max_strain   = 0.15; ///< final axial strain [-]
     int    curve_points = 300;  ///< points of the stress–strain curve
     double servo_gain =
@@ -46,6 +50,24 @@ namespace mhbs::micro
     /// Rate indicator: steps of a hold at the peak (platens stopped, servo lateral
     /// walls on) run on a copy of the state at the peak of the curve; 0: no hold.
     std::uint64_t hold_steps = 2000;
+    /// Quasi-static loading (README "Rate convergence"). With pause_on_break a
+    /// bond break during the shear stops the platens (the servo lateral walls go
+    /// on) until the sample has relaxed — unbalanced-force ratio below
+    /// relax_ufr_tolerance, checked every relax_check_steps steps, at most
+    /// max_relax_steps — so a break cascade runs at fixed strain instead of under
+    /// further loading. relax_increment > 0 pauses in the same way after every
+    /// such axial strain increment (strain increments with relaxation).
+    bool          pause_on_break      = true;
+    double        relax_ufr_tolerance = 0.01;
+    std::uint64_t relax_check_steps   = 50;
+    std::uint64_t max_relax_steps     = 200000;
+    double        relax_increment     = 0;
+    /// Adaptive rate: every relax_check_steps steps the platen rate is halved
+    /// (down to min_strain_rate) when the unbalanced-force ratio exceeds
+    /// adaptive_ufr, and raised by 1/4 (up to strain_rate) when it is below half
+    /// of it; 0: constant rate.
+    double adaptive_ufr    = 0;
+    double min_strain_rate = 0.001; ///< [1/s]
   };
 
   struct CurvePoint
@@ -119,6 +141,11 @@ namespace mhbs::micro
     /// and the hold (spec.hold_steps with the platens stopped, on a copy): the
     /// relative drop of t and the bonds it breaks (over bonds_formed).
     double kinetic_energy_fraction_peak = 0, hold_t_drop = 0, hold_broken_fraction = 0;
+    /// Cost of the shear: steps with the platens moving, steps of the pauses
+    /// (pause_on_break, relax_increment), pauses, and pauses that ended at
+    /// max_relax_steps without reaching relax_ufr_tolerance.
+    std::uint64_t loading_steps = 0, relax_steps = 0, pauses = 0, unrelaxed_pauses = 0;
+    double        mean_strain_rate = 0; ///< axial strain over the shear's time, pauses included [1/s]
   };
 
   /// What the test reports while it runs: stage, its fraction done, the strain.

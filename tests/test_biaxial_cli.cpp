@@ -49,7 +49,8 @@ TEST(BiaxialCli, RunsEndToEndAndWritesCurveSummaryAndSnapshots)
     EXPECT_TRUE(j.contains(k)) << k;
   // Issue 11: step-level stiffness, consolidation damage, rate indicators.
   for (const char *k : {"E50_curve", "E_secant", "E_tangent", "peak_t_step", "consolidation_broken_fraction",
-                        "kinetic_energy_fraction_peak", "hold_t_drop", "hold_broken_fraction"})
+                        "kinetic_energy_fraction_peak", "hold_t_drop", "hold_broken_fraction", "loading_steps",
+                        "relax_steps", "pauses", "unrelaxed_pauses", "mean_strain_rate"})
     EXPECT_TRUE(j.contains(k) && j["runs"][1].contains(k)) << k;
   EXPECT_GE(j["peak_t_step"].get<double>(), j["peak_t"].get<double>()) << "the steps include the curve points";
   EXPECT_EQ(j["particles"], 120);

@@ -11,7 +11,9 @@ using namespace mhbs::micro;
 
 namespace
 {
-  /// A small bonded sample sheared to a few percent: seconds, not minutes.
+  /// A small bonded sample sheared to a few percent: seconds, not minutes. These
+  /// tests check other things than the rate: they keep the fast, rate-inflated
+  /// loading of the earlier default (1 s⁻¹, no pauses).
   BiaxialSpec small_spec(std::size_t particles, double max_strain)
   {
     BiaxialSpec s;
@@ -19,6 +21,7 @@ namespace
     s.sample.seed      = 7;
     s.max_strain       = max_strain;
     s.strain_rate      = 1.0;
+    s.pause_on_break   = false;
     s.curve_points     = 100;
     s.S_MH             = 0.4;
     return s;
@@ -167,4 +170,67 @@ TEST(DemBiaxial, StepLevelE50IndependentOfCurveSamplingAndEndStrain)
   EXPECT_LT(ra.consolidation_broken_fraction, 1.0);
   EXPECT_GT(ra.kinetic_energy_fraction_peak, 0.0);
   EXPECT_GT(ra.step_record_max, 0u);
+}
+
+// Issue 11 §1: the default loading is rate-converged. The default spec (strain
+// rate, pause on bond breaks) against the same at a ten times slower rate, and the
+// old default (1 s⁻¹, no pauses) against that reference, on one small sample
+// (TOL).
+TEST(DemBiaxial, DefaultLoadingIsRateConvergedOnASmallSample)
+{
+  BiaxialSpec base;
+  base.sample.particles = 200;
+  base.sample.seed      = 7;
+  base.max_strain       = 0.008;
+  base.curve_points     = 300;
+  base.S_MH             = 0.4;
+  BiaxialSpec slow = base, old = base;
+  slow.strain_rate     = base.strain_rate / 10;
+  slow.min_strain_rate = base.min_strain_rate / 10;
+  old.strain_rate      = 1.0;
+  old.pause_on_break   = false;
+  old.adaptive_ufr     = 0;
+  auto run             = [](const BiaxialSpec &s) {
+    BiaxialTest t(s);
+    t.prepare();
+    return t.shear({10e6, 1.0, 900.0}, 1e6);
+  };
+  const auto d = run(base), r = run(slow), o = run(old);
+  ASSERT_LT(r.axial_strain_at_peak_step, 0.007) << "the reference peaks within the run";
+  const double tol = 0.02;
+  EXPECT_NEAR(d.peak_t_step / r.peak_t_step, 1.0, tol)
+      << "default " << d.peak_t_step << ", 10x slower " << r.peak_t_step;
+  EXPECT_NEAR(d.E50 / r.E50, 1.0, tol);
+  EXPECT_LT(d.hold_t_drop, 0.02) << "the rate indicator agrees";
+  // The old default is rate-inflated beyond the tolerance: this test fails with it.
+  EXPECT_GT(o.peak_t_step / r.peak_t_step - 1, tol) << "old default " << o.peak_t_step;
+}
+
+// The other loadings of the rate study (README "Rate convergence") on a tiny
+// sample: an adaptive rate that never needs to slow down is the constant rate,
+// bitwise; one that always does settles at its minimum (it halves every
+// relax_check_steps steps, so the mean rate is just above it); strain increments
+// with relaxation pause once per increment, not at the end.
+TEST(DemBiaxial, AdaptiveRateAndStrainIncrementsKeepTheirBounds)
+{
+  auto run = [](BiaxialSpec s) {
+    BiaxialTest t(s);
+    t.prepare();
+    return t.shear({10e6, 1.0, 900.0}, 1e6);
+  };
+  BiaxialSpec c = small_spec(120, 0.00225), never = c, always = c, incr = c;
+  never.adaptive_ufr = 1e9, never.min_strain_rate = 0.5;
+  always.adaptive_ufr = 1e-12, always.min_strain_rate = 0.25;
+  incr.relax_increment = 5e-4;
+  const auto rc = run(c), rn = run(never), ra = run(always), ri = run(incr);
+  EXPECT_TRUE(bitwise_equal(rc.curve, rn.curve));
+  EXPECT_EQ(rc.pauses, 0u);
+  EXPECT_NEAR(rc.mean_strain_rate, 1.0, 0.01);
+  EXPECT_GE(ra.mean_strain_rate, 0.25);
+  EXPECT_LT(ra.mean_strain_rate, 0.27);
+  EXPECT_GT(ra.loading_steps, 3.5 * rc.loading_steps);
+  EXPECT_EQ(ri.pauses, 4u) << "after 0.05, 0.10, 0.15 and 0.20 % strain, none at the end (0.225 %)";
+  EXPECT_GT(ri.relax_steps, 0u);
+  EXPECT_EQ(ri.loading_steps, rc.loading_steps);
+  EXPECT_NEAR(ri.curve.back().eps_a, rc.curve.back().eps_a, 1e-12);
 }

@@ -14,6 +14,10 @@ using namespace mhbs::fit;
 using mhbs::test::fresh_output_dir;
 using mhbs::test::run_mhbs;
 
+// The campaign's plumbing is under test here, not the rate: the fast, rate-inflated
+// loading of the earlier biaxial default (1 s⁻¹, no pauses) keeps these runs at seconds.
+#define FAST_LOADING "--set test/strain_rate=1 --set test/pause_on_break=false "
+
 TEST(FitCli, FittedPrmReproducesTheSurrogate)
 {
   const MacroLawConstants paper;
@@ -61,7 +65,7 @@ TEST(CampaignCli, SmallCampaignFitsTheLaws)
   // fitted surrogate.prm is a valid input of `mhbs surrogate`. The fits' quality on
   // such a small campaign is not asserted.
   const auto d = fresh_output_dir("campaign");
-  const auto r = run_mhbs("campaign --set sample/particles=300 --set test/max_strain=0.03 "
+  const auto r = run_mhbs("campaign --set sample/particles=300 --set test/max_strain=0.03 " FAST_LOADING
                           "--set campaign/S_MH_values=0.3,0.5 --set campaign/sigma_w_values=5e6,20e6 "
                           "--set campaign/sigma3_values=1e6,2e6 --json --output " +
                           d);
@@ -88,7 +92,7 @@ TEST(CampaignCli, SaturationsPassThroughExactlyAndNeverShareADirectory)
   // Issue 7, item 12: std::to_string rounded S_MH to 6 decimals, so these two
   // collapsed into one directory S_MH_0.3 (the second overwriting the first).
   const auto d = fresh_output_dir("campaign_exact");
-  const auto r = run_mhbs("campaign --set sample/particles=60 --set test/max_strain=0.002 "
+  const auto r = run_mhbs("campaign --set sample/particles=60 --set test/max_strain=0.002 " FAST_LOADING
                           "--set campaign/S_MH_values=0.3000001,0.3000004 --set campaign/sigma_w_values=5e6 "
                           "--set campaign/sigma3_values=1e6,2e6 --json --output " +
                           d);
