@@ -147,7 +147,7 @@ namespace mhbs::app
                      "isotropic effective pressure of bonding");
     prm.declare_real("test/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
                      "axial strain rate of the platens (the default with test/pause_on_break is rate-converged "
-                     "within ~2 %: README, rate convergence; 1 with pause_on_break=false is 7-23 % too strong)");
+                     "within ~2 %: README, rate convergence; 1 with pause_on_break=false is 4-23 % too strong)");
     prm.declare_real("test/max_strain", d.max_strain, "-", RealRange::open(0, 0.5), "final axial strain");
     prm.declare_integer("test/curve_points", d.curve_points, 10, 100000, "points of curve.csv per run");
     prm.declare_real("test/secant_strain", d.secant_strain, "-", RealRange::open(0, 0.5),

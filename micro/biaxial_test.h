@@ -29,10 +29,11 @@ namespace mhbs::micro
   struct BiaxialSpec : BondedSampleSpec
   {
     double wall_kn = 0; ///< wall stiffness [N/m²]; 0: contact.kn
-    /// Axial strain rate of the platens [1/s]. The default loading (0.1 s⁻¹ with
-    /// pause_on_break) is the cheapest measured to give peak t and E50 within ~2 % of
-    /// a ten times slower run (README "Rate convergence"); 1 s⁻¹ without pauses (the
-    /// earlier default) inflates the peak by 7–23 %.
+    /// Axial strain rate of the platens [1/s]. The default loading (0.05 s⁻¹ with
+    /// pause_on_break) is the cheapest measured to give peak t and E50 within 2 % of
+    /// a ten times slower run on the test sample (0.7 %), and within 1.6 % of
+    /// 0.01 s⁻¹ at σ3' = 1 MPa on 500 disks (README "Rate convergence"); 1 s⁻¹
+    /// without pauses (the earlier default) inflates the peak by 4–23 %.
     double strain_rate  = 0.05;
     double max_strain   = 0.15; ///< final axial strain [-]
     int    curve_points = 300;  ///< points of the stress–strain curve

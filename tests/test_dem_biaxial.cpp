@@ -174,8 +174,13 @@ TEST(DemBiaxial, StepLevelE50IndependentOfCurveSamplingAndEndStrain)
 
 // Issue 11 §1: the default loading is rate-converged. The default spec (strain
 // rate, pause on bond breaks) against the same at a ten times slower rate, and the
-// old default (1 s⁻¹, no pauses) against that reference, on one small sample
-// (TOL).
+// old default (1 s⁻¹, no pauses) against that reference, on one small sample.
+// Tolerance 2 %, the issue's target: measured on this sample (README "Rate
+// convergence") the default is 0.7 % above its ten times slower run (pause at
+// 0.03, 0.01, 0.005 s⁻¹ and constant 0.01 s⁻¹ agree within 0.05 %), E50 is equal, and the old
+// default is 7.3 % above — so the test has margin both ways, and it fails with the
+// old setting as the default (checked: +8.4 % against its own ten times slower run).
+// ~45 s on one core, nearly all of it the slow run.
 TEST(DemBiaxial, DefaultLoadingIsRateConvergedOnASmallSample)
 {
   BiaxialSpec base;
