@@ -180,7 +180,7 @@ TEST(DemBiaxial, StepLevelE50IndependentOfCurveSamplingAndEndStrain)
 // 0.03, 0.01, 0.005 s⁻¹ and constant 0.01 s⁻¹ agree within 0.05 %), E50 is equal, and the old
 // default is 7.3 % above — so the test has margin both ways, and it fails with the
 // old setting as the default (checked: +8.4 % against its own ten times slower run).
-// ~45 s on one core, nearly all of it the slow run.
+// ~30 s on one core (29 s measured), nearly all of it the slow run.
 TEST(DemBiaxial, DefaultLoadingIsRateConvergedOnASmallSample)
 {
   BiaxialSpec base;
