@@ -68,6 +68,19 @@ namespace mhbs::micro
       const double rs = 1.38 * 0.38 * lb, rr = p.width * 1.366 * 0.741 * lb;
       if (M * M * rs * rs + Fs * Fs * rr * rr < rs * rs * rr * rr)
         return BreakMode::none;
+      // Second tier, for bonds the first one cannot clear (loaded near their
+      // strength): with y = K/x ≥ 1, L = ln y ≥ 2(y − 1)/(y + 1) =: ℓ, and
+      // L^0.59 ≥ ℓ^0.59 ≥ √ℓ for ℓ ≥ 1, ≥ ℓ for ℓ < 1 — tighter than the bound
+      // above (at Fn = 0 it is 21 % below the envelope instead of 45 %), still
+      // only square roots.
+      if (x > 0)
+        {
+          const double y = K / x, l = 2 * (y - 1) / (y + 1);
+          const double lb2 = 0.99 * x * (l >= 1 ? std::sqrt(l) : l);
+          const double rs2 = 1.38 * 0.38 * lb2, rr2 = p.width * 1.366 * 0.741 * lb2;
+          if (M * M * rs2 * rs2 + Fs * Fs * rr2 * rr2 < rs2 * rs2 * rr2 * rr2)
+            return BreakMode::none;
+        }
     }
     // Eq 4a and B × Eq 4b share their shape: evaluate pow/log once (the DEM
     // engine calls this for every intact bond at every step). Same values, bit
