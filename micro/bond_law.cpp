@@ -57,42 +57,41 @@ namespace mhbs::micro
       return BreakMode::tension;
     if (Fn >= p.R_cb)
       return BreakMode::compression;
+    // Inside the Eq 3 ellipse of an envelope shape S (Rs = 1.38·0.38·S, Rr =
+    // B·1.366·0.741·S), written without division so that S → 0 at the envelope's
+    // tips stays finite.
+    // The two sides of (Fs/Rs)² + (M/Rr)² < 1, multiplied out.
+    const auto sides = [&](double S, double &lhs, double &rhs) {
+      const double rs = 1.38 * 0.38 * S, rr = p.width * 1.366 * 0.741 * S;
+      lhs = M * M * rs * rs + Fs * Fs * rr * rr, rhs = rs * rs * rr * rr;
+    };
+    const auto inside = [&](double S) {
+      double lhs, rhs;
+      sides(S, lhs, rhs);
+      return lhs < rhs;
+    };
     // Fast path, exact in its verdict: with x = Fn + Rtb, K = Rcb + Rtb and
     // L = ln(K/x) ≥ 1 − x/K, L^0.59 ≥ min(1, L) ≥ (K − x)/K, so the envelope shape
     // is at least x(K − x)/K. A point inside the ellipse built on that lower bound
     // (with 1 % margin for round-off) is inside Eq 3: no pow/log needed. The DEM
     // engine calls this for every intact bond at every step, mostly far inside.
-    {
-      const double x = Fn + p.R_tb, K = p.R_cb + p.R_tb;
-      const double lb = 0.99 * x * (K - x) / K;
-      const double rs = 1.38 * 0.38 * lb, rr = p.width * 1.366 * 0.741 * lb;
-      if (M * M * rs * rs + Fs * Fs * rr * rr < rs * rs * rr * rr)
-        return BreakMode::none;
-      // Second tier, for bonds the first one cannot clear (loaded near their
-      // strength): with y = K/x ≥ 1, L = ln y ≥ 2(y − 1)/(y + 1) =: ℓ, and
-      // L^0.59 ≥ ℓ^0.59 ≥ √ℓ for ℓ ≥ 1, ≥ ℓ for ℓ < 1 — tighter than the bound
-      // above (at Fn = 0 it is 21 % below the envelope instead of 45 %), still
-      // only square roots.
-      if (x > 0)
-        {
-          const double y = K / x, l = 2 * (y - 1) / (y + 1);
-          const double lb2 = 0.99 * x * (l >= 1 ? std::sqrt(l) : l);
-          const double rs2 = 1.38 * 0.38 * lb2, rr2 = p.width * 1.366 * 0.741 * lb2;
-          if (M * M * rs2 * rs2 + Fs * Fs * rr2 * rr2 < rs2 * rs2 * rr2 * rr2)
-            return BreakMode::none;
-        }
-    }
+    const double x = Fn + p.R_tb, K = p.R_cb + p.R_tb; // 0 < x < K here
+    if (inside(0.99 * x * (K - x) / K))
+      return BreakMode::none;
+    // Second tier, for bonds the first one cannot clear (loaded near their
+    // strength): with y = K/x > 1, L = ln y ≥ 2(y − 1)/(y + 1) =: ℓ, and
+    // L^0.59 ≥ ℓ^0.59 ≥ √ℓ for ℓ ≥ 1, ≥ ℓ for ℓ < 1 — tighter than the bound
+    // above (at Fn = 0 it is 21 % below the envelope instead of 45 %), still
+    // only square roots.
+    const double y = K / x, l = 2 * (y - 1) / (y + 1);
+    if (inside(0.99 * x * (l >= 1 ? std::sqrt(l) : l)))
+      return BreakMode::none;
     // Eq 4a and B × Eq 4b share their shape: evaluate pow/log once (the DEM
     // engine calls this for every intact bond at every step). Same values, bit
     // for bit, as shear_strength() and rolling_strength().
-    const double shape = envelope_shape(Fn, p.R_tb, p.R_cb);
-    const double rs    = 1.38 * 0.38 * shape;
-    const double rr    = p.width * 1.366 * 0.741 * shape;
-    // Written without division so that rs, rr → 0 at the envelope's tips stays finite.
-    const double lhs = M * M * rs * rs + Fs * Fs * rr * rr;
-    if (lhs >= rs * rs * rr * rr)
-      return BreakMode::shear;
-    return BreakMode::none;
+    double lhs, rhs;
+    sides(envelope_shape(Fn, p.R_tb, p.R_cb), lhs, rhs);
+    return lhs >= rhs ? BreakMode::shear : BreakMode::none;
   }
 
   BreakMode update_bond(const BondParameters &p, BondState &s, double d_un, double d_us, double d_theta)

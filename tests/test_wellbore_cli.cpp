@@ -22,6 +22,10 @@ namespace
 {
   const std::string mpirun    = "mpirun --oversubscribe --allow-run-as-root";
   const std::string case_args = "wellbore --set mesh/global_refinements=3 --set loading/load_steps=5 --json";
+  // A mud pressure far below what the rock can carry, in a single load step with
+  // no cutbacks and 3 Newton iterations: the Mohr–Coulomb drawdown finds no equilibrium.
+  const std::string no_equilibrium_drawdown = "--set loading/mud_pressure=0 --set loading/load_steps=1 "
+                                              "--set solver/max_cutbacks=0 --set solver/max_newton_iterations=3 ";
 
   nlohmann::json run_ranks(int n, const std::string &dir)
   {
@@ -57,10 +61,7 @@ TEST(WellboreCli, NonConvergingDrawdownFailsCleanly)
   // A mud pressure far below what the rock can carry, with a single load step and
   // no cutbacks allowed: Newton must give up with exit code 2 and leave nothing.
   const auto d = fresh_output_dir("wb_fail");
-  const auto r = run_mhbs("wellbore --set loading/mud_pressure=0 --set loading/load_steps=1 "
-                          "--set solver/max_cutbacks=0 --set solver/max_newton_iterations=3 "
-                          "--set mesh/global_refinements=2 --output " +
-                          d);
+  const auto r = run_mhbs("wellbore " + no_equilibrium_drawdown + "--set mesh/global_refinements=2 --output " + d);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("Newton did not converge"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("loading/load_steps"), std::string::npos) << "the advice names a real key: " << r.err;
@@ -339,10 +340,8 @@ TEST(CompareCli, AVariantWithoutEquilibriumIsAResultNotALossOfTheOthers)
   // mohr_coulomb@1 cannot carry a drawdown to 0 MPa in one step without cutbacks;
   // the elastic variants run, one of them is the reference (the costliest run).
   const auto d = fresh_output_dir("compare_fail");
-  const auto r = run_mhbs("compare --set compare/variants=mohr_coulomb@1,elastic@1,elastic@2 "
-                          "--set loading/mud_pressure=0 --set loading/load_steps=1 --set solver/max_cutbacks=0 "
-                          "--set solver/max_newton_iterations=3 --json --output " +
-                          d);
+  const auto r = run_mhbs("compare --set compare/variants=mohr_coulomb@1,elastic@1,elastic@2 " +
+                          no_equilibrium_drawdown + "--json --output " + d);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["variants"].size(), 3u);

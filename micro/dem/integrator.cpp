@@ -83,12 +83,11 @@ namespace mhbs::micro::dem
     throw_if_interrupted(); // a consistent state: between two steps
     if (x_ref_.size() != particles.size())
       refresh();
-    const HalfKick     kick_k(particles, damping, 0.5 * dt);
     const std::int64_t n        = static_cast<std::int64_t>(particles.size());
     const bool         parallel = threads > 1 && n >= parallel_min_items;
-    const std::int64_t most     = static_cast<std::int64_t>(std::max({pairs.size(), bonds.size(), particles.size()}));
-    if (parallel && most >= parallel_min_items)
+    if (parallel)
       return parallel_step();
+    const HalfKick kick_k(particles, damping, 0.5 * dt);
     // First half kick and drift, fused; the largest displacement since the last
     // rebuild comes out of the same pass.
     Particles        &p = particles;
