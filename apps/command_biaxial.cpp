@@ -323,6 +323,8 @@ namespace mhbs::app
             if (c.eps_a == r.axial_strain_at_peak)
               peak_s = c.s;
           j["peak_s"] = peak_s;
+          if (peak_s > 0)
+            j["phi_secant"] = micro::fit_secant_angle({peak_s}, {r.peak_t});
           if (!spec.bonded)
             j["sigma_w"] = nullptr;
           runs.push_back(j);
@@ -364,11 +366,13 @@ namespace mhbs::app
             out.strength_lines.emplace_back(out.runs[a * sigma3s.size()].sigma_w, line);
             fits.push_back({{"sigma_w", spec.bonded ? nlohmann::json(sigma_ws[a]) : nlohmann::json(nullptr)},
                             {"phi", line.phi_deg},
-                            {"c", line.c}});
+                            {"c", line.c},
+                            {"phi_secant", micro::fit_secant_angle(s, t)}});
           }
-        summary["peak_fits"] = fits;
-        summary["phi"]       = fits[0]["phi"];
-        summary["c"]         = fits[0]["c"];
+        summary["peak_fits"]  = fits;
+        summary["phi"]        = fits[0]["phi"];
+        summary["c"]          = fits[0]["c"];
+        summary["phi_secant"] = fits[0]["phi_secant"];
       }
     summary["units"] = {{"stress", "Pa"},
                         {"E50", "Pa"},

@@ -33,7 +33,7 @@ namespace mhbs::app
         {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic", declare_wellbore,
          run_wellbore_command, true},
         {"campaign", "biaxial tests over S_MH x sigma_w x sigma3', then the fits of the laws -> surrogate.prm",
-         declare_campaign, run_campaign},
+         declare_campaign, run_campaign, true},
         {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm", declare_fit,
          run_fit},
         {"calibrate",
@@ -197,7 +197,7 @@ namespace mhbs::app
         }
       if (a.resume && !a.command->checkpoints)
         throw InputError("--resume", a.command->name,
-                         "this command writes no checkpoints; allowed: --resume with wellbore");
+                         "this command writes no checkpoints; allowed: --resume with wellbore or campaign");
 
       // Rank 0 checks the output policy and makes the working directory; every
       // rank writes into it.

@@ -95,7 +95,8 @@ namespace mhbs::app
       return out;
     }
 
-    /// Newest modification time of a checkpoint file in `dir` (min(): none). The
+    /// Newest modification time of a checkpoint file (checkpoint*.h5 of wellbore,
+    /// checkpoint*.json of campaign) in `dir` (min(): none). The
     /// file clock's epoch may lie in the future (libstdc++: 2174), so compare times,
     /// never their counts.
     fs::file_time_type newest_checkpoint(const fs::path &dir)
@@ -104,8 +105,11 @@ namespace mhbs::app
       std::error_code    ec;
       for (const auto &e : fs::directory_iterator(dir, ec))
         {
-          const std::string n = e.path().filename().string();
-          if (n.rfind("checkpoint", 0) == 0 && n.size() > 3 && n.compare(n.size() - 3, 3, ".h5") == 0)
+          const std::string n    = e.path().filename().string();
+          const auto        ends = [&](const std::string &x) {
+            return n.size() > x.size() && n.compare(n.size() - x.size(), x.size(), x) == 0;
+          };
+          if (n.rfind("checkpoint", 0) == 0 && (ends(".h5") || ends(".json")))
             newest = std::max(newest, e.last_write_time(ec));
         }
       return newest;

@@ -4,6 +4,7 @@
 #include "micro/input_error.h"
 #include "micro/input_text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -17,6 +18,14 @@ namespace mhbs::fit
     {
       return q == "E50" ? r.E50 : q == "c" ? r.c : r.phi;
     }
+
+    /// c and φ belong to a peak line over σ3': the rows of one line repeat them.
+    bool same_strength_line(const CampaignRecord &a, const CampaignRecord &b, const std::string &q)
+    {
+      return q != "E50" && a.seed == b.seed && a.state.hydrate.sigma_w == b.state.hydrate.sigma_w &&
+             a.state.hydrate.T == b.state.hydrate.T && a.state.hydrate.rho == b.state.hydrate.rho &&
+             a.state.S_MH == b.state.S_MH && quantity_of(a, q) == quantity_of(b, q);
+    }
   } // namespace
 
   std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &k)
@@ -29,8 +38,12 @@ namespace mhbs::fit
     for (const auto &spec : laws())
       {
         std::vector<const CampaignRecord *> rows;
+        // One point per strength line, so that the standard errors of the c and φ
+        // laws count independent measurements, not the σ3' rows that repeat them.
         for (const auto &r : records)
-          if (std::isfinite(quantity_of(r, spec.quantity)))
+          if (std::isfinite(quantity_of(r, spec.quantity)) &&
+              std::none_of(rows.begin(), rows.end(),
+                           [&](const CampaignRecord *o) { return same_strength_line(*o, r, spec.quantity); }))
             rows.push_back(&r);
         const int np = int(spec.constants.size());
         if (int(rows.size()) <= np)
@@ -91,14 +104,15 @@ namespace mhbs::fit
     std::string h;
     for (int i = 0; i < 8; ++i)
       h += std::string(i ? "," : "") + columns[i] + "[" + units[i] + "]";
-    return h + "\n";
+    return h + ",seed[-]\n";
   }
 
   std::string campaign_table_row(const CampaignRecord &r)
   {
     std::ostringstream o;
     o << std::setprecision(17) << r.state.hydrate.sigma_w << ',' << r.state.hydrate.T << ',' << r.state.hydrate.rho
-      << ',' << r.state.S_MH << ',' << r.state.sigma3 << ',' << r.E50 << ',' << r.c << ',' << r.phi << '\n';
+      << ',' << r.state.S_MH << ',' << r.state.sigma3 << ',' << r.E50 << ',' << r.c << ',' << r.phi << ',' << r.seed
+      << '\n';
     return o.str();
   }
 
@@ -151,6 +165,14 @@ namespace mhbs::fit
         r.state.S_MH    = v[3];
         r.state.sigma3  = v[4];
         r.E50 = v[5], r.c = v[6], r.phi = v[7];
+        if (const auto it = col.find("seed"); it != col.end())
+          {
+            const std::string &s = std::size_t(it->second) < cells.size() ? cells[std::size_t(it->second)] : "";
+            double             seed;
+            if (!parse_decimal(s, seed) || !(seed >= 0 && seed < 2147483648.0) || seed != std::floor(seed))
+              throw InputError(where() + "column seed = '" + s + "': allowed: an integer 0 ... 2147483647");
+            r.seed = long(seed);
+          }
         micro::checked_hydrate_properties(r.state.hydrate,
                                           {where() + "column sigma_w", where() + "column T", where() + "column rho"});
         if (!(r.state.S_MH > 0 && r.state.S_MH < 1))
@@ -162,6 +184,22 @@ namespace mhbs::fit
     if (out.empty())
       throw InputError("campaign table '" + path + "' has no data rows");
     return out;
+  }
+
+  std::string law_curves_csv(const MacroLawConstants &k, const std::vector<LawFit> &fits,
+                             const std::vector<MacroState> &at, double sigma_w_min, double sigma_w_max, int points)
+  {
+    std::ostringstream o;
+    o << std::setprecision(10) << "law,quantity[Pa or deg],S_MH[-],sigma_w[Pa],sigma3[Pa],value\n";
+    for (const auto &f : fits)
+      for (MacroState s : at)
+        for (int i = 0; i < points; ++i)
+          {
+            s.hydrate.sigma_w = sigma_w_min + (sigma_w_max - sigma_w_min) * i / std::max(points - 1, 1);
+            o << f.law << ',' << f.quantity << ',' << s.S_MH << ',' << s.hydrate.sigma_w << ',' << s.sigma3 << ','
+              << law(f.law).value(s, k) << '\n';
+          }
+    return o.str();
   }
 
   std::string surrogate_prm(const MacroLawConstants &k, const std::vector<LawFit> &fits, const std::string &source)

@@ -17,6 +17,9 @@ namespace mhbs::fit
   {
     MacroState state;
     double     E50 = 0, c = 0, phi = 0;
+    /// The sample's generation seed (0: not recorded). Rows of one (seed, state
+    /// without σ3') group share c and φ: a fit counts that group once.
+    long seed = 0;
   };
 
   struct LawFit
@@ -35,11 +38,19 @@ namespace mhbs::fit
   std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &constants);
 
   /// Reads a campaign table (CSV, '#' comments, header names with [unit]):
-  /// sigma_w, T, rho, S_MH, sigma3, E50, c, phi. Throws InputError naming the
+  /// sigma_w, T, rho, S_MH, sigma3, E50, c, phi and optionally seed. Throws InputError naming the
   /// file, line and column on a bad table.
   std::vector<CampaignRecord> read_campaign_table(const std::string &path);
   std::string                 campaign_table_header();
   std::string                 campaign_table_row(const CampaignRecord &r);
+
+  /// Each fitted law along σw (`points` values from `sigma_w_min` to `sigma_w_max`)
+  /// at every state of `at` (its σw is replaced), as CSV with a header:
+  /// law,quantity,S_MH,sigma_w,sigma3,value — the curves that plots draw through
+  /// the campaign's points.
+  std::string law_curves_csv(const MacroLawConstants &k, const std::vector<LawFit> &fits,
+                             const std::vector<MacroState> &at, double sigma_w_min, double sigma_w_max,
+                             int points = 41);
 
   /// The constants as a `laws` subsection of a .prm file, with the fits' quality
   /// in comments: usable as `mhbs surrogate fitted.prm` or with `mhbs wellbore`.

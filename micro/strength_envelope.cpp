@@ -21,4 +21,14 @@ namespace mhbs::micro
     const double phi = std::asin(std::clamp(slope, -1.0, 1.0));
     return {phi * 180 / M_PI, intercept / std::cos(phi)};
   }
+
+  double fit_secant_angle(const std::vector<double> &s, const std::vector<double> &t)
+  {
+    double sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < s.size() && i < t.size(); ++i)
+      sxx += s[i] * s[i], sxy += s[i] * t[i];
+    if (s.size() != t.size() || s.empty() || !(sxx > 0))
+      throw InputError("a secant friction angle needs the peak of at least one test at s > 0");
+    return std::asin(std::clamp(sxy / sxx, -1.0, 1.0)) * 180 / M_PI;
+  }
 } // namespace mhbs::micro

@@ -15,4 +15,9 @@ namespace mhbs::micro
 
   /// `s`, `t`: the peaks [Pa], at least two distinct s (InputError otherwise).
   StrengthLine fit_strength_line(const std::vector<double> &s, const std::vector<double> &t);
+
+  /// The secant (cohesionless) convention of a sand's friction angle: the line
+  /// t = s sin φ through the origin, by least squares (sin φ = Σ s t / Σ s²) [deg].
+  /// One peak gives its own secant angle asin(t/s). InputError without a peak at s > 0.
+  double fit_secant_angle(const std::vector<double> &s, const std::vector<double> &t);
 } // namespace mhbs::micro

@@ -5,11 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
+#include <utility>
 
 namespace mhbs::test
 {
@@ -54,5 +58,48 @@ namespace mhbs::test
     const std::string d = testing::TempDir() + "mhbs_cli_" + test_id() + "_" + name;
     std::filesystem::remove_all(d);
     return d;
+  }
+
+  /// The working directory DIR.tmp-* of a running or dead run, or "".
+  inline std::string working_dir_of(const std::string &dir)
+  {
+    const std::filesystem::path d(dir);
+    for (const auto &e : std::filesystem::directory_iterator(d.parent_path()))
+      if (e.path().filename().string().rfind(d.filename().string() + ".tmp-", 0) == 0)
+        return e.path().string();
+    return "";
+  }
+
+  /// Starts `mhbs args --output dir`, waits (≤ 60 s) until `file` exists in its
+  /// working directory, then SIGKILLs it (no handler runs: a crash). Returns the
+  /// dead run's working directory and whether the kill ended it (false: it had
+  /// finished first).
+  inline std::pair<std::string, bool> kill_when_written(const std::string &args, const std::string &dir,
+                                                        const std::string &file)
+  {
+    const pid_t pid = fork();
+    if (pid == 0)
+      {
+        freopen("/dev/null", "w", stderr);
+        freopen("/dev/null", "w", stdout);
+        execl("/bin/sh", "sh", "-c", (std::string("exec ") + MHBS_EXECUTABLE + " " + args + " --output " + dir).c_str(),
+              (char *)nullptr);
+        _exit(127);
+      }
+    if (pid < 0)
+      return {"", false};
+    const auto  until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::string work;
+    while (std::chrono::steady_clock::now() < until)
+      {
+        work = working_dir_of(dir);
+        if (!work.empty() && std::filesystem::exists(work + "/" + file))
+          break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return {work, WIFSIGNALED(status)};
   }
 } // namespace mhbs::test

@@ -132,11 +132,49 @@ TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)
     }
 }
 
+TEST(LawFits, RowsRepeatingOneStrengthLineCountOnce)
+{
+  // A campaign writes c and φ of a peak line on each of its σ3' rows. Tripling every
+  // row that way must leave the c and φ fits — points, constants, standard errors —
+  // unchanged (counting the copies would shrink the errors by √3), while the same
+  // line from another seed is an independent measurement and counts again.
+  const MacroLawConstants     truth;
+  std::vector<CampaignRecord> once;
+  for (const auto &r : synthetic(truth, 0.01, true))
+    if (r.state.sigma3 == 1e6)
+      once.push_back(r);
+  std::vector<CampaignRecord> tripled, two_seeds;
+  for (auto r : once)
+    for (double s3 : {1e6, 2e6, 3e6})
+      {
+        r.state.sigma3 = s3;
+        tripled.push_back(r);
+        for (long seed : {1, 2})
+          r.seed = seed, two_seeds.push_back(r);
+        r.seed = 0;
+      }
+  MacroLawConstants k1 = truth, k3 = truth, k2 = truth;
+  const auto        f1 = fit_laws(once, k1), f3 = fit_laws(tripled, k3), f2 = fit_laws(two_seeds, k2);
+  for (const char *law : {"eq14", "eq16"})
+    {
+      const auto &a = find(f1, law), &b = find(f3, law), &c = find(f2, law);
+      EXPECT_EQ(b.points, a.points) << law;
+      EXPECT_EQ(c.points, 2 * a.points) << law;
+      for (std::size_t j = 0; j < a.names.size(); ++j)
+        {
+          EXPECT_NEAR(b.values[j], a.values[j], 1e-9 * std::abs(a.values[j])) << law;
+          EXPECT_NEAR(b.standard_errors[j], a.standard_errors[j], 1e-6 * a.standard_errors[j]) << law;
+        }
+    }
+  EXPECT_EQ(find(f3, "eq12").points, 3 * find(f1, "eq12").points); // E50 is per test
+}
+
 TEST(LawFits, TableRoundTripAndPrmOutput)
 {
   const MacroLawConstants truth;
-  const auto              data = synthetic(truth, 0.0, true);
-  const std::string       path = testing::TempDir() + "mhbs_campaign.csv";
+  auto                    data = synthetic(truth, 0.0, true);
+  data[7].seed                 = 12345;
+  const std::string path       = testing::TempDir() + "mhbs_campaign.csv";
   {
     std::ofstream f(path);
     f << "# synthetic\n" << campaign_table_header();
@@ -147,6 +185,8 @@ TEST(LawFits, TableRoundTripAndPrmOutput)
   ASSERT_EQ(back.size(), data.size());
   EXPECT_DOUBLE_EQ(back[7].E50, data[7].E50);
   EXPECT_DOUBLE_EQ(back[7].state.hydrate.rho, data[7].state.hydrate.rho);
+  EXPECT_EQ(back[7].seed, 12345);
+  EXPECT_EQ(back[6].seed, 0);
   MacroLawConstants k    = truth;
   const auto        fits = fit_laws(back, k);
   const std::string prm  = surrogate_prm(k, fits, path);
@@ -196,6 +236,11 @@ TEST(CampaignTable, NonFiniteAndUnstableRowsNameFileLineAndColumn)
   EXPECT_NE(msg.find("P_eq"), std::string::npos) << msg;
   msg = table_error("missing_state", header + "10e6,1,,0.4,1e6,1e8,6e5,19\n");
   EXPECT_NE(msg.find("rho"), std::string::npos) << msg;
+  // The optional seed column: an integer.
+  const std::string with_seed = header.substr(0, header.size() - 1) + ",seed[-]\n";
+  EXPECT_EQ(table_error("seed_ok", with_seed + "10e6,1,900,0.4,1e6,1e8,6e5,19,3\n"), "");
+  msg = table_error("seed_bad", with_seed + "10e6,1,900,0.4,1e6,1e8,6e5,19,1.5\n");
+  EXPECT_NE(msg.find(":2: column seed"), std::string::npos) << msg;
 }
 
 TEST(CampaignTable, BomAndCrlfAreAcceptedMessagesAreOneLine)

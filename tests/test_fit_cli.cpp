@@ -9,10 +9,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 using namespace mhbs::fit;
 using mhbs::test::fresh_output_dir;
 using mhbs::test::run_mhbs;
+using mhbs::test::working_dir_of;
+namespace fs = std::filesystem;
 
 // The campaign's plumbing is under test here, not the rate: the fast, rate-inflated
 // loading of the earlier biaxial default (1 s⁻¹, no pauses) keeps these runs at seconds.
@@ -127,4 +130,96 @@ TEST(CampaignCli, HostSandIsRefusedWithOneLine)
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(r.err.rfind("mhbs: error: bond/enabled = false", 0), 0u) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
+
+namespace
+{
+  std::string file_text(const std::string &path)
+  {
+    std::ostringstream o;
+    o << std::ifstream(path).rdbuf();
+    return o.str();
+  }
+
+  // Two seeds x two saturations of 60 disks (four samples, ~1 s): what a long
+  // campaign does, at a size a test can repeat.
+  std::string seeded_campaign(int particles = 60)
+  {
+    return "campaign --set sample/particles=" + std::to_string(particles) +
+           " --set test/max_strain=0.002 " FAST_LOADING "--set campaign/S_MH_values=0.3,0.5 "
+           "--set campaign/sigma_w_values=5e6,10e6 --set campaign/sigma3_values=1e6,2e6 --set campaign/seeds=1,2";
+  }
+
+  void expect_same_campaign(const std::string &a, const std::string &b)
+  {
+    for (const char *f : {"campaign.csv", "campaign_stats.csv", "law_curves.csv", "surrogate.prm",
+                          "S_MH_0.3_seed_1/curve.csv", "S_MH_0.5_seed_2/curve.csv", "S_MH_0.5_seed_2/breaks.csv"})
+      {
+        ASSERT_TRUE(fs::exists(b + "/" + f)) << f;
+        EXPECT_EQ(file_text(a + "/" + f), file_text(b + "/" + f)) << f;
+      }
+    auto laws = [](const std::string &d) { return nlohmann::json::parse(std::ifstream(d + "/summary.json"))["laws"]; };
+    EXPECT_EQ(laws(a), laws(b));
+  }
+} // namespace
+
+TEST(CampaignCli, SeedsGiveErrorBarsAndAStoppedCampaignResumesToTheSameResults)
+{
+  // One sample per seed and S_MH; campaign_stats.csv carries the seed scatter of
+  // each state. A campaign stopped after one sample and continued with --resume
+  // gives the uninterrupted campaign's files byte for byte; --resume with a
+  // changed parameter is refused, naming it; two workers give the same bytes.
+  const auto full = fresh_output_dir("seeded_full"), d = fresh_output_dir("seeded_stopped");
+  const auto r = run_mhbs(seeded_campaign() + " --json --output " + full);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["tests"], 16);
+  EXPECT_EQ(j["samples"].size(), 4u);
+  ASSERT_EQ(j["states"].size(), 8u);
+  for (const auto &st : j["states"])
+    {
+      EXPECT_EQ(st["n"], 2);
+      EXPECT_GT(st["E50"][1].get<double>(), 0) << st; // two seeds, two samples: they differ
+    }
+  // The error bars are the two seeds' sample standard deviation: by hand from the table.
+  const auto rows = read_campaign_table(full + "/campaign.csv");
+  ASSERT_EQ(rows.size(), 16u);
+  EXPECT_EQ(rows[0].seed, 1);
+  EXPECT_EQ(rows[15].seed, 2);
+  const double e1 = rows[0].E50, e2 = rows[8].E50; // S 0.3, σw 5, σ3' 1 of seeds 1 and 2
+  EXPECT_NEAR(j["states"][0]["E50"][1].get<double>(), std::abs(e1 - e2) / std::sqrt(2.0), 1e-9 * e1);
+
+  const auto stopped = run_mhbs(seeded_campaign() + " --set campaign/stop_after_samples=1 --json --output " + d);
+  ASSERT_EQ(stopped.code, 0) << stopped.err;
+  EXPECT_FALSE(nlohmann::json::parse(stopped.out)["complete"].get<bool>());
+  EXPECT_TRUE(fs::exists(d + "/checkpoint_campaign.json"));
+  EXPECT_FALSE(fs::exists(d + "/S_MH_0.5_seed_1"));
+  const auto changed = run_mhbs(seeded_campaign() + " --set contact/mu=0.45 --output " + d + " --resume");
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_EQ(changed.err.rfind("mhbs: error: contact/mu = 0.45: changed since the interrupted campaign", 0), 0u)
+      << changed.err;
+  const auto resumed = run_mhbs(seeded_campaign() + " --set campaign/parallel_samples=2 --output " + d + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming after 1 finished sample"), std::string::npos) << resumed.err;
+  expect_same_campaign(full, d); // resumed on two workers: the same bytes
+}
+
+TEST(CampaignCli, KilledCampaignResumesWithTheReadmeCommand)
+{
+  // SIGKILL (no handler runs) once the first sample is recorded; the same command
+  // with --resume adopts the dead run's directory, skips the finished sample and
+  // ends with the uninterrupted campaign's files.
+  // 200 disks: ~1 s per sample, so the kill lands while samples 2-4 run.
+  const auto full = fresh_output_dir("killed_full"), d = fresh_output_dir("killed");
+  const auto args = seeded_campaign(200);
+  ASSERT_EQ(run_mhbs(args + " --output " + full).code, 0);
+  const auto [work, killed] = mhbs::test::kill_when_written(args, d, "checkpoint_campaign.json");
+  ASSERT_TRUE(killed) << "the campaign finished before it could be killed";
+  ASSERT_FALSE(fs::exists(d));
+  ASSERT_TRUE(fs::exists(work + "/checkpoint_campaign.json"));
+  const auto resumed = run_mhbs(args + " --output " + d + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming after"), std::string::npos) << resumed.err;
+  EXPECT_FALSE(fs::exists(work)) << "the adopted working directory became the output";
+  expect_same_campaign(full, d);
 }

@@ -17,6 +17,7 @@
 namespace fs = std::filesystem;
 using mhbs::test::fresh_output_dir;
 using mhbs::test::run_mhbs;
+using mhbs::test::working_dir_of;
 
 namespace
 {
@@ -153,16 +154,6 @@ namespace
         out += line + "\n";
     return out;
   }
-
-  /// The working directory DIR.tmp-* of a running or dead run, or "".
-  std::string working_dir_of(const std::string &dir)
-  {
-    const fs::path d(dir);
-    for (const auto &e : fs::directory_iterator(d.parent_path()))
-      if (e.path().filename().string().rfind(d.filename().string() + ".tmp-", 0) == 0)
-        return e.path().string();
-    return "";
-  }
 } // namespace
 
 TEST(WellboreCli, RestartFromTheLastStepKeepsThePlasticZone)
@@ -199,29 +190,8 @@ TEST(WellboreCli, KilledRunResumesBitwiseWithTheReadmeCommand)
   fs::remove_all(working_dir_of(d));
   ASSERT_EQ(run_mhbs(args + " --output " + full).code, 0);
 
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0)
-    {
-      freopen("/dev/null", "w", stderr);
-      freopen("/dev/null", "w", stdout);
-      execl("/bin/sh", "sh", "-c", (std::string("exec ") + MHBS_EXECUTABLE + " " + args + " --output " + d).c_str(),
-            (char *)nullptr);
-      _exit(127);
-    }
-  const auto  until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  std::string work;
-  while (std::chrono::steady_clock::now() < until)
-    {
-      work = working_dir_of(d);
-      if (!work.empty() && fs::exists(work + "/checkpoint.000002.0.h5"))
-        break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  const auto [work, killed] = mhbs::test::kill_when_written(args, d, "checkpoint.000002.0.h5");
+  ASSERT_TRUE(killed) << "the run ended before it could be killed";
   ASSERT_FALSE(fs::exists(d));
   ASSERT_TRUE(fs::exists(work + "/checkpoint.000002.0.h5"));
 
