@@ -26,8 +26,9 @@ namespace mhbs::app
         nlohmann::json c = nlohmann::json::object(), se = nlohmann::json::object();
         for (std::size_t j = 0; j < f.names.size(); ++j)
           c[f.names[j]] = f.values[j], se[f.names[j]] = f.standard_errors[j];
-        laws[f.law] = {{"quantity", f.quantity}, {"constants", c},     {"standard_errors", se},   {"r2", f.r2},
-                       {"rmse", f.rmse},         {"points", f.points}, {"converged", f.converged}};
+        laws[f.law] = {
+            {"quantity", f.quantity}, {"constants", c},     {"standard_errors", se},    {"r2", f.r2},
+            {"rmse", f.rmse},         {"points", f.points}, {"converged", f.converged}, {"paper_form", f.paper}};
       }
     return laws;
   }

@@ -65,23 +65,71 @@ namespace mhbs::app
         {"phi_host", &fit::MacroLawConstants::phi_host, "Eq 16, host-sand friction angle [deg]"},
         {"c1", &fit::MacroLawConstants::c1, "Eq 16 [deg]"},
         {"c2", &fit::MacroLawConstants::c2, "Eq 16"},
+        {"t1", &fit::MacroLawConstants::t1, "the E50 transition law (not the paper's) [-]: t1 sigma3'"},
+        {"t2", &fit::MacroLawConstants::t2, "the E50 transition law: bonded modulus t2 E_MH (S - S0)^t3"},
+        {"t3", &fit::MacroLawConstants::t3, "the E50 transition law"},
+        {"t4", &fit::MacroLawConstants::t4, "the E50 transition law: sigma* = t4 sigma_tMH (S - S0)^t5"},
+        {"t5", &fit::MacroLawConstants::t5, "the E50 transition law"},
+        {"t6", &fit::MacroLawConstants::t6,
+         "the E50 transition law: sharpness of 1 / (1 + (sigma3'/sigma*)^t6), not fitted"},
+        {"f0", &fit::MacroLawConstants::f0,
+         "the linear phi law (not the paper's) [deg]: f0 - f1 (S - S0) - f2 sigma_tMH/pa"},
+        {"f1", &fit::MacroLawConstants::f1, "the linear phi law [deg]"},
+        {"f2", &fit::MacroLawConstants::f2, "the linear phi law [deg]"},
     };
+
+    const std::pair<const char *, const char *> law_choices[] = {
+        {"laws/E50_law", "E50"}, {"laws/c_law", "c"}, {"laws/phi_law", "phi"}};
+    std::string fit::MacroLawConstants::*law_member(const std::string &key)
+    {
+      return key == "laws/E50_law" ? &fit::MacroLawConstants::E50_law
+             : key == "laws/c_law" ? &fit::MacroLawConstants::c_law
+                                   : &fit::MacroLawConstants::phi_law;
+    }
   } // namespace
 
   void declare_law_constants(ParameterSet &prm)
   {
+    std::string names, doc;
+    for (const auto &p : fit::law_presets())
+      {
+        names += (names.empty() ? "" : "|") + std::string(p.name);
+        doc += std::string(doc.empty() ? "" : "; ") + p.name + ": " + p.description;
+      }
+    prm.declare_choice("laws/preset", "paper", names,
+                       "the constants of the macroscopic laws (" + doc +
+                           "); a laws/<constant> given too overrides "
+                           "the preset's value");
+    // The surrogate's law per quantity: any law of that quantity.
+    for (const auto &[key, quantity] : law_choices)
+      {
+        std::string options;
+        for (const auto &l : fit::laws())
+          if (l.quantity == std::string(quantity))
+            options += (options.empty() ? "" : "|") + std::string(l.key);
+        prm.declare_choice(key, fit::MacroLawConstants{}.*(law_member(key)), options,
+                           std::string("the law that gives the surrogate's ") + quantity +
+                               " (default: laws/preset's; printed: the paper's)");
+      }
     const fit::MacroLawConstants paper;
     for (const auto &c : law_constants)
       prm.declare_real(std::string("laws/") + c.name, paper.*c.member, "-",
                        c.member == &fit::MacroLawConstants::S_MH0 ? RealRange::closed(0.0, 1.0) : RealRange{},
-                       std::string("constant of ") + c.doc + " (default: the paper's)");
+                       std::string("constant of ") + c.doc + " (default: laws/preset's; printed: the paper's)");
   }
 
   fit::MacroLawConstants read_law_constants(const ParameterSet &prm)
   {
     fit::MacroLawConstants k;
+    for (const auto &p : fit::law_presets())
+      if (prm.string("laws/preset") == p.name)
+        k = p.constants;
     for (const auto &c : law_constants)
-      k.*c.member = prm.real(std::string("laws/") + c.name);
+      if (prm.given(std::string("laws/") + c.name))
+        k.*c.member = prm.real(std::string("laws/") + c.name);
+    for (const auto &[key, quantity] : law_choices)
+      if (prm.given(key))
+        k.*(law_member(key)) = prm.string(key);
     return k;
   }
 } // namespace mhbs::app

@@ -71,6 +71,7 @@ namespace mhbs::fit
 
         LawFit f;
         f.law = spec.key, f.quantity = spec.quantity, f.points = int(rows.size()), f.converged = res.converged;
+        f.paper     = spec.paper;
         double mean = 0, ss_res = 0, ss_tot = 0;
         for (const auto *r : rows)
           mean += quantity_of(*r, spec.quantity) / rows.size();
@@ -212,6 +213,19 @@ namespace mhbs::fit
     o << "# Use: mhbs surrogate "
       << "this.prm ... or mhbs wellbore case.prm this.prm\n";
     o << "subsection laws\n  set S_MH0 = " << k.S_MH0 << "\n";
+    // The surrogate's law per quantity: the best converged fit (highest R²) of
+    // the laws that carry the state's T and ρ (Eqs 12, 14, 16 and the
+    // alternatives; Eqs 8, 10a, 10b hold at the paper's T and ρ only).
+    for (const auto &[key, quantity] : {std::pair{"E50_law", "E50"}, {"c_law", "c"}, {"phi_law", "phi"}})
+      {
+        const LawFit *best = nullptr;
+        for (const auto &f : fits)
+          if (f.quantity == quantity && f.converged && f.law != "eq8" && f.law != "eq10a" && f.law != "eq10b" &&
+              (!best || f.r2 > best->r2))
+            best = &f;
+        if (best)
+          o << "  set " << key << " = " << best->law << "   # R^2 = " << best->r2 << "\n";
+      }
     for (const auto &f : fits)
       for (std::size_t j = 0; j < f.names.size(); ++j)
         o << "  set " << f.names[j] << " = " << f.values[j] << "   # ± " << f.standard_errors[j] << " (" << f.law

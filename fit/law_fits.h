@@ -31,6 +31,7 @@ namespace mhbs::fit
     double                   r2 = 0, rmse = 0; ///< on the quantity, in its units
     int                      points    = 0;
     bool                     converged = false;
+    bool                     paper     = true; ///< the paper's form (else an alternative, Law::paper)
   };
 
   /// Fits every law for which the table has data. `constants` gives the start

@@ -36,7 +36,31 @@ namespace mhbs::fit
     double b1 = 0.20, b2 = 0.42;
     // Eq 16: φ = φ_host − c1 (σtMH/pa)^c2  (σ_MH of Eq 16 is σtMH, as the text says)
     double phi_host = 23.8, c1 = 0.21, c2 = 0.77;
+    // Not the paper's: E50 with a bond-survival transition (README "Campaign and
+    // fits"). E50 = t1 σ3' + t2 E_MH (S − S0)^t3 / (1 + (σ3'/σ*)^t6),
+    // σ* = t4 σtMH (S − S0)^t5: the bonded modulus while the bonds survive the
+    // confinement, the sand's t1 σ3' once σ3' exceeds a fraction of the bond
+    // strength. Start values from the DEM campaign; t6 is not fitted.
+    double t1 = 200.0, t2 = 12.0, t3 = 0.0, t4 = 0.5, t5 = 0.3, t6 = 10.0;
+    // Not the paper's: φ falling with the saturation too (README "Campaign and
+    // fits"). φ = f0 − f1 (S − S0) − f2 σtMH/pa, linear in its constants (the
+    // power forms of Eqs 10b/16 degenerate on the DEM data: exponents → 0);
+    // φ → f0, the host sand's angle, as S → S0 and σtMH → 0.
+    double f0 = 24.0, f1 = 10.0, f2 = 0.05;
+    // The laws the surrogate uses (keys of laws(), one per quantity): the paper's
+    // Eqs 12, 14, 16 unless a preset or a fitted surrogate.prm names others.
+    std::string E50_law = "eq12", c_law = "eq14", phi_law = "eq16";
   };
+
+  /// A named set of constants: `laws/preset` in every command that uses the laws.
+  struct LawPreset
+  {
+    const char       *name;
+    const char       *description; ///< where the constants come from (one line)
+    MacroLawConstants constants;
+  };
+  /// "paper" (the defaults of MacroLawConstants) first, then the DEM campaign's fit.
+  const std::vector<LawPreset> &law_presets();
 
   /// The three surrogate parameters.
   struct MohrCoulombParameters
@@ -52,6 +76,8 @@ namespace mhbs::fit
   double E50_eq12(const MacroState &s, const MacroLawConstants &k = {});
   double cohesion_eq14(const MacroState &s, const MacroLawConstants &k = {});
   double friction_angle_eq16(const MacroState &s, const MacroLawConstants &k = {});
+  double E50_transition(const MacroState &s, const MacroLawConstants &k = {});
+  double friction_angle_linear(const MacroState &s, const MacroLawConstants &k = {});
 
   /// One law as a table row: the fits choose its free constants from it, the
   /// checks name them.
@@ -62,9 +88,11 @@ namespace mhbs::fit
     const char *quantity; ///< "E50" [Pa], "c" [Pa] or "phi" [deg]
     double (*value)(const MacroState &, const MacroLawConstants &);
     std::vector<std::pair<const char *, double MacroLawConstants::*>> constants;
+    bool                                                              paper = true;
   };
 
-  /// Eqs 8, 10a, 10b, 12, 14, 16, in that order.
+  /// Eqs 8, 10a, 10b, 12, 14, 16, in that order, then the forms that are not the
+  /// paper's (`paper` false), fitted beside them.
   const std::vector<Law> &laws();
   const Law              &law(const std::string &key);
 
@@ -72,8 +100,8 @@ namespace mhbs::fit
   /// else InputError naming the law and its constants (laws/a1, ...).
   double checked_law(const Law &law, const MacroState &s, const MacroLawConstants &k);
 
-  /// Eqs 12, 14, 16 (the general T-, ρ-dependent forms) after checking the state
-  /// (hydrate stable, S_MH > S_MH0, σ3' ≥ 0) and the results (checked_law).
-  /// Throws InputError otherwise.
+  /// k.E50_law, k.c_law, k.phi_law (by default Eqs 12, 14, 16, the general T-,
+  /// ρ-dependent forms) after checking the state (hydrate stable, S_MH > S_MH0,
+  /// σ3' ≥ 0) and the results (checked_law). Throws InputError otherwise.
   MohrCoulombParameters surrogate_parameters(const MacroState &s, const MacroLawConstants &k = {});
 } // namespace mhbs::fit

@@ -105,6 +105,42 @@ TEST(LawFits, ExactDataGivesTheConstantsBack)
     }
 }
 
+TEST(LawFits, TransitionLawIsRecoveredFromItsOwnData)
+{
+  // The E50 law that is not the paper's: the bonded modulus below σ* = t4 σtMH
+  // (S − S0)^t5, the sand's t1 σ3' above it. Data made from known constants on
+  // the campaign's grid (and a finer σ3' grid that resolves the transition) give
+  // them back from the default start values; by hand at one state first.
+  MacroLawConstants truth;
+  truth.t1 = 180, truth.t2 = 14, truth.t3 = 0.1, truth.t4 = 0.45, truth.t5 = 0.25, truth.t6 = 5;
+  MacroState s;
+  s.hydrate = {10e6, 1.0, 900.0}, s.S_MH = 0.4, s.sigma3 = 2e6;
+  const auto   h          = mhbs::micro::hydrate_properties_eq5(s.hydrate);
+  const double sigma_star = 0.45 * h.sigma_t * std::pow(0.2, 0.25);
+  EXPECT_NEAR(E50_transition(s, truth), 180 * 2e6 + 14 * h.E * std::pow(0.2, 0.1) / (1 + std::pow(2e6 / sigma_star, 5)),
+              1e-6);
+  std::vector<CampaignRecord> data;
+  for (double sw : {5e6, 10e6, 20e6})
+    for (double S : {0.3, 0.4, 0.5})
+      for (double s3 : {0.5e6, 1e6, 1.5e6, 2e6, 2.5e6, 3e6})
+        {
+          CampaignRecord r;
+          r.state.hydrate = {sw, 1.0, 900.0}, r.state.S_MH = S, r.state.sigma3 = s3;
+          r.E50 = E50_transition(r.state, truth), r.c = r.phi = NAN;
+          data.push_back(r);
+        }
+  MacroLawConstants k;
+  k.t6             = truth.t6; // the shape constant is given, not fitted
+  const auto  fits = fit_laws(data, k);
+  const auto &f    = find(fits, "E50_transition");
+  EXPECT_TRUE(f.converged);
+  EXPECT_EQ(f.names.size(), 5u);
+  EXPECT_GT(f.r2, 1 - 1e-10);
+  for (auto [fitted, exact] :
+       {std::pair{k.t1, truth.t1}, {k.t2, truth.t2}, {k.t3, truth.t3}, {k.t4, truth.t4}, {k.t5, truth.t5}})
+    EXPECT_NEAR(fitted / exact, 1, 1e-6);
+}
+
 TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)
 {
   // 1 % multiplicative noise on 144 tests: each fitted constant lies within 4

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -222,4 +223,53 @@ TEST(CampaignCli, KilledCampaignResumesWithTheReadmeCommand)
   EXPECT_NE(resumed.err.find("resuming after"), std::string::npos) << resumed.err;
   EXPECT_FALSE(fs::exists(work)) << "the adopted working directory became the output";
   expect_same_campaign(full, d);
+}
+
+TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
+{
+  // `laws/preset = dem_campaign` holds the constants that `mhbs fit` gives for the
+  // shipped campaign table (fit/data/dem_campaign.csv, README "Campaign and fits"):
+  // refitting the table reproduces every preset constant, so the preset can be
+  // regenerated and is not a hand-edited set. A constant given explicitly overrides
+  // the preset's.
+  const std::string table = std::string(MHBS_SOURCE_DIR) + "/fit/data/dem_campaign.csv";
+  const auto        r     = run_mhbs("fit --set fit/table=" + table + " --json --output " + fresh_output_dir("preset"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto              laws    = nlohmann::json::parse(r.out)["laws"];
+  const MacroLawConstants preset  = std::find_if(law_presets().begin(), law_presets().end(), [](const auto &p) {
+                                     return std::string(p.name) == "dem_campaign";
+                                   })->constants;
+  int                     checked = 0;
+  for (const auto &l : mhbs::fit::laws())
+    {
+      ASSERT_TRUE(laws.contains(l.key)) << l.key;
+      for (const auto &[name, member] : l.constants)
+        {
+          const double fitted = laws[l.key]["constants"][name].get<double>();
+          EXPECT_NEAR(preset.*member, fitted, 1e-6 * std::abs(fitted) + 1e-12) << l.key << " " << name;
+          ++checked;
+        }
+    }
+  EXPECT_EQ(checked, 26); // 18 of the paper's forms, 5 + 3 of the alternatives
+  const auto surrogate = [](const std::string &extra) {
+    const auto s = run_mhbs("surrogate --set laws/preset=dem_campaign --set state/sigma_w=10e6 --set state/S_MH=0.4 "
+                            "--set state/sigma3=1e6 --json " +
+                            extra + " --output " + fresh_output_dir("preset_s"));
+    EXPECT_EQ(s.code, 0) << s.err;
+    return nlohmann::json::parse(s.out);
+  };
+  MacroState st;
+  st.hydrate = {10e6, 1.0, 900.0}, st.S_MH = 0.4, st.sigma3 = 1e6;
+  const auto j = surrogate("");
+  // The preset's surrogate uses the best fit of each quantity (R² in the README).
+  EXPECT_EQ(preset.E50_law, "E50_transition");
+  EXPECT_EQ(preset.c_law, "eq14");
+  EXPECT_EQ(preset.phi_law, "phi_linear");
+  EXPECT_DOUBLE_EQ(j["E50"].get<double>(), E50_transition(st, preset));
+  EXPECT_DOUBLE_EQ(j["c"].get<double>(), cohesion_eq14(st, preset));
+  EXPECT_DOUBLE_EQ(j["phi"].get<double>(), friction_angle_linear(st, preset));
+  EXPECT_DOUBLE_EQ(surrogate("--set laws/phi_law=eq16")["phi"].get<double>(), friction_angle_eq16(st, preset));
+  MacroLawConstants changed = preset;
+  changed.b1                = 0.5;
+  EXPECT_DOUBLE_EQ(surrogate("--set laws/b1=0.5")["c"].get<double>(), cohesion_eq14(st, changed));
 }
