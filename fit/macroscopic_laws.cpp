@@ -76,8 +76,8 @@ namespace mhbs::fit
          "E50 transition law",
          "E50",
          E50_transition,
-         // t6 is a shape constant, not fitted: σ3' = 1, 2, 3 MPa cannot resolve
-         // the sharpness of the transition (fitted, it runs to a step).
+         // t6 is a shape constant, not fitted: σ3' = 1, 2, 3 MPa hardly resolve
+         // the sharpness of the transition (README: R² against t6).
          {{"t1", &K::t1}, {"t2", &K::t2}, {"t3", &K::t3}, {"t4", &K::t4}, {"t5", &K::t5}},
          false},
         {"phi_linear",
