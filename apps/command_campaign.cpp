@@ -151,17 +151,24 @@ namespace mhbs::app
     }
 
     /// Generates, bonds and shears one planned sample (seed, S_target, directory)
-    /// in its sub-directory: every σw × σ3' test of the campaign.
-    CampaignSample run_sample(const ParameterSet &prm, const RunContext &ctx, CampaignSample s)
+    /// in its sub-directory: every σw × σ3' test of the campaign. `prm_lock`
+    /// guards `prm`: a ParameterSet is not safe for concurrent reads (deal.II's
+    /// ParameterHandler enters and leaves subsections to read a value).
+    CampaignSample run_sample(const ParameterSet &prm, std::mutex &prm_lock, const RunContext &ctx, CampaignSample s)
     {
       ParameterSet sub;
-      declare_biaxial(sub);
-      sub.copy_values_from(prm);
-      sub.set("sample/seed", std::to_string(s.seed));
-      sub.set("state/S_MH", to_string_exact(s.S_target));
-      sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
-      sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
-      sub.set("output/snapshot_strains", "");
+      double       T, rho;
+      {
+        std::lock_guard<std::mutex> g(prm_lock);
+        declare_biaxial(sub);
+        sub.copy_values_from(prm);
+        sub.set("sample/seed", std::to_string(s.seed));
+        sub.set("state/S_MH", to_string_exact(s.S_target));
+        sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
+        sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
+        sub.set("output/snapshot_strains", "");
+        T = prm.real("state/T"), rho = prm.real("state/rho");
+      }
       // A plain sub-directory of the campaign's working directory, which is
       // swapped into place as a whole when the campaign succeeds.
       OutputDirectory dir(ctx.output->file(s.directory), "biaxial", {}, false);
@@ -176,7 +183,7 @@ namespace mhbs::app
       for (const BiaxialRun &run : tests.runs)
         {
           fit::CampaignRecord r;
-          r.state.hydrate = {run.sigma_w, prm.real("state/T"), prm.real("state/rho")};
+          r.state.hydrate = {run.sigma_w, T, rho};
           r.state.S_MH    = run.result.S_MH;
           r.state.sigma3  = run.sigma3;
           r.E50           = run.result.E50;
@@ -384,7 +391,8 @@ namespace mhbs::app
       std::cerr << "mhbs campaign: resuming after " << resumed.size() << " finished sample(s)\n";
 
     // Samples are independent: `campaign/parallel_samples` workers take the next
-    // unfinished one; each sample's results are the same whoever runs it.
+    // unfinished one; each sample's results are the same whoever runs it. `lock`
+    // guards the plan, the checkpoint and every read of prm.
     const std::size_t  stop    = std::size_t(prm.integer("campaign/stop_after_samples"));
     std::size_t        started = resumed.size(), next = 0;
     std::mutex         lock;
@@ -403,7 +411,7 @@ namespace mhbs::app
           }
           try
             {
-              CampaignSample              s = run_sample(prm, ctx, plan[i]);
+              CampaignSample              s = run_sample(prm, lock, ctx, plan[i]);
               std::lock_guard<std::mutex> g(lock);
               plan[i] = std::move(s), finished[i] = true;
               write_checkpoint(prm, ctx, plan, finished);

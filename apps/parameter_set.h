@@ -29,6 +29,8 @@ namespace mhbs::app
     bool             contains(double v) const;
   };
 
+  /// Not safe for concurrent use, not even for reads: a const read enters and
+  /// leaves the handler's subsections (guard a shared set with a mutex).
   class ParameterSet
   {
   public:
