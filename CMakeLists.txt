@@ -13,6 +13,7 @@ project(mhbs VERSION 0.1 LANGUAGES C CXX)
 option(MHBS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MHBS_BUILD_BENCH "Build benchmarks in bench/" ON)
 option(MHBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MHBS_NATIVE_DEM "Compile the DEM engine's step loop for this machine's vector units (-march=native)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

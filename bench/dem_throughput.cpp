@@ -4,7 +4,7 @@
 //
 //   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
 //                  [--threads 1,2] [--steps 1000] [--repeat 3] [--reorder 0,1]
-//                  [--series 1] [--between 'peer command, %n = disks']
+//                  [--series 1] [--between 'peer command, %n = disks'] [--skin f]
 //
 // Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
 // damping 0.7, dt = 0.5 √(m/k)_min):
@@ -15,6 +15,9 @@
 //   periodic  unbonded, in a periodic cell consolidated to 1 MPa, then constant-volume
 //             simple shear L01 = γ̇ with γ̇ dt = 1e-5 per step — the workload of
 //             ../shared/peers/lammps/bench.in (LAMMPS: erate 10/s × dt 1e-6 s).
+// `--skin f` sets the Verlet skin to f × the smallest radius (default: the
+// engine's own, 0.1); the walled workloads' forces do not depend on it, only
+// how often the list is rebuilt and how many candidate pairs it holds.
 // Prints one line per (mode, size, threads) with the best and median of the repeats
 // (every repeat starts from a copy of the same prepared state), and the best rate
 // per second of process CPU time (upd/cpu-s: with one thread, the rate while it
@@ -74,6 +77,8 @@ namespace
     return t.tv_sec + 1e-9 * t.tv_nsec;
   }
 
+  double skin_factor = 0; // --skin: Verlet skin / smallest radius (0: the engine's default)
+
   struct Series
   {
     std::vector<double> rate, per_step, cpu_rate;
@@ -91,6 +96,11 @@ namespace
         Sys sys              = base;
         sys.threads          = threads;
         sys.reorder_interval = reorder ? 1 : 0;
+        if (skin_factor > 0)
+          {
+            sys.skin = skin_factor * *std::min_element(sys.particles.r.begin(), sys.particles.r.end());
+            sys.refresh();
+          }
         sys.run(50); // warm-up: first rebuild, caches
         const std::uint64_t u0 = sys.contact_updates, b0 = sys.rebuilds;
         const auto          a  = clock_type::now();
@@ -243,11 +253,13 @@ int main(int argc, char **argv)
         between = argv[i + 1];
       else if (a == "--reorder")
         reorders = list(argv[i + 1]);
+      else if (a == "--skin")
+        skin_factor = std::atof(argv[i + 1]);
       else
         {
           std::fprintf(stderr,
                        "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads a,b] [--steps n] "
-                       "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1]\n",
+                       "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1] [--skin f]\n",
                        argv[0]);
           return 2;
         }

@@ -22,6 +22,20 @@ add_library(mhbs_micro STATIC
   hdf5_file.cpp
   rve.cpp
 )
+# The step loop (kick, drift, pair and bond laws, neighbour search) for this
+# machine's vector width: the kick and drift vectorise four or eight wide
+# instead of not at all. Only these files, which include neither Eigen nor
+# deal.II (their fixed-size types change layout with the vector width), and
+# without contracting a*b + c into FMAs, so the results are bitwise those of
+# the portable build (IEEE add, multiply, divide, sqrt are exact at any width).
+if(MHBS_NATIVE_DEM)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=native" MHBS_HAS_MARCH_NATIVE)
+  if(MHBS_HAS_MARCH_NATIVE)
+    set_source_files_properties(bond_law.cpp dem/system.cpp dem/neighbour_list.cpp dem/forces.cpp
+      dem/integrator.cpp dem/diagnostics.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-ffp-contract=off")
+  endif()
+endif()
 # HDF5 state files (RVE, wellbore checkpoints). Debian's parallel hdf5.h includes mpi.h, hence MPI::MPI_C.
 target_link_libraries(mhbs_micro PUBLIC mhbs_flags Eigen3::Eigen ${HDF5_C_LIBRARIES} MPI::MPI_C)
 target_include_directories(mhbs_micro PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -50,9 +50,11 @@ namespace mhbs::micro::dem
   namespace detail
   {
     /// One thread, no OpenMP region (its outlined body runs slower): the
-    /// particles are independent, so the loop is vectorised.
+    /// particles are independent, so the loop is vectorised. Kick and move are
+    /// taken by value: through references the compiler assumed a store could
+    /// move their array pointers and ran the loop scalar.
     template <class Kick, class Move>
-    double serial_kick_and_drift(std::int64_t n, const Kick &kick, const Move &move)
+    double serial_kick_and_drift(std::int64_t n, const Kick kick, const Move move)
     {
       double moved2 = 0;
       // clang-format off (version 14 mangles the reduction clause)

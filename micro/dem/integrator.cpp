@@ -54,6 +54,23 @@ namespace mhbs::micro::dem
         vy[k] += h * damped(fy[k], vy[k], a) * im[k];
         om[k] += h * damped(tq[k], om[k], a) * ii[k];
       }
+      /// The kick of particles [lo, hi), vectorised: through the members the
+      /// compiler cannot rule out that a store moves a pointer (it gathered and
+      /// scattered, or ran scalar); local restrict copies say the arrays are distinct.
+      void range(std::int64_t lo, std::int64_t hi) const
+      {
+        double *__restrict v0 = vx, *__restrict v1 = vy, *__restrict w = om;
+        const double *__restrict f0 = fx, *__restrict f1 = fy, *__restrict t = tq, *__restrict m = im,
+                                 *__restrict j = ii;
+        const double al = a, hh = h;
+#pragma omp simd
+        for (std::int64_t k = lo; k < hi; ++k)
+          {
+            v0[k] += hh * damped(f0[k], v0[k], al) * m[k];
+            v1[k] += hh * damped(f1[k], v1[k], al) * m[k];
+            w[k] += hh * damped(t[k], w[k], al) * j[k];
+          }
+      }
     };
   } // namespace
 
@@ -70,11 +87,7 @@ namespace mhbs::micro::dem
           kick_k(k);
       }
     else // no OpenMP region: its outlined body would run slower on one thread
-      {
-#pragma omp simd
-        for (std::int64_t k = 0; k < n; ++k)
-          kick_k(k);
-      }
+      kick_k.range(0, n);
   }
 
   template <class Cell>
@@ -121,11 +134,13 @@ namespace mhbs::micro::dem
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
     {
+      const HalfKick kick_own = kick_k; // per-thread copies: see HalfKick::range()
+      const auto     move_own = move;
 #pragma omp for simd schedule(static) reduction(max : moved2)
       for (std::int64_t k = 0; k < n; ++k)
         {
-          kick_k(k);
-          moved2 = std::max(moved2, move(k));
+          kick_own(k);
+          moved2 = std::max(moved2, move_own(k));
         }
 #pragma omp single
       try
@@ -148,12 +163,9 @@ namespace mhbs::micro::dem
             }
           // Second half kick of this thread's particles, complete after its force
           // pass (a new HalfKick: a rebuild may have renumbered the arrays).
-          const HalfKick      second(particles, damping, 0.5 * dt);
-          const int           t  = omp_thread();
-          const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
-#pragma omp simd
-          for (std::uint32_t k = lo; k < hi; ++k)
-            second(k);
+          const HalfKick second(particles, damping, 0.5 * dt);
+          const int      t = omp_thread();
+          second.range(part_lo_[t], part_lo_[t + 1]);
         }
     }
     if (failure)
