@@ -17,7 +17,8 @@
 //   build_boundary_lists(...)    particles that may touch a wall before the next rebuild
 //   drift(...)                   first half kick + drift of the particles, the boundary moves
 //   needs_rebuild(...)           the skin criterion including the boundary's motion
-//   boundary_forces(...)         wall–disk forces (periodic: none)
+//   boundary_forces(...)         wall–disk forces (periodic: none); by particle
+//                                ranges: boundary_forces_range(), sum_boundary_forces()
 //   boundary_stiffness()         the stiffness a disk may see from the boundary (time step)
 //   area()                       the area of the stress average
 //   boundary_stress_term(...)    the walls' Love–Weber term (periodic: none)

@@ -282,18 +282,28 @@ namespace mhbs::micro::dem
   }
 
   template <class Cell>
+  void System<Cell>::prepare_force_lists(int nt)
+  {
+    if (bond_csr_size_ != bonds.size())
+      build_bond_csr();
+    if (part_threads_ != nt)
+      build_partition(nt);
+  }
+
+  template <class Cell>
   void System<Cell>::parallel_forces(double h)
   {
     std::uint64_t touching = 0, evals = 0, broken = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
-    force_pass(h, touching, evals, broken);
+    force_pass(h, touching, evals, broken, false);
     contact_updates += touching + evals;
     if (broken > 0)
       record_breaks();
   }
 
   template <class Cell>
-  void System<Cell>::force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken)
+  void System<Cell>::force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken,
+                                bool lists_ready)
   {
     // Called by every thread of a parallel region (parallel_forces(), or the
     // one-region step). Every thread owns a range of particles and adds into
@@ -306,13 +316,11 @@ namespace mhbs::micro::dem
     //   C  the bonds, split evenly, into per-bond storage; then each thread adds
     //      its particles' intact bonds in bond order (the bond lists).
     const int nt = team_size(), t = thread_id();
+    if (!lists_ready)
+      {
 #pragma omp single
-    {
-      if (bond_csr_size_ != bonds.size())
-        build_bond_csr();
-      if (part_threads_ != nt)
-        build_partition(nt);
-    }
+        prepare_force_lists(nt);
+      }
     const auto           pair   = pair_kernel(*this, h);
     const auto           bond   = bond_kernel(*this, h);
     const auto           stored = detail::pair_force_view(*this);
@@ -380,13 +388,14 @@ namespace mhbs::micro::dem
       }
   }
 
-#define MHBS_INSTANTIATE(Cell)                                                                       \
-  template void System<Cell>::compute_forces(double);                                                \
-  template void System<Cell>::parallel_forces(double);                                               \
-  template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &); \
-  template void System<Cell>::build_partition(int);                                                  \
-  template void System<Cell>::record_breaks();                                                       \
-  template void System<Cell>::pair_forces(double);                                                   \
+#define MHBS_INSTANTIATE(Cell)                                                                             \
+  template void System<Cell>::compute_forces(double);                                                      \
+  template void System<Cell>::parallel_forces(double);                                                     \
+  template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &, bool); \
+  template void System<Cell>::prepare_force_lists(int);                                                    \
+  template void System<Cell>::build_partition(int);                                                        \
+  template void System<Cell>::record_breaks();                                                             \
+  template void System<Cell>::pair_forces(double);                                                         \
   template void System<Cell>::bond_forces(double);
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)

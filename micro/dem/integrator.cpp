@@ -19,8 +19,10 @@ namespace mhbs::micro::dem
   {
 #ifdef _OPENMP
     int omp_thread() { return omp_get_thread_num(); }
+    int omp_team() { return omp_get_num_threads(); }
 #else
     int omp_thread() { return 0; }
+    int omp_team() { return 1; }
 #endif
 
     /// PFC local damping: F − α|F| sign(v), written branch-free (vectorizes).
@@ -132,6 +134,7 @@ namespace mhbs::micro::dem
     double             moved2   = 0;
     std::uint64_t      touching = 0, evals = 0, broken = 0;
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
+    bool               rebuild = false;
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
     {
       const HalfKick kick_own = kick_k; // per-thread copies: see HalfKick::range()
@@ -142,34 +145,32 @@ namespace mhbs::micro::dem
           kick_own(k);
           moved2 = std::max(moved2, move_own(k));
         }
+        // Decided once (a rebuild moves the reference); without a rebuild the
+        // force lists are checked in the same single, one barrier for both.
 #pragma omp single
-      try
+      {
+        rebuild = cell.needs_rebuild(moved2, reach_, skin);
+        if (!rebuild)
+          prepare_force_lists(omp_team());
+      }
+      if (rebuild)
+        rebuild_neighbours_in_team(failure);
+      if (!failure) // the same for every thread (read after the rebuild's barriers)
         {
-          if (cell.needs_rebuild(moved2, reach_, skin))
-            rebuild_neighbours();
-        }
-      catch (...)
-        {
-          failure = std::current_exception();
-        }
-      if (!failure) // the same for every thread (read after the single's barrier)
-        {
-          force_pass(dt, touching, evals, broken);
-          if constexpr (Cell::has_boundary_forces)
-            {
-#pragma omp barrier
-#pragma omp single
-              cell.boundary_forces(particles, particles.fx.data(), particles.fy.data());
-            }
-          // Second half kick of this thread's particles, complete after its force
-          // pass (a new HalfKick: a rebuild may have renumbered the arrays).
+          force_pass(dt, touching, evals, broken, true);
+          // The wall forces on this thread's particles, complete after its force
+          // pass (no barrier; the walls' totals are summed after the region),
+          // then their second half kick (a new HalfKick: a rebuild may have
+          // renumbered the arrays).
+          const int t = omp_thread();
+          cell.boundary_forces_range(particles, particles.fx.data(), particles.fy.data(), part_lo_[t], part_lo_[t + 1]);
           const HalfKick second(particles, damping, 0.5 * dt);
-          const int      t = omp_thread();
           second.range(part_lo_[t], part_lo_[t + 1]);
         }
     }
     if (failure)
       std::rethrow_exception(failure);
+    cell.sum_boundary_forces();
     contact_updates += touching + evals;
     if (broken > 0)
       record_breaks();

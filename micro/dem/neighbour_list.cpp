@@ -10,6 +10,10 @@
 #include <limits>
 #include <stdexcept>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace mhbs::micro::dem
 {
   namespace
@@ -32,66 +36,15 @@ namespace mhbs::micro::dem
         }
     }
 
-    /// Linked-cell grid of the neighbour search: cell index per particle, and
-    /// the neighbouring rows/columns (clamped in a box, wrapped round periodically;
-    /// a periodic grid of 1 or 2 columns visits each column once).
-    struct LinkedCells
-    {
-      long              nx = 1, ny = 1;
-      bool              wraps = false;
-      std::vector<long> cell;
+#ifdef _OPENMP
+    int thread_id() { return omp_get_thread_num(); }
+    int team_size() { return omp_get_num_threads(); }
+#else
+    int thread_id() { return 0; }
+    int team_size() { return 1; }
+#endif
 
-      /// Walls: a grid over the particles' bounding box.
-      void bin(const WalledCell &, const std::vector<double> &x, const std::vector<double> &y, double h)
-      {
-        const std::size_t n    = x.size();
-        double            xmin = std::numeric_limits<double>::max(), ymin = xmin, xmax = -xmin, ymax = -xmin;
-        for (std::size_t k = 0; k < n; ++k)
-          {
-            xmin = std::min(xmin, x[k]), xmax = std::max(xmax, x[k]);
-            ymin = std::min(ymin, y[k]), ymax = std::max(ymax, y[k]);
-          }
-        nx = std::max(1L, std::min(100000L, static_cast<long>((xmax - xmin) / h) + 1));
-        ny = std::max(1L, std::min(100000L, static_cast<long>((ymax - ymin) / h) + 1));
-        cell.resize(n);
-        for (std::size_t k = 0; k < n; ++k)
-          {
-            const long cx = std::min(nx - 1, static_cast<long>((x[k] - xmin) / h));
-            const long cy = std::min(ny - 1, static_cast<long>((y[k] - ymin) / h));
-            cell[k]       = cy * nx + cx;
-          }
-      }
-
-      /// Periodic: a grid over the fractional coordinates s0, s1 (positions
-      /// wrapped), as many columns as the cell widths across s0, s1 allow.
-      void bin(const PeriodicCell &c, const std::vector<double> &x, const std::vector<double> &y, double h)
-      {
-        const double w0 = c.width_across(1), w1 = c.width_across(0);
-        wraps = true;
-        nx    = std::max(1L, std::min(100000L, static_cast<long>(w0 / h)));
-        ny    = std::max(1L, std::min(100000L, static_cast<long>(w1 / h)));
-        cell.resize(x.size());
-        for (std::size_t k = 0; k < x.size(); ++k)
-          {
-            double s0, s1;
-            c.fractional(x[k], y[k], s0, s1);
-            const long cx = std::clamp(static_cast<long>(std::floor(s0 * nx)), 0L, nx - 1);
-            const long cy = std::clamp(static_cast<long>(std::floor(s1 * ny)), 0L, ny - 1);
-            cell[k]       = cy * nx + cx;
-          }
-      }
-
-      void range(long c, long count, long &lo, long &hi) const
-      {
-        if (!wraps)
-          lo = std::max(0L, c - 1), hi = std::min(count - 1, c + 1);
-        else if (count >= 3)
-          lo = c - 1, hi = c + 1;
-        else
-          lo = 0, hi = count - 1;
-      }
-      static long wrapped(long c, long count) { return c < 0 ? c + count : (c >= count ? c - count : c); }
-    };
+    using detail::LinkedCells;
 
     /// Particles sorted by cell (ascending index inside each cell): start/items.
     void sort_into_cells(const LinkedCells &grid, std::vector<std::uint32_t> &start, std::vector<std::uint32_t> &items)
@@ -109,15 +62,18 @@ namespace mhbs::micro::dem
         items[fill[grid.cell[k]]++] = static_cast<std::uint32_t>(k);
     }
 
-    /// New candidate pairs (centres closer than r_a + r_b + skin), sorted by (i, j).
+    /// New candidate pairs (centres closer than r_a + r_b + skin) of the
+    /// particles a in [lo, hi), sorted by (i, j): the ranges of a partition,
+    /// concatenated in order, give the list of the whole range.
     template <class Cell>
     void find_candidates(const LinkedCells &grid, const std::vector<std::uint32_t> &cell_start,
                          const std::vector<std::uint32_t> &cell_items, const Particles &p, const Cell &cell,
-                         double skin, std::vector<std::uint32_t> &new_i, std::vector<std::uint32_t> &new_j)
+                         double skin, std::size_t lo, std::size_t hi, std::vector<std::uint32_t> &new_i,
+                         std::vector<std::uint32_t> &new_j)
     {
       const long nx = grid.nx, ny = grid.ny;
       new_i.clear(), new_j.clear();
-      for (std::size_t a = 0; a < p.size(); ++a)
+      for (std::size_t a = lo; a < hi; ++a)
         {
           const long        c  = grid.cell[a];
           const long        cx = c % nx, cy = c / nx;
@@ -190,6 +146,53 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::rebuild_neighbours()
   {
+    prepare_rebuild();
+    find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, 0, particles.size(), new_i_, new_j_);
+    finish_rebuild();
+  }
+
+  template <class Cell>
+  void System<Cell>::rebuild_neighbours_in_team(std::exception_ptr &failure)
+  {
+    // The search, nine cells per disk, is almost all of a rebuild's time: each
+    // thread searches a contiguous range of disks into its own lists, which,
+    // concatenated in thread order, are the one-thread list (the same pairs in
+    // the same order). Binning before and the history carry-over after are
+    // linear and stay on one thread.
+    const int nt = team_size(), t = thread_id();
+#pragma omp single
+    try
+      {
+        prepare_rebuild();
+        if (team_i_.size() < static_cast<std::size_t>(nt))
+          team_i_.resize(nt), team_j_.resize(nt);
+      }
+    catch (...)
+      {
+        failure = std::current_exception();
+      }
+    if (failure) // the same for every thread (read after the single's barrier)
+      return;
+    const std::size_t n = particles.size();
+    find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, n * t / nt, n * (t + 1) / nt, team_i_[t],
+                    team_j_[t]);
+#pragma omp barrier
+#pragma omp single
+    {
+      new_i_.clear(), new_j_.clear();
+      for (int u = 0; u < nt; ++u)
+        {
+          new_i_.insert(new_i_.end(), team_i_[u].begin(), team_i_[u].end());
+          new_j_.insert(new_j_.end(), team_j_[u].begin(), team_j_[u].end());
+        }
+      finish_rebuild();
+      prepare_force_lists(nt);
+    }
+  }
+
+  template <class Cell>
+  void System<Cell>::prepare_rebuild()
+  {
     Particles        &p = particles;
     const std::size_t n = p.size();
     ++rebuilds;
@@ -205,17 +208,18 @@ namespace mhbs::micro::dem
     cell.check_reach(h);
     if (reorder_interval > 0 && rebuilds % static_cast<std::uint64_t>(reorder_interval) == 0)
       permute_arrays(spatial_order(h));
-    LinkedCells grid;
-    grid.bin(cell, p.x, p.y, h);
+    grid_.bin(cell, p.x, p.y, h);
     cell.save_reference();
     x_ref_ = p.x, y_ref_ = p.y;
-    sort_into_cells(grid, cell_start_, cell_items_);
-    find_candidates(grid, cell_start_, cell_items_, p, cell, skin, new_i_, new_j_);
+    sort_into_cells(grid_, cell_start_, cell_items_);
+  }
+
+  template <class Cell>
+  void System<Cell>::finish_rebuild()
+  {
     carry_history(pairs, new_i_, new_j_, new_fs_);
     pairs.i.swap(new_i_), pairs.j.swap(new_j_), pairs.fs.swap(new_fs_);
-    const std::size_t m = pairs.size();
-    pairs.fn.assign(m, 0.0);
-
+    pairs.fn.assign(pairs.size(), 0.0);
     build_lists();
   }
 
@@ -346,6 +350,9 @@ namespace mhbs::micro::dem
   template void                             System<Cell>::permute_arrays(const std::vector<std::uint32_t> &); \
   template void                             System<Cell>::build_bond_csr();                                   \
   template void                             System<Cell>::rebuild_neighbours();                               \
+  template void                             System<Cell>::rebuild_neighbours_in_team(std::exception_ptr &);   \
+  template void                             System<Cell>::prepare_rebuild();                                  \
+  template void                             System<Cell>::finish_rebuild();                                   \
   template void                             System<Cell>::build_lists();                                      \
   template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const;                        \
   template void                             System<Cell>::set_neighbour_reference(const NeighbourReference &);

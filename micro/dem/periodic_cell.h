@@ -189,7 +189,6 @@ namespace mhbs::micro::dem
         return dx * dx + dy * dy;
       };
     }
-    static constexpr bool has_boundary_forces = false;
     /// Two disks approach by at most 2 max|d| + |M − I| · reach before the next rebuild.
     bool needs_rebuild(double moved2, double reach, double skin) const
     {
@@ -201,6 +200,8 @@ namespace mhbs::micro::dem
     }
 
     void   boundary_forces(const Particles &, double *, double *) {}
+    void   boundary_forces_range(const Particles &, double *, double *, std::uint32_t, std::uint32_t) {}
+    void   sum_boundary_forces() {}
     double boundary_stiffness() const { return 0.0; }
     void   boundary_stress_term(const Particles &, double &, double &) const {}
   };

@@ -26,9 +26,11 @@
 #include "micro/bond_law.h"
 #include "micro/dem/cell.h"
 #include "micro/dem/contact_law.h"
+#include "micro/dem/linked_cells.h"
 #include "micro/dem/particles.h"
 
 #include <cstdint>
+#include <exception>
 #include <vector>
 
 namespace mhbs::micro::dem
@@ -168,8 +170,10 @@ namespace mhbs::micro::dem
     std::vector<double> x_ref_, y_ref_; // positions at the last rebuild (the boundary's: cell.ref)
     double              reach_ = 0;     // 2 r_max + skin at the last rebuild
     // Scratch of the rebuild, kept to avoid allocations.
-    std::vector<std::uint32_t> cell_start_, cell_items_, new_i_, new_j_;
-    std::vector<double>        new_fs_;
+    detail::LinkedCells                     grid_;
+    std::vector<std::uint32_t>              cell_start_, cell_items_, new_i_, new_j_;
+    std::vector<std::vector<std::uint32_t>> team_i_, team_j_; // per-thread search results
+    std::vector<double>                     new_fs_;
     // Per-particle bond lists (bond << 1 | side) of parallel_forces().
     std::vector<std::uint32_t> bp_start_, bp_ref_;
     std::size_t                bond_csr_size_ = 0;
@@ -181,6 +185,12 @@ namespace mhbs::micro::dem
 
     // neighbour_list.cpp
     void rebuild_neighbours();
+    /// rebuild_neighbours() by every thread of an enclosing parallel region: the
+    /// candidate search split over the threads, the same list (a throw on the
+    /// preparing thread is stored in `failure`, and every thread returns).
+    void rebuild_neighbours_in_team(std::exception_ptr &failure);
+    void prepare_rebuild();                                       // wrap, bin, sort into cells, reference positions
+    void finish_rebuild();                                        // history carry-over of new_i_, new_j_, lists
     void permute_arrays(const std::vector<std::uint32_t> &order); // permute() without the lists
     void build_lists(); // per-particle pair, bond and wall lists from the pairs and x_ref_
     void build_bond_csr();
@@ -194,14 +204,17 @@ namespace mhbs::micro::dem
     void pair_forces(double h);
     void bond_forces(double h);
     void parallel_forces(double h);
-    /// parallel_forces()'s work for the calling thread of an enclosing region.
-    void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken);
-    void build_partition(int nt); // particle ranges and cross pairs per thread
+    /// parallel_forces()'s work for the calling thread of an enclosing region;
+    /// `lists_ready`: prepare_force_lists() was called for this team already.
+    void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken, bool lists_ready);
+    void prepare_force_lists(int nt); // bond lists and thread partition, where stale
+    void build_partition(int nt);     // particle ranges and cross pairs per thread
     void record_breaks();
     // integrator.cpp
     void kick(double half_dt);
     /// step() on several threads in one parallel region: kick and drift, the
-    /// rebuild check (and rebuild) on one thread, force_pass(), the boundary,
+    /// rebuild check on one thread (its search on all: rebuild_neighbours_in_team()),
+    /// force_pass(), the boundary,
     /// the second half kick of each thread's own particles.
     void parallel_step();
   };

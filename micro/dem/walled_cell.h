@@ -5,8 +5,10 @@
 #include "micro/dem/cell_common.h"
 #include "micro/dem/particles.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -50,8 +52,10 @@ namespace mhbs::micro::dem
       std::array<double, 4> walls{};
     };
     Reference ref;
-    /// Particles that may touch each wall before the next rebuild.
+    /// Particles that may touch each wall before the next rebuild (ascending).
     std::array<std::vector<std::uint32_t>, 4> near_wall;
+    /// Their wall forces of the last step (0: not touching), see boundary_forces_range().
+    std::array<std::vector<double>, 4> near_force;
 
     /// The part of the cell the contact kernels need (nothing for walls).
     struct Kernel
@@ -122,7 +126,6 @@ namespace mhbs::micro::dem
         return dx * dx + dy * dy;
       };
     }
-    static constexpr bool has_boundary_forces = true;
     /// A disk or a wall has moved more than half the skin since the last rebuild.
     bool needs_rebuild(double moved2, double /*reach*/, double skin) const
     {
@@ -136,15 +139,27 @@ namespace mhbs::micro::dem
     /// and sets walls.force and walls.contacts.
     void boundary_forces(const Particles &p, double *Fx, double *Fy)
     {
+      boundary_forces_range(p, Fx, Fy, 0, static_cast<std::uint32_t>(p.size()));
+      sum_boundary_forces();
+    }
+    /// The wall forces on the particles [lo, hi) only (each thread of the
+    /// parallel step its own range, no barrier): the same additions to (Fx, Fy)
+    /// in the same wall order as boundary_forces(); each contact's force is
+    /// kept for sum_boundary_forces().
+    void boundary_forces_range(const Particles &p, double *Fx, double *Fy, std::uint32_t lo, std::uint32_t hi)
+    {
       const double *x = p.x.data(), *y = p.y.data(), *r = p.r.data();
       for (int w = 0; w < 4; ++w)
         {
-          double       F  = 0;
-          int          nc = 0;
-          const double wp = walls.pos[w];
-          for (const std::uint32_t k : near_wall[w])
+          const std::vector<std::uint32_t> &near = near_wall[w];
+          std::vector<double>              &kept = near_force[w];
+          kept.resize(near.size());
+          const double wp    = walls.pos[w];
+          const auto   first = std::lower_bound(near.begin(), near.end(), lo) - near.begin();
+          for (auto s = first; s < static_cast<std::ptrdiff_t>(near.size()) && near[s] < hi; ++s)
             {
-              double ov;
+              const std::uint32_t k = near[s];
+              double              ov;
               switch (w)
                 {
                   case wall_left:
@@ -161,9 +176,12 @@ namespace mhbs::micro::dem
                     break;
                 }
               if (ov <= 0)
-                continue;
+                {
+                  kept[s] = 0.0;
+                  continue;
+                }
               const double f = walls.kn * ov;
-              F += f, ++nc;
+              kept[s]        = f;
               switch (w)
                 {
                   case wall_left:
@@ -180,6 +198,19 @@ namespace mhbs::micro::dem
                     break;
                 }
             }
+        }
+    }
+    /// walls.force and walls.contacts from the kept contact forces, summed in
+    /// list order (the same bits for any split into ranges).
+    void sum_boundary_forces()
+    {
+      for (int w = 0; w < 4; ++w)
+        {
+          double F  = 0;
+          int    nc = 0;
+          for (const double f : near_force[w])
+            if (f > 0)
+              F += f, ++nc;
           walls.force[w]    = F;
           walls.contacts[w] = nc;
         }
