@@ -101,6 +101,8 @@ namespace mhbs::micro::dem
           if (w[wall_top] - y < reach)
             near_wall[wall_top].push_back(u);
         }
+      for (int k = 0; k < 4; ++k)
+        near_force[k].assign(near_wall[k].size(), 0.0);
     }
 
     /// First half kick (`kick(k)`, damped with the current velocity's sign) and
@@ -151,11 +153,10 @@ namespace mhbs::micro::dem
       const double *x = p.x.data(), *y = p.y.data(), *r = p.r.data();
       for (int w = 0; w < 4; ++w)
         {
-          const std::vector<std::uint32_t> &near = near_wall[w];
-          std::vector<double>              &kept = near_force[w];
-          kept.resize(near.size());
-          const double wp    = walls.pos[w];
-          const auto   first = std::lower_bound(near.begin(), near.end(), lo) - near.begin();
+          const std::vector<std::uint32_t> &near  = near_wall[w];
+          std::vector<double>              &kept  = near_force[w]; // sized with the lists
+          const double                      wp    = walls.pos[w];
+          const auto                        first = std::lower_bound(near.begin(), near.end(), lo) - near.begin();
           for (auto s = first; s < static_cast<std::ptrdiff_t>(near.size()) && near[s] < hi; ++s)
             {
               const std::uint32_t k = near[s];
