@@ -28,6 +28,9 @@ for sw in 5 10 15 20; do
 done
 echo
 cd "$root" # compare_demo.prm names examples/surrogate_rve.prm relative to the checkout
+# A second demo: remove the pictures the first one drew (plot_compare.py's, not
+# mhbs's files, so the output policy would keep the directory and refuse).
+rm -f "$out/compare/front.png" "$out/compare/profiles.png" "$out/compare/maps.png"
 "$mhbs" compare examples/compare_demo.prm --output "$out/compare"
 py=/usr/bin/python3 # Debian's python3-matplotlib belongs to the system interpreter
 [[ -x "$py" ]] || py=python3
