@@ -100,6 +100,7 @@ namespace mhbs::app
               {"particles", r.particles},
               {"steps", r.steps},
               {"contact_updates", r.contact_updates},
+              {"shear_rebuilds", r.shear_rebuilds},
               {"wall_time_s", r.wall_time_s},
               {"contact_updates_per_s", r.wall_time_s > 0 ? r.contact_updates / r.wall_time_s : 0.0},
               {"dt", r.dt},

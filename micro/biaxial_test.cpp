@@ -170,7 +170,7 @@ namespace mhbs::micro
     res.sigma3     = sigma3;
     res.beta = beta_, res.S_MH = spec_.bonded ? S_MH_ : 0.0, res.e_p = e_p_;
     DemSystem           sys    = prepared_; // whole-state copy: plain vectors
-    const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
+    const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates, rebuilds0 = sys.rebuilds;
 
     // 4. σw switch: stiffness and strength from Eq 5 at the test state, forces kept.
     if (spec_.bonded)
@@ -318,6 +318,7 @@ namespace mhbs::micro
     res.inertial_number   = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
     res.steps             = prep_steps_ + (sys.steps - steps0);
     res.contact_updates   = prep_updates_ + (sys.contact_updates - updates0);
+    res.shear_rebuilds    = sys.rebuilds - rebuilds0;
     evaluate_curve(res);
     res.E50                       = fine.E50();
     res.E_secant                  = fine.secant();

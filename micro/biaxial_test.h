@@ -127,6 +127,7 @@ namespace mhbs::micro
     std::array<std::size_t, 4>    breaks_by_mode{}; ///< index = BreakMode
     double                        intact_bond_fraction_end = 0;
     std::uint64_t                 steps = 0, contact_updates = 0; ///< of this test, preparation included
+    std::uint64_t                 shear_rebuilds = 0;             ///< Verlet-list rebuilds of the σw switch and shear
     double                        wall_time_s = 0, dt = 0, inertial_number = 0, ufr_mean = 0, ufr_max = 0;
     double                        sigma3_max_deviation = 0; ///< max |σxx/σ3' − 1| over the curve
     std::vector<dem::BreakRecord> breaks;

@@ -25,8 +25,9 @@ using namespace mhbs::micro::dem;
 namespace
 {
   /// A small walled sample, half its touching pairs bonded, sheared by the
-  /// platens for a while so that shear histories and bond forces are loaded.
-  DemSystem loaded_sample()
+  /// platens for a while so that shear histories and bond forces are loaded
+  /// (bond strengths × `strength_factor`: at 1 nearly all break in the shear).
+  DemSystem loaded_sample(double strength_factor = 1.0)
   {
     DemSystem s;
     s.contact.mu = 0.5;
@@ -44,8 +45,10 @@ namespace
         const std::uint32_t a = s.pairs.i[k], b = s.pairs.j[k];
         if (s.overlap(a, b) > -1e-4)
           {
-            const double ra = s.particles.r[a], rb = s.particles.r[b];
-            s.add_bond(a, b, bond_parameters(bond_geometry(ra, rb, 0.8, 0.0), h), equivalent_radius(ra, rb), 0.0);
+            const double   ra = s.particles.r[a], rb = s.particles.r[b];
+            BondParameters p = bond_parameters(bond_geometry(ra, rb, 0.8, 0.0), h);
+            p.R_tb *= strength_factor, p.R_cb *= strength_factor;
+            s.add_bond(a, b, p, equivalent_radius(ra, rb), 0.0);
           }
       }
     s.dt = s.critical_time_step(0.4);
@@ -209,6 +212,40 @@ TEST(DemOrder, ReorderedRunIsBitwiseIndependentOfTheThreadCount)
     }
 }
 
+// The split of the disks and bonds over the threads (measured load balance,
+// thread_shares) never reaches the bits: threads 2 and 3 re-partitioning at
+// every step from the timings, and 2 with a fixed lopsided split, against one
+// thread, with bonds intact throughout (a bond skipped or counted twice fails).
+TEST(DemOrder, LoadBalancedSplitIsBitwiseIndependentOfTheShares)
+{
+  DemSystem base = loaded_sample(100.0);
+  struct Split
+  {
+    int                 threads, interval;
+    std::vector<double> shares;
+  };
+  for (const Split &split : {Split{2, 1, {}}, Split{3, 1, {}}, Split{2, 0, {0.1, 0.9}}})
+    {
+      DemSystem one = base, many = base;
+      many.threads = split.threads, many.parallel_min_items = 0;
+      many.balance_interval = split.interval, many.balance_threads = split.interval > 0;
+      many.thread_shares = split.shares;
+      one.run(300), many.run(300);
+      if (!split.shares.empty())
+        {
+          EXPECT_EQ(many.thread_shares, split.shares) << "a fixed split stays";
+        }
+      EXPECT_EQ(one.bonds.intact, base.bonds.size()) << "the bonds must carry load throughout";
+      EXPECT_EQ(one.particles.x, many.particles.x) << split.threads << " threads";
+      EXPECT_EQ(one.particles.omega, many.particles.omega);
+      EXPECT_EQ(one.particles.fx, many.particles.fx);
+      EXPECT_EQ(one.particles.torque, many.particles.torque);
+      EXPECT_EQ(one.bonds.fx, many.bonds.fx);
+      EXPECT_EQ(one.cell.walls.force, many.cell.walls.force);
+      EXPECT_EQ(one.contact_updates, many.contact_updates);
+    }
+}
+
 TEST(DemOrder, PeriodicPermuteKeepsTheState)
 {
   PeriodicSystem s = sheared_periodic_sample(200);
@@ -295,4 +332,44 @@ TEST(DemOrder, PermuteRefusesAnOrderThatIsNoPermutation)
   EXPECT_THROW(s.permute({0, 1, 1}), std::invalid_argument);
   s.permute({2, 0, 1});
   EXPECT_EQ(s.particles.id, (std::vector<std::uint32_t>{2, 0, 1}));
+}
+
+// The walls' Verlet criterion measures displacements against the box's affine
+// map (walled_cell.h). The disks are made kinematic and given the walls' affine
+// velocity field (biaxial, 8 % in 1000 steps): the displacement against the map
+// stays at round-off, and only the strain term |S − I| · reach of
+// WalledCell::needs_rebuild() can trigger a rebuild. The forces must be those,
+// bit for bit, of a skin so small that the list is rebuilt at every step
+// (candidate pairs that do not touch add nothing; the touching ones are summed
+// in the same (i, j) order): a missed contact changes them. Without the strain
+// term this test fails (no rebuild, missed contacts; checked).
+TEST(DemOrder, AffineRebuildCriterionMissesNoContactUnderAffineStrain)
+{
+  DemSystem    base   = loaded_sample();
+  const double v      = 130.0 * base.cell.walls.height(); // strain rate 130 /s
+  base.cell.walls.vel = {-0.25 * v, 0.25 * v, 0.5 * v, -0.5 * v};
+  Particles   &p      = base.particles;
+  const Walls &w      = base.cell.walls;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    {
+      p.inv_mass[k] = p.inv_inertia[k] = 0.0, p.omega[k] = 0.0;
+      p.vx[k] = w.vel[wall_left] + (p.x[k] - w.pos[wall_left]) / w.width() * (w.vel[wall_right] - w.vel[wall_left]);
+      p.vy[k] =
+          w.vel[wall_bottom] + (p.y[k] - w.pos[wall_bottom]) / w.height() * (w.vel[wall_top] - w.vel[wall_bottom]);
+    }
+  DemSystem a = base, b = base;
+  b.skin                 = 1e-9 * *std::min_element(b.particles.r.begin(), b.particles.r.end());
+  const std::uint64_t ra = a.rebuilds, rb = b.rebuilds;
+  a.run(1000), b.run(1000);
+  const double strain = 1 - a.cell.walls.height() / base.cell.walls.height();
+  ASSERT_GT(strain, 0.075) << "the strain must exceed skin / reach (3.5 %) twice over";
+  EXPECT_GT(b.rebuilds - rb, 990u); // the reference rebuilds at (almost) every step
+  EXPECT_GE(a.rebuilds - ra, 2u);   // the strain term acts …
+  EXPECT_LT(a.rebuilds - ra, 10u);  // … about once per skin / reach of strain
+  EXPECT_EQ(a.particles.fx, b.particles.fx);
+  EXPECT_EQ(a.particles.fy, b.particles.fy);
+  EXPECT_EQ(a.particles.torque, b.particles.torque);
+  EXPECT_EQ(a.cell.walls.force, b.cell.walls.force);
+  EXPECT_EQ(a.contact_updates, b.contact_updates);
+  EXPECT_EQ(a.bonds.intact, b.bonds.intact);
 }

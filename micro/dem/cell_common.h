@@ -54,14 +54,15 @@ namespace mhbs::micro::dem
     /// particles are independent, so the loop is vectorised. Kick and move are
     /// taken by value: through references the compiler assumed a store could
     /// move their array pointers and ran the loop scalar.
+    /// Particles [lo, hi); the parallel step calls it for each thread's range.
     template <class Kick, class Move>
-    double serial_kick_and_drift(std::int64_t n, const Kick kick, const Move move)
+    double serial_kick_and_drift(std::int64_t lo, std::int64_t hi, const Kick kick, const Move move)
     {
       double moved2 = 0;
       // clang-format off (version 14 mangles the reduction clause)
 #pragma omp simd reduction(max : moved2)
       // clang-format on
-      for (std::int64_t k = 0; k < n; ++k)
+      for (std::int64_t k = lo; k < hi; ++k)
         {
           kick(k);
           moved2 = std::max(moved2, move(k));
@@ -77,7 +78,7 @@ namespace mhbs::micro::dem
     {
       const std::int64_t nn = static_cast<std::int64_t>(a.n);
       if (!a.parallel)
-        return serial_kick_and_drift(nn, kick, move);
+        return serial_kick_and_drift(0, nn, kick, move);
       double    moved2  = 0;
       const int threads = a.threads;
       // clang-format off

@@ -13,9 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "micro/dem/omp_team.h"
 
 namespace mhbs::micro::dem
 {
@@ -186,13 +184,6 @@ namespace mhbs::micro::dem
                            &sys.bonds,  sys.cell.kernel(), h};
     }
 
-#ifdef _OPENMP
-    int thread_id() { return omp_get_thread_num(); }
-    int team_size() { return omp_get_num_threads(); }
-#else
-    int thread_id() { return 0; }
-    int team_size() { return 1; }
-#endif
   } // namespace
 
   template <class Cell>
@@ -253,11 +244,19 @@ namespace mhbs::micro::dem
     // pairs of a range are those whose j is in it and whose i is in an earlier one.
     const std::size_t    n = particles.size(), m = pairs.size();
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
+    rebalance_shares(nt);
     part_lo_.assign(nt + 1, 0), part_k_.assign(nt + 1, 0);
     part_lo_[nt] = static_cast<std::uint32_t>(n), part_k_[nt] = static_cast<std::uint32_t>(m);
+    // Bonds in contiguous ranges of the same shares (per-bond storage: any split).
+    const std::size_t nb = bonds.size();
+    part_b_.assign(nt + 1, 0), part_b_[nt] = static_cast<std::uint32_t>(nb);
+    double before = 0; // pairs' share of the ranges before t
     for (int t = 1; t < nt; ++t)
       {
-        const std::size_t target = m * t / nt;
+        before += thread_shares[t - 1];
+        part_b_[t] =
+            static_cast<std::uint32_t>(std::min(nb, static_cast<std::size_t>(before * static_cast<double>(nb))));
+        const std::size_t target = std::min(m, static_cast<std::size_t>(before * static_cast<double>(m)));
         std::uint32_t     lo     = target < m ? pi[target] : static_cast<std::uint32_t>(n);
         lo                       = std::max(lo, part_lo_[t - 1]);
         part_lo_[t]              = lo;
@@ -282,11 +281,41 @@ namespace mhbs::micro::dem
   }
 
   template <class Cell>
+  void System<Cell>::rebalance_shares(int nt)
+  {
+    // A thread that took T_t seconds for its share s_t runs at s_t / T_t: the
+    // new shares are proportional to the speeds (one step of the fixed point
+    // that equalises the times), at least a tenth of the equal share each.
+    const bool measured = balance_threads && busy_.size() == static_cast<std::size_t>(nt) && busy_steps_ >= 8 &&
+                          thread_shares.size() == busy_.size() &&
+                          std::all_of(busy_.begin(), busy_.end(), [](double b) { return b > 0; });
+    if (measured)
+      {
+        double sum = 0;
+        for (int t = 0; t < nt; ++t)
+          sum += thread_shares[t] /= busy_[t];
+        for (double &s : thread_shares)
+          s = std::max(s / sum, 0.1 / nt);
+      }
+    else if (thread_shares.size() != static_cast<std::size_t>(nt) ||
+             !std::all_of(thread_shares.begin(), thread_shares.end(), [](double s) { return s > 0; }))
+      thread_shares.assign(nt, 1.0 / nt);
+    double sum = 0;
+    for (const double s : thread_shares)
+      sum += s;
+    for (double &s : thread_shares)
+      s /= sum;
+    busy_.assign(nt, 0.0), busy_steps_ = 0;
+  }
+
+  template <class Cell>
   void System<Cell>::prepare_force_lists(int nt)
   {
-    if (bond_csr_size_ != bonds.size())
+    const bool bonds_changed = bond_csr_size_ != bonds.size(); // bonds added since: new bond ranges too
+    if (bonds_changed)
       build_bond_csr();
-    if (part_threads_ != nt)
+    if (bonds_changed || part_threads_ != nt ||
+        (balance_threads && balance_interval > 0 && busy_steps_ >= balance_interval))
       build_partition(nt);
   }
 
@@ -313,9 +342,9 @@ namespace mhbs::micro::dem
     //      index is below every pair of its own), stored for the owner of i;
     //   B  its own pairs in order, adding a cross pair's force (recomputed from
     //      its stored fn, fs) for i;
-    //   C  the bonds, split evenly, into per-bond storage; then each thread adds
+    //   C  the bonds, split in the same shares, into per-bond storage; then each thread adds
     //      its particles' intact bonds in bond order (the bond lists).
-    const int nt = team_size(), t = thread_id();
+    const int nt = detail::team_size(), t = detail::thread_id();
     if (!lists_ready)
       {
 #pragma omp single
@@ -331,8 +360,9 @@ namespace mhbs::micro::dem
     const double       *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
     const BondState    *bst      = bonds.state.data();
     const bool          any_bond = bonds.intact > 0;
-    const std::int64_t  nb       = static_cast<std::int64_t>(bonds.size());
     const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
+    // This thread's busy time, waits at the barriers excluded (rebalance_shares()).
+    double start = detail::wall_clock(), busy = 0;
     for (std::uint32_t q = lo; q < hi; ++q)
       Fx[q] = Fy[q] = T[q] = 0.0;
     double gx, gy, ta, tb;
@@ -345,7 +375,9 @@ namespace mhbs::micro::dem
         const std::uint32_t b = pj[k];
         Fx[b] += gx, Fy[b] += gy, T[b] += tb;
       }
+    busy += detail::wall_clock() - start;
 #pragma omp barrier
+    start = detail::wall_clock();
     for (std::uint32_t k = part_k_[t]; k < part_k_[t + 1]; ++k) // B
       {
         const std::uint32_t a = pi[k], b = pj[k];
@@ -364,12 +396,14 @@ namespace mhbs::micro::dem
       }
     if (any_bond) // C
       {
-#pragma omp for schedule(static)
-        for (std::int64_t k = 0; k < nb; ++k)
+        for (std::int64_t k = part_b_[t]; k < part_b_[t + 1]; ++k)
           {
             const int u = bond(k, gx, gy, ta, tb);
             evals += u != 0, broken += u == 2;
           }
+        busy += detail::wall_clock() - start;
+#pragma omp barrier
+        start = detail::wall_clock();
         for (std::uint32_t q = lo; q < hi; ++q)
           {
             double sx = Fx[q], sy = Fy[q], st = T[q];
@@ -386,6 +420,9 @@ namespace mhbs::micro::dem
             Fx[q] = sx, Fy[q] = sy, T[q] = st;
           }
       }
+    busy_[t] += busy + (detail::wall_clock() - start);
+    if (t == 0)
+      ++busy_steps_;
   }
 
 #define MHBS_INSTANTIATE(Cell)                                                                             \
@@ -394,6 +431,7 @@ namespace mhbs::micro::dem
   template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &, bool); \
   template void System<Cell>::prepare_force_lists(int);                                                    \
   template void System<Cell>::build_partition(int);                                                        \
+  template void System<Cell>::rebalance_shares(int);                                                       \
   template void System<Cell>::record_breaks();                                                             \
   template void System<Cell>::pair_forces(double);                                                         \
   template void System<Cell>::bond_forces(double);

@@ -9,22 +9,12 @@
 #include <cmath>
 #include <exception>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "micro/dem/omp_team.h"
 
 namespace mhbs::micro::dem
 {
   namespace
   {
-#ifdef _OPENMP
-    int omp_thread() { return omp_get_thread_num(); }
-    int omp_team() { return omp_get_num_threads(); }
-#else
-    int omp_thread() { return 0; }
-    int omp_team() { return 1; }
-#endif
-
     /// PFC local damping: F − α|F| sign(v), written branch-free (vectorizes).
     inline double damped(double F, double v, double a)
     {
@@ -135,23 +125,24 @@ namespace mhbs::micro::dem
     std::uint64_t      touching = 0, evals = 0, broken = 0;
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
     bool               rebuild = false;
+    if (team_moved_.size() < static_cast<std::size_t>(threads))
+      team_moved_.resize(threads);
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
     {
-      const HalfKick kick_own = kick_k; // per-thread copies: see HalfKick::range()
-      const auto     move_own = move;
-#pragma omp for simd schedule(static) reduction(max : moved2)
-      for (std::int64_t k = 0; k < n; ++k)
-        {
-          kick_own(k);
-          moved2 = std::max(moved2, move_own(k));
-        }
-        // Decided once (a rebuild moves the reference); without a rebuild the
-        // force lists are checked in the same single, one barrier for both.
+      // Each thread's static range through the vectorised loop of one thread
+      // (an `omp for simd` over the functors ran scalar: HalfKick::range()).
+      const int          nt = detail::team_size(), t = detail::thread_id();
+      const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+      team_moved_[t] = detail::serial_kick_and_drift(lo, hi, kick_k, move);
+#pragma omp barrier
+      // Decided once (a rebuild moves the reference); without a rebuild the
+      // force lists are checked in the same single, one barrier for both.
 #pragma omp single
       {
+        moved2  = *std::max_element(team_moved_.begin(), team_moved_.begin() + nt);
         rebuild = cell.needs_rebuild(moved2, reach_, skin);
         if (!rebuild)
-          prepare_force_lists(omp_team());
+          prepare_force_lists(detail::team_size());
       }
       if (rebuild)
         rebuild_neighbours_in_team(failure);
@@ -162,7 +153,7 @@ namespace mhbs::micro::dem
           // pass (no barrier; the walls' totals are summed after the region),
           // then their second half kick (a new HalfKick: a rebuild may have
           // renumbered the arrays).
-          const int t = omp_thread();
+          const int t = detail::thread_id();
           cell.boundary_forces_range(particles, particles.fx.data(), particles.fy.data(), part_lo_[t], part_lo_[t + 1]);
           const HalfKick second(particles, damping, 0.5 * dt);
           second.range(part_lo_[t], part_lo_[t + 1]);

@@ -10,9 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "micro/dem/omp_team.h"
 
 namespace mhbs::micro::dem
 {
@@ -35,14 +33,6 @@ namespace mhbs::micro::dem
           ref[fill[J[k]]++] = static_cast<std::uint32_t>((k << 1) | 1u);
         }
     }
-
-#ifdef _OPENMP
-    int thread_id() { return omp_get_thread_num(); }
-    int team_size() { return omp_get_num_threads(); }
-#else
-    int thread_id() { return 0; }
-    int team_size() { return 1; }
-#endif
 
     using detail::LinkedCells;
 
@@ -159,7 +149,7 @@ namespace mhbs::micro::dem
     // concatenated in thread order, are the one-thread list (the same pairs in
     // the same order). Binning before and the history carry-over after are
     // linear and stay on one thread.
-    const int nt = team_size(), t = thread_id();
+    const int nt = detail::team_size(), t = detail::thread_id();
 #pragma omp single
     try
       {

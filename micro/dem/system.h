@@ -90,6 +90,15 @@ namespace mhbs::micro::dem
     /// Loops shorter than this run on one thread: below a few thousand items a
     /// parallel region costs more than it saves (much more on a busy machine).
     std::int64_t parallel_min_items = 8192;
+    /// Share of the pairs each thread's particle range holds in the parallel force
+    /// pass. With `balance_threads`, rebalanced every `balance_interval` parallel
+    /// steps (and at rebuilds) from the threads' measured busy times, so that a
+    /// slower core gets less (the cores of a shared host differ by up to 1.5×);
+    /// empty: equal. Any split gives the same bits (each disk adds its pairs in
+    /// pair order whoever owns it), so the timing never reaches the results.
+    std::vector<double> thread_shares;
+    bool                balance_threads  = true;
+    int                 balance_interval = 100;
     /// Every `reorder_interval`-th neighbour rebuild renumbers the disks along a
     /// Morton (Z-order) curve over the linked cells, so that disks close in space
     /// are close in memory (permute(); 0: never). The physics is the same; the
@@ -179,8 +188,11 @@ namespace mhbs::micro::dem
     std::size_t                bond_csr_size_ = 0;
     // Thread partition of parallel_forces(): particle ranges, their own pair
     // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
-    std::vector<std::uint32_t> part_lo_, part_k_, cross_start_, cross_;
+    std::vector<std::uint32_t> part_lo_, part_k_, part_b_, cross_start_, cross_; // part_b_: bond ranges
     int                        part_threads_ = 0;
+    std::vector<double>        busy_;            // per thread: force-pass seconds since the last partition
+    int                        busy_steps_ = 0;  // force passes timed in busy_
+    std::vector<double>        team_moved_;      // per thread: largest squared displacement of its drift
     std::vector<std::int8_t>   image0_, image1_; // see pair_images_0()
 
     // neighbour_list.cpp
@@ -209,6 +221,7 @@ namespace mhbs::micro::dem
     void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken, bool lists_ready);
     void prepare_force_lists(int nt); // bond lists and thread partition, where stale
     void build_partition(int nt);     // particle ranges and cross pairs per thread
+    void rebalance_shares(int nt);    // thread_shares from busy_ (balance_threads)
     void record_breaks();
     // integrator.cpp
     void kick(double half_dt);

@@ -107,34 +107,57 @@ namespace mhbs::micro::dem
 
     /// First half kick (`kick(k)`, damped with the current velocity's sign) and
     /// drift, fused; the walls move with walls.vel. Returns the largest squared
-    /// displacement since the last rebuild.
+    /// displacement since the last rebuild relative to the walls' affine map
+    /// (see begin_drift()).
     template <class Kick>
     double drift(const DriftArrays &a, const Kick &kick, double dt)
     {
       return detail::kick_and_drift(a, kick, begin_drift(a, dt));
     }
+    /// The box's affine map since the last rebuild, x ↦ w_left + (x − w_left,ref) s_x
+    /// (and likewise y): the motion the walls impose on a homogeneously deformed sample.
+    void affine_map(double &x0, double &x0_ref, double &sx, double &y0, double &y0_ref, double &sy) const
+    {
+      x0 = walls.pos[wall_left], x0_ref = ref.walls[wall_left];
+      y0 = walls.pos[wall_bottom], y0_ref = ref.walls[wall_bottom];
+      const double wx = ref.walls[wall_right] - ref.walls[wall_left], wy = ref.walls[wall_top] - ref.walls[wall_bottom];
+      sx = wx > 0 ? walls.width() / wx : 1.0; // walls left at 0 (a box without walls): no map
+      sy = wy > 0 ? walls.height() / wy : 1.0;
+    }
     /// The boundary's part of a drift (the walls move; the disks do not see them
     /// during it) and the per-particle move, returning its squared displacement
-    /// since the last rebuild: what drift() and the one-region parallel step share.
+    /// since the last rebuild against the walls' affine map: what drift() and the
+    /// one-region parallel step share. Measured against the affine map, not
+    /// absolutely: under a biaxial strain rate the walls of a 50 000-disk box
+    /// move 5× faster than those of a 2 000-disk one, while neighbours approach
+    /// each other at the same rate.
     auto begin_drift(const DriftArrays &a, double dt)
     {
       for (int w = 0; w < 4; ++w)
         walls.pos[w] += dt * walls.vel[w];
-      return [x = a.x, y = a.y, th = a.th, vx = a.vx, vy = a.vy, om = a.om, xr = a.xr, yr = a.yr, dt](std::int64_t k) {
+      double x0, x0r, sx, y0, y0r, sy;
+      affine_map(x0, x0r, sx, y0, y0r, sy);
+      return [x = a.x, y = a.y, th = a.th, vx = a.vx, vy = a.vy, om = a.om, xr = a.xr, yr = a.yr, dt, x0, x0r, sx, y0,
+              y0r, sy](std::int64_t k) {
         x[k] += dt * vx[k];
         y[k] += dt * vy[k];
         th[k] += dt * om[k];
-        const double dx = x[k] - xr[k], dy = y[k] - yr[k];
+        const double dx = x[k] - (x0 + (xr[k] - x0r) * sx), dy = y[k] - (y0 + (yr[k] - y0r) * sy);
         return dx * dx + dy * dy;
       };
     }
-    /// A disk or a wall has moved more than half the skin since the last rebuild.
-    bool needs_rebuild(double moved2, double /*reach*/, double skin) const
+    /// Rebuild when two disks, or a disk and a wall, may have come closer by a
+    /// skin since the last rebuild. With S = diag(s_x, s_y) the affine map and d
+    /// the largest displacement against it, a pair beyond r_i + r_j + skin at the
+    /// rebuild is still beyond r_i + r_j while 2 d + |S − I| · reach ≤ skin
+    /// (|S d0| ≥ (1 − |S − I|) |d0|); a disk's gap to a wall, which moves with the
+    /// map, shrinks by at most d + |S − I| (r + skin), covered by the same bound.
+    bool needs_rebuild(double moved2, double reach, double skin) const
     {
-      bool rebuild = moved2 > 0.25 * skin * skin;
-      for (int w = 0; w < 4; ++w)
-        rebuild = rebuild || std::abs(walls.pos[w] - ref.walls[w]) > 0.5 * skin;
-      return rebuild;
+      double x0, x0r, sx, y0, y0r, sy;
+      affine_map(x0, x0r, sx, y0, y0r, sy);
+      const double strain = std::sqrt((sx - 1) * (sx - 1) + (sy - 1) * (sy - 1));
+      return !(2 * std::sqrt(moved2) + strain * reach <= skin); // NaN: rebuild
     }
 
     /// Frictionless linear springs on the near-wall particles; adds to (Fx, Fy)
