@@ -107,12 +107,13 @@ namespace mhbs::micro::dem
       return spread(cx) | spread(cy) << 1;
     }
 
-    /// The shear history of the pairs present in both lists (both sorted by (i, j)).
-    void carry_history(const Pairs &old, const std::vector<std::uint32_t> &new_i,
-                       const std::vector<std::uint32_t> &new_j, std::vector<double> &new_fs)
+    /// The shear history of the pairs present in both lists (both sorted by (i, j)):
+    /// the new pairs [0, count) against the old pairs [b, end); new_fs[0, count) is set.
+    void carry_history(const Pairs &old, std::size_t b, std::size_t end, const std::uint32_t *new_i,
+                       const std::uint32_t *new_j, std::size_t count, double *new_fs)
     {
-      new_fs.assign(new_i.size(), 0.0);
-      for (std::size_t a = 0, b = 0; a < new_i.size() && b < old.size();)
+      std::fill(new_fs, new_fs + count, 0.0);
+      for (std::size_t a = 0; a < count && b < end;)
         {
           const std::uint64_t ka = (std::uint64_t(new_i[a]) << 32) | new_j[a];
           const std::uint64_t kb = (std::uint64_t(old.i[b]) << 32) | old.j[b];
@@ -169,13 +170,25 @@ namespace mhbs::micro::dem
 #pragma omp barrier
 #pragma omp single
     {
-      new_i_.clear(), new_j_.clear();
+      team_offset_.assign(nt + 1, 0);
       for (int u = 0; u < nt; ++u)
-        {
-          new_i_.insert(new_i_.end(), team_i_[u].begin(), team_i_[u].end());
-          new_j_.insert(new_j_.end(), team_j_[u].begin(), team_j_[u].end());
-        }
-      finish_rebuild();
+        team_offset_[u + 1] = team_offset_[u] + team_i_[u].size();
+      new_i_.resize(team_offset_[nt]), new_j_.resize(team_offset_[nt]), new_fs_.resize(team_offset_[nt]);
+    }
+    // Each thread puts its pairs in place and carries their histories from the
+    // old pairs of the same disk range (keys of other ranges never match).
+    const std::size_t off = team_offset_[t], count = team_i_[t].size();
+    std::copy(team_i_[t].begin(), team_i_[t].end(), new_i_.begin() + off);
+    std::copy(team_j_[t].begin(), team_j_[t].end(), new_j_.begin() + off);
+    const auto first = [&](std::size_t q) {
+      return static_cast<std::size_t>(std::lower_bound(pairs.i.begin(), pairs.i.end(), q) - pairs.i.begin());
+    };
+    carry_history(pairs, first(n * t / nt), first(n * (t + 1) / nt), new_i_.data() + off, new_j_.data() + off, count,
+                  new_fs_.data() + off);
+#pragma omp barrier
+#pragma omp single
+    {
+      adopt_new_pairs();
       prepare_force_lists(nt);
     }
   }
@@ -207,7 +220,14 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::finish_rebuild()
   {
-    carry_history(pairs, new_i_, new_j_, new_fs_);
+    new_fs_.resize(new_i_.size());
+    carry_history(pairs, 0, pairs.size(), new_i_.data(), new_j_.data(), new_i_.size(), new_fs_.data());
+    adopt_new_pairs();
+  }
+
+  template <class Cell>
+  void System<Cell>::adopt_new_pairs()
+  {
     pairs.i.swap(new_i_), pairs.j.swap(new_j_), pairs.fs.swap(new_fs_);
     pairs.fn.assign(pairs.size(), 0.0);
     build_lists();
@@ -343,6 +363,7 @@ namespace mhbs::micro::dem
   template void                             System<Cell>::rebuild_neighbours_in_team(std::exception_ptr &);   \
   template void                             System<Cell>::prepare_rebuild();                                  \
   template void                             System<Cell>::finish_rebuild();                                   \
+  template void                             System<Cell>::adopt_new_pairs();                                  \
   template void                             System<Cell>::build_lists();                                      \
   template System<Cell>::NeighbourReference System<Cell>::neighbour_reference() const;                        \
   template void                             System<Cell>::set_neighbour_reference(const NeighbourReference &);

@@ -183,6 +183,7 @@ namespace mhbs::micro::dem
     std::vector<std::uint32_t>              cell_start_, cell_items_, new_i_, new_j_;
     std::vector<std::vector<std::uint32_t>> team_i_, team_j_; // per-thread search results
     std::vector<double>                     new_fs_;
+    std::vector<std::size_t>                team_offset_; // where each thread's search results go in new_i_
     // Per-particle bond lists (bond << 1 | side) of parallel_forces().
     std::vector<std::uint32_t> bp_start_, bp_ref_;
     std::size_t                bond_csr_size_ = 0;
@@ -203,6 +204,7 @@ namespace mhbs::micro::dem
     void rebuild_neighbours_in_team(std::exception_ptr &failure);
     void prepare_rebuild();                                       // wrap, bin, sort into cells, reference positions
     void finish_rebuild();                                        // history carry-over of new_i_, new_j_, lists
+    void adopt_new_pairs();                                       // new_i_, new_j_, new_fs_ become the pair list; lists
     void permute_arrays(const std::vector<std::uint32_t> &order); // permute() without the lists
     void build_lists(); // per-particle pair, bond and wall lists from the pairs and x_ref_
     void build_bond_csr();
