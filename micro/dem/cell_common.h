@@ -37,15 +37,13 @@ namespace mhbs::micro::dem
     double xx = 0, yy = 0, xy = 0;
   };
 
-  /// What a cell's drift() moves: the particle arrays, the neighbour reference
-  /// positions, and the loop's threading.
+  /// What a cell's drift() moves: the particle arrays and the neighbour
+  /// reference positions.
   struct DriftArrays
   {
     double       *x, *y, *th;
     const double *vx, *vy, *om, *xr, *yr;
     std::size_t   n;
-    bool          parallel;
-    int           threads;
   };
 
   namespace detail
@@ -70,26 +68,14 @@ namespace mhbs::micro::dem
       return moved2;
     }
 
-    /// The fused first half kick and drift of the cells' drift(): kick(k), then
-    /// move(k) advances particle k and returns its squared displacement against
-    /// the neighbour reference; returns the largest.
+    /// The fused first half kick and drift of the cells' drift() on one thread
+    /// (the parallel step runs serial_kick_and_drift() on each thread's range):
+    /// kick(k), then move(k) advances particle k and returns its squared
+    /// displacement against the neighbour reference; returns the largest.
     template <class Kick, class Move>
     double kick_and_drift(const DriftArrays &a, const Kick &kick, const Move &move)
     {
-      const std::int64_t nn = static_cast<std::int64_t>(a.n);
-      if (!a.parallel)
-        return serial_kick_and_drift(0, nn, kick, move);
-      double    moved2  = 0;
-      const int threads = a.threads;
-      // clang-format off
-#pragma omp parallel for simd num_threads(threads) schedule(static) reduction(max : moved2)
-      // clang-format on
-      for (std::int64_t k = 0; k < nn; ++k)
-        {
-          kick(k);
-          moved2 = std::max(moved2, move(k));
-        }
-      return moved2;
+      return serial_kick_and_drift(0, static_cast<std::int64_t>(a.n), kick, move);
     }
   } // namespace detail
 } // namespace mhbs::micro::dem

@@ -69,17 +69,9 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::kick(double half_dt)
   {
-    const HalfKick     kick_k(particles, damping, half_dt);
-    const std::int64_t parallel_min = parallel_min_items;
-    const std::int64_t n            = static_cast<std::int64_t>(particles.size());
-    if (threads > 1 && n >= parallel_min)
-      {
-#pragma omp parallel for simd num_threads(threads) schedule(static)
-        for (std::int64_t k = 0; k < n; ++k)
-          kick_k(k);
-      }
-    else // no OpenMP region: its outlined body would run slower on one thread
-      kick_k.range(0, n);
+    // One thread only (parallel_step() kicks each thread's range itself): no
+    // OpenMP region, whose outlined body would run slower.
+    HalfKick(particles, damping, half_dt).range(0, static_cast<std::int64_t>(particles.size()));
   }
 
   template <class Cell>
@@ -88,16 +80,14 @@ namespace mhbs::micro::dem
     throw_if_interrupted(); // a consistent state: between two steps
     if (x_ref_.size() != particles.size())
       refresh();
-    const std::int64_t n        = static_cast<std::int64_t>(particles.size());
-    const bool         parallel = threads > 1 && n >= parallel_min_items;
-    if (parallel)
+    if (threads > 1 && static_cast<std::int64_t>(particles.size()) >= parallel_min_items)
       return parallel_step();
     const HalfKick kick_k(particles, damping, 0.5 * dt);
     // First half kick and drift, fused; the largest displacement since the last
     // rebuild comes out of the same pass.
     Particles        &p = particles;
-    const DriftArrays a{p.x.data(),    p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(), p.omega.data(),
-                        x_ref_.data(), y_ref_.data(), p.size(),       parallel,    threads};
+    const DriftArrays a{p.x.data(),     p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(),
+                        p.omega.data(), x_ref_.data(), y_ref_.data(),  p.size()};
     const double      moved2 = cell.drift(a, kick_k, dt);
     time += dt;
     ++steps;
@@ -116,8 +106,8 @@ namespace mhbs::micro::dem
     const HalfKick     kick_k(particles, damping, 0.5 * dt);
     const std::int64_t n = static_cast<std::int64_t>(particles.size());
     Particles         &p = particles;
-    const DriftArrays  a{p.x.data(),    p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(), p.omega.data(),
-                        x_ref_.data(), y_ref_.data(), p.size(),       true,        threads};
+    const DriftArrays  a{p.x.data(),     p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(),
+                        p.omega.data(), x_ref_.data(), y_ref_.data(),  p.size()};
     const auto         move = cell.begin_drift(a, dt);
     time += dt;
     ++steps;
@@ -142,7 +132,7 @@ namespace mhbs::micro::dem
         moved2  = *std::max_element(team_moved_.begin(), team_moved_.begin() + nt);
         rebuild = cell.needs_rebuild(moved2, reach_, skin);
         if (!rebuild)
-          prepare_force_lists(detail::team_size());
+          prepare_force_lists(nt);
       }
       if (rebuild)
         rebuild_neighbours_in_team(failure);

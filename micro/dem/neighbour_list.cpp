@@ -148,8 +148,8 @@ namespace mhbs::micro::dem
     // The search, nine cells per disk, is almost all of a rebuild's time: each
     // thread searches a contiguous range of disks into its own lists, which,
     // concatenated in thread order, are the one-thread list (the same pairs in
-    // the same order). Binning before and the history carry-over after are
-    // linear and stay on one thread.
+    // the same order). Each thread then puts its pairs in place and carries
+    // their histories; binning before and the lists after stay on one thread.
     const int nt = detail::team_size(), t = detail::thread_id();
 #pragma omp single
     try
