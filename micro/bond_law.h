@@ -45,6 +45,24 @@ namespace mhbs::micro
   /// Eqs 3–4: which limit, if any, the forces (Fn, Fs, M) reach.
   BreakMode breakage_test(const BondParameters &p, double Fn, double Fs, double M);
 
+  /// A sufficient condition for (Fn, Fs, M) inside Eq 3 without pow/log or a
+  /// division (true only where breakage_test() says none; false may be either).
+  /// The ellipse (Fs/Rs)² + (M/Rr)² < 1 with Rs = a·S, Rr = B·c·S (S the Eq 4
+  /// shape, a = 1.38·0.38, c = 1.366·0.741) is (M a)² + (Fs B c)² < (S a B c)².
+  /// With x = Fn + Rtb, K = Rcb + Rtb, u = x/K ∈ (0, 1): ln(1/u)^0.59 / (1 − u)
+  /// has one minimum, 1.5818 at u = 0.3767, so S = x ln(K/x)^0.59 ≥ 1.58 x (K − x)/K;
+  /// 1.56 leaves 1.4 % for round-off. Both sides times K². The engine calls this
+  /// for every intact bond at every step; ≥ 1.4 % inside the ellipse decides here.
+  inline bool far_inside_envelope(const BondParameters &p, double Fn, double Fs, double M)
+  {
+    const double x = Fn + p.R_tb, K = p.R_cb + p.R_tb;
+    if (!(x > 0) || !(Fn < p.R_cb))
+      return false;
+    constexpr double a = 1.38 * 0.38, c = 1.366 * 0.741;
+    const double     Ma = M * a, Fb = Fs * (p.width * c), S = 1.56 * x * (K - x) * a * (p.width * c);
+    return (Ma * Ma + Fb * Fb) * (K * K) < S * S;
+  }
+
   /// History of one bond. Forces are stored and updated incrementally, so that a
   /// change of stiffness (σw switch) keeps the stored forces; at constant Kn the
   /// normal update Fn += Kn Δun is exactly Eq 1a, Fn = Kn (un − u0).
@@ -58,6 +76,23 @@ namespace mhbs::micro
 
   /// Applies the relative displacement increments (Δun overlap increment,
   /// Δus tangential, Δθ relative rotation) to an intact bond: Eq 1, then Eq 3–4.
-  /// On breakage the forces vanish (brittle) and the mode is returned.
-  BreakMode update_bond(const BondParameters &p, BondState &s, double d_un, double d_us, double d_theta);
+  /// On breakage the forces vanish (brittle) and the mode is returned. Inline:
+  /// most bonds are far inside their envelope, decided without a call.
+  inline BreakMode update_bond(const BondParameters &p, BondState &s, double d_un, double d_us, double d_theta)
+  {
+    if (!s.intact)
+      return BreakMode::none;
+    s.Fn += p.kn * d_un;
+    s.Fs += p.ks * d_us;
+    s.M += p.kr * d_theta;
+    if (far_inside_envelope(p, s.Fn, s.Fs, s.M))
+      return BreakMode::none;
+    const BreakMode mode = breakage_test(p, s.Fn, s.Fs, s.M);
+    if (mode != BreakMode::none)
+      {
+        s.intact = false;
+        s.Fn = s.Fs = s.M = 0.0;
+      }
+    return mode;
+  }
 } // namespace mhbs::micro

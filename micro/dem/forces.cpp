@@ -143,31 +143,36 @@ namespace mhbs::micro::dem
     template <class Kernel>
     struct BondKernel
     {
-      const double *x, *y, *vx, *vy, *om, *r;
-      Bonds        *B;
-      Kernel        cl;
-      double        h;
+      const double         *x, *y, *vx, *vy, *om, *r;
+      const std::uint32_t  *bi, *bj;
+      const BondParameters *params;
+      BondState            *state;
+      double               *overlap, *fx, *fy, *ti, *tj;
+      BreakMode            *mode;
+      std::uint8_t         *fresh_break;
+      Kernel                cl;
+      double                h;
 
       int operator()(std::int64_t k, double &gx, double &gy, double &ta, double &tb) const
       {
-        BondState &s = B->state[k];
+        BondState &s = state[k];
         if (!s.intact)
           return 0;
-        const std::uint32_t a = B->i[k], b = B->j[k];
+        const std::uint32_t a = bi[k], b = bj[k];
         double              dx = x[b] - x[a], dy = y[b] - y[a];
         cl.branch(dx, dy);
-        const double       d    = std::sqrt(dx * dx + dy * dy);
-        const ContactFrame c    = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
-        const double       un   = r[a] + r[b] - d;
-        const BreakMode    mode = update_bond(B->params[k], s, un - B->overlap[k], -c.vt * h, (om[b] - om[a]) * h);
-        B->overlap[k]           = un;
+        const double       d  = std::sqrt(dx * dx + dy * dy);
+        const ContactFrame c  = relative_kinematics(cl, vx, vy, om, r, a, b, dx, dy, d);
+        const double       un = r[a] + r[b] - d;
+        const BreakMode    m  = update_bond(params[k], s, un - overlap[k], -c.vt * h, (om[b] - om[a]) * h);
+        overlap[k]            = un;
         gx = s.Fn * c.nx - s.Fs * c.ny, gy = s.Fn * c.ny + s.Fs * c.nx;
         ta = -r[a] * s.Fs + s.M, tb = -r[b] * s.Fs - s.M;
-        B->fx[k] = gx, B->fy[k] = gy, B->ti[k] = ta, B->tj[k] = tb;
-        if (mode != BreakMode::none)
+        fx[k] = gx, fy[k] = gy, ti[k] = ta, tj[k] = tb;
+        if (m != BreakMode::none)
           {
-            B->mode[k]        = mode;
-            B->fresh_break[k] = 1;
+            mode[k]        = m;
+            fresh_break[k] = 1;
             return 2;
           }
         return 1;
@@ -178,10 +183,27 @@ namespace mhbs::micro::dem
     auto bond_kernel(Sys &sys, double h)
     {
       const Particles &p = sys.particles;
+      Bonds           &B = sys.bonds;
       using K            = decltype(sys.cell.kernel());
-      return BondKernel<K>{p.x.data(),  p.y.data(),        p.vx.data(),
-                           p.vy.data(), p.omega.data(),    p.r.data(),
-                           &sys.bonds,  sys.cell.kernel(), h};
+      return BondKernel<K>{p.x.data(),
+                           p.y.data(),
+                           p.vx.data(),
+                           p.vy.data(),
+                           p.omega.data(),
+                           p.r.data(),
+                           B.i.data(),
+                           B.j.data(),
+                           B.params.data(),
+                           B.state.data(),
+                           B.overlap.data(),
+                           B.fx.data(),
+                           B.fy.data(),
+                           B.ti.data(),
+                           B.tj.data(),
+                           B.mode.data(),
+                           B.fresh_break.data(),
+                           sys.cell.kernel(),
+                           h};
     }
 
   } // namespace
