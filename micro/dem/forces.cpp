@@ -121,15 +121,24 @@ namespace mhbs::micro::dem
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
     std::uint64_t touching = 0;
-    for (std::int64_t k = 0; k < m; ++k)
+    // The pairs of one disk a (sorted by i, all with j > a) add into a's sums in
+    // registers: the same operations in the same order as adding into Fx[a]
+    // pair by pair (the same bits), without a store-to-load chain through memory.
+    for (std::int64_t k = 0; k < m;)
       {
-        double gx, gy, ta, tb;
-        if (!eval(k, gx, gy, ta, tb))
-          continue;
-        ++touching;
-        const std::uint32_t a = pi[k], b = pj[k];
-        Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
-        Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+        const std::uint32_t a  = pi[k];
+        double              sx = Fx[a], sy = Fy[a], st = T[a];
+        for (; k < m && pi[k] == a; ++k)
+          {
+            double gx, gy, ta, tb;
+            if (!eval(k, gx, gy, ta, tb))
+              continue;
+            ++touching;
+            const std::uint32_t b = pj[k];
+            sx -= gx, sy -= gy, st += ta;
+            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+          }
+        Fx[a] = sx, Fy[a] = sy, T[a] = st;
       }
     contact_updates += touching;
   }
@@ -400,21 +409,27 @@ namespace mhbs::micro::dem
     busy += detail::wall_clock() - start;
 #pragma omp barrier
     start = detail::wall_clock();
-    for (std::uint32_t k = part_k_[t]; k < part_k_[t + 1]; ++k) // B
+    for (std::uint32_t k = part_k_[t], end = part_k_[t + 1]; k < end;) // B, a's sums in registers (pair_forces())
       {
-        const std::uint32_t a = pi[k], b = pj[k];
-        if (b >= hi) // a cross pair, evaluated in A by the owner of b
+        const std::uint32_t a  = pi[k];
+        double              sx = Fx[a], sy = Fy[a], st = T[a];
+        for (; k < end && pi[k] == a; ++k)
           {
-            double fx, fy, lx, ly;
-            if (stored(k, fx, fy, lx, ly))
-              Fx[a] -= fx, Fy[a] -= fy, T[a] += -r[a] * fs[k];
-            continue;
+            const std::uint32_t b = pj[k];
+            if (b >= hi) // a cross pair, evaluated in A by the owner of b
+              {
+                double fx, fy, lx, ly;
+                if (stored(k, fx, fy, lx, ly))
+                  sx -= fx, sy -= fy, st += -r[a] * fs[k];
+                continue;
+              }
+            if (!pair(k, gx, gy, ta, tb))
+              continue;
+            ++touching;
+            sx -= gx, sy -= gy, st += ta;
+            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
           }
-        if (!pair(k, gx, gy, ta, tb))
-          continue;
-        ++touching;
-        Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
-        Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+        Fx[a] = sx, Fy[a] = sy, T[a] = st;
       }
     if (any_bond) // C
       {
