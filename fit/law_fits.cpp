@@ -230,6 +230,9 @@ namespace mhbs::fit
       for (std::size_t j = 0; j < f.names.size(); ++j)
         o << "  set " << f.names[j] << " = " << f.values[j] << "   # ± " << f.standard_errors[j] << " (" << f.law
           << ")\n";
+    for (const auto &f : fits)
+      for (const auto &[name, member] : law(f.law).given)
+        o << "  set " << name << " = " << k.*member << "   # given (" << f.law << ")\n";
     o << "end\n";
     return o.str();
   }

@@ -21,11 +21,18 @@ namespace mhbs::fit
       Eigen::MatrixXd J(n, p.size());
       for (int k = 0; k < p.size(); ++k)
         {
-          const double    h  = 1e-6 * std::max(std::abs(p[k]), 1e-3);
-          Eigen::VectorXd pp = p, pm = p;
-          pp[k] += h;
-          pm[k] -= h;
-          J.col(k) = (residuals(f, n, pp) - residuals(f, n, pm)) / (2 * h);
+          // A constant at 0 in large units (a modulus in Pa) would get a step below
+          // the round-off of the model: a column of zeros. Then the step grows.
+          double h = 1e-6 * std::max(std::abs(p[k]), 1e-3);
+          for (int grow = 0; grow < 8; ++grow, h *= 1e3)
+            {
+              Eigen::VectorXd pp = p, pm = p;
+              pp[k] += h;
+              pm[k] -= h;
+              J.col(k) = (residuals(f, n, pp) - residuals(f, n, pm)) / (2 * h);
+              if (p[k] != 0 || J.col(k).cwiseAbs().maxCoeff() > 0)
+                break;
+            }
         }
       return J;
     }

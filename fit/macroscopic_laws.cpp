@@ -53,7 +53,7 @@ namespace mhbs::fit
     const micro::HydrateProperties h          = micro::hydrate_properties_eq5(s.hydrate);
     const double                   x          = excess_saturation(s, k);
     const double                   sigma_star = k.t4 * h.sigma_t * std::pow(x, k.t5);
-    return k.t1 * s.sigma3 + k.t2 * h.E * std::pow(x, k.t3) / (1 + std::pow(s.sigma3 / sigma_star, k.t6));
+    return k.t0 + k.t1 * s.sigma3 + k.t2 * h.E * std::pow(x, k.t3) / (1 + std::pow(s.sigma3 / sigma_star, k.t6));
   }
 
   double friction_angle_linear(const MacroState &s, const MacroLawConstants &k)
@@ -77,9 +77,11 @@ namespace mhbs::fit
          "E50",
          E50_transition,
          // t6 is a shape constant, not fitted: σ3' = 1, 2, 3 MPa hardly resolve
-         // the sharpness of the transition (README: R² against t6).
-         {{"t1", &K::t1}, {"t2", &K::t2}, {"t3", &K::t3}, {"t4", &K::t4}, {"t5", &K::t5}},
-         false},
+         // the sharpness of the transition (README: R² against t6); t1 is given
+         // too (free, it makes the sand's modulus fall with σ3').
+         {{"t0", &K::t0}, {"t2", &K::t2}, {"t3", &K::t3}, {"t4", &K::t4}, {"t5", &K::t5}},
+         false,
+         {{"t1", &K::t1}, {"t6", &K::t6}}},
         {"phi_linear",
          "phi linear law",
          "phi",
@@ -100,12 +102,12 @@ namespace mhbs::fit
       // standard errors). Test CampaignCli.DemCampaignPresetIsTheFitOfTheShippedCampaign
       // refits the table and compares every constant.
       MacroLawConstants k;
-      // E50_transition: R^2 = 0.948 over 81 points
-      k.t1 = 123.99171329812621;
-      k.t2 = 7.7831404879700239;
-      k.t3 = -0.24552917069219929;
-      k.t4 = 0.5355174526637988;
-      k.t5 = 0.33723995673631918;
+      // E50_transition: R^2 = 0.962 over 81 points (t1 = 0, t6 = 10 given)
+      k.t0 = 460940461.0199135;
+      k.t2 = 6.985722775490523;
+      k.t3 = -0.2620773787231401;
+      k.t4 = 0.5474050983997056;
+      k.t5 = 0.3544877366125991;
       // eq10a: R^2 = 0.981 over 27 points
       k.B1 = 0.18300288504014445;
       k.B2 = -0.37982783004942888;

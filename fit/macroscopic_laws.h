@@ -37,11 +37,13 @@ namespace mhbs::fit
     // Eq 16: φ = φ_host − c1 (σtMH/pa)^c2  (σ_MH of Eq 16 is σtMH, as the text says)
     double phi_host = 23.8, c1 = 0.21, c2 = 0.77;
     // Not the paper's: E50 with a bond-survival transition (README "Campaign and
-    // fits"). E50 = t1 σ3' + t2 E_MH (S − S0)^t3 / (1 + (σ3'/σ*)^t6),
+    // fits"). E50 = t0 + t1 σ3' + t2 E_MH (S − S0)^t3 / (1 + (σ3'/σ*)^t6),
     // σ* = t4 σtMH (S − S0)^t5: the bonded modulus while the bonds survive the
-    // confinement, the sand's t1 σ3' once σ3' exceeds a fraction of the bond
-    // strength. Start values from the DEM campaign; t6 is not fitted.
-    double t1 = 200.0, t2 = 12.0, t3 = 0.0, t4 = 0.5, t5 = 0.3, t6 = 10.0;
+    // confinement, the sand's t0 + t1 σ3' once σ3' exceeds a fraction of the bond
+    // strength. Fitted: t0, t2–t5 (start values; t0 = 0 is the earlier form);
+    // given: t1 (a free t1 fits the DEM data with a sand modulus falling with σ3')
+    // and the sharpness t6.
+    double t0 = 0.0, t1 = 0.0, t2 = 12.0, t3 = 0.0, t4 = 0.5, t5 = 0.3, t6 = 10.0;
     // Not the paper's: φ falling with the saturation too (README "Campaign and
     // fits"). φ = f0 − f1 (S − S0) − f2 σtMH/pa, linear in its constants (the
     // power forms of Eqs 10b/16 degenerate on the DEM data: exponents → 0);
@@ -87,8 +89,11 @@ namespace mhbs::fit
     const char *equation; ///< "Eq 8", ... (messages)
     const char *quantity; ///< "E50" [Pa], "c" [Pa] or "phi" [deg]
     double (*value)(const MacroState &, const MacroLawConstants &);
-    std::vector<std::pair<const char *, double MacroLawConstants::*>> constants;
+    std::vector<std::pair<const char *, double MacroLawConstants::*>> constants; ///< fitted
     bool                                                              paper = true;
+    /// Constants of the form that a fit takes as given (written beside the fitted
+    /// ones, so that a fitted surrogate.prm means what the fit meant).
+    std::vector<std::pair<const char *, double MacroLawConstants::*>> given = {};
   };
 
   /// Eqs 8, 10a, 10b, 12, 14, 16, in that order, then the forms that are not the

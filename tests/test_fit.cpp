@@ -108,17 +108,17 @@ TEST(LawFits, ExactDataGivesTheConstantsBack)
 TEST(LawFits, TransitionLawIsRecoveredFromItsOwnData)
 {
   // The E50 law that is not the paper's: the bonded modulus below σ* = t4 σtMH
-  // (S − S0)^t5, the sand's t1 σ3' above it. Data made from known constants on
+  // (S − S0)^t5, the sand's t0 + t1 σ3' above it (t1 given). Data made from known constants on
   // the campaign's grid (and a finer σ3' grid that resolves the transition) give
   // them back from the default start values; by hand at one state first.
   MacroLawConstants truth;
-  truth.t1 = 180, truth.t2 = 14, truth.t3 = 0.1, truth.t4 = 0.45, truth.t5 = 0.25, truth.t6 = 5;
+  truth.t0 = 3e8, truth.t1 = 180, truth.t2 = 14, truth.t3 = 0.1, truth.t4 = 0.45, truth.t5 = 0.25, truth.t6 = 5;
   MacroState s;
   s.hydrate = {10e6, 1.0, 900.0}, s.S_MH = 0.4, s.sigma3 = 2e6;
   const auto   h          = mhbs::micro::hydrate_properties_eq5(s.hydrate);
   const double sigma_star = 0.45 * h.sigma_t * std::pow(0.2, 0.25);
-  EXPECT_NEAR(E50_transition(s, truth), 180 * 2e6 + 14 * h.E * std::pow(0.2, 0.1) / (1 + std::pow(2e6 / sigma_star, 5)),
-              1e-6);
+  EXPECT_NEAR(E50_transition(s, truth),
+              3e8 + 180 * 2e6 + 14 * h.E * std::pow(0.2, 0.1) / (1 + std::pow(2e6 / sigma_star, 5)), 1e-6);
   std::vector<CampaignRecord> data;
   for (double sw : {5e6, 10e6, 20e6})
     for (double S : {0.3, 0.4, 0.5})
@@ -130,15 +130,20 @@ TEST(LawFits, TransitionLawIsRecoveredFromItsOwnData)
           data.push_back(r);
         }
   MacroLawConstants k;
-  k.t6             = truth.t6; // the shape constant is given, not fitted
+  k.t1 = truth.t1, k.t6 = truth.t6; // given, not fitted
   const auto  fits = fit_laws(data, k);
   const auto &f    = find(fits, "E50_transition");
   EXPECT_TRUE(f.converged);
   EXPECT_EQ(f.names.size(), 5u);
   EXPECT_GT(f.r2, 1 - 1e-10);
   for (auto [fitted, exact] :
-       {std::pair{k.t1, truth.t1}, {k.t2, truth.t2}, {k.t3, truth.t3}, {k.t4, truth.t4}, {k.t5, truth.t5}})
+       {std::pair{k.t0, truth.t0}, {k.t2, truth.t2}, {k.t3, truth.t3}, {k.t4, truth.t4}, {k.t5, truth.t5}})
     EXPECT_NEAR(fitted / exact, 1, 1e-6);
+  // The given constants go into surrogate.prm beside the fitted ones: the file
+  // means what the fit meant.
+  const std::string prm = surrogate_prm(k, fits, "synthetic");
+  EXPECT_NE(prm.find("set t1 = 180   # given"), std::string::npos) << prm;
+  EXPECT_NE(prm.find("set t6 = 5   # given"), std::string::npos) << prm;
 }
 
 TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)

@@ -51,6 +51,23 @@ TEST(FitCli, FittedPrmReproducesTheSurrogate)
   const auto j = nlohmann::json::parse(fit.out);
   EXPECT_GT(j["laws"]["eq12"]["r2"].get<double>(), 1 - 1e-10);
   ASSERT_TRUE(std::filesystem::exists(d + "/surrogate.prm"));
+  {
+    // law_curves.csv: each law along the table's σw range at each saturation and
+    // σ3' of the table (the first row's T and ρ); here the exact data's law.
+    std::ifstream     curves(d + "/law_curves.csv");
+    std::string       line;
+    int               rows   = 0;
+    const std::string prefix = "eq12,E50,0.3,5000000,1000000,";
+    while (std::getline(curves, line))
+      if (line.rfind(prefix, 0) == 0)
+        {
+          MacroState st;
+          st.hydrate = {5e6, 1.0, 880.0}, st.S_MH = 0.3, st.sigma3 = 1e6;
+          EXPECT_NEAR(std::stod(line.substr(prefix.size())) / E50_eq12(st, paper), 1, 1e-6) << line;
+          ++rows;
+        }
+    EXPECT_EQ(rows, 1);
+  }
   // The fitted file as a second .prm overrides the laws section (start values were off).
   const auto s = run_mhbs("surrogate " + d + "/surrogate.prm --set state/sigma_w=10e6 --json --output " +
                           fresh_output_dir("fit_surrogate"));
@@ -260,6 +277,8 @@ TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
           EXPECT_NEAR(preset.*member, fitted, 1e-6 * std::abs(fitted) + 1e-12) << l.key << " " << name;
           ++checked;
         }
+      for (const auto &[name, member] : l.given) // what the fit took as given: the defaults
+        EXPECT_EQ(preset.*member, MacroLawConstants{}.*member) << l.key << " " << name;
     }
   EXPECT_EQ(checked, 26); // 18 of the paper's forms, 5 + 3 of the alternatives
   const auto surrogate = [](const std::string &extra) {
