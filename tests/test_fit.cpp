@@ -61,6 +61,22 @@ TEST(LeastSquares, RecoversAnExponentialDecay)
   EXPECT_LT(res.rss, 1e-20);
 }
 
+TEST(LeastSquares, MovesAConstantThatStartsAtZeroInLargeUnits)
+{
+  // An offset in Pa on values ~1e9 Pa, started at 0: the first difference step
+  // (1e-9 Pa) is below the values' round-off, a column of zeros; the step must
+  // grow (the E50 transition law's t0). Relative residuals as fit_laws() uses.
+  const auto res = levenberg_marquardt(
+      [](const Eigen::VectorXd &p, int i) {
+        const double x = 1e9 * (1 + i);
+        return ((p[0] + p[1] * x) - (4e8 + 2 * x)) / 5e9;
+      },
+      20, Eigen::Vector2d(0.0, 1.0));
+  EXPECT_TRUE(res.converged);
+  EXPECT_NEAR(res.params[0] / 4e8, 1, 1e-6);
+  EXPECT_NEAR(res.params[1], 2, 1e-9);
+}
+
 TEST(LawFits, ExactDataGivesTheConstantsBack)
 {
   // The σw-only family (Eqs 8, 10a, 10b) and the E_MH/σtMH family (12, 14, 16)
