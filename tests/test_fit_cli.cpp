@@ -214,7 +214,8 @@ TEST(CampaignCli, SeedsGiveErrorBarsAndAStoppedCampaignResumesToTheSameResults)
   for (int run = 0; run < 4; ++run)
     {
       const auto par = fresh_output_dir("seeded_parallel");
-      ASSERT_EQ(run_mhbs(seeded_campaign() + " --set campaign/parallel_samples=4 --output " + par).code, 0) << run;
+      const auto pr  = run_mhbs(seeded_campaign() + " --set campaign/parallel_samples=4 --output " + par);
+      ASSERT_EQ(pr.code, 0) << "run " << run << ": " << pr.err; // rare exit 2 under load (2026-12-17): the message
       expect_same_campaign(full, par);
     }
 
