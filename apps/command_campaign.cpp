@@ -151,24 +151,19 @@ namespace mhbs::app
     }
 
     /// Generates, bonds and shears one planned sample (seed, S_target, directory)
-    /// in its sub-directory: every σw × σ3' test of the campaign. `prm_lock`
-    /// guards `prm`: a ParameterSet is not safe for concurrent reads (deal.II's
-    /// ParameterHandler enters and leaves subsections to read a value).
-    CampaignSample run_sample(const ParameterSet &prm, std::mutex &prm_lock, const RunContext &ctx, CampaignSample s)
+    /// in its sub-directory: every σw × σ3' test of the campaign. Workers call it
+    /// at once: it only reads `prm` (const reads of a ParameterSet are thread-safe).
+    CampaignSample run_sample(const ParameterSet &prm, const RunContext &ctx, CampaignSample s)
     {
       ParameterSet sub;
-      double       T, rho;
-      {
-        std::lock_guard<std::mutex> g(prm_lock);
-        declare_biaxial(sub);
-        sub.copy_values_from(prm);
-        sub.set("sample/seed", std::to_string(s.seed));
-        sub.set("state/S_MH", to_string_exact(s.S_target));
-        sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
-        sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
-        sub.set("output/snapshot_strains", "");
-        T = prm.real("state/T"), rho = prm.real("state/rho");
-      }
+      declare_biaxial(sub);
+      sub.copy_values_from(prm);
+      sub.set("sample/seed", std::to_string(s.seed));
+      sub.set("state/S_MH", to_string_exact(s.S_target));
+      sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
+      sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
+      sub.set("output/snapshot_strains", "");
+      const double T = prm.real("state/T"), rho = prm.real("state/rho");
       // A plain sub-directory of the campaign's working directory, which is
       // swapped into place as a whole when the campaign succeeds.
       OutputDirectory dir(ctx.output->file(s.directory), "biaxial", {}, false);
@@ -392,7 +387,7 @@ namespace mhbs::app
 
     // Samples are independent: `campaign/parallel_samples` workers take the next
     // unfinished one; each sample's results are the same whoever runs it. `lock`
-    // guards the plan, the checkpoint and every read of prm.
+    // guards the plan and the checkpoint.
     const std::size_t  stop    = std::size_t(prm.integer("campaign/stop_after_samples"));
     std::size_t        started = resumed.size(), next = 0;
     std::mutex         lock;
@@ -411,7 +406,7 @@ namespace mhbs::app
           }
           try
             {
-              CampaignSample              s = run_sample(prm, lock, ctx, plan[i]);
+              CampaignSample              s = run_sample(prm, ctx, plan[i]);
               std::lock_guard<std::mutex> g(lock);
               plan[i] = std::move(s), finished[i] = true;
               write_checkpoint(prm, ctx, plan, finished);
@@ -425,8 +420,9 @@ namespace mhbs::app
             }
         }
     };
+    const long               workers = prm.integer("campaign/parallel_samples");
     std::vector<std::thread> pool;
-    for (long w = 1; w < prm.integer("campaign/parallel_samples"); ++w)
+    for (long w = 1; w < workers; ++w)
       pool.emplace_back(worker);
     worker();
     for (auto &t : pool)

@@ -312,7 +312,7 @@ namespace mhbs::app
           for (const auto &q : radii)
             {
               const auto s = closed.at(q[0], 0.0);
-              o.profile.push_back({q[0], s.sigma_r, s.sigma_theta});
+              o.profile.push_back({{q[0], s.sigma_r, s.sigma_theta}});
             }
           o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         }

@@ -138,14 +138,12 @@ namespace mhbs::app
     std::string raw(const std::string &path) const
     {
       entry(path);
-      const auto parts = split_path(path);
-      auto      &p     = const_cast<dealii::ParameterHandler &>(prm);
-      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-        p.enter_subsection(parts[i]);
-      const std::string v = p.get(parts.back());
-      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-        p.leave_subsection();
-      return v;
+      // The full-path get does not enter subsections: a const read changes
+      // nothing, so any number of threads may read at once.
+      auto              parts = split_path(path);
+      const std::string key   = parts.back();
+      parts.pop_back();
+      return prm.get(parts, key);
     }
 
     void validate(const std::string &path, const Entry &e, const std::string &v) const

@@ -29,8 +29,8 @@ namespace mhbs::app
     bool             contains(double v) const;
   };
 
-  /// Not safe for concurrent use, not even for reads: a const read enters and
-  /// leaves the handler's subsections (guard a shared set with a mutex).
+  /// Const reads are safe from any number of threads at once (they enter no
+  /// subsection); declare, set and parse need the set to themselves.
   class ParameterSet
   {
   public:

@@ -207,15 +207,15 @@ TEST(CampaignCli, SeedsGiveErrorBarsAndAStoppedCampaignResumesToTheSameResults)
   const double e1 = rows[0].E50, e2 = rows[8].E50; // S 0.3, σw 5, σ3' 1 of seeds 1 and 2
   EXPECT_NEAR(j["states"][0]["E50"][1].get<double>(), std::abs(e1 - e2) / std::sqrt(2.0), 1e-9 * e1);
 
-  // Four workers from the start: all read the shared parameters at once (a
-  // ParameterSet read is not thread-safe: unguarded, two workers crashed or read
-  // another section's value in 3 of 8 runs, and four failed this test every time).
+  // Four workers from the start: all read the shared parameters at once (reads
+  // that entered deal.II subsections crashed or read another section's value;
+  // an unguarded read beside the workers failed ~1 in 150 runs with exit 2).
   // Several runs, each the same bytes.
   for (int run = 0; run < 4; ++run)
     {
       const auto par = fresh_output_dir("seeded_parallel");
       const auto pr  = run_mhbs(seeded_campaign() + " --set campaign/parallel_samples=4 --output " + par);
-      ASSERT_EQ(pr.code, 0) << "run " << run << ": " << pr.err; // rare exit 2 under load (2026-12-17): the message
+      ASSERT_EQ(pr.code, 0) << "run " << run << ": " << pr.err;
       expect_same_campaign(full, par);
     }
 

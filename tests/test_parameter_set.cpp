@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <sys/stat.h>
+#include <thread>
+#include <vector>
 
 using mhbs::InputError;
 using mhbs::app::ParameterSet;
@@ -241,4 +244,36 @@ TEST(ParameterSet, ValuesAndBoundsInMessagesAreExact)
   EXPECT_EQ(mhbs::to_string_exact(1e-300), "1e-300");
   for (double v : {0.2000001, 1.0 / 3, 6.02214076e23, -4.5e-300, 123456.789})
     EXPECT_EQ(std::stod(mhbs::to_string_exact(v)), v) << mhbs::to_string_exact(v);
+}
+
+TEST(ParameterSet, ConstReadsFromManyThreadsAtOnceSeeTheirOwnValues)
+{
+  // A campaign's workers read one shared set at once. Reads that entered and left
+  // deal.II subsections raced: a read saw another section's path and got ''
+  // (a campaign failed with "state/sigma_w = ''" about once in 150 runs). Four
+  // threads, each reading keys of different sections 20 000 times, must see
+  // exactly the set values; with the old reads this failed in every run.
+  ParameterSet prm;
+  declare(prm);
+  prm.set("state/sigma_w", "5e6");
+  prm.set("dem/particles", "2000");
+  std::atomic<int>         wrong{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t)
+    pool.emplace_back([&, t] {
+      for (int k = 0; k < 20000; ++k)
+        try
+          {
+            const bool ok = (t % 2 == 0) ? prm.real("state/sigma_w") == 5e6 && prm.string("macro/model") == "surrogate"
+                                         : prm.integer("dem/particles") == 2000 && prm.boolean("output/vtk");
+            wrong += ok ? 0 : 1;
+          }
+        catch (...)
+          {
+            ++wrong;
+          }
+    });
+  for (auto &th : pool)
+    th.join();
+  EXPECT_EQ(wrong.load(), 0);
 }
