@@ -3,7 +3,7 @@
 // step, for several sample sizes, workloads and thread counts.
 //
 //   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
-//                  [--threads 1,2] [--steps 1000] [--repeat 3] [--reorder 0,1]
+//                  [--threads 1,2,1x2] [--steps 1000] [--repeat 3] [--reorder 0,1]
 //                  [--series 1] [--between 'peer command, %n = disks'] [--skin f]
 //
 // Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
@@ -22,6 +22,11 @@
 // (every repeat starts from a copy of the same prepared state), and the best rate
 // per second of process CPU time (upd/cpu-s: with one thread, the rate while it
 // ran — robust on a core shared with other jobs; with two, the rate per core).
+// `--threads 1x2` runs two one-thread copies at once (two std::threads, each its
+// own system) and prints their summed rates: what the two cores give on
+// independent work, so 2 × (two threads) / (1x2) is the two-thread speed-up on
+// two cores of equal speed — a figure the cores' own speed difference (up to
+// 1.5× on the shared hosts) and the core a one-thread run lands on do not move.
 // Each size is prepared once; `--series k` times every workload k times, and
 // `--between CMD` runs CMD (a peer's timed run, "%n" replaced by the disks)
 // before each series, on the same pinned core: bench/side_by_side.sh uses it to
@@ -39,6 +44,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace mhbs::micro;
@@ -123,11 +129,21 @@ namespace
     return s;
   }
 
-  void print(const char *mode, long series, long n, long th, long reorder, std::size_t bonds, std::size_t pairs,
-             double phi, long steps, const Series &s, double prep)
+  /// A --threads entry: `threads` per system, `copies` systems timed at once.
+  struct Threads
   {
-    std::printf("%-9s %3ld %7ld %3ld %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode,
-                series, n, th, reorder, bonds, pairs, phi, double(s.updates) / steps,
+    int         threads = 1, copies = 1;
+    std::string name() const
+    {
+      return copies > 1 ? std::to_string(threads) + "x" + std::to_string(copies) : std::to_string(threads);
+    }
+  };
+
+  void print(const char *mode, long series, long n, const Threads &th, long reorder, std::size_t bonds,
+             std::size_t pairs, double phi, long steps, const Series &s, double prep)
+  {
+    std::printf("%-9s %3ld %7ld %3s %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode, series,
+                n, th.name().c_str(), reorder, bonds, pairs, phi, double(s.updates) / steps,
                 static_cast<unsigned long long>(s.rebuilds), s.rate.back(), s.rate[s.rate.size() / 2],
                 s.cpu_rate.back(), s.per_step.front(), prep);
     std::fflush(stdout);
@@ -218,6 +234,29 @@ namespace
     return w;
   }
 
+  /// `th.copies` runs of `w` at once, each on its own std::thread: the summed rates
+  /// (best with best, median with median), the slowest copy's time per step.
+  Series time_copies(const Workload &w, const Threads &th, long steps, long repeat, bool reorder)
+  {
+    if (th.copies == 1)
+      return w.time(th.threads, steps, repeat, reorder);
+    std::vector<Series>      runs(th.copies);
+    std::vector<std::thread> pool;
+    for (int c = 0; c < th.copies; ++c)
+      pool.emplace_back([&, c] { runs[c] = w.time(th.threads, steps, repeat, reorder); });
+    for (auto &t : pool)
+      t.join();
+    Series sum = runs[0];
+    for (int c = 1; c < th.copies; ++c)
+      for (std::size_t r = 0; r < sum.rate.size(); ++r)
+        {
+          sum.rate[r] += runs[c].rate[r], sum.cpu_rate[r] += runs[c].cpu_rate[r];
+          sum.per_step[r] = std::max(sum.per_step[r], runs[c].per_step[r]);
+          sum.updates += runs[c].updates;
+        }
+    return sum;
+  }
+
   /// `cmd` with every "%n" replaced by the number of disks.
   std::string with_size(std::string cmd, long n)
   {
@@ -229,8 +268,9 @@ namespace
 
 int main(int argc, char **argv)
 {
-  std::vector<long>        sizes = {400, 2000, 10000, 50000}, threads = {1, 2};
-  std::vector<std::string> modes = {"bonded", "unbonded", "periodic"};
+  std::vector<long>        sizes   = {400, 2000, 10000, 50000};
+  std::vector<Threads>     threads = {{1, 1}, {2, 1}};
+  std::vector<std::string> modes   = {"bonded", "unbonded", "periodic"};
   long                     steps = 1000, repeat = 3, series = 1;
   std::vector<long>        reorders = {0};
   std::string              between; // a peer's run, interleaved before every series
@@ -240,7 +280,23 @@ int main(int argc, char **argv)
       if (a == "--sizes")
         sizes = list(argv[i + 1]);
       else if (a == "--threads")
-        threads = list(argv[i + 1]);
+        {
+          threads.clear();
+          for (const auto &t : words(argv[i + 1]))
+            {
+              Threads    th;
+              const auto x = t.find('x');
+              th.threads   = std::atoi(t.substr(0, x).c_str());
+              th.copies    = x == std::string::npos ? 1 : std::atoi(t.substr(x + 1).c_str());
+              if (th.threads < 1 || th.copies < 1)
+                {
+                  std::fprintf(stderr, "--threads '%s': allowed: N (threads) or NxC (C copies of N threads)\n",
+                               t.c_str());
+                  return 2;
+                }
+              threads.push_back(th);
+            }
+        }
       else if (a == "--modes")
         modes = words(argv[i + 1]);
       else if (a == "--steps")
@@ -258,7 +314,7 @@ int main(int argc, char **argv)
       else
         {
           std::fprintf(stderr,
-                       "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads a,b] [--steps n] "
+                       "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads 1,2,1x2] [--steps n] "
                        "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1] [--skin f]\n",
                        argv[0]);
           return 2;
@@ -293,9 +349,9 @@ int main(int argc, char **argv)
             }
           for (const Workload &w : work)
             for (long ro : reorders)
-              for (long th : threads)
+              for (const Threads &th : threads)
                 print(w.mode.c_str(), s, n, th, ro, w.bonds, w.pairs, w.phi, steps,
-                      w.time(int(th), steps, repeat, ro != 0), w.prep);
+                      time_copies(w, th, steps, repeat, ro != 0), w.prep);
         }
     }
   return 0;

@@ -340,14 +340,20 @@ namespace mhbs::micro::dem
   }
 
   template <class Cell>
+  bool System<Cell>::force_lists_stale(int nt) const
+  {
+    return bond_csr_size_ != bonds.size() || part_threads_ != nt ||
+           (balance_threads && balance_interval > 0 && busy_steps_ >= balance_interval);
+  }
+
+  template <class Cell>
   void System<Cell>::prepare_force_lists(int nt)
   {
-    const bool bonds_changed = bond_csr_size_ != bonds.size(); // bonds added since: new bond ranges too
-    if (bonds_changed)
+    if (!force_lists_stale(nt))
+      return;
+    if (bond_csr_size_ != bonds.size()) // bonds added since: new bond ranges too
       build_bond_csr();
-    if (bonds_changed || part_threads_ != nt ||
-        (balance_threads && balance_interval > 0 && busy_steps_ >= balance_interval))
-      build_partition(nt);
+    build_partition(nt);
   }
 
   template <class Cell>
@@ -467,6 +473,7 @@ namespace mhbs::micro::dem
   template void System<Cell>::parallel_forces(double);                                                     \
   template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &, bool); \
   template void System<Cell>::prepare_force_lists(int);                                                    \
+  template bool System<Cell>::force_lists_stale(int) const;                                                \
   template void System<Cell>::build_partition(int);                                                        \
   template void System<Cell>::rebalance_shares(int);                                                       \
   template void System<Cell>::record_breaks();                                                             \

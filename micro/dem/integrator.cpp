@@ -111,31 +111,38 @@ namespace mhbs::micro::dem
     const auto         move = cell.begin_drift(a, dt);
     time += dt;
     ++steps;
-    double             moved2   = 0;
     std::uint64_t      touching = 0, evals = 0, broken = 0;
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
-    bool               rebuild = false;
     if (team_moved_.size() < static_cast<std::size_t>(threads))
       team_moved_.resize(threads);
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
     {
-      // Each thread's static range through the vectorised loop of one thread
-      // (an `omp for simd` over the functors ran scalar: HalfKick::range()).
+      // Each thread's range through the vectorised loop of one thread (an `omp
+      // for simd` over the functors ran scalar: HalfKick::range()): the range of
+      // its last force pass where the partition is current, so that its disks
+      // stay in its core's cache; any split gives the same bits.
       const int          nt = detail::team_size(), t = detail::thread_id();
-      const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+      const bool         owned = part_threads_ == nt;
+      const std::int64_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
       team_moved_[t] = detail::serial_kick_and_drift(lo, hi, kick_k, move);
 #pragma omp barrier
-      // Decided once (a rebuild moves the reference); without a rebuild the
-      // force lists are checked in the same single, one barrier for both.
+      // Every thread decides from the same inputs, so all take the same branch
+      // and a step without a rebuild or new lists has no barrier here. Work that
+      // moves those inputs (the rebuild's reference, the partition) waits for a
+      // barrier: a slower thread may still be reading them.
+      const double moved2  = *std::max_element(team_moved_.begin(), team_moved_.begin() + nt);
+      const bool   rebuild = cell.needs_rebuild(moved2, reach_, skin);
+      if (rebuild || force_lists_stale(nt))
+        {
+#pragma omp barrier
+          if (rebuild)
+            rebuild_neighbours_in_team(failure);
+          else
+            {
 #pragma omp single
-      {
-        moved2  = *std::max_element(team_moved_.begin(), team_moved_.begin() + nt);
-        rebuild = cell.needs_rebuild(moved2, reach_, skin);
-        if (!rebuild)
-          prepare_force_lists(nt);
-      }
-      if (rebuild)
-        rebuild_neighbours_in_team(failure);
+              prepare_force_lists(nt);
+            }
+        }
       if (!failure) // the same for every thread (read after the rebuild's barriers)
         {
           force_pass(dt, touching, evals, broken, true);

@@ -221,9 +221,10 @@ namespace mhbs::micro::dem
     /// parallel_forces()'s work for the calling thread of an enclosing region;
     /// `lists_ready`: prepare_force_lists() was called for this team already.
     void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken, bool lists_ready);
-    void prepare_force_lists(int nt); // bond lists and thread partition, where stale
-    void build_partition(int nt);     // particle ranges and cross pairs per thread
-    void rebalance_shares(int nt);    // thread_shares from busy_ (balance_threads)
+    void prepare_force_lists(int nt);     // bond lists and thread partition, where stale
+    bool force_lists_stale(int nt) const; // whether prepare_force_lists() has work
+    void build_partition(int nt);         // particle ranges and cross pairs per thread
+    void rebalance_shares(int nt);        // thread_shares from busy_ (balance_threads)
     void record_breaks();
     // integrator.cpp
     void kick(double half_dt);
