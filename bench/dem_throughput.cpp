@@ -3,7 +3,7 @@
 // step, for several sample sizes, workloads and thread counts.
 //
 //   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
-//                  [--threads 1,2,1x2] [--steps 1000] [--repeat 3] [--reorder 0,1]
+//                  [--threads 1,2,1x2] [--steps 1000] [--repeat 3] [--reorder 0,1,-1]
 //                  [--series 1] [--between 'peer command, %n = disks'] [--skin f]
 //
 // Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
@@ -15,6 +15,8 @@
 //   periodic  unbonded, in a periodic cell consolidated to 1 MPa, then constant-volume
 //             simple shear L01 = γ̇ with γ̇ dt = 1e-5 per step — the workload of
 //             ../shared/peers/lammps/bench.in (LAMMPS: erate 10/s × dt 1e-6 s).
+// `--reorder k`: the disks renumbered along the Morton curve at every k-th
+// neighbour rebuild (reorder_interval = k; 0: never); -1: once, before the warm-up.
 // `--skin f` sets the Verlet skin to f × the smallest radius (default: the
 // engine's own, 0.1); the walled workloads' forces do not depend on it, only
 // how often the list is rebuilt and how many candidate pairs it holds.
@@ -94,14 +96,21 @@ namespace
   /// Times `steps` steps of copies of `base`, `repeat` times; `control(sys)` runs
   /// before each step (the servo of the walled workloads).
   template <class Sys, class Control>
-  Series time_runs(const Sys &base, int threads, long steps, long repeat, bool reorder, Control &&control)
+  Series time_runs(const Sys &base, int threads, long steps, long repeat, long reorder, Control &&control)
   {
     Series s;
     for (long r = 0; r < repeat; ++r)
       {
         Sys sys              = base;
         sys.threads          = threads;
-        sys.reorder_interval = reorder ? 1 : 0;
+        sys.reorder_interval = reorder > 0 ? int(reorder) : 0;
+        if (reorder == -1)
+          {
+            double rmax = 0;
+            for (const double r : sys.particles.r)
+              rmax = std::max(rmax, r);
+            sys.permute(sys.spatial_order(2 * rmax + sys.skin));
+          }
         if (skin_factor > 0)
           {
             sys.skin = skin_factor * *std::min_element(sys.particles.r.begin(), sys.particles.r.end());
@@ -165,7 +174,7 @@ namespace
     std::string                                  mode;
     std::size_t                                  bonds = 0, pairs = 0;
     double                                       phi = 0, prep = 0;
-    std::function<Series(int, long, long, bool)> time; // (threads, steps, repeat, reorder)
+    std::function<Series(int, long, long, long)> time; // (threads, steps, repeat, reorder)
   };
 
   Workload walled_workload(long n, bool bonded)
@@ -193,7 +202,7 @@ namespace
     w.bonds = base->bonds.size(), w.pairs = base->pairs.size();
     w.phi             = dem::solid_area(base->particles) / base->cell.area();
     const double gain = spec.servo_gain;
-    w.time            = [base, gain](int th, long steps, long repeat, bool ro) {
+    w.time            = [base, gain](int th, long steps, long repeat, long ro) {
       return time_runs(*base, th, steps, repeat, ro,
                                   [gain](dem::DemSystem &sys) { servo_walls(sys, true, 1e6, gain); });
     };
@@ -227,7 +236,7 @@ namespace
     w.mode  = "periodic";
     w.pairs = base->pairs.size();
     w.phi   = dem::solid_area(base->particles) / base->cell.area();
-    w.time  = [base](int th, long steps, long repeat, bool ro) {
+    w.time  = [base](int th, long steps, long repeat, long ro) {
       return time_runs(*base, th, steps, repeat, ro, [](dem::PeriodicSystem &) {});
     };
     w.prep = since(t0);
@@ -236,7 +245,7 @@ namespace
 
   /// `th.copies` runs of `w` at once, each on its own std::thread: the summed rates
   /// (best with best, median with median), the slowest copy's time per step.
-  Series time_copies(const Workload &w, const Threads &th, long steps, long repeat, bool reorder)
+  Series time_copies(const Workload &w, const Threads &th, long steps, long repeat, long reorder)
   {
     if (th.copies == 1)
       return w.time(th.threads, steps, repeat, reorder);
@@ -315,7 +324,7 @@ int main(int argc, char **argv)
         {
           std::fprintf(stderr,
                        "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads 1,2,1x2] [--steps n] "
-                       "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1] [--skin f]\n",
+                       "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1,-1] [--skin f]\n",
                        argv[0]);
           return 2;
         }
@@ -351,7 +360,7 @@ int main(int argc, char **argv)
             for (long ro : reorders)
               for (const Threads &th : threads)
                 print(w.mode.c_str(), s, n, th, ro, w.bonds, w.pairs, w.phi, steps,
-                      time_copies(w, th, steps, repeat, ro != 0), w.prep);
+                      time_copies(w, th, steps, repeat, ro), w.prep);
         }
     }
   return 0;
