@@ -74,6 +74,7 @@ namespace mhbs::app
               {"E50_curve", r.E50_curve},
               {"E_secant", r.E_secant},
               {"E_tangent", r.E_tangent},
+              {"E_tangent_spread", r.E_tangent_spread},
               {"peak_t_step", r.peak_t_step},
               {"axial_strain_at_peak_step", r.axial_strain_at_peak_step},
               {"step_record_max", r.step_record_max},
@@ -318,6 +319,15 @@ namespace mhbs::app
           for (const auto &b : r.breaks)
             breaks << sw_csv << ',' << s3 << ',' << b.step << ',' << b.time << ',' << b.x << ',' << b.y << ','
                    << micro::to_string(b.mode) << '\n';
+          // A tangent whose window halves differ this much is not the initial
+          // elastic slope (measured: 0–10 % at the default rate, 35 % to > 100 %
+          // inside the platen start-up transient at 1/s): say so.
+          if (rank0 && r.E_tangent_spread > 0.2)
+            std::cerr << "mhbs biaxial: note: " << (spec.bonded ? "sigma_w=" + mpa(sw) + " " : std::string())
+                      << "sigma3'=" << mpa(s3) << ": E_tangent differs by " << std::lround(100 * r.E_tangent_spread)
+                      << " % between the halves of test/tangent_from ... test/tangent_to, so q is not linear there "
+                         "(the platen start-up transient of a fast or soft run); lower test/strain_rate or move the "
+                         "window later\n";
           nlohmann::json j      = run_json(r);
           double         peak_s = 0;
           for (const auto &c : r.curve)

@@ -71,14 +71,8 @@ namespace mhbs::micro
       }
     if (x >= t_from_ && x <= t_to_)
       {
-        // Welford's update of the means and co-moments of (x, q − q0).
-        const double y = q - q0_;
-        n_ += 1;
-        const double dx = x - mx_;
-        mx_ += dx / n_;
-        my_ += (y - my_) / n_;
-        cxx_ += dx * (x - mx_);
-        cxy_ += dx * (y - my_);
+        fit_.add(x, q - q0_);
+        (2 * x < t_from_ + t_to_ ? first_half_ : second_half_).add(x, q - q0_);
       }
     if (q > q_max_)
       {
@@ -112,7 +106,26 @@ namespace mhbs::micro
     return 0.0;
   }
 
-  double StepResponse::tangent() const { return n_ >= 2 && cxx_ > 0 ? cxy_ / cxx_ : 0.0; }
+  void StepResponse::LineFit::add(double x, double y)
+  {
+    // Welford's update of the means and co-moments of (x, y).
+    n += 1;
+    const double dx = x - mx;
+    mx += dx / n;
+    my += (y - my) / n;
+    cxx += dx * (x - mx);
+    cxy += dx * (y - my);
+  }
+
+  double StepResponse::tangent() const { return fit_.slope(); }
+
+  double StepResponse::tangent_spread() const
+  {
+    const double e = tangent();
+    if (first_half_.n < 2 || second_half_.n < 2 || e == 0)
+      return std::nan("");
+    return std::abs(first_half_.slope() - second_half_.slope()) / std::abs(e);
+  }
 
   BiaxialTest::BiaxialTest(BiaxialSpec s)
     : spec_(std::move(s))
@@ -323,6 +336,7 @@ namespace mhbs::micro
     res.E50                       = fine.E50();
     res.E_secant                  = fine.secant();
     res.E_tangent                 = fine.tangent();
+    res.E_tangent_spread          = fine.tangent_spread();
     res.peak_t_step               = 0.5 * fine.peak_q();
     res.axial_strain_at_peak_step = fine.strain_at_peak();
     res.step_record_max           = fine.max_stored();

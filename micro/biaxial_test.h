@@ -95,11 +95,15 @@ namespace mhbs::micro
     StepResponse(double eps0, double q0, double secant_strain, double tangent_from, double tangent_to);
     void add(double eps, double q);
 
-    double      peak_q() const { return q_max_; }
-    double      strain_at_peak() const { return eps_max_ - eps0_; }
-    double      E50() const;                       ///< 0 while q has not risen above q0
-    double      secant() const { return secant_; } ///< (q(ε_s) − q0)/ε_s; 0 before ε_s
-    double      tangent() const;                   ///< 0 with fewer than 2 steps in range
+    double peak_q() const { return q_max_; }
+    double strain_at_peak() const { return eps_max_ - eps0_; }
+    double E50() const;                       ///< 0 while q has not risen above q0
+    double secant() const { return secant_; } ///< (q(ε_s) − q0)/ε_s; 0 before ε_s
+    double tangent() const;                   ///< 0 with fewer than 2 steps in range
+    /// |tangent of the window's first half − of its second half| / tangent: a
+    /// few % where q is linear in the window, 0.3–1 and more inside the platen
+    /// start-up transient (fast or soft runs); NaN with < 2 steps in a half.
+    double      tangent_spread() const;
     std::size_t stored() const { return rec_.size() - head_; }
     std::size_t max_stored() const { return max_stored_; }
 
@@ -112,7 +116,14 @@ namespace mhbs::micro
     double              eps_last_ = 0, q_last_ = 0, q_max_ = 0, eps_max_ = 0, secant_ = 0;
     std::vector<Record> rec_;
     std::size_t         head_ = 0, max_stored_ = 0;
-    double              n_ = 0, mx_ = 0, my_ = 0, cxx_ = 0, cxy_ = 0; // online covariance
+    /// Least-squares line through the points added, by Welford's online update.
+    struct LineFit
+    {
+      double n = 0, mx = 0, my = 0, cxx = 0, cxy = 0;
+      void   add(double x, double y);
+      double slope() const { return n >= 2 && cxx > 0 ? cxy / cxx : 0.0; }
+    };
+    LineFit fit_, first_half_, second_half_; // the tangent window, and its halves
   };
 
   struct BiaxialResult
@@ -135,7 +146,8 @@ namespace mhbs::micro
     /// tangent; the peak of q/2 at step level and its strain (≥ the curve's).
     double      E50_curve = 0; ///< E50 from the curve points (depends on curve_points)
     double      E_secant = 0, E_tangent = 0, peak_t_step = 0, axial_strain_at_peak_step = 0;
-    std::size_t step_record_max = 0; ///< most records StepResponse held at once
+    double      E_tangent_spread = 0; ///< StepResponse::tangent_spread(): > 0.2 flags a non-linear window
+    std::size_t step_record_max  = 0; ///< most records StepResponse held at once
     /// Bonds broken by the σw switch and the isotropic consolidation to σ3'
     /// (before shearing), over bonds_formed.
     double consolidation_broken_fraction = 0;

@@ -139,6 +139,27 @@ TEST(DemBiaxial, StepResponseHalfPeakSecantAndTangentOnASyntheticCurve)
   EXPECT_EQ(flat.E50(), 0.0);
 }
 
+// The tangent's spread over its window, by hand: q = ε up to ε = 1/2, then slope
+// 3, sampled at ε = k/8 over the window [0, 1]. Halves: 0 … 3/8 (slope 1) and
+// 1/2 … 1 (slope 3); the whole window: Σ(ε − ε̄)(q − q̄) / Σ(ε − ε̄)² = (15/8) /
+// (15/16) = 2, so the spread |1 − 3| / 2 = 1. A straight q has spread 0.
+TEST(DemBiaxial, TangentSpreadComparesTheWindowHalvesOnASyntheticCurve)
+{
+  StepResponse kinked(0.0, 0.0, 0.5, 0.0, 1.0), straight(0.0, 0.0, 0.5, 0.0, 1.0), sparse(0.0, 0.0, 0.5, 0.0, 1.0);
+  for (int k = 0; k <= 8; ++k)
+    {
+      const double e = k / 8.0;
+      kinked.add(e, e < 0.5 ? e : 0.5 + 3 * (e - 0.5));
+      straight.add(e, 7 * e);
+    }
+  EXPECT_NEAR(kinked.tangent(), 2.0, 1e-14);
+  EXPECT_NEAR(kinked.tangent_spread(), 1.0, 1e-14);
+  EXPECT_NEAR(straight.tangent(), 7.0, 1e-14);
+  EXPECT_NEAR(straight.tangent_spread(), 0.0, 1e-14);
+  sparse.add(0.25, 1.0), sparse.add(0.75, 2.0); // one step per half: no spread
+  EXPECT_TRUE(std::isnan(sparse.tangent_spread()));
+}
+
 // E50, the secant and the tangent are computed from every step, so two runs of
 // the same sample with other curve sampling (curve_points) and another end
 // strain (max_strain, both beyond the peak) give the same values: the steps up to

@@ -164,7 +164,7 @@ namespace mhbs::macro::wellbore
       res.plastic_radius         = plastic_radius_from_profile(profile);
       res.profile.clear();
       for (const auto &q : profile)
-        res.profile.push_back({q.r, q.sigma_r, q.sigma_theta});
+        res.profile.push_back({{q.r, q.sigma_r, q.sigma_theta}});
       res.plastic_radius_y = plastic_radius_from_profile(gather_profile(theta90_id));
       compute_reference_error(res);
     }
