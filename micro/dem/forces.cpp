@@ -340,6 +340,14 @@ namespace mhbs::micro::dem
   }
 
   template <class Cell>
+  void System<Cell>::start_force_pass()
+  {
+    ++force_passes_;
+    if (cross_marks_.size() < static_cast<std::size_t>(threads))
+      cross_marks_.resize(threads);
+  }
+
+  template <class Cell>
   bool System<Cell>::force_lists_stale(int nt) const
   {
     return bond_csr_size_ != bonds.size() || part_threads_ != nt ||
@@ -359,6 +367,7 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::parallel_forces(double h)
   {
+    start_force_pass();
     std::uint64_t touching = 0, evals = 0, broken = 0;
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
     force_pass(h, touching, evals, broken, false);
@@ -376,9 +385,11 @@ namespace mhbs::micro::dem
     // them only, in pair order then bond order (the one-thread order, hence the
     // same bits):
     //   A  the cross pairs into its range (i in an earlier range: their pair
-    //      index is below every pair of its own), stored for the owner of i;
+    //      index is below every pair of its own), stored for the owner of i,
+    //      which it marks as done (no barrier: the cross pairs lie at the end of
+    //      the owner's run, which has by then long been marked);
     //   B  its own pairs in order, adding a cross pair's force (recomputed from
-    //      its stored fn, fs) for i;
+    //      its stored fn, fs) for i, once the later threads' marks say stored;
     //   C  the bonds, split in the same shares, into per-bond storage; then each thread adds
     //      its particles' intact bonds in bond order (the bond lists).
     const int nt = detail::team_size(), t = detail::thread_id();
@@ -412,9 +423,8 @@ namespace mhbs::micro::dem
         const std::uint32_t b = pj[k];
         Fx[b] += gx, Fy[b] += gy, T[b] += tb;
       }
-    busy += detail::wall_clock() - start;
-#pragma omp barrier
-    start = detail::wall_clock();
+    cross_marks_[t].publish(force_passes_);
+    bool cross_stored = false;                                         // the later threads' cross pairs of this pass
     for (std::uint32_t k = part_k_[t], end = part_k_[t + 1]; k < end;) // B, a's sums in registers (pair_forces())
       {
         const std::uint32_t a  = pi[k];
@@ -424,6 +434,12 @@ namespace mhbs::micro::dem
             const std::uint32_t b = pj[k];
             if (b >= hi) // a cross pair, evaluated in A by the owner of b
               {
+                if (!cross_stored)
+                  {
+                    for (int u = t + 1; u < nt; ++u)
+                      cross_marks_[u].wait_for(force_passes_);
+                    cross_stored = true;
+                  }
                 double fx, fy, lx, ly;
                 if (stored(k, fx, fy, lx, ly))
                   sx -= fx, sy -= fy, st += -r[a] * fs[k];
@@ -474,6 +490,7 @@ namespace mhbs::micro::dem
   template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &, bool); \
   template void System<Cell>::prepare_force_lists(int);                                                    \
   template bool System<Cell>::force_lists_stale(int) const;                                                \
+  template void System<Cell>::start_force_pass();                                                          \
   template void System<Cell>::build_partition(int);                                                        \
   template void System<Cell>::rebalance_shares(int);                                                       \
   template void System<Cell>::record_breaks();                                                             \

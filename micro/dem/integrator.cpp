@@ -115,6 +115,7 @@ namespace mhbs::micro::dem
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
     if (team_moved_.size() < static_cast<std::size_t>(threads))
       team_moved_.resize(threads);
+    start_force_pass();
 #pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
     {
       // Each thread's range through the vectorised loop of one thread (an `omp

@@ -28,6 +28,7 @@
 #include "micro/dem/contact_law.h"
 #include "micro/dem/linked_cells.h"
 #include "micro/dem/particles.h"
+#include "micro/dem/pass_mark.h"
 
 #include <cstdint>
 #include <exception>
@@ -189,12 +190,14 @@ namespace mhbs::micro::dem
     std::size_t                bond_csr_size_ = 0;
     // Thread partition of parallel_forces(): particle ranges, their own pair
     // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
-    std::vector<std::uint32_t> part_lo_, part_k_, part_b_, cross_start_, cross_; // part_b_: bond ranges
-    int                        part_threads_ = 0;
-    std::vector<double>        busy_;            // per thread: force-pass seconds since the last partition
-    int                        busy_steps_ = 0;  // force passes timed in busy_
-    std::vector<double>        team_moved_;      // per thread: largest squared displacement of its drift
-    std::vector<std::int8_t>   image0_, image1_; // see pair_images_0()
+    std::vector<std::uint32_t>    part_lo_, part_k_, part_b_, cross_start_, cross_; // part_b_: bond ranges
+    int                           part_threads_ = 0;
+    std::vector<double>           busy_;             // per thread: force-pass seconds since the last partition
+    int                           busy_steps_ = 0;   // force passes timed in busy_
+    std::vector<double>           team_moved_;       // per thread: largest squared displacement of its drift
+    std::vector<detail::PassMark> cross_marks_;      // per thread: its cross pairs of pass force_passes_ are stored
+    std::uint64_t                 force_passes_ = 0; // parallel force passes so far (the marks' numbers)
+    std::vector<std::int8_t>      image0_, image1_;  // see pair_images_0()
 
     // neighbour_list.cpp
     void rebuild_neighbours();
@@ -223,6 +226,7 @@ namespace mhbs::micro::dem
     void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken, bool lists_ready);
     void prepare_force_lists(int nt);     // bond lists and thread partition, where stale
     bool force_lists_stale(int nt) const; // whether prepare_force_lists() has work
+    void start_force_pass();              // before a region's force_pass(): its number, the marks
     void build_partition(int nt);         // particle ranges and cross pairs per thread
     void rebalance_shares(int nt);        // thread_shares from busy_ (balance_threads)
     void record_breaks();

@@ -1,0 +1,34 @@
+// A one-sided handoff between the threads of the engine's parallel step.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <thread>
+
+namespace mhbs::micro::dem::detail
+{
+  /// A thread's "my part of pass E is written" mark, on its own cache line: the
+  /// writer stores E with release, a reader that sees ≥ E sees what the writer
+  /// wrote before it — where a barrier would make the writer wait for the
+  /// reader too. Copies start unmarked (a copied system has run no pass yet).
+  struct alignas(64) PassMark
+  {
+    std::atomic<std::uint64_t> pass{0};
+    PassMark() = default;
+    PassMark(const PassMark &) {}
+    PassMark &operator=(const PassMark &)
+    {
+      pass.store(0, std::memory_order_relaxed);
+      return *this;
+    }
+    void publish(std::uint64_t e) { pass.store(e, std::memory_order_release); }
+    void wait_for(std::uint64_t e) const
+    {
+      // Spin (the mark is due within microseconds); yield after a while, so
+      // that more threads than cores still make progress.
+      for (int spin = 0; pass.load(std::memory_order_acquire) < e; ++spin)
+        if (spin > 4000)
+          std::this_thread::yield();
+    }
+  };
+} // namespace mhbs::micro::dem::detail
