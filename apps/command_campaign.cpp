@@ -460,27 +460,8 @@ namespace mhbs::app
         write_file_atomically(ctx.output->file("campaign.csv"), table.str());
         write_file_atomically(ctx.output->file("campaign_stats.csv"), stats);
         write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, "campaign.csv"));
-        // The fitted laws through the points (scripts/plot_campaign.py): at each
-        // saturation's mean measured S_MH and each σ3'.
-        std::vector<fit::MacroState> at;
-        for (double S : S_values)
-          {
-            std::vector<double> measured;
-            for (const auto &s : done)
-              if (s.S_target == S)
-                measured.push_back(s.records.front().state.S_MH);
-            for (double s3 : prm.real_list("campaign/sigma3_values", RealRange::positive()))
-              {
-                fit::MacroState st;
-                st.hydrate = {0, prm.real("state/T"), prm.real("state/rho")};
-                st.S_MH = scatter(measured).mean, st.sigma3 = s3;
-                at.push_back(st);
-              }
-          }
-        const auto sw = prm.real_list("campaign/sigma_w_values", RealRange::positive());
-        write_file_atomically(ctx.output->file("law_curves.csv"),
-                              fit::law_curves_csv(k, fits, at, *std::min_element(sw.begin(), sw.end()),
-                                                  *std::max_element(sw.begin(), sw.end())));
+        // The fitted laws through the points (scripts/plot_campaign.py).
+        write_file_atomically(ctx.output->file("law_curves.csv"), fit::law_curves_csv(k, fits, records));
         for (const auto &f : fits)
           std::cerr << "campaign: fit " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
                     << "\n";

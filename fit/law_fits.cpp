@@ -188,8 +188,37 @@ namespace mhbs::fit
   }
 
   std::string law_curves_csv(const MacroLawConstants &k, const std::vector<LawFit> &fits,
-                             const std::vector<MacroState> &at, double sigma_w_min, double sigma_w_max, int points)
+                             const std::vector<CampaignRecord> &records, int points)
   {
+    struct Group
+    {
+      double first, sum = 0;
+      int    n = 0;
+    };
+    std::vector<Group>  groups;
+    std::vector<double> sigma3;
+    double              sigma_w_min = INFINITY, sigma_w_max = -INFINITY;
+    for (const auto &r : records)
+      {
+        auto g = std::find_if(groups.begin(), groups.end(),
+                              [&](const Group &q) { return std::abs(q.first - r.state.S_MH) < 0.005; });
+        if (g == groups.end())
+          g = groups.insert(groups.end(), Group{r.state.S_MH});
+        g->sum += r.state.S_MH, ++g->n;
+        if (std::find(sigma3.begin(), sigma3.end(), r.state.sigma3) == sigma3.end())
+          sigma3.push_back(r.state.sigma3);
+        sigma_w_min = std::min(sigma_w_min, r.state.hydrate.sigma_w);
+        sigma_w_max = std::max(sigma_w_max, r.state.hydrate.sigma_w);
+      }
+    std::sort(sigma3.begin(), sigma3.end());
+    std::vector<MacroState> at; // none without records: the header alone
+    for (const auto &g : groups)
+      for (double s3 : sigma3)
+        {
+          MacroState st;
+          st.hydrate = records.front().state.hydrate, st.S_MH = g.sum / g.n, st.sigma3 = s3;
+          at.push_back(st);
+        }
     std::ostringstream o;
     o << std::setprecision(10) << "law,quantity[Pa or deg],S_MH[-],sigma_w[Pa],sigma3[Pa],value\n";
     for (const auto &f : fits)

@@ -45,13 +45,13 @@ namespace mhbs::fit
   std::string                 campaign_table_header();
   std::string                 campaign_table_row(const CampaignRecord &r);
 
-  /// Each fitted law along σw (`points` values from `sigma_w_min` to `sigma_w_max`)
-  /// at every state of `at` (its σw is replaced), as CSV with a header:
-  /// law,quantity,S_MH,sigma_w,sigma3,value — the curves that plots draw through
-  /// the campaign's points.
+  /// Each fitted law along the table's σw range (`points` values) at each
+  /// saturation group's mean S_MH (rows within 0.005 of each other, in table
+  /// order) and each σ3' of the table (the first row's T and ρ), as CSV with a
+  /// header: law,quantity,S_MH,sigma_w,sigma3,value — the curves that plots draw
+  /// through the campaign's points (`mhbs campaign` and `mhbs fit` alike).
   std::string law_curves_csv(const MacroLawConstants &k, const std::vector<LawFit> &fits,
-                             const std::vector<MacroState> &at, double sigma_w_min, double sigma_w_max,
-                             int points = 41);
+                             const std::vector<CampaignRecord> &records, int points = 41);
 
   /// The constants as a `laws` subsection of a .prm file, with the fits' quality
   /// in comments: usable as `mhbs surrogate fitted.prm` or with `mhbs wellbore`.
