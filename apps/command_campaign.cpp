@@ -270,38 +270,6 @@ namespace mhbs::app
         }
       return {csv.str(), json};
     }
-
-    /// The best R² any law of the state can reach on these data: each point
-    /// predicted by its state's mean over the seeds (1 − within-state / total sum of
-    /// squares). E50 per test; c and φ once per peak line (seed, S_MH, σw).
-    nlohmann::json r2_ceilings(const std::vector<CampaignSample> &samples)
-    {
-      nlohmann::json out = nlohmann::json::object();
-      for (int q = 0; q < 3; ++q)
-        {
-          std::map<std::tuple<double, double, double>, std::vector<double>> groups;
-          for (const auto &s : samples)
-            for (const auto &r : s.records)
-              {
-                const double v = q == 0 ? r.E50 : q == 1 ? r.c : r.phi;
-                if (!std::isfinite(v) || (q > 0 && r.state.sigma3 != s.records.front().state.sigma3))
-                  continue; // c, φ: the first σ3' row of each line
-                groups[{s.S_target, r.state.hydrate.sigma_w, q == 0 ? r.state.sigma3 : 0.0}].push_back(v);
-              }
-          std::vector<double> all;
-          double              within = 0;
-          for (const auto &[key, v] : groups)
-            {
-              const double m = scatter(v).mean;
-              for (double x : v)
-                within += (x - m) * (x - m), all.push_back(x);
-            }
-          const Scatter total                        = scatter(all);
-          const double  ss                           = total.n >= 2 ? total.sd * total.sd * (total.n - 1) : 0.0;
-          out[q == 0 ? "E50" : q == 1 ? "c" : "phi"] = ss > 0 ? nlohmann::json(1 - within / ss) : nullptr;
-        }
-      return out;
-    }
   } // namespace
 
   void declare_campaign(ParameterSet &prm)
@@ -472,7 +440,6 @@ namespace mhbs::app
             {"samples", samples},
             {"states", json},
             {"laws", fits_json(fits)},
-            {"r2_ceiling", r2_ceilings(done)},
             {"contact_updates", updates},
             {"wall_time_s", wall},
             {"files", {"campaign.csv", "campaign_stats.csv", "law_curves.csv", "surrogate.prm"}}};

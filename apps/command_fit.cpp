@@ -8,7 +8,9 @@
 #include "fit/law_fits.h"
 #include "micro/input_error.h"
 
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 namespace mhbs::app
 {
@@ -16,7 +18,9 @@ namespace mhbs::app
   {
     declare_law_constants(prm); // start values; S_MH0 is kept
     prm.declare_string("fit/table", "",
-                       "campaign CSV: sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]");
+                       "campaign CSV: sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]"
+                       "[,seed[-]]; several, comma-separated, are fitted as one table (e.g. campaigns of "
+                       "different seeds)");
   }
 
   nlohmann::json fits_json(const std::vector<fit::LawFit> &fits)
@@ -27,9 +31,20 @@ namespace mhbs::app
         nlohmann::json c = nlohmann::json::object(), se = nlohmann::json::object();
         for (std::size_t j = 0; j < f.names.size(); ++j)
           c[f.names[j]] = f.values[j], se[f.names[j]] = f.standard_errors[j];
-        laws[f.law] = {
-            {"quantity", f.quantity}, {"constants", c},     {"standard_errors", se},    {"r2", f.r2},
-            {"rmse", f.rmse},         {"points", f.points}, {"converged", f.converged}, {"paper_form", f.paper}};
+        const auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+        laws[f.law]       = {{"quantity", f.quantity},
+                             {"constants", c},
+                             {"standard_errors", se},
+                             {"r2", f.r2},
+                             {"rmse", f.rmse},
+                             {"points", f.points},
+                             {"converged", f.converged},
+                             {"paper_form", f.paper},
+                             {"states", f.states},
+                             {"r2_ceiling", number(f.r2_ceiling)},
+                             {"r2_means", number(f.r2_means)},
+                             {"r2_means_expected", number(f.r2_means_expected)},
+                             {"lack_of_fit", {{"F", number(f.lack_of_fit_F)}, {"p", number(f.lack_of_fit_p)}}}};
       }
     return laws;
   }
@@ -39,17 +54,35 @@ namespace mhbs::app
     const std::string table = prm.string("fit/table");
     if (table.empty())
       throw InputError("fit/table", "''", "allowed: the path of a campaign CSV (see mhbs fit --print-parameters)");
-    const auto             records = fit::read_campaign_table(table);
-    fit::MacroLawConstants k       = read_law_constants(prm);
-    const auto             fits    = fit::fit_laws(records, k);
+    std::vector<fit::CampaignRecord> records;
+    std::stringstream                paths(table);
+    for (std::string path; std::getline(paths, path, ',');)
+      {
+        path.erase(0, path.find_first_not_of(" \t"));
+        path.erase(path.find_last_not_of(" \t") + 1);
+        if (path.empty())
+          throw InputError("fit/table", "'" + table + "'",
+                           "allowed: comma-separated paths of campaign CSVs, none empty");
+        const auto part = fit::read_campaign_table(path);
+        records.insert(records.end(), part.begin(), part.end());
+      }
+    fit::MacroLawConstants k    = read_law_constants(prm);
+    const auto             fits = fit::fit_laws(records, k);
     if (ctx.mpi_rank == 0)
       {
         write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, table));
         write_file_atomically(ctx.output->file("law_curves.csv"), fit::law_curves_csv(k, fits, records));
         if (!ctx.json)
           for (const auto &f : fits)
-            std::cerr << "fit: " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
-                      << ", RMSE = " << f.rmse << "\n";
+            {
+              std::cerr << "fit: " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
+                        << ", RMSE = " << f.rmse;
+              if (std::isfinite(f.r2_means))
+                std::cerr << "; " << f.states << " states: R^2 of the means = " << f.r2_means
+                          << " (a law right in the mean: ~" << f.r2_means_expected
+                          << "), lack of fit p = " << f.lack_of_fit_p;
+              std::cerr << "\n";
+            }
       }
     return {{"table", table},
             {"records", records.size()},

@@ -4,6 +4,8 @@
 #include "micro/input_error.h"
 #include "micro/input_text.h"
 
+#include <boost/math/distributions/fisher_f.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -25,6 +27,72 @@ namespace mhbs::fit
       return q != "E50" && a.seed == b.seed && a.state.hydrate.sigma_w == b.state.hydrate.sigma_w &&
              a.state.hydrate.T == b.state.hydrate.T && a.state.hydrate.rho == b.state.hydrate.rho &&
              a.state.S_MH == b.state.S_MH && quantity_of(a, q) == quantity_of(b, q);
+    }
+
+    /// Rows of one state: the seeds are its replicates (E50 per σ3', c and φ per line).
+    bool same_state(const CampaignRecord &a, const CampaignRecord &b, const std::string &q)
+    {
+      return a.state.hydrate.sigma_w == b.state.hydrate.sigma_w && a.state.hydrate.T == b.state.hydrate.T &&
+             a.state.hydrate.rho == b.state.hydrate.rho && std::abs(a.state.S_MH - b.state.S_MH) < 0.005 &&
+             (q != "E50" || a.state.sigma3 == b.state.sigma3);
+    }
+
+    /// The fit against the seed scatter (LawFit::states … lack_of_fit_p) from the
+    /// points `y` and their residuals `e` = law − y.
+    void seed_scatter_statistics(LawFit &f, const std::vector<const CampaignRecord *> &rows,
+                                 const std::vector<double> &y, const std::vector<double> &e)
+    {
+      std::vector<int> state(rows.size());
+      std::vector<int> first; // a row of each state
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        {
+          auto g   = std::find_if(first.begin(), first.end(),
+                                  [&](int r) { return same_state(*rows[std::size_t(r)], *rows[i], f.quantity); });
+          state[i] = int(g - first.begin());
+          if (g == first.end())
+            first.push_back(int(i));
+        }
+      const std::size_t   m = first.size(), n = rows.size(), p = f.names.size();
+      std::vector<double> count(m), y_mean(m), e_mean(m);
+      for (std::size_t i = 0; i < n; ++i)
+        count[std::size_t(state[i])] += 1, y_mean[std::size_t(state[i])] += y[i], e_mean[std::size_t(state[i])] += e[i];
+      for (std::size_t g = 0; g < m; ++g)
+        y_mean[g] /= count[g], e_mean[g] /= count[g];
+      double y_grand = 0;
+      for (std::size_t g = 0; g < m; ++g)
+        y_grand += y_mean[g] / m;
+      // Pure error of the points (about their state's mean) and of the residuals;
+      // SS_res = SS_pe(e) + SS_lof exactly, even where the law varies within a state.
+      double ss_pe_y = 0, ss_tot_y = 0, ss_pe = 0, ss_lof = 0, mean_y = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        mean_y += y[i] / n;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          const std::size_t g = std::size_t(state[i]);
+          ss_pe_y += (y[i] - y_mean[g]) * (y[i] - y_mean[g]), ss_tot_y += (y[i] - mean_y) * (y[i] - mean_y);
+          ss_pe += (e[i] - e_mean[g]) * (e[i] - e_mean[g]);
+        }
+      double ss_means = 0, ss_res_means = 0, noise_means = 0;
+      for (std::size_t g = 0; g < m; ++g)
+        {
+          ss_lof += count[g] * e_mean[g] * e_mean[g];
+          ss_means += (y_mean[g] - y_grand) * (y_mean[g] - y_grand), ss_res_means += e_mean[g] * e_mean[g];
+        }
+      f.states = int(m);
+      if (n <= m || m <= p || !(ss_tot_y > 0) || !(ss_means > 0))
+        return;                                     // no replicates, or no more states than constants
+      const double s2_pe = ss_pe_y / double(n - m); // pure-error variance of one point
+      for (std::size_t g = 0; g < m; ++g)
+        noise_means += s2_pe / count[g];
+      f.r2_ceiling        = 1 - ss_pe_y / ss_tot_y;
+      f.r2_means          = 1 - ss_res_means / ss_means;
+      f.r2_means_expected = 1 - double(m - p) / double(m) * noise_means / ss_means;
+      if (ss_pe > 0)
+        {
+          const double d1 = double(m - p), d2 = double(n - m);
+          f.lack_of_fit_F = (ss_lof / d1) / (ss_pe / d2);
+          f.lack_of_fit_p = boost::math::cdf(boost::math::complement(boost::math::fisher_f(d1, d2), f.lack_of_fit_F));
+        }
     }
   } // namespace
 
@@ -71,14 +139,15 @@ namespace mhbs::fit
 
         LawFit f;
         f.law = spec.key, f.quantity = spec.quantity, f.points = int(rows.size()), f.converged = res.converged;
-        f.paper     = spec.paper;
-        double mean = 0, ss_res = 0, ss_tot = 0;
+        f.paper                  = spec.paper;
+        double              mean = 0, ss_res = 0, ss_tot = 0;
+        std::vector<double> y, e;
         for (const auto *r : rows)
           mean += quantity_of(*r, spec.quantity) / rows.size();
         for (const auto *r : rows)
           {
-            const double y = quantity_of(*r, spec.quantity), e = model(res.params, *r) - y;
-            ss_res += e * e, ss_tot += (y - mean) * (y - mean);
+            y.push_back(quantity_of(*r, spec.quantity)), e.push_back(model(res.params, *r) - y.back());
+            ss_res += e.back() * e.back(), ss_tot += (y.back() - mean) * (y.back() - mean);
           }
         f.r2   = ss_tot > 0 ? 1 - ss_res / ss_tot : 1.0;
         f.rmse = std::sqrt(ss_res / rows.size());
@@ -89,6 +158,7 @@ namespace mhbs::fit
             f.standard_errors.push_back(res.standard_error[j]);
             k.*(spec.constants[j].second) = res.params[j];
           }
+        seed_scatter_statistics(f, rows, y, e);
         fits.push_back(f);
       }
     return fits;
@@ -237,8 +307,14 @@ namespace mhbs::fit
     std::ostringstream o;
     o << std::setprecision(10) << "# Macroscopic-law constants fitted by `mhbs fit` from " << source << "\n";
     for (const auto &f : fits)
-      o << "#   " << f.law << " (" << f.quantity << "): R^2 = " << f.r2 << ", RMSE = " << f.rmse << ", " << f.points
-        << " points" << (f.converged ? "" : ", NOT converged") << "\n";
+      {
+        o << "#   " << f.law << " (" << f.quantity << "): R^2 = " << f.r2 << ", RMSE = " << f.rmse << ", " << f.points
+          << " points" << (f.converged ? "" : ", NOT converged");
+        if (std::isfinite(f.r2_means))
+          o << "; R^2 of the " << f.states << " state means = " << f.r2_means
+            << ", lack of fit p = " << f.lack_of_fit_p;
+        o << "\n";
+      }
     o << "# Use: mhbs surrogate "
       << "this.prm ... or mhbs wellbore case.prm this.prm\n";
     o << "subsection laws\n  set S_MH0 = " << k.S_MH0 << "\n";

@@ -5,6 +5,7 @@
 
 #include "fit/macroscopic_laws.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -29,9 +30,28 @@ namespace mhbs::fit
     std::vector<std::string> names;    ///< fitted constants
     std::vector<double>      values, standard_errors;
     double                   r2 = 0, rmse = 0; ///< on the quantity, in its units
-    int                      points    = 0;
-    bool                     converged = false;
-    bool                     paper     = true; ///< the paper's form (else an alternative, Law::paper)
+    int                      points = 0;
+    /// Against the seed scatter: the points grouped by state (S_MH within 0.005, σw,
+    /// T, ρ, and σ3' for E50), replicates being the seeds. NaN where the table has
+    /// no replicates (one point per state) or no more states than constants.
+    int    states     = 0;
+    double r2_ceiling = NAN; ///< the best R² on the points: each predicted by its state's mean
+    /// R² of the states' means (mean residual per state against the means' spread):
+    /// what n seeds per state buy, since a mean has √n less scatter than a point.
+    double r2_means = NAN;
+    /// The R² of the means that a law right in the mean reaches on average with
+    /// these seeds: 1 − (states − constants)/states · Σ s²/n_state / SS_means, s² the
+    /// pure-error variance of one point (a fit of p constants to m noisy means
+    /// leaves m − p of their m noise variances in the residual).
+    double r2_means_expected = NAN;
+    /// Lack-of-fit F test: F = (SS_lof / (states − constants)) / (SS_pe / (points −
+    /// states)), SS_pe the scatter of the residuals about their state's mean (pure
+    /// error), SS_lof = Σ n_state ē_state². p the probability of an F this large for
+    /// a law that is right in the mean and seed scatter equal in every state: p <
+    /// 0.05 says the law misses the data beyond their scatter.
+    double lack_of_fit_F = NAN, lack_of_fit_p = NAN;
+    bool   converged = false;
+    bool   paper     = true; ///< the paper's form (else an alternative, Law::paper)
   };
 
   /// Fits every law for which the table has data. `constants` gives the start

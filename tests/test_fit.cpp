@@ -226,6 +226,64 @@ TEST(LawFits, RowsRepeatingOneStrengthLineCountOnce)
   EXPECT_EQ(find(f3, "eq12").points, 3 * find(f1, "eq12").points); // E50 is per test
 }
 
+TEST(LawFits, LackOfFitAndTheMeansR2AgainstAnIndependentRegression)
+{
+  // φ of five states (S_MH, σw), three seeds each: the state means sit off the
+  // linear φ law by o_g, the seeds at mean − d, mean, mean + d. The linear law is
+  // linear in (f0, f1, f2), so with equal seeds per state its least-squares fit is
+  // the regression of the means, solved here by QR; and with 5 − 3 = 2 degrees of
+  // freedom of lack of fit, P(F > x) = (1 + 2x/d2)^(−d2/2) in closed form.
+  // Tolerances: 1e-7 relative (the Levenberg–Marquardt fit converges to 1e-12).
+  const double                                 pa = 1.01e5, d = 0.3; // p_a of the laws
+  const std::vector<std::pair<double, double>> states{{0.3, 5e6}, {0.3, 20e6}, {0.4, 10e6}, {0.5, 5e6}, {0.5, 20e6}};
+  for (const double off : {0.0, 1.5})
+    {
+      const double                offsets[5] = {off, -off, 0.5 * off, 0.0, -0.5 * off};
+      std::vector<CampaignRecord> rows;
+      Eigen::MatrixXd             X(5, 3);
+      Eigen::VectorXd             means(5);
+      for (int g = 0; g < 5; ++g)
+        {
+          CampaignRecord r;
+          r.state.hydrate = {states[g].second, 1.0, 900.0};
+          r.state.S_MH    = states[g].first;
+          r.state.sigma3  = 1e6;
+          r.E50 = NAN, r.c = NAN;
+          const double st_pa = mhbs::micro::hydrate_properties_eq5(r.state.hydrate).sigma_t / pa;
+          means[g]           = 25.0 - 12.0 * (r.state.S_MH - 0.2) - 0.07 * st_pa + offsets[g];
+          X.row(g) << 1.0, -(r.state.S_MH - 0.2), -st_pa;
+          for (int seed = 1; seed <= 3; ++seed)
+            r.seed = seed, r.phi = means[g] + (seed - 2) * d, rows.push_back(r);
+        }
+      MacroLawConstants     k;
+      const auto            fits = fit_laws(rows, k);
+      const auto           &f    = find(fits, "phi_linear");
+      const Eigen::VectorXd beta = X.colPivHouseholderQr().solve(means), lof = means - X * beta;
+      double                ss_means = 0, grand = means.mean();
+      for (int g = 0; g < 5; ++g)
+        ss_means += (means[g] - grand) * (means[g] - grand);
+      const double ss_pe = 5 * 2 * d * d, s2 = ss_pe / (15 - 5); // three seeds: (−d)² + 0 + d² per state
+      EXPECT_EQ(f.points, 15);
+      EXPECT_EQ(f.states, 5);
+      EXPECT_NEAR(f.values[0], beta[0], 1e-7 * std::abs(beta[0]));
+      EXPECT_NEAR(f.r2_ceiling, 1 - ss_pe / (3 * ss_means + ss_pe), 1e-7); // SS_tot = n SS_means + SS_pe
+      EXPECT_NEAR(f.r2_means, 1 - lof.squaredNorm() / ss_means, 1e-7);
+      EXPECT_NEAR(f.r2_means_expected, 1 - 2.0 / 5.0 * (5 * s2 / 3) / ss_means, 1e-7);
+      const double F = (3 * lof.squaredNorm() / 2) / (ss_pe / 10);
+      EXPECT_NEAR(f.lack_of_fit_F, F, 1e-7 * F + 1e-9) << "offset " << off;
+      EXPECT_NEAR(f.lack_of_fit_p, std::pow(1 + 2 * F / 10, -5), 1e-7) << "offset " << off;
+      if (off == 0)
+        EXPECT_GT(f.lack_of_fit_p, 0.999); // on the law in the mean: no lack of fit
+      else
+        EXPECT_LT(f.lack_of_fit_p, 0.01); // 1.5° off (mostly absorbed by the fit) against a 0.3° seed scatter
+    }
+  // One point per state: no replicates, no statistics against the scatter.
+  MacroLawConstants k;
+  const auto        fits   = fit_laws(synthetic(k, 0.01, true), k);
+  const auto       &single = find(fits, "eq12"); // E50: one test per state
+  EXPECT_TRUE(std::isnan(single.r2_means) && std::isnan(single.lack_of_fit_p));
+}
+
 TEST(LawFits, TableRoundTripAndPrmOutput)
 {
   const MacroLawConstants truth;
