@@ -344,7 +344,7 @@ namespace mhbs::micro::dem
   {
     ++force_passes_;
     if (cross_marks_.size() < static_cast<std::size_t>(threads))
-      cross_marks_.resize(threads);
+      cross_marks_.resize(threads), drift_marks_.resize(threads);
   }
 
   template <class Cell>

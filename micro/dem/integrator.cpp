@@ -126,7 +126,7 @@ namespace mhbs::micro::dem
       const bool         owned = part_threads_ == nt;
       const std::int64_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
       team_moved_[t] = detail::serial_kick_and_drift(lo, hi, kick_k, move);
-#pragma omp barrier
+      detail::mark_and_wait(drift_marks_, t, nt, force_passes_); // every drift done: a barrier
       // Every thread decides from the same inputs, so all take the same branch
       // and a step without a rebuild or new lists has no barrier here. Work that
       // moves those inputs (the rebuild's reference, the partition) waits for a

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <thread>
+#include <vector>
 
 namespace mhbs::micro::dem::detail
 {
@@ -31,4 +32,16 @@ namespace mhbs::micro::dem::detail
           std::this_thread::yield();
     }
   };
+
+  /// A barrier of marks: thread t of nt marks pass e and waits for every other
+  /// thread's mark. No shared counter (no read-modify-write that both cores fight
+  /// for a cache line over): on two threads one store and one load each, about a
+  /// third of a GOMP barrier's cost on this host.
+  inline void mark_and_wait(std::vector<PassMark> &marks, int t, int nt, std::uint64_t e)
+  {
+    marks[std::size_t(t)].publish(e);
+    for (int u = 0; u < nt; ++u)
+      if (u != t)
+        marks[std::size_t(u)].wait_for(e);
+  }
 } // namespace mhbs::micro::dem::detail

@@ -196,6 +196,7 @@ namespace mhbs::micro::dem
     int                           busy_steps_ = 0;   // force passes timed in busy_
     std::vector<double>           team_moved_;       // per thread: largest squared displacement of its drift
     std::vector<detail::PassMark> cross_marks_;      // per thread: its cross pairs of pass force_passes_ are stored
+    std::vector<detail::PassMark> drift_marks_;      // per thread: its kick + drift before pass force_passes_ is done
     std::uint64_t                 force_passes_ = 0; // parallel force passes so far (the marks' numbers)
     std::vector<std::int8_t>      image0_, image1_;  // see pair_images_0()
 
