@@ -21,6 +21,9 @@ namespace mhbs::app
                        "campaign CSV: sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]"
                        "[,seed[-]]; several, comma-separated, are fitted as one table (e.g. campaigns of "
                        "different seeds)");
+    prm.declare_string("fit/free", "",
+                       "comma-separated constants that a law takes as given (t1, t6 of E50_transition) to fit too; "
+                       "their start values are laws/...");
   }
 
   nlohmann::json fits_json(const std::vector<fit::LawFit> &fits)
@@ -49,25 +52,45 @@ namespace mhbs::app
     return laws;
   }
 
+  namespace
+  {
+    /// The entries of "a, b,c" without their surrounding blanks (empty ones kept).
+    std::vector<std::string> comma_list(const std::string &text)
+    {
+      std::vector<std::string> out;
+      std::stringstream        in(text);
+      for (std::string item; std::getline(in, item, ',');)
+        {
+          item.erase(0, item.find_first_not_of(" \t"));
+          item.erase(item.find_last_not_of(" \t") + 1);
+          out.push_back(item);
+        }
+      if (!text.empty() && text.back() == ',')
+        out.emplace_back(); // getline drops a trailing empty entry
+      return out;
+    }
+  } // namespace
+
   nlohmann::json run_fit(const ParameterSet &prm, RunContext &ctx)
   {
     const std::string table = prm.string("fit/table");
     if (table.empty())
       throw InputError("fit/table", "''", "allowed: the path of a campaign CSV (see mhbs fit --print-parameters)");
     std::vector<fit::CampaignRecord> records;
-    std::stringstream                paths(table);
-    for (std::string path; std::getline(paths, path, ',');)
+    for (const std::string &path : comma_list(table))
       {
-        path.erase(0, path.find_first_not_of(" \t"));
-        path.erase(path.find_last_not_of(" \t") + 1);
         if (path.empty())
           throw InputError("fit/table", "'" + table + "'",
                            "allowed: comma-separated paths of campaign CSVs, none empty");
         const auto part = fit::read_campaign_table(path);
         records.insert(records.end(), part.begin(), part.end());
       }
-    fit::MacroLawConstants k    = read_law_constants(prm);
-    const auto             fits = fit::fit_laws(records, k);
+    fit::MacroLawConstants   k = read_law_constants(prm);
+    std::vector<std::string> free;
+    for (const std::string &name : comma_list(prm.string("fit/free")))
+      if (!name.empty())
+        free.push_back(name);
+    const auto fits = fit::fit_laws(records, k, free);
     if (ctx.mpi_rank == 0)
       {
         write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, table));

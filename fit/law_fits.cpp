@@ -96,8 +96,18 @@ namespace mhbs::fit
     }
   } // namespace
 
-  std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &k)
+  std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &k,
+                               const std::vector<std::string> &also_free)
   {
+    std::string allowed;
+    for (const auto &spec : laws())
+      for (const auto &g : spec.given)
+        allowed += std::string(allowed.empty() ? "" : ", ") + g.first;
+    for (const auto &name : also_free)
+      if (std::none_of(laws().begin(), laws().end(), [&](const Law &l) {
+            return std::any_of(l.given.begin(), l.given.end(), [&](const auto &g) { return name == g.first; });
+          }))
+        throw InputError("fit/free", "'" + name + "'", "allowed: constants a law takes as given (" + allowed + ")");
     for (const auto &r : records)
       if (!(r.state.S_MH > k.S_MH0))
         throw InputError("campaign S_MH", to_string_exact(r.state.S_MH),
@@ -113,7 +123,12 @@ namespace mhbs::fit
               std::none_of(rows.begin(), rows.end(),
                            [&](const CampaignRecord *o) { return same_strength_line(*o, r, spec.quantity); }))
             rows.push_back(&r);
-        const int np = int(spec.constants.size());
+        // The law's fitted constants, and those of its given ones asked for.
+        auto free = spec.constants;
+        for (const auto &g : spec.given)
+          if (std::find(also_free.begin(), also_free.end(), g.first) != also_free.end())
+            free.push_back(g);
+        const int np = int(free.size());
         if (int(rows.size()) <= np)
           continue; // not enough data for this law
         // Residuals relative to the mean magnitude: constants of very different
@@ -125,12 +140,12 @@ namespace mhbs::fit
         auto model = [&](const Eigen::VectorXd &p, const CampaignRecord &r) {
           MacroLawConstants kk = k;
           for (int j = 0; j < np; ++j)
-            kk.*(spec.constants[j].second) = p[j];
+            kk.*(free[j].second) = p[j];
           return spec.value(r.state, kk);
         };
         Eigen::VectorXd p0(np);
         for (int j = 0; j < np; ++j)
-          p0[j] = k.*(spec.constants[j].second);
+          p0[j] = k.*(free[j].second);
         const auto res = levenberg_marquardt(
             [&](const Eigen::VectorXd &p, int i) {
               return (model(p, *rows[i]) - quantity_of(*rows[i], spec.quantity)) / scale;
@@ -153,10 +168,10 @@ namespace mhbs::fit
         f.rmse = std::sqrt(ss_res / rows.size());
         for (int j = 0; j < np; ++j)
           {
-            f.names.push_back(spec.constants[j].first);
+            f.names.push_back(free[j].first);
             f.values.push_back(res.params[j]);
             f.standard_errors.push_back(res.standard_error[j]);
-            k.*(spec.constants[j].second) = res.params[j];
+            k.*(free[j].second) = res.params[j];
           }
         seed_scatter_statistics(f, rows, y, e);
         fits.push_back(f);
@@ -337,7 +352,8 @@ namespace mhbs::fit
           << ")\n";
     for (const auto &f : fits)
       for (const auto &[name, member] : law(f.law).given)
-        o << "  set " << name << " = " << k.*member << "   # given (" << f.law << ")\n";
+        if (std::find(f.names.begin(), f.names.end(), name) == f.names.end()) // not freed (fit/free)
+          o << "  set " << name << " = " << k.*member << "   # given (" << f.law << ")\n";
     o << "end\n";
     return o.str();
   }

@@ -55,8 +55,11 @@ namespace mhbs::fit
   };
 
   /// Fits every law for which the table has data. `constants` gives the start
-  /// values and S_MH0 (not fitted) and receives the fitted constants.
-  std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &constants);
+  /// values and S_MH0 (not fitted) and receives the fitted constants. `also_free`
+  /// names constants that a law takes as given (Law::given, e.g. "t6") to fit
+  /// too; InputError for any other name.
+  std::vector<LawFit> fit_laws(const std::vector<CampaignRecord> &records, MacroLawConstants &constants,
+                               const std::vector<std::string> &also_free = {});
 
   /// Reads a campaign table (CSV, '#' comments, header names with [unit]):
   /// sigma_w, T, rho, S_MH, sigma3, E50, c, phi and optionally seed. Throws InputError naming the

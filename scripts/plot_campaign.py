@@ -56,7 +56,13 @@ def main(directory):
                 pts = [r for r in curves if r["law"] == key and abs(r["S_MH"] - S_mean) < 1e-9 and r["sigma3"] == sigma3]
                 if not pts:
                     continue
-                label = "%s (R² %.2f)" % (key, laws[key]["r2"]) if i == 0 else None
+                law = laws[key]
+                label = None
+                if i == 0:
+                    label = "%s (R² %.2f" % (key, law["r2"])
+                    if law.get("r2_means") is not None:  # against the state means and the seed scatter
+                        label += ", of the means %.2f, lack of fit p %.2g" % (law["r2_means"], law["lack_of_fit"]["p"])
+                    label += ")"
                 ax.plot([p["sigma_w"] / 1e6 for p in pts], [p["value"] / scale for p in pts],
                         styles[j % len(styles)], color=colours[i % len(colours)], lw=1, label=label)
 

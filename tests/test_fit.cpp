@@ -160,6 +160,22 @@ TEST(LawFits, TransitionLawIsRecoveredFromItsOwnData)
   const std::string prm = surrogate_prm(k, fits, "synthetic");
   EXPECT_NE(prm.find("set t1 = 180   # given"), std::string::npos) << prm;
   EXPECT_NE(prm.find("set t6 = 5   # given"), std::string::npos) << prm;
+
+  // The sharpness freed (`fit/free = t6`): from the default start t6 = 10 the fit
+  // finds 5 again, and surrogate.prm lists it once, as fitted.
+  MacroLawConstants k6;
+  k6.t1           = truth.t1;
+  const auto  f6  = fit_laws(data, k6, {"t6"});
+  const auto &tr6 = find(f6, "E50_transition");
+  EXPECT_EQ(tr6.names.back(), "t6");
+  EXPECT_NEAR(k6.t6 / truth.t6, 1, 1e-6);
+  EXPECT_NEAR(k6.t4 / truth.t4, 1, 1e-6);
+  const std::string prm6 = surrogate_prm(k6, f6, "synthetic");
+  const auto        at6  = prm6.find("set t6 = ");
+  ASSERT_NE(at6, std::string::npos) << prm6;
+  EXPECT_EQ(prm6.find("set t6 = ", at6 + 1), std::string::npos) << prm6; // once
+  EXPECT_LT(prm6.find("# ± ", at6), prm6.find('\n', at6)) << prm6;       // as fitted
+  EXPECT_THROW(fit_laws(data, k6, {"t4"}), mhbs::InputError);            // fitted already: not a given constant
 }
 
 TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)

@@ -79,6 +79,38 @@ TEST(FitCli, FittedPrmReproducesTheSurrogate)
   EXPECT_EQ(bad.code, 2);
 }
 
+TEST(FitCli, SeveralTablesFitAsTheirConcatenation)
+{
+  // Campaigns of different seeds, fitted together: `fit/table = a.csv, b.csv` must
+  // give the fit of the one table holding both (the same constants to the last
+  // printed digit, the same points), and an empty entry is refused with one line.
+  const std::string        shipped = std::string(MHBS_SOURCE_DIR) + "/fit/data/dem_campaign.csv";
+  std::ifstream            in(shipped);
+  std::string              line, header;
+  std::vector<std::string> rows;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#')
+      (header.empty() ? header : rows.emplace_back()) = line;
+  ASSERT_GT(rows.size(), 10u);
+  const std::string a = testing::TempDir() + "mhbs_fit_part_a.csv", b = testing::TempDir() + "mhbs_fit_part_b.csv";
+  std::ofstream     fa(a), fb(b);
+  fa << header << '\n', fb << "# the second part\n" << header << '\n';
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    (i < rows.size() / 3 ? fa : fb) << rows[i] << '\n';
+  fa.close(), fb.close();
+  const auto whole = run_mhbs("fit --set fit/table=" + shipped + " --json --output " + fresh_output_dir("fit_whole"));
+  const auto parts =
+      run_mhbs("fit --set 'fit/table=" + a + " , " + b + "' --json --output " + fresh_output_dir("fit_parts"));
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  ASSERT_EQ(parts.code, 0) << parts.err;
+  const auto jw = nlohmann::json::parse(whole.out), jp = nlohmann::json::parse(parts.out);
+  EXPECT_EQ(jp["records"], jw["records"]);
+  EXPECT_EQ(jp["laws"], jw["laws"]);
+  const auto bad = run_mhbs("fit --set 'fit/table=" + a + ",,' --output " + fresh_output_dir("fit_parts_bad"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("fit/table"), std::string::npos) << bad.err;
+}
+
 TEST(CampaignCli, SmallCampaignFitsTheLaws)
 {
   // 2 S_MH x 2 sigma_w x 2 sigma3' on 300 disks to 3 % strain (~10 s): the table has
