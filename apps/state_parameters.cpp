@@ -73,11 +73,15 @@ namespace mhbs::app
         {"t4", &fit::MacroLawConstants::t4, "the E50 transition law: sigma* = t4 sigma_tMH (S - S0)^t5"},
         {"t5", &fit::MacroLawConstants::t5, "the E50 transition law"},
         {"t6", &fit::MacroLawConstants::t6,
-         "the E50 transition law: sharpness of 1 / (1 + (sigma3'/sigma*)^t6), not fitted"},
+         "the E50 transition law: sharpness of 1 / (1 + (sigma3'/sigma*)^t6), given (fit/free = t6 fits it)"},
         {"f0", &fit::MacroLawConstants::f0,
          "the linear phi law (not the paper's) [deg]: f0 - f1 (S - S0) - f2 sigma_tMH/pa"},
         {"f1", &fit::MacroLawConstants::f1, "the linear phi law [deg]"},
         {"f2", &fit::MacroLawConstants::f2, "the linear phi law [deg]"},
+        {"g1", &fit::MacroLawConstants::g1,
+         "the linear c law (not the paper's): pa (g1 sigma_tMH/pa + g2) (S - S0)^g3"},
+        {"g2", &fit::MacroLawConstants::g2, "the linear c law"},
+        {"g3", &fit::MacroLawConstants::g3, "the linear c law"},
     };
 
     const std::pair<const char *, const char *> law_choices[] = {

@@ -62,6 +62,12 @@ namespace mhbs::fit
     return k.f0 - k.f1 * excess_saturation(s, k) - k.f2 * sigma_t / p_a;
   }
 
+  double cohesion_linear(const MacroState &s, const MacroLawConstants &k)
+  {
+    const double sigma_t = micro::hydrate_properties_eq5(s.hydrate).sigma_t;
+    return p_a * (k.g1 * sigma_t / p_a + k.g2) * std::pow(excess_saturation(s, k), k.g3);
+  }
+
   const std::vector<Law> &laws()
   {
     using K                             = MacroLawConstants;
@@ -76,9 +82,10 @@ namespace mhbs::fit
          "E50 transition law",
          "E50",
          E50_transition,
-         // t6 is a shape constant, not fitted: σ3' = 1, 2, 3 MPa hardly resolve
-         // the sharpness of the transition (README: R² against t6); t1 is given
-         // too (free, it makes the sand's modulus fall with σ3').
+         // t6, the sharpness, is given by default: σ3' = 1, 2, 3 MPa hardly
+         // resolve it (a free t6 ran to a step on 18 tests); with the σ3' sweep of
+         // fit/data/dem_sweep_sigma3.csv `fit/free = t6` fits it (the
+         // dem_campaign preset). t1 is given (free, the sand's modulus falls with σ3').
          {{"t0", &K::t0}, {"t2", &K::t2}, {"t3", &K::t3}, {"t4", &K::t4}, {"t5", &K::t5}},
          false,
          {{"t1", &K::t1}, {"t6", &K::t6}}},
@@ -88,6 +95,7 @@ namespace mhbs::fit
          friction_angle_linear,
          {{"f0", &K::f0}, {"f1", &K::f1}, {"f2", &K::f2}},
          false},
+        {"c_linear", "c linear law", "c", cohesion_linear, {{"g1", &K::g1}, {"g2", &K::g2}, {"g3", &K::g3}}, false},
     };
     return table;
   }
@@ -97,46 +105,52 @@ namespace mhbs::fit
     static const std::vector<LawPreset> presets = [] {
       std::vector<LawPreset> p;
       p.push_back({"paper", "the constants printed in the paper (Eqs 8-16)", MacroLawConstants{}});
-      // `mhbs fit --set fit/table=fit/data/dem_campaign.csv`: the rate-converged
-      // 2000-disk campaign of README "Campaign and fits" (its command, the data, the
-      // standard errors). Test CampaignCli.DemCampaignPresetIsTheFitOfTheShippedCampaign
-      // refits the table and compares every constant.
+      // `mhbs fit --set fit/table=fit/data/dem_campaign.csv,fit/data/dem_campaign_seeds4_5.csv`:
+      // the rate-converged 2000-disk campaign of README "Campaign and fits" (its commands,
+      // the data, the standard errors), written by scripts/preset_from_fit.py. Test
+      // CampaignCli.DemCampaignPresetIsTheFitOfTheShippedCampaign refits the tables and
+      // compares every constant.
       MacroLawConstants k;
-      // E50_transition: R^2 = 0.962 over 81 points (t1 = 0, t6 = 10 given)
-      k.t0 = 460940461.0199135;
-      k.t2 = 6.985722775490523;
-      k.t3 = -0.2620773787231401;
-      k.t4 = 0.5474050983997056;
-      k.t5 = 0.3544877366125991;
-      // eq10a: R^2 = 0.981 over 27 points
-      k.B1 = 0.18300288504014445;
-      k.B2 = -0.37982783004942888;
-      k.B3 = 0.56749376788190087;
-      // eq10b: R^2 = 0.519 over 27 points
-      k.C0 = 24.458731448817733;
-      k.C1 = 0.35155854680584286;
-      k.C2 = 0.59745444772101941;
-      // eq12: R^2 = 0.638 over 81 points
-      k.a1 = -1360.8841870791541;
-      k.a2 = 18.424124096126967;
-      k.a3 = 0.066530166885780909;
-      // eq14: R^2 = 0.939 over 27 points
-      k.b1 = 0.32599192800413362;
-      k.b2 = 0.58043051617248653;
-      // eq16: R^2 = 0.519 over 27 points
-      k.c1       = 1.5391285866849442;
-      k.c2       = 0.45335443693124489;
-      k.phi_host = 28.877582778721223;
-      // eq8: R^2 = 0.753 over 81 points
-      k.A1 = -1265.8890270631018;
-      k.A2 = 147.20897166039259;
-      k.A3 = 35452.677950108948;
-      k.A4 = 0.067014840229157394;
-      // phi_linear: R^2 = 0.646 over 27 points
-      k.f0      = 25.702367399984176;
-      k.f1      = 11.768391245519478;
-      k.f2      = 0.068832398314433066;
-      k.E50_law = "E50_transition", k.c_law = "eq14", k.phi_law = "phi_linear"; // the best fits of each quantity
+      // E50_transition: R^2 = 0.958 over 153 points, of the 33 state means 0.972
+      k.t0 = 488098235.13257027;
+      k.t2 = 7.081698995412956;
+      k.t3 = -0.235811208000502;
+      k.t4 = 0.5047969390867442;
+      k.t5 = 0.30650189620303014;
+      k.t6 = 12.271433335314999;
+      // c_linear: R^2 = 0.970 over 45 points, of the 9 state means 0.992
+      k.g1 = 0.408537493643511;
+      k.g2 = -7.489013207967602;
+      k.g3 = 0.5846496190749959;
+      // eq10a: R^2 = 0.970 over 45 points, of the 9 state means 0.992
+      k.B1 = 0.1838418700758151;
+      k.B2 = -0.938114485471278;
+      k.B3 = 0.5846496116106518;
+      // eq10b: R^2 = 0.563 over 45 points, of the 9 state means 0.774
+      k.C0 = 909.0969481992465;
+      k.C1 = 873.9202865426518;
+      k.C2 = 0.004015035638611041;
+      // eq12: R^2 = 0.669 over 153 points, of the 33 state means 0.684
+      k.a1 = -1430.4134627436686;
+      k.a2 = 18.715025394512875;
+      k.a3 = 0.06424819595001692;
+      // eq14: R^2 = 0.921 over 45 points, of the 9 state means 0.942
+      k.b1 = 0.3213827559552968;
+      k.b2 = 0.5998104187244605;
+      // eq16: R^2 = 0.559 over 45 points, of the 9 state means 0.770
+      k.c1       = 1286.894915525673;
+      k.c2       = 0.003737853168593852;
+      k.phi_host = 1325.8422346755297;
+      // eq8: R^2 = 0.762 over 153 points, of the 33 state means 0.771
+      k.A1 = -1345.7292568866196;
+      k.A2 = 141.96106512260363;
+      k.A3 = 37543.498656198935;
+      k.A4 = 0.06642915245104578;
+      // phi_linear: R^2 = 0.671 over 45 points, of the 9 state means 0.923
+      k.f0      = 26.155523459684378;
+      k.f1      = 12.116349083613224;
+      k.f2      = 0.07105115735495887;
+      k.E50_law = "E50_transition", k.c_law = "c_linear", k.phi_law = "phi_linear"; // the best fits of each quantity
       p.push_back({"dem_campaign", "fitted to this engine's rate-converged 2000-disk campaign (README)", k});
       return p;
     }();

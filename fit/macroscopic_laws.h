@@ -49,6 +49,11 @@ namespace mhbs::fit
     // power forms of Eqs 10b/16 degenerate on the DEM data: exponents → 0);
     // φ → f0, the host sand's angle, as S → S0 and σtMH → 0.
     double f0 = 24.0, f1 = 10.0, f2 = 0.05;
+    // Not the paper's: c linear in σtMH with an intercept (README "Campaign and
+    // fits"). c = pa (g1 σtMH/pa + g2)(S − S0)^g3: Eq 10a's form with σtMH for σw,
+    // so that it carries T and ρ as Eq 14 does (Eq 14, c ∝ σtMH, misses the
+    // DEM's state means beyond their seed scatter).
+    double g1 = 0.3, g2 = 0.0, g3 = 0.5;
     // The laws the surrogate uses (keys of laws(), one per quantity): the paper's
     // Eqs 12, 14, 16 unless a preset or a fitted surrogate.prm names others.
     std::string E50_law = "eq12", c_law = "eq14", phi_law = "eq16";
@@ -80,6 +85,7 @@ namespace mhbs::fit
   double friction_angle_eq16(const MacroState &s, const MacroLawConstants &k = {});
   double E50_transition(const MacroState &s, const MacroLawConstants &k = {});
   double friction_angle_linear(const MacroState &s, const MacroLawConstants &k = {});
+  double cohesion_linear(const MacroState &s, const MacroLawConstants &k = {});
 
   /// One law as a table row: the fits choose its free constants from it, the
   /// checks name them.

@@ -28,7 +28,9 @@ work, seed = sys.argv[1], sys.argv[2]
 for r in ("0.05", "0.005"):
     j = json.load(open(f"{work}/rate_{r}_{seed}.json"))
     runs = sorted(j["runs"], key=lambda x: x["sigma3"])
-    vals = [j["c"], j["phi"]] + [x["peak_t_step"] for x in runs] + [x["E50"] for x in runs] + [j["steps"]]
+    # steps: of the three runs, as the first 31 seeds were recorded
+    vals = [j["c"], j["phi"]] + [x["peak_t_step"] for x in runs] + [x["E50"] for x in runs] + \
+        [sum(x["steps"] for x in runs)]
     print(",".join([seed, r] + [repr(float(v)) if i < 8 else str(int(v)) for i, v in enumerate(vals)]))
 PY
 )

@@ -178,6 +178,27 @@ TEST(LawFits, TransitionLawIsRecoveredFromItsOwnData)
   EXPECT_THROW(fit_laws(data, k6, {"t4"}), mhbs::InputError);            // fitted already: not a given constant
 }
 
+TEST(LawFits, LinearCohesionLawIsRecoveredFromItsOwnData)
+{
+  // c = pa (g1 σtMH/pa + g2)(S − S0)^g3 (not the paper's): by hand at one state,
+  // then data on the campaign's grid (T and ρ varied, so that σtMH is not σw)
+  // give the constants back from the default start.
+  MacroLawConstants truth;
+  truth.g1 = 0.42, truth.g2 = -1.5, truth.g3 = 0.61;
+  MacroState s;
+  s.hydrate = {10e6, 1.0, 900.0}, s.S_MH = 0.4;
+  const double pa = 1.01e5, st = mhbs::micro::hydrate_properties_eq5(s.hydrate).sigma_t;
+  EXPECT_NEAR(cohesion_linear(s, truth), pa * (0.42 * st / pa - 1.5) * std::pow(0.2, 0.61), 1e-6);
+  std::vector<CampaignRecord> data;
+  for (auto r : synthetic(truth, 0.0, true))
+    r.c = cohesion_linear(r.state, truth), data.push_back(r);
+  MacroLawConstants k;
+  const auto        fits = fit_laws(data, k);
+  EXPECT_GT(find(fits, "c_linear").r2, 1 - 1e-10);
+  for (auto [fitted, exact] : {std::pair{k.g1, truth.g1}, {k.g2, truth.g2}, {k.g3, truth.g3}})
+    EXPECT_NEAR(fitted / exact, 1, 1e-6);
+}
+
 TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)
 {
   // 1 % multiplicative noise on 144 tests: each fitted constant lies within 4

@@ -289,12 +289,16 @@ TEST(CampaignCli, KilledCampaignResumesWithTheReadmeCommand)
 TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
 {
   // `laws/preset = dem_campaign` holds the constants that `mhbs fit` gives for the
-  // shipped campaign table (fit/data/dem_campaign.csv, README "Campaign and fits"):
+  // shipped campaign tables (fit/data/dem_campaign*.csv, README "Campaign and fits"):
   // refitting the table reproduces every preset constant, so the preset can be
   // regenerated and is not a hand-edited set. A constant given explicitly overrides
   // the preset's.
-  const std::string table = std::string(MHBS_SOURCE_DIR) + "/fit/data/dem_campaign.csv";
-  const auto        r     = run_mhbs("fit --set fit/table=" + table + " --json --output " + fresh_output_dir("preset"));
+  const std::string data = std::string(MHBS_SOURCE_DIR) + "/fit/data/";
+  // seeds 1-3, the further seeds, the σ3' sweep that resolves t6 (freed)
+  const std::string table =
+      data + "dem_campaign.csv," + data + "dem_campaign_extra_seeds.csv," + data + "dem_sweep_sigma3.csv";
+  const auto r =
+      run_mhbs("fit --set fit/table=" + table + " --set fit/free=t6 --json --output " + fresh_output_dir("preset"));
   ASSERT_EQ(r.code, 0) << r.err;
   const auto              laws    = nlohmann::json::parse(r.out)["laws"];
   const MacroLawConstants preset  = std::find_if(law_presets().begin(), law_presets().end(), [](const auto &p) {
@@ -304,16 +308,20 @@ TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
   for (const auto &l : mhbs::fit::laws())
     {
       ASSERT_TRUE(laws.contains(l.key)) << l.key;
-      for (const auto &[name, member] : l.constants)
+      auto fitted_constants = l.constants;
+      for (const auto &g : l.given)
+        if (std::string(g.first) == "t6")
+          fitted_constants.push_back(g); // fit/free = t6
+        else                             // what the fit took as given: the defaults
+          EXPECT_EQ(preset.*g.second, MacroLawConstants{}.*g.second) << l.key << " " << g.first;
+      for (const auto &[name, member] : fitted_constants)
         {
           const double fitted = laws[l.key]["constants"][name].get<double>();
           EXPECT_NEAR(preset.*member, fitted, 1e-6 * std::abs(fitted) + 1e-12) << l.key << " " << name;
           ++checked;
         }
-      for (const auto &[name, member] : l.given) // what the fit took as given: the defaults
-        EXPECT_EQ(preset.*member, MacroLawConstants{}.*member) << l.key << " " << name;
     }
-  EXPECT_EQ(checked, 26); // 18 of the paper's forms, 5 + 3 of the alternatives
+  EXPECT_EQ(checked, 30); // 18 of the paper's forms, 6 + 3 + 3 of the alternatives
   const auto surrogate = [](const std::string &extra) {
     const auto s = run_mhbs("surrogate --set laws/preset=dem_campaign --set state/sigma_w=10e6 --set state/S_MH=0.4 "
                             "--set state/sigma3=1e6 --json " +
@@ -326,13 +334,13 @@ TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
   const auto j = surrogate("");
   // The preset's surrogate uses the best fit of each quantity (R² in the README).
   EXPECT_EQ(preset.E50_law, "E50_transition");
-  EXPECT_EQ(preset.c_law, "eq14");
+  EXPECT_EQ(preset.c_law, "c_linear");
   EXPECT_EQ(preset.phi_law, "phi_linear");
   EXPECT_DOUBLE_EQ(j["E50"].get<double>(), E50_transition(st, preset));
-  EXPECT_DOUBLE_EQ(j["c"].get<double>(), cohesion_eq14(st, preset));
+  EXPECT_DOUBLE_EQ(j["c"].get<double>(), cohesion_linear(st, preset));
   EXPECT_DOUBLE_EQ(j["phi"].get<double>(), friction_angle_linear(st, preset));
   EXPECT_DOUBLE_EQ(surrogate("--set laws/phi_law=eq16")["phi"].get<double>(), friction_angle_eq16(st, preset));
   MacroLawConstants changed = preset;
-  changed.b1                = 0.5;
-  EXPECT_DOUBLE_EQ(surrogate("--set laws/b1=0.5")["c"].get<double>(), cohesion_eq14(st, changed));
+  changed.g1                = 0.5;
+  EXPECT_DOUBLE_EQ(surrogate("--set laws/g1=0.5")["c"].get<double>(), cohesion_linear(st, changed));
 }
