@@ -430,9 +430,7 @@ namespace mhbs::app
         write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, "campaign.csv"));
         // The fitted laws through the points (scripts/plot_campaign.py).
         write_file_atomically(ctx.output->file("law_curves.csv"), fit::law_curves_csv(k, fits, records));
-        for (const auto &f : fits)
-          std::cerr << "campaign: fit " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
-                    << "\n";
+        print_fits(fits, "campaign: fit");
       }
     return {{"tests", records.size()},
             {"complete", !stopped},

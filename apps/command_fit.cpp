@@ -52,6 +52,20 @@ namespace mhbs::app
     return laws;
   }
 
+  void print_fits(const std::vector<fit::LawFit> &fits, const std::string &who)
+  {
+    for (const auto &f : fits)
+      {
+        std::cerr << who << ": " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
+                  << ", RMSE = " << f.rmse;
+        if (std::isfinite(f.r2_means))
+          std::cerr << "; " << f.states << " states: R^2 of the means = " << f.r2_means
+                    << " (a law right in the mean: ~" << f.r2_means_expected
+                    << "), lack of fit p = " << f.lack_of_fit_p;
+        std::cerr << "\n";
+      }
+  }
+
   namespace
   {
     /// The entries of "a, b,c" without their surrounding blanks (empty ones kept).
@@ -96,16 +110,7 @@ namespace mhbs::app
         write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, table));
         write_file_atomically(ctx.output->file("law_curves.csv"), fit::law_curves_csv(k, fits, records));
         if (!ctx.json)
-          for (const auto &f : fits)
-            {
-              std::cerr << "fit: " << f.law << " (" << f.quantity << ", " << f.points << " points): R^2 = " << f.r2
-                        << ", RMSE = " << f.rmse;
-              if (std::isfinite(f.r2_means))
-                std::cerr << "; " << f.states << " states: R^2 of the means = " << f.r2_means
-                          << " (a law right in the mean: ~" << f.r2_means_expected
-                          << "), lack of fit p = " << f.lack_of_fit_p;
-              std::cerr << "\n";
-            }
+          print_fits(fits, "fit");
       }
     return {{"table", table},
             {"records", records.size()},
