@@ -16,6 +16,10 @@ namespace mhbs::fit
 {
   namespace
   {
+    /// Rows whose S_MH differ by less than this are one saturation (a campaign's
+    /// measured S_MH scatter by ~1e-12 about its target): one state, one curve.
+    constexpr double saturation_group_tolerance = 0.005;
+
     double quantity_of(const CampaignRecord &r, const std::string &q)
     {
       return q == "E50" ? r.E50 : q == "c" ? r.c : r.phi;
@@ -33,7 +37,8 @@ namespace mhbs::fit
     bool same_state(const CampaignRecord &a, const CampaignRecord &b, const std::string &q)
     {
       return a.state.hydrate.sigma_w == b.state.hydrate.sigma_w && a.state.hydrate.T == b.state.hydrate.T &&
-             a.state.hydrate.rho == b.state.hydrate.rho && std::abs(a.state.S_MH - b.state.S_MH) < 0.005 &&
+             a.state.hydrate.rho == b.state.hydrate.rho &&
+             std::abs(a.state.S_MH - b.state.S_MH) < saturation_group_tolerance &&
              (q != "E50" || a.state.sigma3 == b.state.sigma3);
     }
 
@@ -285,8 +290,9 @@ namespace mhbs::fit
     double              sigma_w_min = INFINITY, sigma_w_max = -INFINITY;
     for (const auto &r : records)
       {
-        auto g = std::find_if(groups.begin(), groups.end(),
-                              [&](const Group &q) { return std::abs(q.first - r.state.S_MH) < 0.005; });
+        auto g = std::find_if(groups.begin(), groups.end(), [&](const Group &q) {
+          return std::abs(q.first - r.state.S_MH) < saturation_group_tolerance;
+        });
         if (g == groups.end())
           g = groups.insert(groups.end(), Group{r.state.S_MH});
         g->sum += r.state.S_MH, ++g->n;
