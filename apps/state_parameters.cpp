@@ -79,9 +79,16 @@ namespace mhbs::app
         {"f1", &fit::MacroLawConstants::f1, "the linear phi law [deg]"},
         {"f2", &fit::MacroLawConstants::f2, "the linear phi law [deg]"},
         {"g1", &fit::MacroLawConstants::g1,
-         "the linear c law (not the paper's): pa (g1 sigma_tMH/pa + g2) (S - S0)^g3"},
+         "the linear c law (not the paper's): pa (g1 sigma_tMH/pa + g2 + g4 (S - S0)) (S - S0)^g3"},
         {"g2", &fit::MacroLawConstants::g2, "the linear c law"},
         {"g3", &fit::MacroLawConstants::g3, "the linear c law"},
+        {"g4", &fit::MacroLawConstants::g4, "the linear c law"},
+        {"h0", &fit::MacroLawConstants::h0,
+         "the phi decay law (not the paper's) [deg]: h0 + (h4 - h0) exp(-max(0, sigma_tMH/pa - h2) (S - S0)^h3 / h1)"},
+        {"h1", &fit::MacroLawConstants::h1, "the phi decay law"},
+        {"h2", &fit::MacroLawConstants::h2, "the phi decay law: sigma_tMH/pa below which phi is the host's"},
+        {"h3", &fit::MacroLawConstants::h3, "the phi decay law"},
+        {"h4", &fit::MacroLawConstants::h4, "the phi decay law [deg]: the host sand's angle, given (not fitted)"},
     };
 
     const std::pair<const char *, const char *> law_choices[] = {

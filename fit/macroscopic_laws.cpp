@@ -2,6 +2,7 @@
 
 #include "micro/input_error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,7 +66,15 @@ namespace mhbs::fit
   double cohesion_linear(const MacroState &s, const MacroLawConstants &k)
   {
     const double sigma_t = micro::hydrate_properties_eq5(s.hydrate).sigma_t;
-    return p_a * (k.g1 * sigma_t / p_a + k.g2) * std::pow(excess_saturation(s, k), k.g3);
+    const double x       = excess_saturation(s, k);
+    return p_a * (k.g1 * sigma_t / p_a + k.g2 + k.g4 * x) * std::pow(x, k.g3);
+  }
+
+  double friction_angle_decay(const MacroState &s, const MacroLawConstants &k)
+  {
+    const double sigma_t = micro::hydrate_properties_eq5(s.hydrate).sigma_t;
+    const double X       = std::max(0.0, sigma_t / p_a - k.h2) * std::pow(excess_saturation(s, k), k.h3);
+    return k.h0 + (k.h4 - k.h0) * std::exp(-X / k.h1);
   }
 
   const std::vector<Law> &laws()
@@ -95,7 +104,21 @@ namespace mhbs::fit
          friction_angle_linear,
          {{"f0", &K::f0}, {"f1", &K::f1}, {"f2", &K::f2}},
          false},
-        {"c_linear", "c linear law", "c", cohesion_linear, {{"g1", &K::g1}, {"g2", &K::g2}, {"g3", &K::g3}}, false},
+        {"c_linear",
+         "c linear law",
+         "c",
+         cohesion_linear,
+         {{"g1", &K::g1}, {"g2", &K::g2}, {"g3", &K::g3}, {"g4", &K::g4}},
+         false},
+        // h4, the host sand's angle that φ starts from, is given (the data do not
+        // reach X = 0: free, it extrapolates to 31 ± 3°).
+        {"phi_decay",
+         "phi decay law",
+         "phi",
+         friction_angle_decay,
+         {{"h0", &K::h0}, {"h1", &K::h1}, {"h2", &K::h2}, {"h3", &K::h3}},
+         false,
+         {{"h4", &K::h4}}},
     };
     return table;
   }
@@ -111,46 +134,52 @@ namespace mhbs::fit
       // CampaignCli.DemCampaignPresetIsTheFitOfTheShippedCampaign refits the tables and
       // compares every constant.
       MacroLawConstants k;
-      // E50_transition: R^2 = 0.958 over 153 points, of the 33 state means 0.972
-      k.t0 = 488098235.13257027;
-      k.t2 = 7.081698995412956;
-      k.t3 = -0.235811208000502;
-      k.t4 = 0.5047969390867442;
-      k.t5 = 0.30650189620303014;
-      k.t6 = 12.271433335314999;
-      // c_linear: R^2 = 0.970 over 45 points, of the 9 state means 0.992
-      k.g1 = 0.408537493643511;
-      k.g2 = -7.489013207967602;
-      k.g3 = 0.5846496190749959;
-      // eq10a: R^2 = 0.970 over 45 points, of the 9 state means 0.992
-      k.B1 = 0.1838418700758151;
-      k.B2 = -0.938114485471278;
-      k.B3 = 0.5846496116106518;
-      // eq10b: R^2 = 0.563 over 45 points, of the 9 state means 0.774
-      k.C0 = 909.0969481992465;
-      k.C1 = 873.9202865426518;
-      k.C2 = 0.004015035638611041;
-      // eq12: R^2 = 0.669 over 153 points, of the 33 state means 0.684
-      k.a1 = -1430.4134627436686;
-      k.a2 = 18.715025394512875;
-      k.a3 = 0.06424819595001692;
-      // eq14: R^2 = 0.921 over 45 points, of the 9 state means 0.942
-      k.b1 = 0.3213827559552968;
-      k.b2 = 0.5998104187244605;
-      // eq16: R^2 = 0.559 over 45 points, of the 9 state means 0.770
-      k.c1       = 1286.894915525673;
-      k.c2       = 0.003737853168593852;
-      k.phi_host = 1325.8422346755297;
-      // eq8: R^2 = 0.762 over 153 points, of the 33 state means 0.771
-      k.A1 = -1345.7292568866196;
-      k.A2 = 141.96106512260363;
-      k.A3 = 37543.498656198935;
-      k.A4 = 0.06642915245104578;
-      // phi_linear: R^2 = 0.671 over 45 points, of the 9 state means 0.923
-      k.f0      = 26.155523459684378;
-      k.f1      = 12.116349083613224;
-      k.f2      = 0.07105115735495887;
-      k.E50_law = "E50_transition", k.c_law = "c_linear", k.phi_law = "phi_linear"; // the best fits of each quantity
+      // E50_transition: R^2 = 0.958 over 207 points, of the 33 state means 0.973
+      k.t0 = 481995025.13411105;
+      k.t2 = 7.045332826433564;
+      k.t3 = -0.23334397294854148;
+      k.t4 = 0.5121933961499918;
+      k.t5 = 0.31289789793450973;
+      k.t6 = 12.009393302763314;
+      // c_linear: R^2 = 0.977 over 63 points, of the 9 state means 0.997
+      k.g1 = 0.29724885961833;
+      k.g2 = -9.774970518316232;
+      k.g3 = 0.3737018133514989;
+      k.g4 = 19.639876621614775;
+      // eq10a: R^2 = 0.971 over 63 points, of the 9 state means 0.991
+      k.B1 = 0.17995941731201875;
+      k.B2 = -0.6004482453321389;
+      k.B3 = 0.5697466526610264;
+      // eq10b: R^2 = 0.550 over 63 points, of the 9 state means 0.768
+      k.C0 = 1475.8082318949123;
+      k.C1 = 1441.0917762499168;
+      k.C2 = 0.002435867099019246;
+      // eq12: R^2 = 0.665 over 207 points, of the 33 state means 0.683
+      k.a1 = -1395.1214257870497;
+      k.a2 = 18.512758394820786;
+      k.a3 = 0.06715652309030884;
+      // eq14: R^2 = 0.926 over 63 points, of the 9 state means 0.945
+      k.b1 = 0.3181981288799477;
+      k.b2 = 0.5838284179389044;
+      // eq16: R^2 = 0.545 over 63 points, of the 9 state means 0.761
+      k.c1       = 1609.498450417578;
+      k.c2       = 0.0029729940275805716;
+      k.phi_host = 1647.9022783285372;
+      // eq8: R^2 = 0.763 over 207 points, of the 33 state means 0.771
+      k.A1 = -1309.1236902763599;
+      k.A2 = 141.92516385245716;
+      k.A3 = 36828.375394057875;
+      k.A4 = 0.06909293290821342;
+      // phi_decay: R^2 = 0.702 over 63 points, of the 9 state means 0.981
+      k.h0 = 15.715854464983163;
+      k.h1 = 4.777714329468607;
+      k.h2 = 26.49846323837393;
+      k.h3 = 0.9684323332179764;
+      // phi_linear: R^2 = 0.643 over 63 points, of the 9 state means 0.898
+      k.f0      = 25.615057022833053;
+      k.f1      = 11.746747112539007;
+      k.f2      = 0.07016215128300925;
+      k.E50_law = "E50_transition", k.c_law = "c_linear", k.phi_law = "phi_decay"; // the best fits of each quantity
       p.push_back({"dem_campaign", "fitted to this engine's rate-converged 2000-disk campaign (README)", k});
       return p;
     }();

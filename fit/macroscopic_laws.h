@@ -49,11 +49,20 @@ namespace mhbs::fit
     // power forms of Eqs 10b/16 degenerate on the DEM data: exponents → 0);
     // φ → f0, the host sand's angle, as S → S0 and σtMH → 0.
     double f0 = 24.0, f1 = 10.0, f2 = 0.05;
+    // Not the paper's: φ decaying from the host sand's angle as the bonds grow
+    // (README "Campaign and fits"). φ = h0 + (h4 − h0) exp(−X/h1),
+    // X = max(0, σtMH/pa − h2)(S − S0)^h3: the host's h4 (given: the host sand's
+    // secant angle, 24.5° measured) while the bonds are below a strength h2, the
+    // strongly bonded floor h0 at large X. The seven-seed campaign's φ means lie on
+    // one curve of the c law's variable, which the linear law misses (p 0.05).
+    double h0 = 15.0, h1 = 5.0, h2 = 20.0, h3 = 1.0, h4 = 24.5;
     // Not the paper's: c linear in σtMH with an intercept (README "Campaign and
-    // fits"). c = pa (g1 σtMH/pa + g2)(S − S0)^g3: Eq 10a's form with σtMH for σw,
-    // so that it carries T and ρ as Eq 14 does (Eq 14, c ∝ σtMH, misses the
-    // DEM's state means beyond their seed scatter).
-    double g1 = 0.3, g2 = 0.0, g3 = 0.5;
+    // fits"). c = pa (g1 σtMH/pa + g2 + g4 (S − S0))(S − S0)^g3: Eq 10a's form
+    // with σtMH for σw, so that it carries T and ρ as Eq 14 does (Eq 14, c ∝ σtMH,
+    // misses the DEM's state means beyond their seed scatter); g4 lets the
+    // strength at which c vanishes fall with the saturation (g4 = 0: the
+    // three-constant form, rejected by the seven-seed campaign, p 0.002).
+    double g1 = 0.3, g2 = 0.0, g3 = 0.5, g4 = 0.0;
     // The laws the surrogate uses (keys of laws(), one per quantity): the paper's
     // Eqs 12, 14, 16 unless a preset or a fitted surrogate.prm names others.
     std::string E50_law = "eq12", c_law = "eq14", phi_law = "eq16";
@@ -86,6 +95,7 @@ namespace mhbs::fit
   double E50_transition(const MacroState &s, const MacroLawConstants &k = {});
   double friction_angle_linear(const MacroState &s, const MacroLawConstants &k = {});
   double cohesion_linear(const MacroState &s, const MacroLawConstants &k = {});
+  double friction_angle_decay(const MacroState &s, const MacroLawConstants &k = {});
 
   /// One law as a table row: the fits choose its free constants from it, the
   /// checks name them.

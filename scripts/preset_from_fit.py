@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Write the `dem_campaign` preset of fit/macroscopic_laws.cpp from an `mhbs fit --json` summary.
 
-    mhbs fit --set fit/table=fit/data/dem_campaign.csv,fit/data/dem_campaign_seeds4_5.csv --json \
-        --output out/fit > out/fit.json
+    t=fit/data/dem_campaign.csv,fit/data/dem_campaign_seeds_4_9.csv,fit/data/dem_sweep_sigma3.csv
+    mhbs fit --set fit/table=$t --set fit/free=t6 --json --output out/fit > out/fit.json
     python3 scripts/preset_from_fit.py out/fit.json fit/macroscopic_laws.cpp
 
 Replaces the constants between `MacroLawConstants k;` and `k.E50_law = ...` of the

@@ -180,23 +180,52 @@ TEST(LawFits, TransitionLawIsRecoveredFromItsOwnData)
 
 TEST(LawFits, LinearCohesionLawIsRecoveredFromItsOwnData)
 {
-  // c = pa (g1 σtMH/pa + g2)(S − S0)^g3 (not the paper's): by hand at one state,
-  // then data on the campaign's grid (T and ρ varied, so that σtMH is not σw)
-  // give the constants back from the default start.
+  // c = pa (g1 σtMH/pa + g2 + g4 (S − S0))(S − S0)^g3 (not the paper's): by hand
+  // at one state, then data on the campaign's grid (T and ρ varied, so that σtMH
+  // is not σw) give the constants back from the default start (g4 = 0).
   MacroLawConstants truth;
-  truth.g1 = 0.42, truth.g2 = -1.5, truth.g3 = 0.61;
+  truth.g1 = 0.42, truth.g2 = -1.5, truth.g3 = 0.61, truth.g4 = 3.0;
   MacroState s;
   s.hydrate = {10e6, 1.0, 900.0}, s.S_MH = 0.4;
   const double pa = 1.01e5, st = mhbs::micro::hydrate_properties_eq5(s.hydrate).sigma_t;
-  EXPECT_NEAR(cohesion_linear(s, truth), pa * (0.42 * st / pa - 1.5) * std::pow(0.2, 0.61), 1e-6);
+  EXPECT_NEAR(cohesion_linear(s, truth), pa * (0.42 * st / pa - 1.5 + 3.0 * 0.2) * std::pow(0.2, 0.61), 1e-6);
   std::vector<CampaignRecord> data;
   for (auto r : synthetic(truth, 0.0, true))
     r.c = cohesion_linear(r.state, truth), data.push_back(r);
   MacroLawConstants k;
   const auto        fits = fit_laws(data, k);
   EXPECT_GT(find(fits, "c_linear").r2, 1 - 1e-10);
-  for (auto [fitted, exact] : {std::pair{k.g1, truth.g1}, {k.g2, truth.g2}, {k.g3, truth.g3}})
+  for (auto [fitted, exact] : {std::pair{k.g1, truth.g1}, {k.g2, truth.g2}, {k.g3, truth.g3}, {k.g4, truth.g4}})
     EXPECT_NEAR(fitted / exact, 1, 1e-6);
+}
+
+TEST(LawFits, PhiDecayLawIsRecoveredFromItsOwnData)
+{
+  // φ = h0 + (h4 − h0) exp(−max(0, σtMH/pa − h2)(S − S0)^h3 / h1) (not the
+  // paper's): by hand at one state, exactly the host's h4 below the threshold
+  // strength h2, then its own data on the campaign's grid give h0–h3 back from
+  // the default start with h4 given (unchanged by the fit).
+  MacroLawConstants truth;
+  truth.h0 = 15.5, truth.h1 = 4.5, truth.h2 = 25.0, truth.h3 = 0.9;
+  MacroState s;
+  s.hydrate = {10e6, 1.0, 900.0}, s.S_MH = 0.4;
+  const double pa = 1.01e5, st = mhbs::micro::hydrate_properties_eq5(s.hydrate).sigma_t;
+  ASSERT_GT(st / pa, truth.h2);
+  EXPECT_NEAR(friction_angle_decay(s, truth),
+              15.5 + (24.5 - 15.5) * std::exp(-(st / pa - 25.0) * std::pow(0.2, 0.9) / 4.5), 1e-12);
+  MacroState weak      = s;
+  weak.hydrate.sigma_w = 0.5e6; // σtMH ≈ 1.8 MPa < h2 pa = 2.5 MPa: no bond effect yet
+  ASSERT_LT(mhbs::micro::hydrate_properties_eq5(weak.hydrate).sigma_t / pa, truth.h2);
+  EXPECT_EQ(friction_angle_decay(weak, truth), truth.h4);
+  std::vector<CampaignRecord> data;
+  for (auto r : synthetic(truth, 0.0, true))
+    r.phi = friction_angle_decay(r.state, truth), data.push_back(r);
+  MacroLawConstants k;
+  const auto        fits = fit_laws(data, k);
+  EXPECT_GT(find(fits, "phi_decay").r2, 1 - 1e-10);
+  for (auto [fitted, exact] : {std::pair{k.h0, truth.h0}, {k.h1, truth.h1}, {k.h2, truth.h2}, {k.h3, truth.h3}})
+    EXPECT_NEAR(fitted / exact, 1, 1e-6);
+  EXPECT_EQ(k.h4, truth.h4) << "h4 is given";
 }
 
 TEST(LawFits, NoisyDataGivesConstantsWithinTheirStandardErrors)

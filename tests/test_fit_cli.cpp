@@ -294,9 +294,9 @@ TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
   // regenerated and is not a hand-edited set. A constant given explicitly overrides
   // the preset's.
   const std::string data = std::string(MHBS_SOURCE_DIR) + "/fit/data/";
-  // seeds 1-3, the further seeds, the σ3' sweep that resolves t6 (freed)
+  // seeds 1-3, seeds 4-9, the σ3' sweep that resolves t6 (freed)
   const std::string table =
-      data + "dem_campaign.csv," + data + "dem_campaign_extra_seeds.csv," + data + "dem_sweep_sigma3.csv";
+      data + "dem_campaign.csv," + data + "dem_campaign_seeds_4_9.csv," + data + "dem_sweep_sigma3.csv";
   const auto r =
       run_mhbs("fit --set fit/table=" + table + " --set fit/free=t6 --json --output " + fresh_output_dir("preset"));
   ASSERT_EQ(r.code, 0) << r.err;
@@ -321,7 +321,7 @@ TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
           ++checked;
         }
     }
-  EXPECT_EQ(checked, 30); // 18 of the paper's forms, 6 + 3 + 3 of the alternatives
+  EXPECT_EQ(checked, 35); // 18 of the paper's forms, 6 + 3 + 4 + 4 of the alternatives
   const auto surrogate = [](const std::string &extra) {
     const auto s = run_mhbs("surrogate --set laws/preset=dem_campaign --set state/sigma_w=10e6 --set state/S_MH=0.4 "
                             "--set state/sigma3=1e6 --json " +
@@ -335,10 +335,10 @@ TEST(CampaignCli, DemCampaignPresetIsTheFitOfTheShippedCampaign)
   // The preset's surrogate uses the best fit of each quantity (R² in the README).
   EXPECT_EQ(preset.E50_law, "E50_transition");
   EXPECT_EQ(preset.c_law, "c_linear");
-  EXPECT_EQ(preset.phi_law, "phi_linear");
+  EXPECT_EQ(preset.phi_law, "phi_decay");
   EXPECT_DOUBLE_EQ(j["E50"].get<double>(), E50_transition(st, preset));
   EXPECT_DOUBLE_EQ(j["c"].get<double>(), cohesion_linear(st, preset));
-  EXPECT_DOUBLE_EQ(j["phi"].get<double>(), friction_angle_linear(st, preset));
+  EXPECT_DOUBLE_EQ(j["phi"].get<double>(), friction_angle_decay(st, preset));
   EXPECT_DOUBLE_EQ(surrogate("--set laws/phi_law=eq16")["phi"].get<double>(), friction_angle_eq16(st, preset));
   MacroLawConstants changed = preset;
   changed.g1                = 0.5;
