@@ -23,7 +23,9 @@
 // Prints one line per (mode, size, threads) with the best and median of the repeats
 // (every repeat starts from a copy of the same prepared state), and the best rate
 // per second of process CPU time (upd/cpu-s: with one thread, the rate while it
-// ran — robust on a core shared with other jobs; with two, the rate per core).
+// ran — robust on a core shared with other jobs; with two, the rate per core),
+// and a hash of the final state (state_hash(); `*`: the repeats or copies
+// differed), to check that a build or a thread count leaves the bits alone.
 // `--threads 1x2` runs two one-thread copies at once (two std::threads, each its
 // own system) and prints their summed rates: what the two cores give on
 // independent work, so 2 × (two threads) / (1x2) is the two-thread speed-up on
@@ -41,6 +43,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <functional>
 #include <memory>
@@ -91,7 +94,29 @@ namespace
   {
     std::vector<double> rate, per_step, cpu_rate;
     std::uint64_t       updates = 0, rebuilds = 0;
+    std::uint64_t       state = 0;    ///< state_hash() after the timed steps
+    bool                same  = true; ///< every repeat (and copy) ended in that state
   };
+
+  /// FNV-1a over the bits of every disk's position, velocity, spin and force
+  /// after the timed steps: equal hashes mean bitwise equal runs, so an
+  /// optimisation that must not change results is checked on the timed workload
+  /// itself (against another build, another thread count, another repeat).
+  template <class Sys>
+  std::uint64_t state_hash(const Sys &sys)
+  {
+    std::uint64_t h = 1469598103934665603ull;
+    const auto   &p = sys.particles;
+    for (const std::vector<double> *a : {&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.torque})
+      for (const double v : *a)
+        {
+          std::uint64_t b;
+          std::memcpy(&b, &v, sizeof b);
+          for (int k = 0; k < 8; ++k, b >>= 8)
+            h = (h ^ (b & 0xffu)) * 1099511628211ull;
+        }
+    return h;
+  }
 
   /// Times `steps` steps of copies of `base`, `repeat` times; `control(sys)` runs
   /// before each step (the servo of the walled workloads).
@@ -131,6 +156,9 @@ namespace
         s.rate.push_back(s.updates / t);
         s.per_step.push_back(t / steps);
         s.cpu_rate.push_back(s.updates / c);
+        const std::uint64_t h = state_hash(sys);
+        s.same                = s.same && (r == 0 || h == s.state);
+        s.state               = h;
       }
     std::sort(s.cpu_rate.begin(), s.cpu_rate.end());
     std::sort(s.rate.begin(), s.rate.end());
@@ -151,10 +179,12 @@ namespace
   void print(const char *mode, long series, long n, const Threads &th, long reorder, std::size_t bonds,
              std::size_t pairs, double phi, long steps, const Series &s, double prep)
   {
-    std::printf("%-9s %3ld %7ld %3s %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f\n", mode, series,
-                n, th.name().c_str(), reorder, bonds, pairs, phi, double(s.updates) / steps,
+    char state[24];
+    std::snprintf(state, sizeof state, "%016llx%s", static_cast<unsigned long long>(s.state), s.same ? "" : "*");
+    std::printf("%-9s %3ld %7ld %3s %3ld %7zu %8zu %6.4f %9.0f %6llu %11.3e %11.3e %11.3e %11.3e %8.1f %17s\n", mode,
+                series, n, th.name().c_str(), reorder, bonds, pairs, phi, double(s.updates) / steps,
                 static_cast<unsigned long long>(s.rebuilds), s.rate.back(), s.rate[s.rate.size() / 2],
-                s.cpu_rate.back(), s.per_step.front(), prep);
+                s.cpu_rate.back(), s.per_step.front(), prep, state);
     std::fflush(stdout);
   }
 
@@ -263,6 +293,8 @@ namespace
           sum.per_step[r] = std::max(sum.per_step[r], runs[c].per_step[r]);
           sum.updates += runs[c].updates;
         }
+    for (int c = 1; c < th.copies; ++c)
+      sum.same = sum.same && runs[c].same && runs[c].state == sum.state;
     return sum;
   }
 
@@ -335,9 +367,9 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "unknown mode '%s' (allowed: bonded, unbonded, periodic)\n", mode.c_str());
         return 2;
       }
-  std::printf("%-9s %3s %7s %3s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s\n", "mode", "ser", "disks", "thr",
+  std::printf("%-9s %3s %7s %3s %3s %7s %8s %6s %9s %6s %11s %11s %11s %11s %8s %17s\n", "mode", "ser", "disks", "thr",
               "ord", "bonds", "pairs", "phi", "upd/step", "rebld", "best upd/s", "med upd/s", "upd/cpu-s",
-              "best s/step", "prep[s]");
+              "best s/step", "prep[s]", "state");
   for (long n : sizes)
     {
       // Prepared once per size; the series interleave the peer's run (--between)

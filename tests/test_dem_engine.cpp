@@ -236,3 +236,31 @@ TEST(DemEngine, BreakageFastPathAgreesWithEq3Everywhere)
     }
   EXPECT_GT(checked, 190000);
 }
+
+// A step recomputes every disk's force, also of the disks that have no pair at
+// all: a long run of them before the first touching pair must get a zero force
+// and no second kick from the last step's force (a pair loop that zeroes the
+// accumulators just ahead of itself and kicks the disks it has passed — a
+// variant measured for issue 12 — got this wrong, and this test failed on it).
+// Disks 0..599 are isolated; disk 0 carries a force of 1 N/m set by hand after
+// refresh(), so one undamped step must give it exactly v = (dt/2)·1/m (the
+// first half kick only) and leave its force at zero. Exact: the same operations.
+TEST(DemEngine, DisksWithoutPairsGetAZeroForceAndNoSecondKick)
+{
+  DemSystem s;
+  s.damping        = 0.0;
+  s.cell.walls.pos = {-100.0, 100.0, -1.0, 1.0};
+  for (int k = 0; k < 600; ++k)
+    s.particles.add(-90.0 + 0.1 * k, 0.0, R, rho);
+  s.particles.add(50.0, 0.0, R, rho);
+  s.particles.add(50.0 + 1.9 * R, 0.0, R, rho); // overlapping: one touching pair
+  s.dt = 1e-6;
+  s.refresh();
+  ASSERT_EQ(s.touching_pairs(), 1u);
+  s.particles.fx[0] = 1.0;
+  s.step();
+  EXPECT_EQ(s.particles.fx[0], 0.0);
+  EXPECT_EQ(s.particles.vx[0], 0.5 * s.dt * 1.0 * s.particles.inv_mass[0]);
+  EXPECT_GT(s.particles.fx[601], 0.0); // the pair pushes 601 right
+  EXPECT_EQ(s.particles.fx[600], -s.particles.fx[601]);
+}
