@@ -287,14 +287,15 @@ namespace
       t.join();
     Series sum = runs[0];
     for (int c = 1; c < th.copies; ++c)
-      for (std::size_t r = 0; r < sum.rate.size(); ++r)
-        {
-          sum.rate[r] += runs[c].rate[r], sum.cpu_rate[r] += runs[c].cpu_rate[r];
-          sum.per_step[r] = std::max(sum.per_step[r], runs[c].per_step[r]);
-          sum.updates += runs[c].updates;
-        }
-    for (int c = 1; c < th.copies; ++c)
-      sum.same = sum.same && runs[c].same && runs[c].state == sum.state;
+      {
+        for (std::size_t r = 0; r < sum.rate.size(); ++r)
+          {
+            sum.rate[r] += runs[c].rate[r], sum.cpu_rate[r] += runs[c].cpu_rate[r];
+            sum.per_step[r] = std::max(sum.per_step[r], runs[c].per_step[r]);
+          }
+        sum.updates += runs[c].updates; // once per copy (it was added once per repeat)
+        sum.same = sum.same && runs[c].same && runs[c].state == sum.state;
+      }
     return sum;
   }
 
