@@ -342,9 +342,15 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::start_force_pass()
   {
-    ++force_passes_;
     if (cross_marks_.size() < static_cast<std::size_t>(threads))
       cross_marks_.resize(threads), drift_marks_.resize(threads);
+    if (++force_passes_ >= detail::PassMark::all_items) // the cross marks' progress keys need e < 2³²
+      {
+        for (auto *marks : {&cross_marks_, &drift_marks_})
+          for (detail::PassMark &m : *marks)
+            m.publish(0);
+        force_passes_ = 1;
+      }
   }
 
   template <class Cell>
@@ -413,18 +419,24 @@ namespace mhbs::micro::dem
     double start = detail::wall_clock(), busy = 0;
     for (std::uint32_t q = lo; q < hi; ++q)
       Fx[q] = Fy[q] = T[q] = 0.0;
-    double gx, gy, ta, tb;
+    double              gx, gy, ta, tb;
+    const std::uint64_t e = force_passes_;
+    // A in ascending pair order, published every 16 pairs: the earlier thread
+    // needs a cross pair when it reaches its i, and a periodic cell's wrapped
+    // pairs (i in the first rows) are needed at once, so it waits for those only.
     for (std::uint32_t c = cross_start_[t]; c < cross_start_[t + 1]; ++c) // A
       {
         const std::uint32_t k = cross_[c];
-        if (!pair(k, gx, gy, ta, tb))
-          continue;
-        ++touching;
-        const std::uint32_t b = pj[k];
-        Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+        if (pair(k, gx, gy, ta, tb))
+          {
+            ++touching;
+            const std::uint32_t b = pj[k];
+            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+          }
+        if ((c - cross_start_[t]) % 16 == 15)
+          cross_marks_[t].publish(e, k + 1);
       }
-    cross_marks_[t].publish(force_passes_);
-    bool cross_stored = false;                                         // the later threads' cross pairs of this pass
+    cross_marks_[t].publish(e, detail::PassMark::all_items);
     for (std::uint32_t k = part_k_[t], end = part_k_[t + 1]; k < end;) // B, a's sums in registers (pair_forces())
       {
         const std::uint32_t a  = pi[k];
@@ -434,12 +446,9 @@ namespace mhbs::micro::dem
             const std::uint32_t b = pj[k];
             if (b >= hi) // a cross pair, evaluated in A by the owner of b
               {
-                if (!cross_stored)
-                  {
-                    for (int u = t + 1; u < nt; ++u)
-                      cross_marks_[u].wait_for(force_passes_);
-                    cross_stored = true;
-                  }
+                const auto u =
+                    nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), b) - part_lo_.begin() - 1;
+                cross_marks_[std::size_t(u)].wait_for(e, k + 1); // its A has stored pair k
                 double fx, fy, lx, ly;
                 if (stored(k, fx, fy, lx, ly))
                   sx -= fx, sy -= fy, st += -r[a] * fs[k];

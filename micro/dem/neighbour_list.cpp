@@ -58,9 +58,15 @@ namespace mhbs::micro::dem
     template <class Cell>
     void find_candidates(const LinkedCells &grid, const std::vector<std::uint32_t> &cell_start,
                          const std::vector<std::uint32_t> &cell_items, const Particles &p, const Cell &cell,
-                         double skin, std::size_t lo, std::size_t hi, std::vector<std::uint32_t> &new_i,
-                         std::vector<std::uint32_t> &new_j)
+                         double skin, std::size_t lo, std::size_t hi, std::vector<std::uint32_t> &out_i,
+                         std::vector<std::uint32_t> &out_j)
     {
+      // The lists grow in local vectors (the buffers moved in and out): the
+      // threads' output vectors sit side by side in System::team_i_, and a
+      // push_back into them would move their shared cache line between the
+      // cores at every pair (the search ran 4× slower per disk on two threads).
+      std::vector<std::uint32_t> new_i, new_j;
+      new_i.swap(out_i), new_j.swap(out_j);
       const long nx = grid.nx, ny = grid.ny;
       new_i.clear(), new_j.clear();
       for (std::size_t a = lo; a < hi; ++a)
@@ -91,6 +97,7 @@ namespace mhbs::micro::dem
               }
           std::sort(new_j.begin() + first, new_j.end());
         }
+      out_i.swap(new_i), out_j.swap(new_j);
     }
 
     /// Interleaves the bits of (cx, cy): the cell's position on the Morton curve.
@@ -164,9 +171,12 @@ namespace mhbs::micro::dem
       }
     if (failure) // the same for every thread (read after the single's barrier)
       return;
-    const std::size_t n = particles.size();
-    find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, n * t / nt, n * (t + 1) / nt, team_i_[t],
-                    team_j_[t]);
+    // Each thread searches the disks of its force-pass range where that is
+    // current (sized from the measured busy times, so a slower core gets fewer).
+    const std::size_t n     = particles.size();
+    const bool        owned = part_threads_ == nt;
+    const std::size_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
+    find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, lo, hi, team_i_[t], team_j_[t]);
 #pragma omp barrier
 #pragma omp single
     {
@@ -183,8 +193,7 @@ namespace mhbs::micro::dem
     const auto first = [&](std::size_t q) {
       return static_cast<std::size_t>(std::lower_bound(pairs.i.begin(), pairs.i.end(), q) - pairs.i.begin());
     };
-    carry_history(pairs, first(n * t / nt), first(n * (t + 1) / nt), new_i_.data() + off, new_j_.data() + off, count,
-                  new_fs_.data() + off);
+    carry_history(pairs, first(lo), first(hi), new_i_.data() + off, new_j_.data() + off, count, new_fs_.data() + off);
 #pragma omp barrier
 #pragma omp single
     {

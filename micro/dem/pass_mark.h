@@ -31,6 +31,16 @@ namespace mhbs::micro::dem::detail
         if (spin > 4000)
           std::this_thread::yield();
     }
+
+    /// Progress inside a pass, for a writer that stores its items in ascending
+    /// order: publish(e, k) says "of pass e, every item below k is written"
+    /// (all_items: the whole part), so a reader waits for the items it needs,
+    /// not for the whole part. The mark holds e·2³² + k, ordered like (e, k):
+    /// the pass numbers stay below 2³² (System::start_force_pass() restarts them).
+    static constexpr std::uint32_t all_items = 0xffffffffu;
+    static constexpr std::uint64_t progress(std::uint64_t e, std::uint32_t k) { return e << 32 | k; }
+    void                           publish(std::uint64_t e, std::uint32_t k) { publish(progress(e, k)); }
+    void                           wait_for(std::uint64_t e, std::uint32_t k) const { wait_for(progress(e, k)); }
   };
 
   /// A barrier of marks: thread t of nt marks pass e and waits for every other
