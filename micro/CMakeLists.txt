@@ -7,6 +7,7 @@ add_library(mhbs_micro STATIC
   saturation.cpp
   interrupt.cpp
   dem/system.cpp
+  dem/thread_team.cpp
   dem/neighbour_list.cpp
   dem/forces.cpp
   dem/integrator.cpp
@@ -39,8 +40,11 @@ endif()
 # HDF5 state files (RVE, wellbore checkpoints). Debian's parallel hdf5.h includes mpi.h, hence MPI::MPI_C.
 target_link_libraries(mhbs_micro PUBLIC mhbs_flags Eigen3::Eigen ${HDF5_C_LIBRARIES} MPI::MPI_C)
 target_include_directories(mhbs_micro PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-# OpenMP is optional: the force loops are parallel when it is there, and their
-# results do not depend on the thread count either way.
+# The engine's threads are its own (std::thread, dem/thread_team.h); OpenMP is
+# optional and only vectorises its `omp simd` loops (the results are the same
+# bits either way). The team's workers are std::threads.
+find_package(Threads REQUIRED)
+target_link_libraries(mhbs_micro PUBLIC Threads::Threads)
 if(TARGET OpenMP::OpenMP_CXX)
   target_link_libraries(mhbs_micro PUBLIC OpenMP::OpenMP_CXX)
 endif()

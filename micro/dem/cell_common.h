@@ -48,8 +48,8 @@ namespace mhbs::micro::dem
 
   namespace detail
   {
-    /// One thread, no OpenMP region (its outlined body runs slower): the
-    /// particles are independent, so the loop is vectorised. Kick and move are
+    /// One thread's loop (no thread team): the particles are independent, so
+    /// the loop is vectorised. Kick and move are
     /// taken by value: through references the compiler assumed a store could
     /// move their array pointers and ran the loop scalar.
     /// Particles [lo, hi); the parallel step calls it for each thread's range.

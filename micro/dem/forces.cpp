@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "micro/dem/omp_team.h"
+#include "micro/dem/thread_team.h"
 
 namespace mhbs::micro::dem
 {
@@ -374,9 +374,14 @@ namespace mhbs::micro::dem
   void System<Cell>::parallel_forces(double h)
   {
     start_force_pass();
+    detail::TeamCounts counts(threads);
+    auto               body = [&](int t) {
+      auto &c = counts[t];
+      force_pass(h, c.touching, c.evals, c.broken, false);
+    };
+    detail::ThreadTeam::of_this_thread(threads).run(body);
     std::uint64_t touching = 0, evals = 0, broken = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
-    force_pass(h, touching, evals, broken, false);
+    counts.sum(touching, evals, broken);
     contact_updates += touching + evals;
     if (broken > 0)
       record_breaks();
@@ -401,8 +406,9 @@ namespace mhbs::micro::dem
     const int nt = detail::team_size(), t = detail::thread_id();
     if (!lists_ready)
       {
-#pragma omp single
-        prepare_force_lists(nt);
+        if (t == 0)
+          prepare_force_lists(nt);
+        detail::team_barrier();
       }
     const auto           pair   = pair_kernel(*this, h);
     const auto           bond   = bond_kernel(*this, h);
@@ -470,7 +476,7 @@ namespace mhbs::micro::dem
             evals += u != 0, broken += u == 2;
           }
         busy += detail::wall_clock() - start;
-#pragma omp barrier
+        detail::team_barrier();
         start = detail::wall_clock();
         for (std::uint32_t q = lo; q < hi; ++q)
           {

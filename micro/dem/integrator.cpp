@@ -9,7 +9,7 @@
 #include <cmath>
 #include <exception>
 
-#include "micro/dem/omp_team.h"
+#include "micro/dem/thread_team.h"
 
 namespace mhbs::micro::dem
 {
@@ -69,8 +69,8 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::kick(double half_dt)
   {
-    // One thread only (parallel_step() kicks each thread's range itself): no
-    // OpenMP region, whose outlined body would run slower.
+    // One thread only (parallel_step() kicks each thread's range itself): a
+    // plain loop, no thread team.
     HalfKick(particles, damping, half_dt).range(0, static_cast<std::int64_t>(particles.size()));
   }
 
@@ -100,7 +100,7 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::parallel_step()
   {
-    // One parallel region per step (three fork/joins before): the same
+    // One run of the thread team per step (no system call: thread_team.h): the same
     // per-particle operations and the same sums in the same order as step() on
     // one thread, so the same bits.
     const HalfKick     kick_k(particles, damping, 0.5 * dt);
@@ -111,21 +111,24 @@ namespace mhbs::micro::dem
     const auto         move = cell.begin_drift(a, dt);
     time += dt;
     ++steps;
-    std::uint64_t      touching = 0, evals = 0, broken = 0;
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
     if (team_moved_.size() < static_cast<std::size_t>(threads))
       team_moved_.resize(threads);
     start_force_pass();
-#pragma omp parallel num_threads(threads) reduction(+ : touching, evals, broken)
-    {
+    detail::TeamCounts counts(threads);
+    auto               body = [&](int) {
       // Each thread's range through the vectorised loop of one thread (an `omp
       // for simd` over the functors ran scalar: HalfKick::range()): the range of
       // its last force pass where the partition is current, so that its disks
       // stay in its core's cache; any split gives the same bits.
       const int          nt = detail::team_size(), t = detail::thread_id();
+      auto              &c     = counts[t];
       const bool         owned = part_threads_ == nt;
       const std::int64_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
-      team_moved_[t] = detail::serial_kick_and_drift(lo, hi, kick_k, move);
+      // Read before the drift marks: thread 0 counts its force pass in busy_steps_
+      // after them, and a thread reading it later would take the other branch.
+      const bool lists_stale = force_lists_stale(nt);
+      team_moved_[t]         = detail::serial_kick_and_drift(lo, hi, kick_k, move);
       detail::mark_and_wait(drift_marks_, t, nt, force_passes_); // every drift done: a barrier
       // Every thread decides from the same inputs, so all take the same branch
       // and a step without a rebuild or new lists has no barrier here. Work that
@@ -133,33 +136,36 @@ namespace mhbs::micro::dem
       // barrier: a slower thread may still be reading them.
       const double moved2  = *std::max_element(team_moved_.begin(), team_moved_.begin() + nt);
       const bool   rebuild = cell.needs_rebuild(moved2, reach_, skin);
-      if (rebuild || force_lists_stale(nt))
+      if (rebuild || lists_stale)
         {
-#pragma omp barrier
+          detail::team_barrier();
           if (rebuild)
             rebuild_neighbours_in_team(failure);
           else
             {
-#pragma omp single
-              prepare_force_lists(nt);
+              if (t == 0)
+                prepare_force_lists(nt);
+              detail::team_barrier();
             }
         }
       if (!failure) // the same for every thread (read after the rebuild's barriers)
         {
-          force_pass(dt, touching, evals, broken, true);
+          force_pass(dt, c.touching, c.evals, c.broken, true);
           // The wall forces on this thread's particles, complete after its force
           // pass (no barrier; the walls' totals are summed after the region),
           // then their second half kick (a new HalfKick: a rebuild may have
           // renumbered the arrays).
-          const int t = detail::thread_id();
           cell.boundary_forces_range(particles, particles.fx.data(), particles.fy.data(), part_lo_[t], part_lo_[t + 1]);
           const HalfKick second(particles, damping, 0.5 * dt);
           second.range(part_lo_[t], part_lo_[t + 1]);
         }
-    }
+    };
+    detail::ThreadTeam::of_this_thread(threads).run(body);
     if (failure)
       std::rethrow_exception(failure);
     cell.sum_boundary_forces();
+    std::uint64_t touching = 0, evals = 0, broken = 0;
+    counts.sum(touching, evals, broken);
     contact_updates += touching + evals;
     if (broken > 0)
       record_breaks();

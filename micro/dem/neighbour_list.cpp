@@ -10,7 +10,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "micro/dem/omp_team.h"
+#include "micro/dem/thread_team.h"
 
 namespace mhbs::micro::dem
 {
@@ -158,17 +158,18 @@ namespace mhbs::micro::dem
     // the same order). Each thread then puts its pairs in place and carries
     // their histories; binning before and the lists after stay on one thread.
     const int nt = detail::team_size(), t = detail::thread_id();
-#pragma omp single
-    try
-      {
-        prepare_rebuild();
-        if (team_i_.size() < static_cast<std::size_t>(nt))
-          team_i_.resize(nt), team_j_.resize(nt);
-      }
-    catch (...)
-      {
-        failure = std::current_exception();
-      }
+    if (t == 0)
+      try
+        {
+          prepare_rebuild();
+          if (team_i_.size() < static_cast<std::size_t>(nt))
+            team_i_.resize(nt), team_j_.resize(nt);
+        }
+      catch (...)
+        {
+          failure = std::current_exception();
+        }
+    detail::team_barrier();
     if (failure) // the same for every thread (read after the single's barrier)
       return;
     // Each thread searches the disks of its force-pass range where that is
@@ -177,14 +178,15 @@ namespace mhbs::micro::dem
     const bool        owned = part_threads_ == nt;
     const std::size_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
     find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, lo, hi, team_i_[t], team_j_[t]);
-#pragma omp barrier
-#pragma omp single
-    {
-      team_offset_.assign(nt + 1, 0);
-      for (int u = 0; u < nt; ++u)
-        team_offset_[u + 1] = team_offset_[u] + team_i_[u].size();
-      new_i_.resize(team_offset_[nt]), new_j_.resize(team_offset_[nt]), new_fs_.resize(team_offset_[nt]);
-    }
+    detail::team_barrier();
+    if (t == 0)
+      {
+        team_offset_.assign(nt + 1, 0);
+        for (int u = 0; u < nt; ++u)
+          team_offset_[u + 1] = team_offset_[u] + team_i_[u].size();
+        new_i_.resize(team_offset_[nt]), new_j_.resize(team_offset_[nt]), new_fs_.resize(team_offset_[nt]);
+      }
+    detail::team_barrier();
     // Each thread puts its pairs in place and carries their histories from the
     // old pairs of the same disk range (keys of other ranges never match).
     const std::size_t off = team_offset_[t], count = team_i_[t].size();
@@ -194,12 +196,13 @@ namespace mhbs::micro::dem
       return static_cast<std::size_t>(std::lower_bound(pairs.i.begin(), pairs.i.end(), q) - pairs.i.begin());
     };
     carry_history(pairs, first(lo), first(hi), new_i_.data() + off, new_j_.data() + off, count, new_fs_.data() + off);
-#pragma omp barrier
-#pragma omp single
-    {
-      adopt_new_pairs();
-      prepare_force_lists(nt);
-    }
+    detail::team_barrier();
+    if (t == 0)
+      {
+        adopt_new_pairs();
+        prepare_force_lists(nt);
+      }
+    detail::team_barrier();
   }
 
   template <class Cell>

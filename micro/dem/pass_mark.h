@@ -3,8 +3,9 @@
 
 #include <atomic>
 #include <cstdint>
-#include <thread>
 #include <vector>
+
+#include "micro/dem/thread_team.h"
 
 namespace mhbs::micro::dem::detail
 {
@@ -25,11 +26,8 @@ namespace mhbs::micro::dem::detail
     void publish(std::uint64_t e) { pass.store(e, std::memory_order_release); }
     void wait_for(std::uint64_t e) const
     {
-      // Spin (the mark is due within microseconds); yield after a while, so
-      // that more threads than cores still make progress.
-      for (int spin = 0; pass.load(std::memory_order_acquire) < e; ++spin)
-        if (spin > 4000)
-          std::this_thread::yield();
+      // The mark is due within microseconds: spin (a yield is a system call).
+      spin_until([&] { return pass.load(std::memory_order_acquire) >= e; });
     }
 
     /// Progress inside a pass, for a writer that stores its items in ascending
