@@ -180,8 +180,9 @@ namespace mhbs::micro::dem
         fx[k] = gx, fy[k] = gy, ti[k] = ta, tj[k] = tb;
         if (m != BreakMode::none)
           {
-            mode[k]        = m;
-            fresh_break[k] = 1;
+            fx[k] = fy[k] = ti[k] = tj[k] = 0.0; // a broken bond stores +0 (the bond sums add it)
+            mode[k]                       = m;
+            fresh_break[k]                = 1;
             return 2;
           }
         return 1;
@@ -418,7 +419,6 @@ namespace mhbs::micro::dem
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
     const auto         *bs = bp_start_.data(), *br = bp_ref_.data();
     const double       *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
-    const BondState    *bst      = bonds.state.data();
     const bool          any_bond = bonds.intact > 0;
     const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
     // This thread's busy time, waits at the barriers excluded (rebalance_shares()).
@@ -483,9 +483,10 @@ namespace mhbs::micro::dem
             double sx = Fx[q], sy = Fy[q], st = T[q];
             for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
               {
+                // No intact test: a broken bond's stored forces are +0, and
+                // adding +0 leaves these sums' bits alone (they start at +0
+                // and so never become −0); the test read a BondState per bond.
                 const std::uint32_t ref = br[s], k = ref >> 1;
-                if (!bst[k].intact)
-                  continue;
                 if (ref & 1u)
                   sx += bfx[k], sy += bfy[k], st += btj[k];
                 else
