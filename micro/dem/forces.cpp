@@ -406,11 +406,7 @@ namespace mhbs::micro::dem
     //      its particles' intact bonds in bond order (the bond lists).
     const int nt = detail::team_size(), t = detail::thread_id();
     if (!lists_ready)
-      {
-        if (t == 0)
-          prepare_force_lists(nt);
-        detail::team_barrier();
-      }
+      detail::team_single([&] { prepare_force_lists(nt); });
     const auto           pair   = pair_kernel(*this, h);
     const auto           bond   = bond_kernel(*this, h);
     const auto           stored = detail::pair_force_view(*this);

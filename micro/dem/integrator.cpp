@@ -103,12 +103,11 @@ namespace mhbs::micro::dem
     // One run of the thread team per step (no system call: thread_team.h): the same
     // per-particle operations and the same sums in the same order as step() on
     // one thread, so the same bits.
-    const HalfKick     kick_k(particles, damping, 0.5 * dt);
-    const std::int64_t n = static_cast<std::int64_t>(particles.size());
-    Particles         &p = particles;
-    const DriftArrays  a{p.x.data(),     p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(),
+    const HalfKick    kick_k(particles, damping, 0.5 * dt);
+    Particles        &p = particles;
+    const DriftArrays a{p.x.data(),     p.y.data(),    p.theta.data(), p.vx.data(), p.vy.data(),
                         p.omega.data(), x_ref_.data(), y_ref_.data(),  p.size()};
-    const auto         move = cell.begin_drift(a, dt);
+    const auto        move = cell.begin_drift(a, dt);
     time += dt;
     ++steps;
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
@@ -121,14 +120,14 @@ namespace mhbs::micro::dem
       // for simd` over the functors ran scalar: HalfKick::range()): the range of
       // its last force pass where the partition is current, so that its disks
       // stay in its core's cache; any split gives the same bits.
-      const int          nt = detail::team_size(), t = detail::thread_id();
-      auto              &c     = counts[t];
-      const bool         owned = part_threads_ == nt;
-      const std::int64_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
+      const int   nt = detail::team_size(), t = detail::thread_id();
+      auto       &c = counts[t];
+      std::size_t lo, hi;
+      team_range(t, nt, lo, hi);
       // Read before the drift marks: thread 0 counts its force pass in busy_steps_
       // after them, and a thread reading it later would take the other branch.
       const bool lists_stale = force_lists_stale(nt);
-      team_moved_[t]         = detail::serial_kick_and_drift(lo, hi, kick_k, move);
+      team_moved_[t] = detail::serial_kick_and_drift(std::int64_t(lo), std::int64_t(hi), kick_k, move);
       detail::mark_and_wait(drift_marks_, t, nt, force_passes_); // every drift done: a barrier
       // Every thread decides from the same inputs, so all take the same branch
       // and a step without a rebuild or new lists has no barrier here. Work that
@@ -142,11 +141,7 @@ namespace mhbs::micro::dem
           if (rebuild)
             rebuild_neighbours_in_team(failure);
           else
-            {
-              if (t == 0)
-                prepare_force_lists(nt);
-              detail::team_barrier();
-            }
+            detail::team_single([&] { prepare_force_lists(nt); });
         }
       if (!failure) // the same for every thread (read after the rebuild's barriers)
         {

@@ -158,7 +158,7 @@ namespace mhbs::micro::dem
     // the same order). Each thread then puts its pairs in place and carries
     // their histories; binning before and the lists after stay on one thread.
     const int nt = detail::team_size(), t = detail::thread_id();
-    if (t == 0)
+    detail::team_single([&] {
       try
         {
           prepare_rebuild();
@@ -169,24 +169,21 @@ namespace mhbs::micro::dem
         {
           failure = std::current_exception();
         }
-    detail::team_barrier();
+    });
     if (failure) // the same for every thread (read after the single's barrier)
       return;
     // Each thread searches the disks of its force-pass range where that is
     // current (sized from the measured busy times, so a slower core gets fewer).
-    const std::size_t n     = particles.size();
-    const bool        owned = part_threads_ == nt;
-    const std::size_t lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
+    std::size_t lo, hi;
+    team_range(t, nt, lo, hi);
     find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, lo, hi, team_i_[t], team_j_[t]);
     detail::team_barrier();
-    if (t == 0)
-      {
-        team_offset_.assign(nt + 1, 0);
-        for (int u = 0; u < nt; ++u)
-          team_offset_[u + 1] = team_offset_[u] + team_i_[u].size();
-        new_i_.resize(team_offset_[nt]), new_j_.resize(team_offset_[nt]), new_fs_.resize(team_offset_[nt]);
-      }
-    detail::team_barrier();
+    detail::team_single([&] {
+      team_offset_.assign(nt + 1, 0);
+      for (int u = 0; u < nt; ++u)
+        team_offset_[u + 1] = team_offset_[u] + team_i_[u].size();
+      new_i_.resize(team_offset_[nt]), new_j_.resize(team_offset_[nt]), new_fs_.resize(team_offset_[nt]);
+    });
     // Each thread puts its pairs in place and carries their histories from the
     // old pairs of the same disk range (keys of other ranges never match).
     const std::size_t off = team_offset_[t], count = team_i_[t].size();
@@ -197,12 +194,10 @@ namespace mhbs::micro::dem
     };
     carry_history(pairs, first(lo), first(hi), new_i_.data() + off, new_j_.data() + off, count, new_fs_.data() + off);
     detail::team_barrier();
-    if (t == 0)
-      {
-        adopt_new_pairs();
-        prepare_force_lists(nt);
-      }
-    detail::team_barrier();
+    detail::team_single([&] {
+      adopt_new_pairs();
+      prepare_force_lists(nt);
+    });
   }
 
   template <class Cell>

@@ -229,7 +229,15 @@ namespace mhbs::micro::dem
     bool force_lists_stale(int nt) const; // whether prepare_force_lists() has work
     void start_force_pass();              // before a region's force_pass(): its number, the marks
     void build_partition(int nt);         // particle ranges and cross pairs per thread
-    void rebalance_shares(int nt);        // thread_shares from busy_ (balance_threads)
+    /// Thread t's disks [lo, hi) of nt: its force-pass range where the partition
+    /// is current for nt threads (a slower core has fewer), else an equal share.
+    void team_range(int t, int nt, std::size_t &lo, std::size_t &hi) const
+    {
+      const std::size_t n     = particles.size();
+      const bool        owned = part_threads_ == nt;
+      lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
+    }
+    void rebalance_shares(int nt); // thread_shares from busy_ (balance_threads)
     void record_breaks();
     // integrator.cpp
     void kick(double half_dt);

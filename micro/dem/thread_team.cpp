@@ -86,11 +86,7 @@ namespace mhbs::micro::dem::detail
         // this sleeper or this worker sees the new epoch (no lost wake-up).
         for (int spin = 0; epoch_.load(std::memory_order_acquire) == seen; ++spin)
           if (spin < 4000)
-            {
-#if defined(__x86_64__) || defined(__i386__)
-              __builtin_ia32_pause();
-#endif
-            }
+            cpu_pause();
           else if (spin < 5000)
             std::this_thread::yield();
           else

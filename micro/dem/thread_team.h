@@ -31,6 +31,14 @@ namespace mhbs::micro::dem::detail
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
 
+  /// The CPU's spin-wait hint (x86 `pause`; nothing elsewhere).
+  inline void cpu_pause()
+  {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+
   /// Spins until `done()` (a pause per try), yielding after a while so that more
   /// threads than cores still make progress.
   template <class Done>
@@ -38,11 +46,7 @@ namespace mhbs::micro::dem::detail
   {
     for (int spin = 0; !done(); ++spin)
       if (spin < 4000)
-        {
-#if defined(__x86_64__) || defined(__i386__)
-          __builtin_ia32_pause();
-#endif
-        }
+        cpu_pause();
       else
         std::this_thread::yield();
   }
@@ -103,6 +107,16 @@ namespace mhbs::micro::dem::detail
 
   /// ThreadTeam::barrier() of the team running the calling thread (nothing outside a run).
   void team_barrier();
+
+  /// OpenMP's `single` for the threads of a run: thread 0 runs `f`, and no
+  /// thread leaves before it has.
+  template <class F>
+  void team_single(F &&f)
+  {
+    if (thread_id() == 0)
+      f();
+    team_barrier();
+  }
 
   /// Per-thread counters of a run, one cache line each (summed after it).
   class TeamCounts
