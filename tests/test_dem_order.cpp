@@ -24,6 +24,25 @@ using namespace mhbs::micro::dem;
 
 namespace
 {
+  /// Bonds every other near pair of the list (in pair order, so by the smaller
+  /// end, as bonding does), strengths × `strength_factor`.
+  template <class Sys>
+  void bond_every_other_pair(Sys &s, double strength_factor)
+  {
+    const auto h = hydrate_properties_eq5({10e6, 1.0, 900.0});
+    for (std::size_t k = 0; k < s.pairs.size(); k += 2)
+      {
+        const std::uint32_t a = s.pairs.i[k], b = s.pairs.j[k];
+        if (s.overlap(a, b) > -1e-4)
+          {
+            const double   ra = s.particles.r[a], rb = s.particles.r[b];
+            BondParameters p = bond_parameters(bond_geometry(ra, rb, 0.8, 0.0), h);
+            p.R_tb *= strength_factor, p.R_cb *= strength_factor;
+            s.add_bond(a, b, p, equivalent_radius(ra, rb), 0.0);
+          }
+      }
+  }
+
   /// A small walled sample, half its touching pairs bonded, sheared by the
   /// platens for a while so that shear histories and bond forces are loaded
   /// (bond strengths × `strength_factor`: at 1 nearly all break in the shear).
@@ -39,18 +58,7 @@ namespace
       s.dt = probe.critical_time_step(0.4);
     }
     generate_sample(s, spec, 1500);
-    const auto h = hydrate_properties_eq5({10e6, 1.0, 900.0});
-    for (std::size_t k = 0; k < s.pairs.size(); k += 2)
-      {
-        const std::uint32_t a = s.pairs.i[k], b = s.pairs.j[k];
-        if (s.overlap(a, b) > -1e-4)
-          {
-            const double   ra = s.particles.r[a], rb = s.particles.r[b];
-            BondParameters p = bond_parameters(bond_geometry(ra, rb, 0.8, 0.0), h);
-            p.R_tb *= strength_factor, p.R_cb *= strength_factor;
-            s.add_bond(a, b, p, equivalent_radius(ra, rb), 0.0);
-          }
-      }
+    bond_every_other_pair(s, strength_factor);
     s.dt = s.critical_time_step(0.4);
     s.refresh();
     const double v                = 5.0 * s.cell.walls.height();
@@ -242,6 +250,46 @@ TEST(DemOrder, LoadBalancedSplitIsBitwiseIndependentOfTheShares)
       EXPECT_EQ(one.particles.torque, many.particles.torque);
       EXPECT_EQ(one.bonds.fx, many.bonds.fx);
       EXPECT_EQ(one.cell.walls.force, many.cell.walls.force);
+      EXPECT_EQ(one.contact_updates, many.contact_updates);
+    }
+}
+
+// Bonds that come by their smaller end (as bonding makes them) are split over
+// the threads like the pairs: a bond joining two threads' disks is evaluated
+// by the owner of its larger end, and the earlier thread adds it from storage
+// once marked. In a periodic cell the wrapped bonds join the first disks to
+// the last, so the first thread needs the last one's at once. With breaks,
+// against one thread, on 2 and 3 threads.
+TEST(DemOrder, BondsSplitLikeThePairsAreBitwiseIndependentOfTheThreadCount)
+{
+  PeriodicSystem base = sheared_periodic_sample(0);
+  bond_every_other_pair(base, 10.0);
+  base.refresh();
+  const std::size_t n = base.particles.size(), nb = base.bonds.size();
+  std::size_t       wrapped = 0;
+  for (std::size_t k = 0; k < nb; ++k)
+    {
+      const std::uint32_t a = base.bonds.i[k], b = base.bonds.j[k];
+      ASSERT_LT(a, b);
+      ASSERT_TRUE(k == 0 || base.bonds.i[k - 1] <= a) << "bonds by their smaller end";
+      wrapped += a < n / 3 && b >= 2 * n / 3;
+    }
+  ASSERT_GT(wrapped, 0u) << "the cell must have bonds across its periodic boundary";
+  base.cell.L[0][1] = 1e-4 / base.dt; // fast enough to break bonds
+  for (const int threads : {2, 3})
+    {
+      PeriodicSystem one = base, many = base;
+      many.threads = threads, many.parallel_min_items = 0;
+      one.run(300), many.run(300);
+      EXPECT_GT(one.bonds.breaks.size(), 0u) << "the run must break bonds";
+      EXPECT_LT(one.bonds.breaks.size(), nb / 2) << "and keep most";
+      EXPECT_EQ(one.bonds.breaks.size(), many.bonds.breaks.size()) << threads << " threads";
+      EXPECT_EQ(one.particles.x, many.particles.x) << threads << " threads";
+      EXPECT_EQ(one.particles.omega, many.particles.omega);
+      EXPECT_EQ(one.particles.fx, many.particles.fx);
+      EXPECT_EQ(one.particles.torque, many.particles.torque);
+      EXPECT_EQ(one.bonds.fx, many.bonds.fx);
+      EXPECT_EQ(one.bonds.tj, many.bonds.tj);
       EXPECT_EQ(one.contact_updates, many.contact_updates);
     }
 }

@@ -279,25 +279,52 @@ namespace mhbs::micro::dem
     rebalance_shares(nt);
     part_lo_.assign(nt + 1, 0), part_k_.assign(nt + 1, 0);
     part_lo_[nt] = static_cast<std::uint32_t>(n), part_k_[nt] = static_cast<std::uint32_t>(m);
-    // Bonds in contiguous ranges of the same shares (per-bond storage: any split).
-    const std::size_t nb = bonds.size();
+    // Bonds: by their smaller end's range where they come in that order
+    // (bonds_by_row_, force_pass()), else in contiguous ranges of the same shares
+    // (per-bond storage, then the bond lists: any split).
+    const std::size_t    nb = bonds.size();
+    const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
+    const auto           row = [&](std::size_t k) { return std::min(bi[k], bj[k]); };
     part_b_.assign(nt + 1, 0), part_b_[nt] = static_cast<std::uint32_t>(nb);
     double before = 0; // pairs' share of the ranges before t
     for (int t = 1; t < nt; ++t)
       {
         before += thread_shares[t - 1];
-        part_b_[t] =
-            static_cast<std::uint32_t>(std::min(nb, static_cast<std::size_t>(before * static_cast<double>(nb))));
         const std::size_t target = std::min(m, static_cast<std::size_t>(before * static_cast<double>(m)));
         std::uint32_t     lo     = target < m ? pi[target] : static_cast<std::uint32_t>(n);
         lo                       = std::max(lo, part_lo_[t - 1]);
         part_lo_[t]              = lo;
         part_k_[t] = static_cast<std::uint32_t>(std::lower_bound(pairs.i.begin(), pairs.i.end(), lo) - pairs.i.begin());
+        std::size_t first = static_cast<std::size_t>(before * static_cast<double>(nb)); // the first bond of t
+        if (bonds_by_row_)
+          for (std::size_t a = part_b_[t - 1], b = nb; (first = a) < b;) // the first with row(k) >= lo
+            {
+              const std::size_t c = a + (b - a) / 2;
+              (row(c) < lo ? a = c + 1 : b = c);
+            }
+        part_b_[t] = static_cast<std::uint32_t>(std::min(nb, first));
       }
     std::vector<int> owner(n);
     for (int t = 0; t < nt; ++t)
       for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
         owner[q] = t;
+    // The cross bonds of a range: its disk is the larger end, the smaller one in
+    // an earlier range (ascending bond index).
+    const auto cross_bond_of = [&](std::size_t k) {
+      const int u = owner[std::max(bi[k], bj[k])];
+      return row(k) < part_lo_[u] ? u : -1;
+    };
+    cross_b_start_.assign(nt + 1, 0), cross_b_.clear();
+    for (std::size_t k = 0; k < nb && bonds_by_row_; ++k)
+      if (const int u = cross_bond_of(k); u >= 0)
+        ++cross_b_start_[u + 1];
+    for (int t = 0; t < nt; ++t)
+      cross_b_start_[t + 1] += cross_b_start_[t];
+    cross_b_.resize(cross_b_start_[nt]);
+    std::vector<std::uint32_t> fill_b(cross_b_start_.begin(), cross_b_start_.end() - 1);
+    for (std::size_t k = 0; k < nb && bonds_by_row_; ++k)
+      if (const int u = cross_bond_of(k); u >= 0)
+        cross_b_[fill_b[u]++] = static_cast<std::uint32_t>(k);
     cross_start_.assign(nt + 1, 0);
     for (std::size_t k = 0; k < m; ++k)
       if (pi[k] < part_lo_[owner[pj[k]]])
@@ -344,10 +371,10 @@ namespace mhbs::micro::dem
   void System<Cell>::start_force_pass()
   {
     if (cross_marks_.size() < static_cast<std::size_t>(threads))
-      cross_marks_.resize(threads), drift_marks_.resize(threads);
+      cross_marks_.resize(threads), drift_marks_.resize(threads), bond_marks_.resize(threads);
     if (++force_passes_ >= detail::PassMark::all_items) // the cross marks' progress keys need e < 2³²
       {
-        for (auto *marks : {&cross_marks_, &drift_marks_})
+        for (auto *marks : {&cross_marks_, &drift_marks_, &bond_marks_})
           for (detail::PassMark &m : *marks)
             m.publish(0);
         force_passes_ = 1;
@@ -402,8 +429,15 @@ namespace mhbs::micro::dem
     //      the owner's run, which has by then long been marked);
     //   B  its own pairs in order, adding a cross pair's force (recomputed from
     //      its stored fn, fs) for i, once the later threads' marks say stored;
-    //   C  the bonds, split in the same shares, into per-bond storage; then each thread adds
-    //      its particles' intact bonds in bond order (the bond lists).
+    //   C  the bonds in bond order. Where they come by their smaller end
+    //      (bonds_by_row_), like the pairs: C1 its cross bonds (smaller end in
+    //      an earlier range: their index is below every bond of its own, so
+    //      they come first for its disks), adding into its end, stored and
+    //      marked for the other; C2 its own bonds in order, adding a later
+    //      thread's cross bond from storage once marked (no barrier, no
+    //      gather). Otherwise the bonds split in the same shares into per-bond
+    //      storage, a barrier, and each thread adds its particles' bonds in
+    //      bond order (the bond lists).
     const int nt = detail::team_size(), t = detail::thread_id();
     if (!lists_ready)
       detail::team_single([&] { prepare_force_lists(nt); });
@@ -464,7 +498,51 @@ namespace mhbs::micro::dem
           }
         Fx[a] = sx, Fy[a] = sy, T[a] = st;
       }
-    if (any_bond) // C
+    if (any_bond && bonds_by_row_) // C by rows
+      {
+        const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
+        for (std::uint32_t c = cross_b_start_[t]; c < cross_b_start_[t + 1]; ++c) // C1
+          {
+            const std::uint32_t k = cross_b_[c];
+            const int           u = bond(k, gx, gy, ta, tb);
+            evals += u != 0, broken += u == 2;
+            if (u == 1) // its end in this range is the larger one
+              {
+                if (bj[k] > bi[k])
+                  Fx[bj[k]] += gx, Fy[bj[k]] += gy, T[bj[k]] += tb;
+                else
+                  Fx[bi[k]] -= gx, Fy[bi[k]] -= gy, T[bi[k]] += ta;
+              }
+            if ((c - cross_b_start_[t]) % 16 == 15)
+              bond_marks_[t].publish(e, k + 1);
+          }
+        bond_marks_[t].publish(e, detail::PassMark::all_items);
+        for (std::uint32_t k = part_b_[t], end = part_b_[t + 1]; k < end; ++k) // C2
+          {
+            const std::uint32_t a = bi[k], b = bj[k];
+            if (std::max(a, b) >= hi) // a cross bond, evaluated in C1 by the owner of its larger end
+              {
+                const std::uint32_t w = std::max(a, b);
+                const auto          u =
+                    nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), w) - part_lo_.begin() - 1;
+                bond_marks_[std::size_t(u)].wait_for(e, k + 1);
+                // A broken bond's stored forces are +0, which leave the sums' bits alone.
+                if (a < b)
+                  Fx[a] -= bfx[k], Fy[a] -= bfy[k], T[a] += bti[k];
+                else
+                  Fx[b] += bfx[k], Fy[b] += bfy[k], T[b] += btj[k];
+                continue;
+              }
+            const int u = bond(k, gx, gy, ta, tb);
+            evals += u != 0, broken += u == 2;
+            if (u == 1) // a bond broken this step adds nothing
+              {
+                Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+                Fx[b] += gx, Fy[b] += gy, T[b] += tb;
+              }
+          }
+      }
+    else if (any_bond) // C by shares and the bond lists
       {
         for (std::int64_t k = part_b_[t]; k < part_b_[t + 1]; ++k)
           {

@@ -139,6 +139,11 @@ namespace mhbs::micro::dem
   {
     build_csr(particles.size(), bonds.i, bonds.j, bp_start_, bp_ref_);
     bond_csr_size_ = bonds.size();
+    // Bonds made from the sorted pair list come by their smaller end; a
+    // renumbering (permute()) or bonds added by hand may not.
+    bonds_by_row_ = true;
+    for (std::size_t k = 1; k < bonds.size() && bonds_by_row_; ++k)
+      bonds_by_row_ = std::min(bonds.i[k - 1], bonds.j[k - 1]) <= std::min(bonds.i[k], bonds.j[k]);
   }
 
   template <class Cell>

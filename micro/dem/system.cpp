@@ -50,7 +50,8 @@ namespace mhbs::micro::dem
   template void   System<Cell>::refresh();                                                                      \
   /* inline, but `extern template` suppresses them in the users' TUs at -O0: */                                 \
   template const std::int8_t *System<Cell>::pair_images_0() const;                                              \
-  template const std::int8_t *System<Cell>::pair_images_1() const;
+  template const std::int8_t *System<Cell>::pair_images_1() const;                                              \
+  template void               System<Cell>::team_range(int, int, std::size_t &, std::size_t &) const;
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)
 #undef MHBS_INSTANTIATE

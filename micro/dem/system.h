@@ -190,13 +190,18 @@ namespace mhbs::micro::dem
     std::size_t                bond_csr_size_ = 0;
     // Thread partition of parallel_forces(): particle ranges, their own pair
     // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
-    std::vector<std::uint32_t>    part_lo_, part_k_, part_b_, cross_start_, cross_; // part_b_: bond ranges
+    std::vector<std::uint32_t> part_lo_, part_k_, part_b_, cross_start_, cross_; // part_b_: bond ranges
+    // Bonds whose smaller end lies in an earlier range than their larger end, by
+    // the larger end's range (bonds_by_row_ only: see force_pass()).
+    std::vector<std::uint32_t>    cross_b_start_, cross_b_;
+    bool                          bonds_by_row_ = false; // min(i, j) never decreases along the bonds
     int                           part_threads_ = 0;
     std::vector<double>           busy_;             // per thread: force-pass seconds since the last partition
     int                           busy_steps_ = 0;   // force passes timed in busy_
     std::vector<double>           team_moved_;       // per thread: largest squared displacement of its drift
     std::vector<detail::PassMark> cross_marks_;      // per thread: its cross pairs of pass force_passes_ are stored
     std::vector<detail::PassMark> drift_marks_;      // per thread: its kick + drift before pass force_passes_ is done
+    std::vector<detail::PassMark> bond_marks_;       // per thread: its cross bonds of pass force_passes_ are stored
     std::uint64_t                 force_passes_ = 0; // parallel force passes so far (the marks' numbers)
     std::vector<std::int8_t>      image0_, image1_;  // see pair_images_0()
 
