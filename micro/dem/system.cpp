@@ -47,11 +47,7 @@ namespace mhbs::micro::dem
 #define MHBS_INSTANTIATE(Cell)                                                                                  \
   template double System<Cell>::overlap(std::uint32_t, std::uint32_t) const;                                    \
   template void   System<Cell>::add_bond(std::uint32_t, std::uint32_t, const BondParameters &, double, double); \
-  template void   System<Cell>::refresh();                                                                      \
-  /* inline, but `extern template` suppresses them in the users' TUs at -O0: */                                 \
-  template const std::int8_t *System<Cell>::pair_images_0() const;                                              \
-  template const std::int8_t *System<Cell>::pair_images_1() const;                                              \
-  template void               System<Cell>::team_range(int, int, std::size_t &, std::size_t &) const;
+  template void   System<Cell>::refresh();
   MHBS_INSTANTIATE(WalledCell)
   MHBS_INSTANTIATE(PeriodicCell)
 #undef MHBS_INSTANTIATE

@@ -255,6 +255,8 @@ namespace mhbs::micro::dem
 
   using DemSystem      = System<WalledCell>;
   using PeriodicSystem = System<PeriodicCell>;
-  extern template class System<WalledCell>;
-  extern template class System<PeriodicCell>;
+  // The members defined in the .cpp files are instantiated there for both cells
+  // (their MHBS_INSTANTIATE lists); inline ones where they are used. No `extern
+  // template class`: it kept the inline members from being instantiated at -O0
+  // (Debug builds failed to link whenever one was added).
 } // namespace mhbs::micro::dem
