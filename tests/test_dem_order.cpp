@@ -25,9 +25,10 @@ using namespace mhbs::micro::dem;
 namespace
 {
   /// Bonds every other near pair of the list (in pair order, so by the smaller
-  /// end, as bonding does), strengths × `strength_factor`.
+  /// end, as bonding does), strengths × `strength_factor`; `flip`: every other
+  /// bond from the larger end to the smaller (still in the order of the smaller).
   template <class Sys>
-  void bond_every_other_pair(Sys &s, double strength_factor)
+  void bond_every_other_pair(Sys &s, double strength_factor, bool flip = false)
   {
     const auto h = hydrate_properties_eq5({10e6, 1.0, 900.0});
     for (std::size_t k = 0; k < s.pairs.size(); k += 2)
@@ -39,6 +40,8 @@ namespace
             BondParameters p = bond_parameters(bond_geometry(ra, rb, 0.8, 0.0), h);
             p.R_tb *= strength_factor, p.R_cb *= strength_factor;
             s.add_bond(a, b, p, equivalent_radius(ra, rb), 0.0);
+            if (flip && s.bonds.size() % 2 == 0) // as permute() may leave a bond (add_bond() orders its ends)
+              std::swap(s.bonds.i.back(), s.bonds.j.back());
           }
       }
   }
@@ -258,23 +261,26 @@ TEST(DemOrder, LoadBalancedSplitIsBitwiseIndependentOfTheShares)
 // the threads like the pairs: a bond joining two threads' disks is evaluated
 // by the owner of its larger end, and the earlier thread adds it from storage
 // once marked. In a periodic cell the wrapped bonds join the first disks to
-// the last, so the first thread needs the last one's at once. With breaks,
-// against one thread, on 2 and 3 threads.
+// the last, so the first thread needs the last one's at once. Every other bond
+// points from its larger end to its smaller. With breaks, against one thread,
+// on 2 and 3 threads.
 TEST(DemOrder, BondsSplitLikeThePairsAreBitwiseIndependentOfTheThreadCount)
 {
   PeriodicSystem base = sheared_periodic_sample(0);
-  bond_every_other_pair(base, 10.0);
+  bond_every_other_pair(base, 10.0, true);
   base.refresh();
   const std::size_t n = base.particles.size(), nb = base.bonds.size();
-  std::size_t       wrapped = 0;
+  std::size_t       wrapped = 0, flipped = 0;
+  const auto        row = [&](std::size_t k) { return std::min(base.bonds.i[k], base.bonds.j[k]); };
   for (std::size_t k = 0; k < nb; ++k)
     {
-      const std::uint32_t a = base.bonds.i[k], b = base.bonds.j[k];
-      ASSERT_LT(a, b);
-      ASSERT_TRUE(k == 0 || base.bonds.i[k - 1] <= a) << "bonds by their smaller end";
+      const std::uint32_t a = row(k), b = std::max(base.bonds.i[k], base.bonds.j[k]);
+      ASSERT_TRUE(k == 0 || row(k - 1) <= a) << "bonds by their smaller end";
       wrapped += a < n / 3 && b >= 2 * n / 3;
+      flipped += base.bonds.i[k] > base.bonds.j[k];
     }
   ASSERT_GT(wrapped, 0u) << "the cell must have bonds across its periodic boundary";
+  ASSERT_GT(flipped, nb / 3);
   base.cell.L[0][1] = 1e-4 / base.dt; // fast enough to break bonds
   for (const int threads : {2, 3})
     {
