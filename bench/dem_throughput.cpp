@@ -4,7 +4,7 @@
 //
 //   dem_throughput [--sizes 400,2000,10000,50000] [--modes bonded,unbonded,periodic]
 //                  [--threads 1,2,1x2] [--steps 1000] [--repeat 3] [--reorder 0,1,-1]
-//                  [--series 1] [--between 'peer command, %n = disks'] [--skin f]
+//                  [--series 1] [--between 'peer command, %n = disks'] [--skin f] [--aspect a]
 //
 // Workloads (the paper's PSD, 6–9 mm disks, kn = 1e9, ks = 5e8 N/m², μ = 0.5, local
 // damping 0.7, dt = 0.5 √(m/k)_min):
@@ -20,6 +20,8 @@
 // `--skin f` sets the Verlet skin to f × the smallest radius (default: the
 // engine's own, 0.1); the walled workloads' forces do not depend on it, only
 // how often the list is rebuilt and how many candidate pairs it holds.
+// `--aspect a`: the periodic cell's height / width (default 1; e.g. 25 at 50k
+// gives rows as wide as a 2k square's, to tell the row width from the working set).
 // Prints one line per (mode, size, threads) with the best and median of the repeats
 // (every repeat starts from a copy of the same prepared state), and the best rate
 // per second of process CPU time (upd/cpu-s: with one thread, the rate while it
@@ -88,7 +90,8 @@ namespace
     return t.tv_sec + 1e-9 * t.tv_nsec;
   }
 
-  double skin_factor = 0; // --skin: Verlet skin / smallest radius (0: the engine's default)
+  double skin_factor     = 0;   // --skin: Verlet skin / smallest radius (0: the engine's default)
+  double periodic_aspect = 1.0; // --aspect: the periodic cell's height / width
 
   struct Series
   {
@@ -248,7 +251,7 @@ namespace
     base->damping    = 0.7;
     dem::SampleSpec ss;
     ss.particles = static_cast<std::size_t>(n);
-    ss.aspect    = 1.0;
+    ss.aspect    = periodic_aspect;
     {
       dem::PeriodicSystem probe;
       probe.contact = base->contact;
@@ -316,9 +319,19 @@ int main(int argc, char **argv)
   long                     steps = 1000, repeat = 3, series = 1;
   std::vector<long>        reorders = {0};
   std::string              between; // a peer's run, interleaved before every series
-  for (int i = 1; i + 1 < argc; i += 2)
+  const auto               usage = [&] {
+    std::fprintf(stderr,
+                               "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads 1,2,1x2] [--steps n] "
+                                             "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1,-1] [--skin f] "
+                                             "[--aspect a]\n",
+                               argv[0]);
+    return 2;
+  };
+  for (int i = 1; i < argc; i += 2)
     {
       const std::string a = argv[i];
+      if (i + 1 >= argc) // an option without its value (e.g. --help) must not run the defaults
+        return usage();
       if (a == "--sizes")
         sizes = list(argv[i + 1]);
       else if (a == "--threads")
@@ -353,14 +366,18 @@ int main(int argc, char **argv)
         reorders = list(argv[i + 1]);
       else if (a == "--skin")
         skin_factor = std::atof(argv[i + 1]);
-      else
+      else if (a == "--aspect")
         {
-          std::fprintf(stderr,
-                       "usage: %s [--sizes a,b] [--modes bonded,unbonded,periodic] [--threads 1,2,1x2] [--steps n] "
-                       "[--repeat n] [--series n] [--between 'command, %%n = disks'] [--reorder 0,1,-1] [--skin f]\n",
-                       argv[0]);
-          return 2;
+          periodic_aspect = std::atof(argv[i + 1]);
+          if (!(periodic_aspect >= 0.05 && periodic_aspect <= 100))
+            {
+              std::fprintf(stderr, "--aspect '%s': allowed: 0.05 to 100 (the periodic cell's height / width)\n",
+                           argv[i + 1]);
+              return 2;
+            }
         }
+      else
+        return usage();
     }
   for (const std::string &mode : modes)
     if (mode != "bonded" && mode != "unbonded" && mode != "periodic")
