@@ -308,34 +308,33 @@ namespace mhbs::micro::dem
     for (int t = 0; t < nt; ++t)
       for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
         owner[q] = t;
-    // The cross bonds of a range: its disk is the larger end, the smaller one in
-    // an earlier range (ascending bond index).
-    const auto cross_bond_of = [&](std::size_t k) {
-      const int u = owner[std::max(bi[k], bj[k])];
-      return row(k) < part_lo_[u] ? u : -1;
+    // Items [0, count) by the range that takes them (ascending index inside each
+    // range): of_k(k) is that range, or -1 for an item of its own range.
+    const auto by_range = [nt](std::size_t count, auto of_k, std::vector<std::uint32_t> &start,
+                               std::vector<std::uint32_t> &items) {
+      start.assign(nt + 1, 0);
+      for (std::size_t k = 0; k < count; ++k)
+        if (const int u = of_k(k); u >= 0)
+          ++start[u + 1];
+      for (int t = 0; t < nt; ++t)
+        start[t + 1] += start[t];
+      items.resize(start[nt]);
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < count; ++k)
+        if (const int u = of_k(k); u >= 0)
+          items[fill[u]++] = static_cast<std::uint32_t>(k);
     };
-    cross_b_start_.assign(nt + 1, 0), cross_b_.clear();
-    for (std::size_t k = 0; k < nb && bonds_by_row_; ++k)
-      if (const int u = cross_bond_of(k); u >= 0)
-        ++cross_b_start_[u + 1];
-    for (int t = 0; t < nt; ++t)
-      cross_b_start_[t + 1] += cross_b_start_[t];
-    cross_b_.resize(cross_b_start_[nt]);
-    std::vector<std::uint32_t> fill_b(cross_b_start_.begin(), cross_b_start_.end() - 1);
-    for (std::size_t k = 0; k < nb && bonds_by_row_; ++k)
-      if (const int u = cross_bond_of(k); u >= 0)
-        cross_b_[fill_b[u]++] = static_cast<std::uint32_t>(k);
-    cross_start_.assign(nt + 1, 0);
-    for (std::size_t k = 0; k < m; ++k)
-      if (pi[k] < part_lo_[owner[pj[k]]])
-        ++cross_start_[owner[pj[k]] + 1];
-    for (int t = 0; t < nt; ++t)
-      cross_start_[t + 1] += cross_start_[t];
-    cross_.resize(cross_start_[nt]);
-    std::vector<std::uint32_t> fill(cross_start_.begin(), cross_start_.end() - 1);
-    for (std::size_t k = 0; k < m; ++k) // ascending k inside each range
-      if (pi[k] < part_lo_[owner[pj[k]]])
-        cross_[fill[owner[pj[k]]]++] = static_cast<std::uint32_t>(k);
+    // A cross pair (bond) goes to the range of its larger end when the smaller
+    // one is in an earlier range.
+    const auto cross_of = [&](std::uint32_t smaller, std::uint32_t larger) {
+      const int u = owner[larger];
+      return smaller < part_lo_[u] ? u : -1;
+    };
+    by_range(
+        m, [&](std::size_t k) { return cross_of(pi[k], pj[k]); }, cross_start_, cross_);
+    by_range(
+        bonds_by_row_ ? nb : 0, [&](std::size_t k) { return cross_of(row(k), std::max(bi[k], bj[k])); }, cross_b_start_,
+        cross_b_);
     part_threads_ = nt;
   }
 
@@ -451,6 +450,10 @@ namespace mhbs::micro::dem
     const double       *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
     const bool          any_bond = bonds.intact > 0;
     const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
+    // The thread whose range holds disk q, a disk beyond this one's (two threads: the other).
+    const auto range_of = [&](std::uint32_t q) -> std::size_t {
+      return nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), q) - part_lo_.begin() - 1;
+    };
     // This thread's busy time, waits at the barriers excluded (rebalance_shares()).
     double start = detail::wall_clock(), busy = 0;
     for (std::uint32_t q = lo; q < hi; ++q)
@@ -482,9 +485,7 @@ namespace mhbs::micro::dem
             const std::uint32_t b = pj[k];
             if (b >= hi) // a cross pair, evaluated in A by the owner of b
               {
-                const auto u =
-                    nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), b) - part_lo_.begin() - 1;
-                cross_marks_[std::size_t(u)].wait_for(e, k + 1); // its A has stored pair k
+                cross_marks_[range_of(b)].wait_for(e, k + 1); // its A has stored pair k
                 double fx, fy, lx, ly;
                 if (stored(k, fx, fy, lx, ly))
                   sx -= fx, sy -= fy, st += -r[a] * fs[k];
@@ -519,13 +520,10 @@ namespace mhbs::micro::dem
         bond_marks_[t].publish(e, detail::PassMark::all_items);
         for (std::uint32_t k = part_b_[t], end = part_b_[t + 1]; k < end; ++k) // C2
           {
-            const std::uint32_t a = bi[k], b = bj[k];
-            if (std::max(a, b) >= hi) // a cross bond, evaluated in C1 by the owner of its larger end
+            const std::uint32_t a = bi[k], b = bj[k], larger = std::max(a, b);
+            if (larger >= hi) // a cross bond, evaluated in C1 by the owner of its larger end
               {
-                const std::uint32_t w = std::max(a, b);
-                const auto          u =
-                    nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), w) - part_lo_.begin() - 1;
-                bond_marks_[std::size_t(u)].wait_for(e, k + 1);
+                bond_marks_[range_of(larger)].wait_for(e, k + 1);
                 // A broken bond's stored forces are +0, which leave the sums' bits alone.
                 if (a < b)
                   Fx[a] -= bfx[k], Fy[a] -= bfy[k], T[a] += bti[k];
