@@ -344,6 +344,8 @@ namespace mhbs::app
             {"cutbacks", r.cutbacks},
             {"dem_points", r.dem_points},
             {"model_switches", r.switches},
+            {"model_switches_ahead", r.switches_ahead},
+            {"recomputed_steps", r.recomputed_steps},
             {"contact_updates", r.contact_updates},
             {"wall_displacement", o.closure},
             {"plastic_radius", o.plastic_radius}};

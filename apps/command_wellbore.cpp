@@ -54,6 +54,10 @@ namespace mhbs::app
     prm.declare_real("adaptive/switch_margin", macro::MaterialSpec{}.switch_margin, "-", RealRange::closed(0.0, 1.0),
                      "model adaptive: a Gauss point switches from the surrogate to a DEM RVE (section rve) when "
                      "its mobilised strength t/t_f reaches 1 - margin (1: every point at the first step)");
+    prm.declare_bool("adaptive/switch_ahead", macro::MaterialSpec{}.switch_ahead,
+                     "model adaptive: also switch, before a load step, the points that the last step's strain "
+                     "increment (scaled to the coming load increment) would take past the margin; saves "
+                     "recomputing the steps whose switches it predicts (false: switch after the step only)");
     prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
@@ -145,6 +149,7 @@ namespace mhbs::app
     if (m.model == "mohr_coulomb" || m.model == "adaptive")
       check_in_situ_state(p, prm.string("material/parameters") == "explicit");
     m.switch_margin = prm.real("adaptive/switch_margin");
+    m.switch_ahead  = prm.boolean("adaptive/switch_ahead");
     if (m.model == "dem_rve" || m.model == "adaptive")
       read_rve_parameters(prm, m);
     if (m.model == "dem_rve")
@@ -166,7 +171,7 @@ namespace mhbs::app
         (*info)["psi"] = m.constants.psi_deg;
         (*info)["nu"]  = m.constants.nu;
         if (m.model == "adaptive")
-          (*info)["switch_margin"] = m.switch_margin;
+          (*info)["switch_margin"] = m.switch_margin, (*info)["switch_ahead"] = m.switch_ahead;
       }
     return p;
   }
@@ -259,6 +264,8 @@ namespace mhbs::app
         {"dem_points", r.dem_points},
         {"dem_points_per_step", dem},
         {"model_switches", r.switches},
+        {"model_switches_ahead", r.switches_ahead},
+        {"recomputed_steps", r.recomputed_steps},
         {"contact_updates", r.contact_updates},
         {"material_updates", r.material_updates},
         {"failed_material_updates", r.failed_updates},

@@ -16,6 +16,13 @@
 // committed (start-of-step) stress, to which a copy of the prepared RVE is
 // consolidated (DemRvePoint::at_stress), and the driver recomputes the step:
 // Newton never sees a model change within a step. The point stays DEM.
+//
+// Switching ahead (refine_ahead(), `switch_ahead`): before a load step, the
+// same criterion on the surrogate's trial state under the last committed strain
+// increment scaled to the coming load increment. Under a monotonic drawdown the
+// steps are alike, so most switches are predicted and their steps solved once
+// instead of twice; a point switched ahead starts from the same committed
+// stress as one switched after the step, at most one step earlier.
 #pragma once
 
 #include "macro/dem_rve_point.h"
@@ -51,10 +58,11 @@ namespace mhbs::macro
     /// where its RVE comes from; `switch_margin` m ∈ [0, 1] (1: switch at the
     /// first load step, adaptive = full DEM).
     AdaptivePoint(std::unique_ptr<MohrCoulombPoint> surrogate, std::shared_ptr<const DemPrototypeSource> dem,
-                  double switch_margin);
+                  double switch_margin, bool switch_ahead = true);
     AdaptivePoint(const AdaptivePoint &o);
 
     bool refine_if_needed() override;
+    bool refine_ahead(double increment_ratio) override;
     int  switch_step() const override { return switch_step_; }
     bool runs_dem() const { return dem_ != nullptr; }
 
@@ -75,9 +83,9 @@ namespace mhbs::macro
     MaterialDiagnostics            diagnostics() const override { return active().diagnostics(); }
     std::unique_ptr<MaterialPoint> clone() const override { return std::make_unique<AdaptivePoint>(*this); }
 
-    /// integers: [runs DEM, load steps committed, switch step, surrogate's integer
-    /// count, surrogate integers..., DEM integers...], reals likewise: the
-    /// surrogate's state and, once switched, the RVE's.
+    /// integers: [runs DEM, load steps committed, switch step, then the active
+    /// model's integers]; reals: [the last committed strain increment (6, for
+    /// refine_ahead()), then the active model's reals].
     ModelState save_state() const override;
     void       restore_state(const ModelState &state) override;
 
@@ -88,11 +96,18 @@ namespace mhbs::macro
   private:
     MaterialPoint       &active() { return dem_ ? static_cast<MaterialPoint &>(*dem_) : *surrogate_; }
     const MaterialPoint &active() const { return dem_ ? static_cast<const MaterialPoint &>(*dem_) : *surrogate_; }
+    /// Whether a surrogate state (trial committed) mobilises the switch criterion.
+    bool crosses(const MohrCoulombPoint &committed) const;
+    /// Switches to a copy of the RVE consolidated to the committed stress.
+    void switch_to_dem();
 
     std::unique_ptr<MohrCoulombPoint>         surrogate_;
     std::unique_ptr<DemRvePoint>              dem_; ///< null until the switch
     std::shared_ptr<const DemPrototypeSource> source_;
     double                                    margin_;
+    bool                                      ahead_;
     int                                       steps_committed_ = 0, switch_step_ = -1;
+    Mandel6 trial_increment_ = Mandel6::Zero(); ///< the strain increment of the trial state
+    Mandel6 last_increment_  = Mandel6::Zero(); ///< that of the last committed step
   };
 } // namespace mhbs::macro

@@ -54,7 +54,8 @@ namespace mhbs::macro
     {
       auto dem = std::make_shared<DemPrototypeSource>(
           [spec, sigma0, realisation] { return dem_rve_point(spec, sigma0, realisation); });
-      return std::make_unique<AdaptivePoint>(mohr_coulomb_point(spec, sigma0, h), std::move(dem), spec.switch_margin);
+      return std::make_unique<AdaptivePoint>(mohr_coulomb_point(spec, sigma0, h), std::move(dem), spec.switch_margin,
+                                             spec.switch_ahead);
     }
   } // namespace
 

@@ -52,6 +52,10 @@ namespace mhbs::macro
     /// 0.9: the margin of the measured table (README) that keeps the closure
     /// error near 2 %; smaller margins trade error for speed.
     double switch_margin = 0.9;
+    /// adaptive: also switch before a load step the points that the last step's
+    /// strain increment, extrapolated, takes past the margin
+    /// (MaterialPoint::refine_ahead()), so that fewer steps are recomputed.
+    bool switch_ahead = true;
 
     static MohrCoulombMaterial default_constants()
     {

@@ -138,6 +138,13 @@ namespace mhbs::macro
     /// switched; its trial state is then discarded and the caller must recompute
     /// the load step. Throws InputError if the finer model cannot start there.
     virtual bool refine_if_needed() { return false; }
+    /// Adaptive modelling, called before a load step on the committed state: a
+    /// model may switch to its finer one now when the step ahead, predicted as
+    /// its last committed strain increment × `increment_ratio` (the coming load
+    /// increment over the last), would make refine_if_needed() switch it after
+    /// the step. A right prediction saves recomputing the step; a point it
+    /// misses still switches after the step. Returns true if it switched.
+    virtual bool refine_ahead(double /*increment_ratio*/) { return false; }
     /// The load step (1-based) whose recomputation first ran the finer model; −1: never switched.
     virtual int                            switch_step() const { return -1; }
     virtual std::unique_ptr<MaterialPoint> clone() const = 0;

@@ -110,7 +110,9 @@ namespace mhbs::macro
     ReferenceError                     reference;
     unsigned                           total_newton_iterations = 0;
     unsigned                           cutbacks                = 0;
-    unsigned long switches = 0; ///< adaptive: surrogate → DEM switches (each recomputed its step)
+    unsigned long switches         = 0; ///< adaptive: surrogate → DEM switches, ahead of a step or after it
+    unsigned long switches_ahead   = 0; ///< of those, switched before their step (MaterialPoint::refine_ahead())
+    unsigned long recomputed_steps = 0; ///< load steps solved again because points switched after them
     unsigned long n_dofs = 0, n_cells = 0, n_gauss_points = 0;
     unsigned long dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
     unsigned long material_updates = 0;                ///< MaterialPoint::update() calls, all points

@@ -199,3 +199,24 @@ TEST(AdaptiveCli, StoppedAndRestartedAdaptiveRunEndsBitwiseWhereTheFullRunEnds)
   sa << fa.rdbuf(), sb << fb.rdbuf();
   EXPECT_EQ(sa.str(), sb.str()) << "models in use and switch steps per cell";
 }
+
+TEST(AdaptiveCli, SwitchingAheadSolvesMostStepsOnceForNearlyTheSameClosure)
+{
+  // The points the coming step will switch are predicted from the last step and
+  // switched before it: fewer steps are solved twice. A point switched ahead
+  // runs the DEM at most one step earlier, so the closure moves little (0.03 %
+  // on the README demo); 1 % would be a tenth of the surrogate's own error.
+  const std::string setup = "--set material/model=adaptive --set adaptive/switch_margin=0.8 --set loading/load_steps=4 "
+                            "--set rve/particles=400 --set solver/threads=2 --set adaptive/switch_ahead=";
+  const auto        ahead = run(setup + "true", fresh_output_dir("adaptive_ahead"));
+  const auto        after = run(setup + "false", fresh_output_dir("adaptive_after"));
+  ASSERT_FALSE(ahead.empty());
+  ASSERT_FALSE(after.empty());
+  EXPECT_EQ(after["model_switches_ahead"], 0);
+  EXPECT_GE(after["recomputed_steps"].get<long>(), 2) << "switches after steps 1 and 2 at least";
+  EXPECT_GT(ahead["model_switches_ahead"].get<long>(), 0);
+  EXPECT_LT(ahead["recomputed_steps"].get<long>(), after["recomputed_steps"].get<long>());
+  EXPECT_EQ(ahead["model_switches"], ahead["dem_points_per_step"].back());
+  const double ua = ahead["wall_displacement"].get<double>(), ub = after["wall_displacement"].get<double>();
+  EXPECT_NEAR(ua, ub, 0.01 * ub);
+}

@@ -155,3 +155,43 @@ TEST(AdaptivePoint, AMarginOutsideZeroToOneIsRefused)
   EXPECT_THROW(macro::MaterialFactory(spec(1.5)).create(insitu()), InputError);
   EXPECT_THROW(macro::MaterialFactory(spec(-0.1)).create(insitu()), InputError);
 }
+
+TEST(AdaptivePoint, SwitchesAheadWhenTheLastStepRepeatedReachesTheThreshold)
+{
+  // Margin 0.3: the switch at t/t_f >= 0.7. A committed step to t/t_f = 0.4:
+  // the same step again reaches 0.8 (switch ahead), half of it 0.6 (not).
+  const double G = 500e6 / (2 * 1.3), tf = 0.3e6 * std::cos(25 * M_PI / 180) + 1e6 * std::sin(25 * M_PI / 180);
+  const double e = 0.4 * tf / (2 * G);
+  for (const bool ahead : {true, false})
+    {
+      macro::MaterialSpec s = spec(0.3);
+      s.switch_ahead        = ahead;
+      const macro::MaterialFactory factory(s);
+      auto                         p = factory.create(insitu());
+      EXPECT_FALSE(p->refine_ahead(1.0)) << "no committed step: nothing to predict from";
+      p->update(shear(e));
+      ASSERT_FALSE(p->refine_if_needed());
+      p->commit();
+      const macro::Mandel6 committed = p->committed_stress();
+      EXPECT_FALSE(p->refine_ahead(0.5)) << "t/t_f = 0.6 predicted";
+      EXPECT_FALSE(p->refine_ahead(0.0));
+      EXPECT_STREQ(p->active_model(), "mohr_coulomb");
+      EXPECT_EQ(p->cost().contact_updates, 0u) << "a prediction runs no RVE";
+      // A saved and restored point predicts the same (its last increment is in the state).
+      auto q = factory.create(insitu());
+      q->restore_state(p->save_state());
+      if (!ahead)
+        {
+          EXPECT_FALSE(p->refine_ahead(1.0)) << "switch_ahead = false";
+          EXPECT_FALSE(q->refine_ahead(1.0));
+          continue;
+        }
+      ASSERT_TRUE(p->refine_ahead(1.0)) << "t/t_f = 0.8 predicted >= 0.7";
+      ASSERT_TRUE(q->refine_ahead(1.0)) << "the restored point";
+      EXPECT_STREQ(p->active_model(), "dem_rve");
+      EXPECT_EQ(p->switch_step(), 2) << "the coming step is the first on the RVE";
+      EXPECT_EQ(p->committed_stress(), committed) << "the RVE starts from the committed stress";
+      EXPECT_FALSE(p->refine_ahead(1.0)) << "a DEM point stays DEM";
+      EXPECT_FALSE(p->refine_if_needed());
+    }
+}

@@ -22,8 +22,9 @@ namespace mhbs::macro::wellbore
 
   namespace
   {
-    constexpr int    record_size       = 8; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding, DEM points
-    constexpr double checkpoint_format = 4; // 4: DEM points per step, switches (3: tagged Gauss-point states)
+    constexpr int    record_size = 8; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding, DEM points
+    constexpr double checkpoint_format =
+        5; // 5: adaptive states with their last increment, switches ahead (4: DEM points per step)
 
     std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {
@@ -81,6 +82,8 @@ namespace mhbs::macro::wellbore
         f.set_attribute("d_lambda", d_lambda);
         f.set_attribute("cutbacks", res.cutbacks);
         f.set_attribute("switches", double(res.switches));
+        f.set_attribute("switches_ahead", double(res.switches_ahead));
+        f.set_attribute("recomputed_steps", double(res.recomputed_steps));
         f.set_attribute("newton_iterations", res.total_newton_iterations);
         f.write("displacement", u);
         f.set_text_attribute("gauss_point_models", states.models_text());
@@ -184,6 +187,8 @@ namespace mhbs::macro::wellbore
       d_lambda                    = f.attribute("d_lambda");
       res.cutbacks                = unsigned(f.attribute("cutbacks"));
       res.switches                = static_cast<unsigned long>(f.attribute("switches"));
+      res.switches_ahead          = static_cast<unsigned long>(f.attribute("switches_ahead"));
+      res.recomputed_steps        = static_cast<unsigned long>(f.attribute("recomputed_steps"));
       res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
       const auto   u = f.read("displacement"), steps = f.read("load_steps");
       StateArchive states;

@@ -98,6 +98,17 @@ namespace mhbs::macro::wellbore
           }
         const double target = std::min(1.0, lambda + d_lambda);
         unsigned     its    = 0;
+        // Adaptive models switch now the points that the coming step, predicted
+        // from the last one, would switch, so that the step is solved once.
+        if (const std::size_t n = res.steps.size(); n >= 2 && res.steps[n - 1].lambda > res.steps[n - 2].lambda)
+          if (const unsigned long ahead =
+                  refine_gauss_points_ahead((target - lambda) / (res.steps[n - 1].lambda - res.steps[n - 2].lambda));
+              ahead > 0)
+            {
+              res.switches += ahead, res.switches_ahead += ahead;
+              pcerr << "wellbore: " << ahead << " Gauss point(s) switched to a finer model ahead of step " << step + 1
+                    << "\n";
+            }
         if (!solve_load_step(target, its))
           {
             // Cutback: back to the committed state with half the step.
@@ -121,6 +132,7 @@ namespace mhbs::macro::wellbore
             rollback_gauss_points();
             u_owned = u_committed_owned;
             res.switches += switched;
+            ++res.recomputed_steps;
             pcerr << "wellbore: " << switched << " Gauss point(s) switched to a finer model at step " << step + 1
                   << "; recomputing the step\n";
             continue;

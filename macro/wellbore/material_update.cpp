@@ -150,12 +150,13 @@ namespace mhbs::macro::wellbore
     for_each_point([](MaterialPoint &m) { m.rollback(); });
   }
 
-  unsigned long WellboreProblem::refine_gauss_points()
+  template <class Switch>
+  unsigned long WellboreProblem::switch_points(Switch &&try_switch)
   {
     TimerOutput::Scope scope(timer, "model switches");
     std::vector<char>  switched(points.size(), 0);
-    const std::string  error = for_each_item(long(points.size()), prm.threads,
-                                             [&](long i) { switched[i] = points[i]->model->refine_if_needed(); });
+    const std::string  error =
+        for_each_item(long(points.size()), prm.threads, [&](long i) { switched[i] = try_switch(*points[i]->model); });
     collectively(comm, [&] {
       if (!error.empty())
         throw InputError(error);
@@ -164,6 +165,16 @@ namespace mhbs::macro::wellbore
     for (const char s : switched)
       count += s;
     return Utilities::MPI::sum(count, comm);
+  }
+
+  unsigned long WellboreProblem::refine_gauss_points()
+  {
+    return switch_points([](MaterialPoint &m) { return m.refine_if_needed(); });
+  }
+
+  unsigned long WellboreProblem::refine_gauss_points_ahead(double increment_ratio)
+  {
+    return switch_points([increment_ratio](MaterialPoint &m) { return m.refine_ahead(increment_ratio); });
   }
 
   unsigned long WellboreProblem::count_dem_points() const

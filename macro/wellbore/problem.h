@@ -189,6 +189,11 @@ namespace mhbs::macro::wellbore
     /// of points that switched, summed over the ranks. Throws the lowest failing
     /// point's InputError on every rank if a finer model cannot start.
     unsigned long refine_gauss_points();
+    /// The same with MaterialPoint::refine_ahead(increment_ratio), before a load step.
+    unsigned long refine_gauss_points_ahead(double increment_ratio);
+    /// `try_switch(model)` at every point in parallel: the switched points, summed over the ranks.
+    template <class Switch>
+    unsigned long switch_points(Switch &&try_switch);
     /// Points whose model has run a DEM RVE (cost().contact_updates > 0), all ranks.
     unsigned long count_dem_points() const;
     void          rollback_gauss_points();
