@@ -393,16 +393,26 @@ namespace mhbs::app
             s << std::setprecision(6) << x.get<double>();
           return s.str();
         };
-        const char *columns[] = {
-            "wall_time_s",          "speedup",           "newton_iterations", "dem_points",
-            "contact_updates",      "wall_displacement", "plastic_radius",    "error_wall_displacement",
-            "error_plastic_radius", "error_stress_l2"};
+        const char   *columns[] = {"wall_time_s",
+                                   "speedup",
+                                   "newton_iterations",
+                                   "dem_points",
+                                   "model_switches",
+                                   "model_switches_ahead",
+                                   "recomputed_steps",
+                                   "contact_updates",
+                                   "wall_displacement",
+                                   "plastic_radius",
+                                   "error_wall_displacement",
+                                   "error_plastic_radius",
+                                   "error_stress_l2"};
         std::ofstream csv(ctx.output->file("comparison.csv"));
         csv << "# wellbore variants: cost and error against " << reference_name
             << "; errors relative; error_stress_l2: radial and hoop stress on theta = 0 over the reference's "
                "change from in situ\n"
             << "variant,model,constants,global_refinements,dofs,gauss_points,wall_time[s],speedup[-],"
-               "newton_iterations[-],dem_points[-],contact_updates[-],wall_displacement[m],plastic_radius[m],"
+               "newton_iterations[-],dem_points[-],model_switches[-],model_switches_ahead[-],recomputed_steps[-],"
+               "contact_updates[-],wall_displacement[m],plastic_radius[m],"
                "error_wall_displacement[-],error_plastic_radius[-],error_stress_l2[-],status\n";
         for (const auto &e : table)
           {
