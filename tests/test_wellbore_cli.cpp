@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -103,7 +105,19 @@ TEST(CompareCli, SpeedErrorTableHasEveryVariant)
   // Refining the mesh reduces the error against the closed form.
   EXPECT_LT(j["variants"][1]["error_wall_displacement"].get<double>(),
             j["variants"][0]["error_wall_displacement"].get<double>());
-  EXPECT_TRUE(fs::exists(d + "/comparison.csv"));
+  for (const auto &v : j["variants"])
+    EXPECT_EQ(v["recomputed_steps"], 0) << "no model switches, no step solved twice";
+  // comparison.csv: every row has the header's fields (the adaptive cost columns included).
+  std::ifstream csv(d + "/comparison.csv");
+  std::string   line, header;
+  std::getline(csv, line); // the comment
+  std::getline(csv, header);
+  for (const char *k : {"model_switches[-]", "model_switches_ahead[-]", "recomputed_steps[-]", "contact_updates[-]"})
+    EXPECT_NE(header.find(k), std::string::npos) << k;
+  int rows = 0;
+  for (; std::getline(csv, line); ++rows)
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), std::count(header.begin(), header.end(), ',')) << line;
+  EXPECT_EQ(rows, 3);
   const auto bad = run_mhbs("compare --set compare/variants=dem@9 --output " + fresh_output_dir("compare_bad"));
   EXPECT_EQ(bad.code, 2);
 }
