@@ -194,6 +194,11 @@ TEST(AdaptiveCli, StoppedAndRestartedAdaptiveRunEndsBitwiseWhereTheFullRunEnds)
   EXPECT_EQ(a["wall_displacement"], b["wall_displacement"]);
   EXPECT_EQ(a["dem_points_per_step"], b["dem_points_per_step"]);
   EXPECT_EQ(a["model_switches"], b["model_switches"]);
+  // The third step's switches are predicted from the second, committed before the
+  // checkpoint: the restart predicts them too (a switch after the step and its
+  // recomputation would give the same state, but not these counts).
+  EXPECT_EQ(a["model_switches_ahead"], b["model_switches_ahead"]);
+  EXPECT_EQ(a["recomputed_steps"], b["recomputed_steps"]);
   std::ifstream     fa(full + "/cells.csv"), fb(rest + "/cells.csv");
   std::stringstream sa, sb;
   sa << fa.rdbuf(), sb << fb.rdbuf();
