@@ -171,7 +171,10 @@ namespace mhbs::app
         (*info)["psi"] = m.constants.psi_deg;
         (*info)["nu"]  = m.constants.nu;
         if (m.model == "adaptive")
-          (*info)["switch_margin"] = m.switch_margin, (*info)["switch_ahead"] = m.switch_ahead;
+          {
+            (*info)["switch_margin"] = m.switch_margin;
+            (*info)["switch_ahead"]  = m.switch_ahead;
+          }
       }
     return p;
   }

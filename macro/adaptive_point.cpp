@@ -82,6 +82,12 @@ namespace mhbs::macro
     return true;
   }
 
+  void AdaptivePoint::rollback()
+  {
+    active().rollback();
+    trial_increment_ = Mandel6::Zero(); // the trial state is the committed one again
+  }
+
   void AdaptivePoint::commit()
   {
     active().commit();

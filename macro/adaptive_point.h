@@ -67,7 +67,7 @@ namespace mhbs::macro
     bool runs_dem() const { return dem_ != nullptr; }
 
     void                     commit() override;
-    void                     rollback() override { active().rollback(); }
+    void                     rollback() override;
     Mandel6                  committed_stress() const override { return active().committed_stress(); }
     double                   equivalent_plastic_strain() const override { return active().equivalent_plastic_strain(); }
     bool                     yielding() const override { return active().yielding(); }

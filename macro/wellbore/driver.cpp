@@ -100,10 +100,10 @@ namespace mhbs::macro::wellbore
         unsigned     its    = 0;
         // Adaptive models switch now the points that the coming step, predicted
         // from the last one, would switch, so that the step is solved once.
-        if (const std::size_t n = res.steps.size(); n >= 2 && res.steps[n - 1].lambda > res.steps[n - 2].lambda)
-          if (const unsigned long ahead =
-                  refine_gauss_points_ahead((target - lambda) / (res.steps[n - 1].lambda - res.steps[n - 2].lambda));
-              ahead > 0)
+        const std::size_t n         = res.steps.size();
+        const double      last_step = n >= 2 ? res.steps[n - 1].lambda - res.steps[n - 2].lambda : 0.0;
+        if (last_step > 0)
+          if (const unsigned long ahead = refine_gauss_points_ahead((target - lambda) / last_step); ahead > 0)
             {
               res.switches += ahead, res.switches_ahead += ahead;
               pcerr << "wellbore: " << ahead << " Gauss point(s) switched to a finer model ahead of step " << step + 1
