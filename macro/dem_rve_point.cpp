@@ -103,9 +103,10 @@ namespace mhbs::macro
   void DemRvePoint::commit()
   {
     rve_.commit();
-    applied_          = Mandel6::Zero();
-    sigma_n_          = sigma_;
-    breaks_committed_ = rve_.system().bonds.breaks.size();
+    applied_               = Mandel6::Zero();
+    sigma_n_               = sigma_;
+    breaks_committed_      = rve_.system().bonds.breaks.size();
+    breaks_committed_step_ = breaks_last_;
     if (refresh_ == TangentRefresh::committed)
       refresh_tangent();
   }
@@ -171,6 +172,7 @@ namespace mhbs::macro
     f.write("point_reference", values(rve_reference_.data(), 4));
     f.set_attribute("point_nu_zz", nu_zz_);
     f.set_attribute("point_breaks_committed", double(breaks_committed_));
+    f.set_attribute("point_breaks_committed_step", double(breaks_committed_step_));
     f.set_attribute("point_contact_updates", double(contact_updates_));
     return {model_name(), f.reals(), f.integers()};
   }
@@ -185,12 +187,13 @@ namespace mhbs::macro
     assign(sigma_n_, f.read("point_sigma_n"));
     assign(C_, f.read("point_tangent"));
     assign(rve_reference_, f.read("point_reference"));
-    nu_zz_            = f.attribute("point_nu_zz");
-    breaks_committed_ = std::size_t(f.attribute("point_breaks_committed"));
-    contact_updates_  = std::uint64_t(f.attribute("point_contact_updates"));
-    sigma_            = sigma_n_;
-    applied_          = Mandel6::Zero();
-    breaks_last_      = 0;
+    nu_zz_                 = f.attribute("point_nu_zz");
+    breaks_committed_      = std::size_t(f.attribute("point_breaks_committed"));
+    breaks_committed_step_ = std::size_t(f.attribute("point_breaks_committed_step"));
+    contact_updates_       = std::uint64_t(f.attribute("point_contact_updates"));
+    sigma_                 = sigma_n_;
+    applied_               = Mandel6::Zero();
+    breaks_last_           = breaks_committed_step_; // yielding() is the committed step's, as before the save
   }
 
   namespace
@@ -238,17 +241,32 @@ namespace mhbs::macro
     return p;
   }
 
-  micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0)
+  micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0,
+                                    const micro::PreparationProgress &progress)
   {
     const micro::Matrix2 target = to_compression_2d(sigma0); // compression positive, in plane
     spec.sigma                  = 0.5 * (target(0, 0) + target(1, 1));
     require(target(0, 0) > 0 && target(1, 1) > 0, "in_situ/sigma_H, in_situ/sigma_h", spec.sigma,
             "allowed: compressive in-plane effective stresses for a DEM RVE");
+    const double kn = spec.base.contact.kn;
+    micro::check_resolvable_stress(target(0, 0), kn, "in_situ/sigma_H (effective)", "rve/kn");
+    micro::check_resolvable_stress(target(1, 1), kn, "in_situ/sigma_h (effective)", "rve/kn");
     micro::PeriodicRve rve(spec);
-    rve.prepare();
+    rve.prepare(progress);
     const double deviation = (target - spec.sigma * micro::Matrix2::Identity()).norm();
     if (deviation > spec.stress_tolerance * spec.sigma)
-      consolidate_rve_to(rve, target);
+      {
+        if (progress)
+          progress("consolidate to the in-situ tensor", 0.0);
+        // A servo that cannot reach the tensor is an error, never a silently isotropic RVE.
+        if (!consolidate_rve_to(rve, target))
+          throw InputError("in_situ/sigma_H, in_situ/sigma_h",
+                           to_string_exact(target(0, 0)) + ", " + to_string_exact(target(1, 1)) + " Pa (effective)",
+                           "the RVE's cell servo cannot reach this in-situ stress within " +
+                               std::to_string(spec.max_relax_steps) +
+                               " DEM steps: the deviator lies beyond the RVE's strength; allowed: a stress ratio "
+                               "the bonded RVE carries");
+      }
     return rve;
   }
 } // namespace mhbs::macro

@@ -36,7 +36,7 @@ namespace mhbs::macro
       if (spec.independent_realisations)
         rve.base.sample.seed = rve.base.sample.seed * 0x9E3779B97F4A7C15ull + realisation;
       return std::make_unique<DemRvePoint>(
-          prepare_rve_at(rve, sigma0), sigma0, spec.constants.nu,
+          prepare_rve_at(rve, sigma0, spec.rve_progress), sigma0, spec.constants.nu,
           spec.refresh_tangent ? DemRvePoint::TangentRefresh::committed : DemRvePoint::TangentRefresh::initial,
           spec.rve_continue_trial ? DemRvePoint::NewtonPath::continue_trial : DemRvePoint::NewtonPath::rollback,
           spec.rve_max_increment);
@@ -125,9 +125,21 @@ namespace mhbs::macro
     {
       // Callable from threads: the first caller of a key prepares it, the others wait for it.
       std::lock_guard<std::mutex> lock(mutex_);
-      auto                       &slot = prototypes_[key];
+      // A preparation that failed fails again at once for every point of its key.
+      if (const auto f = failures_.find(key); f != failures_.end())
+        throw InputError(f->second);
+      auto &slot = prototypes_[key];
       if (!slot)
-        slot = m.create(spec_, sigma0, by_size ? h : 0.0, 0);
+        try
+          {
+            slot = m.create(spec_, sigma0, by_size ? h : 0.0, 0);
+          }
+        catch (const std::exception &e)
+          {
+            prototypes_.erase(key);
+            failures_[key] = e.what();
+            throw;
+          }
       proto = slot;
     }
     return proto->clone();

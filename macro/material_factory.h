@@ -56,6 +56,9 @@ namespace mhbs::macro
     /// strain increment, extrapolated, takes past the margin
     /// (MaterialPoint::refine_ahead()), so that fewer steps are recomputed.
     bool switch_ahead = true;
+    /// dem_rve, adaptive: told the stage and fraction done while an RVE is
+    /// prepared (progress lines of a large RVE); empty: silent.
+    micro::PreparationProgress rve_progress;
 
     static MohrCoulombMaterial default_constants()
     {
@@ -117,6 +120,7 @@ namespace mhbs::macro
     MaterialSpec spec_;
     using Key = std::pair<std::string, std::vector<double>>;
     mutable std::map<Key, std::shared_ptr<const MaterialPoint>> prototypes_;
+    mutable std::map<Key, std::string>                          failures_; ///< a prototype that could not be made
     mutable std::mutex                                          mutex_;
   };
 

@@ -20,6 +20,7 @@ add_library(mhbs_micro STATIC
   biaxial_test.cpp
   strength_envelope.cpp
   flat_state.cpp
+  durable_file.cpp
   hdf5_file.cpp
   rve.cpp
 )

@@ -149,19 +149,32 @@ namespace mhbs::micro
       spec_.wall_kn = spec_.contact.kn;
   }
 
+  void BiaxialTest::consolidate_walls(dem::DemSystem &sys, double p, const char *stage,
+                                      const BiaxialProgress &progress) const
+  {
+    // Bounded by test/max_equilibrium_steps; a stage that cannot reach its
+    // stress ends the run with the parameters that made it impossible.
+    const std::uint64_t n = consolidate(sys, p, p, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
+                                        spec_.max_equilibrium_steps, [&](double f) {
+                                          if (progress)
+                                            progress(stage, f, 0.0);
+                                        });
+    if (n >= spec_.max_equilibrium_steps)
+      throw InputError("biaxial preparation: stage '" + std::string(stage) + "' did not reach " + to_string_exact(p) +
+                       " Pa within " + std::to_string(spec_.max_equilibrium_steps) +
+                       " DEM steps (contact/kn = " + to_string_exact(spec_.contact.kn) +
+                       " N/m^2, test/sigma_consolidation = " + to_string_exact(spec_.sigma_consolidation) +
+                       " Pa, sample/porosity = " + to_string_exact(spec_.sample.porosity) +
+                       "); allowed: a grain stiffness and stresses the sample resolves (the defaults do)");
+  }
+
   void BiaxialTest::prepare(const BiaxialProgress &progress)
   {
     using namespace dem;
-    const auto t0       = std::chrono::steady_clock::now();
-    DemSystem &sys      = prepared_;
-    sys.cell.walls.kn   = spec_.wall_kn;
-    auto consolidate_to = [&](double p, const char *stage) {
-      consolidate(sys, p, p, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance, spec_.max_equilibrium_steps,
-                  [&](double f) {
-                    if (progress)
-                      progress(stage, f, 0.0);
-                  });
-    };
+    const auto t0          = std::chrono::steady_clock::now();
+    DemSystem &sys         = prepared_;
+    sys.cell.walls.kn      = spec_.wall_kn;
+    auto consolidate_to    = [&](double p, const char *stage) { consolidate_walls(sys, p, stage, progress); };
     const PreparedSample r = prepare_bonded_sample(sys, spec_, consolidate_to, [&](const std::string &stage, double f) {
       if (progress)
         progress(stage, f, 0.0);
@@ -177,6 +190,7 @@ namespace mhbs::micro
   {
     using namespace dem;
     require(sigma3 > 0, "state/sigma3", sigma3, "allowed: > 0 for a biaxial test");
+    check_resolvable_stress(sigma3, spec_.contact.kn, "state/sigma3", "contact/kn");
     const auto    t0 = std::chrono::steady_clock::now();
     BiaxialResult res;
     res.test_state = test_state;
@@ -193,11 +207,7 @@ namespace mhbs::micro
     res.dt           = sys.dt;
 
     // 5. Isotropic consolidation to σ3'.
-    consolidate(sys, sigma3, sigma3, spec_.servo_gain, spec_.stress_tolerance, spec_.ufr_tolerance,
-                spec_.max_equilibrium_steps, [&](double f) {
-                  if (progress)
-                    progress("consolidate", f, 0.0);
-                });
+    consolidate_walls(sys, sigma3, "consolidate", progress);
     res.consolidation_broken_fraction =
         res.bonds_formed ? double(res.bonds_formed - sys.bonds.intact) / res.bonds_formed : 0.0;
 

@@ -190,6 +190,9 @@ namespace mhbs::micro
     double                preparation_wall_time() const { return prep_time_; }
 
   private:
+    /// Servo walls to the isotropic p; throws InputError if not within max_equilibrium_steps.
+    void consolidate_walls(dem::DemSystem &sys, double p, const char *stage, const BiaxialProgress &progress) const;
+
     BiaxialSpec    spec_;
     dem::DemSystem prepared_;
     double         beta_ = 0, S_MH_ = 0, e_p_ = 0, d50_ = 0;

@@ -6,14 +6,27 @@
 
 namespace mhbs::micro
 {
-  void check_bonded_sample_spec(const BondedSampleSpec &s, int copies)
+  void check_resolvable_stress(double sigma, double kn, const char *parameter, const char *kn_name)
+  {
+    require(sigma >= min_stress_per_kn * kn && sigma <= max_stress_per_kn * kn, parameter, sigma,
+            "allowed: " + to_string_exact(min_stress_per_kn) + " ... " + to_string_exact(max_stress_per_kn) + " x " +
+                kn_name + " = " + to_string_exact(min_stress_per_kn * kn) + " ... " +
+                to_string_exact(max_stress_per_kn * kn) +
+                " Pa (mean grain overlap up to 5 % of a diameter; below, the servo cannot settle the sample)");
+  }
+
+  void check_bonded_sample_spec(const BondedSampleSpec &s, int copies, const BondedSampleNames &names)
   {
     const auto &c = s.contact;
-    require(s.sample.particles >= 4 && s.sample.particles <= 5000000, "sample/particles", double(s.sample.particles),
+    require(s.sample.particles >= 4 && s.sample.particles <= 5000000, names.particles, double(s.sample.particles),
             "allowed: 4 ... 5e6");
-    dem::check_sample_memory(s.sample.particles, copies, "sample/particles");
-    require(c.kn > 0, "contact/kn", c.kn, "allowed: > 0");
-    require(c.ks >= 0, "contact/ks", c.ks, "allowed: >= 0");
+    dem::check_sample_memory(s.sample.particles, copies, names.particles);
+    require(c.kn >= min_grain_stiffness && c.kn <= max_grain_stiffness, names.kn, c.kn,
+            "allowed: " + to_string_exact(min_grain_stiffness) + " ... " + to_string_exact(max_grain_stiffness) +
+                " N/m^2 (what the engine resolves at a bounded number of steps)");
+    require(c.ks >= 0 && c.ks <= c.kn, names.ks, c.ks,
+            std::string("allowed: 0 ... ") + names.kn + " = " + to_string_exact(c.kn) + " N/m^2");
+    check_resolvable_stress(s.sigma_consolidation, c.kn, names.sigma_consolidation, names.kn);
     require(c.mu >= 0, "contact/mu", c.mu, "allowed: >= 0");
     require(s.damping >= 0 && s.damping < 1, "contact/damping", s.damping, "allowed: [0, 1)");
     require(s.dt_safety > 0 && s.dt_safety <= 1, "test/dt_safety", s.dt_safety, "allowed: (0, 1]");
@@ -38,9 +51,12 @@ namespace mhbs::micro
           progress("generate", f);
       });
     }
-    void generate(dem::PeriodicSystem &sys, const dem::SampleSpec &ss, const PreparationProgress &)
+    void generate(dem::PeriodicSystem &sys, const dem::SampleSpec &ss, const PreparationProgress &progress)
     {
-      dem::generate_periodic_sample(sys, ss);
+      dem::generate_periodic_sample(sys, ss, 4000, [&](double f) {
+        if (progress)
+          progress("generate", f);
+      });
     }
   } // namespace
 

@@ -43,9 +43,32 @@ namespace mhbs::micro
     double sigma_consolidation = 0.2e6; ///< effective pressure of bonding [Pa]
   };
 
-  /// Checks the shared fields (throws InputError naming the parameter);
-  /// `copies` is the number of samples held at once (memory check).
-  void check_bonded_sample_spec(const BondedSampleSpec &spec, int copies);
+  /// The parameter names of the shared fields as a command spells them.
+  struct BondedSampleNames
+  {
+    const char *particles, *kn, *ks, *sigma_consolidation;
+  };
+  inline constexpr BondedSampleNames biaxial_names{"sample/particles", "contact/kn", "contact/ks",
+                                                   "test/sigma_consolidation"};
+  inline constexpr BondedSampleNames rve_names{"rve/particles", "rve/kn", "rve/ks", "rve/sigma_consolidation"};
+
+  /// What the engine resolves. Grain stiffness: below 1e7 N/m² grains of a
+  /// loaded sand overlap by tens of per cent; above 1e11 the time step (∝ 1/√kn)
+  /// makes a preparation take over ten times the default's 1e9 steps count.
+  /// Stress (mean contact overlap ≈ σ/kn of a diameter): at most 5 % overlap,
+  /// and at least 1e-6 kn, below which the servo's settling (velocity ∝ √σ)
+  /// needs more steps than a stage's bound.
+  inline constexpr double min_grain_stiffness = 1e7, max_grain_stiffness = 1e11;
+  inline constexpr double max_stress_per_kn = 0.05, min_stress_per_kn = 1e-6;
+
+  /// Throws InputError naming `parameter` unless min_stress_per_kn·kn <= σ <=
+  /// max_stress_per_kn·kn (`kn_name` names the grain stiffness in the message).
+  void check_resolvable_stress(double sigma, double kn, const char *parameter, const char *kn_name);
+
+  /// Checks the shared fields (throws InputError naming the parameter as
+  /// `names` spells it); `copies` is the number of samples held at once (memory check).
+  void check_bonded_sample_spec(const BondedSampleSpec &spec, int copies,
+                                const BondedSampleNames &names = biaxial_names);
 
   struct PreparedSample
   {
@@ -56,7 +79,8 @@ namespace mhbs::micro
   using PreparationProgress = std::function<void(const std::string &stage, double fraction)>;
 
   /// Stages 1–3 on `sys` (its boundary already set up, e.g. the wall stiffness):
-  /// `consolidate(p, stage)` brings the sample to the isotropic effective stress p.
+  /// `consolidate(p, stage)` brings the sample to the isotropic effective stress p
+  /// (and throws InputError if it cannot within its bound of steps).
   template <class Sys>
   PreparedSample prepare_bonded_sample(Sys &sys, const BondedSampleSpec &spec,
                                        const std::function<void(double, const char *)> &consolidate,

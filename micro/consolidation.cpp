@@ -30,7 +30,8 @@ namespace mhbs::micro
 
     /// The cell servo; `control_shear` false keeps L01 = L10 = 0 and does not check σxy.
     std::uint64_t servo_cell(PeriodicSystem &sys, const Stress &target, bool control_shear, double gain,
-                             double max_rate, double tol, double ufr_tol, std::uint64_t max_steps)
+                             double max_rate, double tol, double ufr_tol, std::uint64_t max_steps,
+                             const std::function<void(double)> &progress = {})
     {
       auto control = [&] {
         const Stress        s = sys.love_weber_stress();
@@ -49,7 +50,7 @@ namespace mhbs::micro
                (!control_shear || std::abs(w.xy - target.xy) < tol * 0.5 * (target.xx + target.yy)) &&
                sys.unbalanced_force_ratio() < ufr_tol;
       };
-      const std::uint64_t n = run_until_equilibrium(sys, control, converged, max_steps);
+      const std::uint64_t n = run_until_equilibrium(sys, control, converged, max_steps, progress);
       set_L(sys, 0, 0, 0, 0);
       return n;
     }
@@ -118,9 +119,9 @@ namespace mhbs::micro
   }
 
   std::uint64_t consolidate_cell(PeriodicSystem &sys, double sigma, double gain, double max_rate, double tol,
-                                 double ufr_tol, std::uint64_t max_steps)
+                                 double ufr_tol, std::uint64_t max_steps, const std::function<void(double)> &progress)
   {
-    return servo_cell(sys, {sigma, sigma, 0.0}, false, gain, max_rate, tol, ufr_tol, max_steps);
+    return servo_cell(sys, {sigma, sigma, 0.0}, false, gain, max_rate, tol, ufr_tol, max_steps, progress);
   }
 
   std::uint64_t consolidate_cell(PeriodicSystem &sys, const Eigen::Matrix2d &sigma, double gain, double max_rate,

@@ -70,7 +70,8 @@ namespace mhbs::micro
   /// or max_steps. The shear rate stays zero (σxy is neither controlled nor
   /// checked). Leaves L = 0. Returns the steps taken.
   std::uint64_t consolidate_cell(dem::PeriodicSystem &sys, double sigma, double gain, double max_rate, double tol,
-                                 double ufr_tol, std::uint64_t max_steps);
+                                 double ufr_tol, std::uint64_t max_steps,
+                                 const std::function<void(double)> &progress = {});
 
   /// The same towards a full 2×2 effective stress (symmetric part used; σxx,
   /// σyy > 0): L00, L11 servo σxx, σyy and L01 = L10 servo σxy with the affine

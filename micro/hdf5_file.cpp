@@ -1,19 +1,48 @@
 #include "micro/hdf5_file.h"
 
+#include "micro/durable_file.h"
 #include "micro/input_error.h"
 
 #include <hdf5.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstring>
 
 namespace mhbs
 {
+  namespace
+  {
+    constexpr std::size_t user_block = 512; // the smallest HDF5 user block
+    constexpr char        stamp[]    = "mhbs checksum fnv1a64 ";
+
+    /// The user block of a file whose bytes after it hash to `h`: stamp, hex, newline, zeros.
+    std::array<char, user_block> header(std::uint64_t h)
+    {
+      std::array<char, user_block> b{};
+      std::snprintf(b.data(), b.size(), "%s%016llx\n", stamp, static_cast<unsigned long long>(h));
+      return b;
+    }
+  } // namespace
+
   Hdf5File::Hdf5File(const std::string &path, Mode mode)
     : path_(path)
+    , mode_(mode)
   {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // report errors ourselves, in one line
-    id_ = mode == Mode::write ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)
-                              : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (mode == Mode::read)
+      if (const std::string why = damage(path); !why.empty())
+        throw InputError("HDF5 file '" + path + "' is refused: " + why);
+    if (mode == Mode::write)
+      {
+        const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+        H5Pset_userblock(fcpl, user_block);
+        id_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+        H5Pclose(fcpl);
+      }
+    else
+      id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (id_ < 0)
       throw InputError("HDF5 file '" + path + "' cannot be " +
                        (mode == Mode::write ? "created" : "opened (missing or not HDF5)"));
@@ -21,8 +50,54 @@ namespace mhbs
 
   Hdf5File::~Hdf5File()
   {
-    if (id_ >= 0)
-      H5Fclose(hid_t(id_));
+    try
+      {
+        close();
+      }
+    catch (...) // a destructor cannot report; close() explicitly to see the error
+      {}
+  }
+
+  void Hdf5File::close()
+  {
+    if (id_ < 0)
+      return;
+    const bool ok = H5Fclose(hid_t(id_)) >= 0;
+    id_           = -1;
+    if (mode_ == Mode::read)
+      return;
+    if (!ok)
+      throw InputError("cannot write the HDF5 file '" + path_ + "' (disk full or not writable?)");
+    const auto b       = header(file_checksum(path_, user_block));
+    std::FILE *f       = std::fopen(path_.c_str(), "r+b");
+    const bool written = f && std::fwrite(b.data(), 1, b.size(), f) == b.size();
+    if (!f || std::fclose(f) != 0 || !written)
+      throw InputError("cannot stamp the checksum of '" + path_ + "' (disk full or not writable?)");
+    sync_file(path_);
+  }
+
+  std::string Hdf5File::damage(const std::string &path)
+  {
+    std::array<char, user_block> b{};
+    std::FILE                   *f = std::fopen(path.c_str(), "rb");
+    if (!f)
+      return "it is missing or unreadable";
+    const std::size_t n = std::fread(b.data(), 1, b.size(), f);
+    std::fclose(f);
+    if (n != b.size() || std::memcmp(b.data(), stamp, sizeof stamp - 1) != 0)
+      return "it has no mhbs checksum (truncated, not written by this mhbs version, or not an mhbs file)";
+    std::uint64_t h = 0;
+    try
+      {
+        h = file_checksum(path, user_block);
+      }
+    catch (const InputError &)
+      {
+        return "it cannot be read";
+      }
+    if (b != header(h))
+      return "its checksum does not match its contents (the file is damaged)";
+    return "";
   }
 
   void Hdf5File::write(const std::string &name, const std::vector<double> &data)

@@ -1,6 +1,11 @@
 // A minimal HDF5 file of named double arrays and scalar and text attributes — enough for
-// checkpoints (wellbore state, later RVE states). Serial HDF5 API; with Debian's
+// checkpoints (wellbore state, RVE states). Serial HDF5 API; with Debian's
 // parallel HDF5 each rank writes its own file. Errors throw mhbs::InputError.
+//
+// Every file carries a checksum of all its bytes in a 512-byte HDF5 user block
+// (which HDF5 itself ignores), stamped when the file is closed, and is synced
+// to disk then; opening a file for reading checks it first, so a damaged file
+// is refused instead of read (HDF5 checks only parts of its own metadata).
 #pragma once
 
 #include <string>
@@ -17,8 +22,17 @@ namespace mhbs
       write
     };
     /// Write: creates `path` (replacing it); read: opens it read-only.
+    /// Write: creates `path` (replacing it); read: opens it read-only after
+    /// checking its checksum (throws InputError naming the file if it is damaged).
     Hdf5File(const std::string &path, Mode mode);
+    /// Closes the file; a written one is not complete until close() returned.
     ~Hdf5File();
+    /// Write mode: closes the file, stamps its checksum and syncs it to disk;
+    /// throws InputError on failure (the destructor would have to swallow it).
+    void close();
+    /// What is wrong with the file at `path` as an mhbs HDF5 file (unreadable,
+    /// no checksum, checksum mismatch), or "" if nothing.
+    static std::string damage(const std::string &path);
     Hdf5File(const Hdf5File &)            = delete;
     Hdf5File &operator=(const Hdf5File &) = delete;
 
@@ -35,5 +49,6 @@ namespace mhbs
   private:
     long long   id_ = -1; // hid_t, kept out of the header
     std::string path_;
+    Mode        mode_;
   };
 } // namespace mhbs

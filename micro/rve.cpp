@@ -32,8 +32,9 @@ namespace mhbs::micro
   PeriodicRve::PeriodicRve(RveSpec s)
     : spec_(std::move(s))
   {
-    check_bonded_sample_spec(spec_.base, 2); // the shared fields: sample, contact, bonding state
+    check_bonded_sample_spec(spec_.base, 2, rve_names); // the shared fields: sample, contact, bonding state
     require(spec_.sigma > 0, "rve/sigma", spec_.sigma, "allowed: > 0");
+    check_resolvable_stress(spec_.sigma, spec_.base.contact.kn, "rve/sigma", "rve/kn");
     require(spec_.strain_rate > 0, "rve/strain_rate", spec_.strain_rate, "allowed: > 0");
     require(spec_.servo_gain > 0 && spec_.servo_gain <= 1, "rve/servo_gain", spec_.servo_gain, "allowed: (0, 1]");
     require(spec_.ufr_tolerance > 0, "rve/ufr_tolerance", spec_.ufr_tolerance, "allowed: > 0");
@@ -64,16 +65,28 @@ namespace mhbs::micro
     commit();
   }
 
-  void PeriodicRve::prepare()
+  void PeriodicRve::prepare(const PreparationProgress &progress)
   {
     PeriodicSystem &sys        = sys_;
     sys                        = PeriodicSystem{};
     const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
-    auto                consolidate_to = [&](double s, const char *) {
-      consolidate_cell(sys, s, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance, spec_.ufr_tolerance * 10,
-                                      spec_.max_relax_steps);
+    // Each stage is bounded by rve/max_relax_steps; one that cannot reach its
+    // stress ends the preparation with the parameters that made it impossible.
+    auto consolidate_to = [&](double s, const char *stage) {
+      const std::uint64_t n = consolidate_cell(sys, s, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance,
+                                               spec_.ufr_tolerance * 10, spec_.max_relax_steps, [&](double f) {
+                                                 if (progress)
+                                                   progress(stage, f);
+                                               });
+      if (n >= spec_.max_relax_steps)
+        throw InputError("rve preparation: stage '" + std::string(stage) + "' did not reach " + to_string_exact(s) +
+                         " Pa within " + std::to_string(spec_.max_relax_steps) +
+                         " DEM steps (rve/kn = " + to_string_exact(spec_.base.contact.kn) +
+                         " N/m^2, rve/sigma_consolidation = " + to_string_exact(spec_.base.sigma_consolidation) +
+                         " Pa, rve/porosity = " + to_string_exact(spec_.base.sample.porosity) +
+                         "); allowed: a grain stiffness and stresses the RVE resolves (the defaults do)");
     };
-    const PreparedSample r = prepare_bonded_sample(sys, spec_.base, consolidate_to);
+    const PreparedSample r = prepare_bonded_sample(sys, spec_.base, consolidate_to, progress);
     d50_ = r.d50, beta_ = r.beta, S_MH_ = r.S_MH;
     if (spec_.base.bonded)
       {

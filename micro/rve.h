@@ -105,7 +105,8 @@ namespace mhbs::micro
     PeriodicRve(RveSpec spec, const PeriodicRve &prepared);
 
     /// Generation, consolidation, bonding, σw switch, consolidation to σ'.
-    void prepare();
+    /// Throws InputError if a stage cannot reach its stress within max_relax_steps.
+    void prepare(const PreparationProgress &progress = {});
 
     /// Applies the strain increment (compression positive, symmetric part used)
     /// as a homogeneous cell deformation at spec.strain_rate (pausing on bond

@@ -17,3 +17,6 @@ mhbs_add_test(test_dem_rve_point LABELS unit SOURCES test_dem_rve_point.cpp LIBS
 # Renumbering the disks (permute, Morton reordering at rebuilds).
 mhbs_add_test(test_dem_order LABELS unit SOURCES test_dem_order.cpp LIBS mhbs_micro)
 mhbs_add_test(test_thread_team LABELS unit SOURCES test_thread_team.cpp LIBS mhbs_micro)
+
+# Checksummed, synced files: HDF5 checkpoints and RVE states.
+mhbs_add_test(test_durable_file LABELS unit SOURCES test_durable_file.cpp LIBS mhbs_micro)

@@ -11,10 +11,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 using mhbs::test::fresh_output_dir;
@@ -127,4 +130,57 @@ TEST(FemDemCli, OneAndTwoRanksAgreeToTheNewtonBound)
   EXPECT_EQ(b["dem_points"], 72);
   const double ua = a["wall_displacement"], ub = b["wall_displacement"];
   EXPECT_NEAR(ub / ua, 1.0, 1e-2);
+}
+
+TEST(FemDemCli, RestartFromTheFinalCheckpointKeepsTheBondBreakingZone)
+{
+  // A DEM point's "bonds broke in the last step" (its yielding flag) is part of
+  // its saved state: continuing a finished output (nothing left to compute)
+  // must give the full run's profile and cells, yielding columns included. It
+  // gave yielding 0 everywhere and a plastic radius equal to the wall's before.
+  const auto full = fresh_output_dir("final_full"), again = fresh_output_dir("final_again");
+  const auto a = run("--set loading/mud_pressure=13.5e6", full);
+  ASSERT_FALSE(a.empty());
+  ASSERT_GT(a["plastic_radius"].get<double>(), 0.1) << "bonds must break beyond the wall for the test to mean anything";
+  const auto b = run("--set loading/mud_pressure=13.5e6 --set restart/directory=" + full, again);
+  ASSERT_FALSE(b.empty());
+  for (const char *f : {"wall.csv", "profile.csv", "cells.csv"})
+    EXPECT_EQ(file(full + "/" + f), file(again + "/" + f)) << f;
+  EXPECT_EQ(a["plastic_radius"], b["plastic_radius"]);
+  EXPECT_EQ(a["plastic_radius_theta90"], b["plastic_radius_theta90"]);
+}
+
+TEST(FemDemCli, ExtremeRveValuesEndInOneLineWithinAMinute)
+{
+  // These hung in the RVE preparation (still preparing at 25-120 s): values the
+  // engine cannot resolve are refused up front, and an in-situ stress the
+  // RVE's servo cannot reach ends the preparation, each in one line, exit 2.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"rve/kn=1e-320", "rve/kn"},
+      {"rve/kn=1", "rve/kn"},
+      {"rve/kn=1e20", "rve/kn"},
+      {"rve/ks=1e20", "rve/ks"},
+      {"rve/sigma_consolidation=1e30", "rve/sigma_consolidation"},
+      {"in_situ/sigma_H=40e6 --set in_situ/sigma_h=12e6", "in_situ/sigma_H"},
+      {"rve/particles=1000000", "rve/particles"}, // 72 points x 2 copies of a million disks
+  };
+  for (const auto &[set, name] : cases)
+    {
+      const auto   t0 = std::chrono::steady_clock::now();
+      const auto   r  = run_mhbs(small_case + " --set " + set + " --output " + fresh_output_dir("extreme"));
+      const double s  = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      EXPECT_EQ(r.code, 2) << set << ": " << r.err;
+      EXPECT_NE(r.err.find(name), std::string::npos) << set << ": " << r.err;
+      // One error line, last; anything before it is a progress line.
+      std::istringstream lines(r.err);
+      std::string        line, last;
+      while (std::getline(lines, line))
+        {
+          if (!last.empty())
+            EXPECT_EQ(last.rfind("wellbore: preparing", 0), 0u) << set << ": " << r.err;
+          last = line;
+        }
+      EXPECT_EQ(last.rfind("mhbs: error: ", 0), 0u) << set << ": " << r.err;
+      EXPECT_LT(s, 60.0) << set;
+    }
 }

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <unistd.h>
 #include <vector>
 
 using namespace mhbs::micro;
@@ -487,4 +488,86 @@ TEST(PeriodicRve, MixedIncrementEqualsTheCondensedTangent)
   EXPECT_NEAR(s1(1, 1) - s0(1, 1), dsyy_pred, 0.03 * std::abs(dsyy_pred));
   EXPECT_NEAR(eps(0, 0), der[0], 0.05 * de);
   EXPECT_NEAR(std::sqrt(2.0) * eps(0, 1), der[1], 0.05 * de);
+}
+
+// Values the engine cannot resolve are refused when the RVE is specified, in
+// one line naming the parameter (they hung in the preparation before).
+TEST(PeriodicRve, UnresolvableStiffnessAndStressAreRefusedUpFront)
+{
+  auto refused = [](auto &&change, const std::string &parameter) {
+    RveSpec s = small_rve(true);
+    change(s);
+    try
+      {
+        PeriodicRve rve(s);
+        ADD_FAILURE() << parameter << " accepted";
+      }
+    catch (const mhbs::InputError &e)
+      {
+        EXPECT_EQ(std::string(e.what()).rfind(parameter + " = ", 0), 0u) << e.what();
+      }
+  };
+  for (const double kn : {1e-320, 1.0, 1e6, 1e12, 1e20})
+    refused([kn](RveSpec &s) { s.base.contact.kn = kn; }, "rve/kn");
+  refused([](RveSpec &s) { s.base.contact.ks = 2 * s.base.contact.kn; }, "rve/ks");
+  refused([](RveSpec &s) { s.base.sigma_consolidation = 1e30; }, "rve/sigma_consolidation");
+  refused([](RveSpec &s) { s.base.sigma_consolidation = 1e-3; }, "rve/sigma_consolidation");
+  refused([](RveSpec &s) { s.sigma = 0.1 * s.base.contact.kn; }, "rve/sigma");
+  // The edges of the ranges are accepted.
+  RveSpec edge         = small_rve(true);
+  edge.base.contact.kn = 1e11;
+  edge.base.contact.ks = 1e11;
+  edge.sigma           = 1e6;
+  EXPECT_NO_THROW(PeriodicRve{edge});
+}
+
+// A stage that cannot reach its stress within its bound of steps ends the
+// preparation with one line naming the stage and the parameters, in seconds.
+TEST(PeriodicRve, APreparationStageBeyondItsStepBoundFailsInOneLine)
+{
+  RveSpec s         = small_rve(true);
+  s.max_relax_steps = 400; // far below what settling a generated sample takes
+  PeriodicRve rve(s);
+  try
+    {
+      rve.prepare();
+      FAIL() << "a 400-step bound was met";
+    }
+  catch (const mhbs::InputError &e)
+    {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("did not reach"), std::string::npos) << what;
+      EXPECT_NE(what.find("rve/kn"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}
+
+// The RVE state file is checksummed: a damaged one is refused, naming it.
+TEST(PeriodicRve, ADamagedStateFileIsRefused)
+{
+  const PeriodicRve &rve  = prepared(true);
+  const std::string  path = ::testing::TempDir() + "rve_damaged." + std::to_string(::getpid()) + ".h5";
+  rve.write(path);
+  {
+    std::FILE *f = std::fopen(path.c_str(), "r+b");
+    ASSERT_NE(f, nullptr);
+    std::fseek(f, 0, SEEK_END);
+    const long n = std::ftell(f);
+    std::fseek(f, n / 2, SEEK_SET);
+    const int c = std::fgetc(f);
+    std::fseek(f, n / 2, SEEK_SET);
+    std::fputc(c ^ 0x55, f);
+    std::fclose(f);
+  }
+  PeriodicRve copy(small_rve(true));
+  try
+    {
+      copy.read(path);
+      FAIL() << "a damaged state file was read";
+    }
+  catch (const mhbs::InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  std::remove(path.c_str());
 }

@@ -345,3 +345,62 @@ TEST(CompareCli, AVariantWithoutEquilibriumIsAResultNotALossOfTheOthers)
       EXPECT_NE(b.err.find("compare/variants"), std::string::npos) << b.err;
     }
 }
+
+namespace
+{
+  /// Flips one bit of the byte at `offset` (from the end if negative).
+  void flip_byte(const std::string &path, long offset)
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const long n   = long(f.tellg());
+    const long pos = offset < 0 ? n + offset : offset;
+    f.seekg(pos);
+    char c = 0;
+    f.get(c);
+    f.seekp(pos);
+    f.put(char(c ^ 0x04));
+  }
+} // namespace
+
+TEST(WellboreCli, ADamagedCheckpointIsRefusedAndThePreviousSetIsUsed)
+{
+  // A checkpoint with a changed byte was resumed and gave another answer. Now
+  // each file is checksummed: a damaged newest set is named in one line and the
+  // set before it is used (the answer is the full run's); with no intact set
+  // the restart is refused in one line, exit 2, and writes nothing.
+  const std::string args = "wellbore " + std::string(MHBS_SOURCE_DIR) +
+                           "/examples/wellbore_surrogate.prm --set mesh/global_refinements=2 "
+                           "--set loading/load_steps=4 --set output/checkpoint_interval=1";
+  const auto full = fresh_output_dir("ck_full"), two = fresh_output_dir("ck_two"), three = fresh_output_dir("ck_3");
+  ASSERT_EQ(run_mhbs(args + " --output " + full).code, 0);
+  ASSERT_EQ(run_mhbs(args + " --set loading/stop_after_steps=2 --output " + two).code, 0);
+  ASSERT_EQ(run_mhbs(args + " --set loading/stop_after_steps=3 --output " + three).code, 0);
+  EXPECT_FALSE(fs::exists(three + "/checkpoint.000002.0.h5")) << "a finished output keeps its last set only";
+  // A crashed run's directory holds its newest set and the one before it.
+  fs::copy_file(two + "/checkpoint.000002.0.h5", three + "/checkpoint.000002.0.h5");
+  for (const long where : {600L, -3000L, -1L}) // inside the file, near its end, its last byte
+    {
+      const auto damaged = fresh_output_dir("ck_damaged");
+      fs::copy(three, damaged, fs::copy_options::recursive);
+      flip_byte(damaged + "/checkpoint.000003.0.h5", where);
+      const auto out = fresh_output_dir("ck_out");
+      const auto r   = run_mhbs(args + " --set restart/directory=" + damaged + " --output " + out);
+      ASSERT_EQ(r.code, 0) << where << ": " << r.err;
+      EXPECT_NE(r.err.find("checkpoint of step 3 is refused"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("continuing from step 2"), std::string::npos) << r.err;
+      EXPECT_EQ(read_text(full + "/wall.csv"), read_text(out + "/wall.csv")) << where;
+      EXPECT_EQ(read_text(full + "/profile.csv"), read_text(out + "/profile.csv")) << where;
+    }
+  // Both sets damaged: refused, naming the newest file, nothing written.
+  flip_byte(three + "/checkpoint.000003.0.h5", 700);
+  flip_byte(three + "/checkpoint.000002.0.h5", 700);
+  const auto out = fresh_output_dir("ck_none");
+  const auto r   = run_mhbs(args + " --set restart/directory=" + three + " --output " + out);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("mhbs: error: restart/directory = ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("checkpoint.000003.0.h5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checksum does not match"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}

@@ -1,11 +1,13 @@
 #include "macro/state_archive.h"
 #include "macro/wellbore/problem.h"
+#include "micro/durable_file.h"
 #include "micro/hdf5_file.h"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <map>
 
 namespace mhbs::macro::wellbore
@@ -16,15 +18,17 @@ namespace mhbs::macro::wellbore
   // its displacement entries (in the order of its locally owned dofs), the
   // committed state of its Gauss points (in cell order), the load-step history,
   // the VTU steps written, and the run's identity and problem parameters. Each
-  // file is written under a temporary name and renamed; the previous set is
-  // removed only once every rank holds the new one, so that a crash at any
-  // moment leaves at least one complete set.
+  // file is written under a temporary name, checksummed, synced to disk and
+  // renamed (the directory synced too); the sets before the previous one are
+  // removed only once every rank holds the new one, so that a crash or a power
+  // cut at any moment leaves at least one complete set, and a set found damaged
+  // on restart has a predecessor to fall back to.
 
   namespace
   {
     constexpr int    record_size = 8; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding, DEM points
     constexpr double checkpoint_format =
-        5; // 5: adaptive states with their last increment, switches ahead (4: DEM points per step)
+        6; // 6: checksummed files, DEM points' last-step breaks (5: adaptive last increment)
 
     std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {
@@ -40,6 +44,17 @@ namespace mhbs::macro::wellbore
         return false;
       step = unsigned(s), rank = unsigned(r);
       return true;
+    }
+
+    /// The steps of this rank's checkpoint files in `dir`.
+    std::vector<unsigned> checkpoint_steps(const std::string &dir, unsigned rank)
+    {
+      std::vector<unsigned> steps;
+      std::error_code       ec;
+      for (const auto &e : std::filesystem::directory_iterator(dir, ec))
+        if (unsigned s = 0, r = 0; parse_checkpoint_name(e.path().filename().string(), s, r) && r == rank)
+          steps.push_back(s);
+      return steps;
     }
 
     std::string vtu_stem(unsigned step) { return "wellbore_" + Utilities::int_to_string(step, 4); }
@@ -92,25 +107,37 @@ namespace mhbs::macro::wellbore
         f.write("gauss_point_integers", states.integers);
         f.write("load_steps", steps);
         f.write("vtu_steps", vtu_steps);
+        f.close(); // checksummed and on disk before the rename publishes it
       }
-      if (std::rename((name + ".part").c_str(), name.c_str()) != 0)
-        throw InputError("cannot write the checkpoint '" + name + "': " + std::strerror(errno));
+      rename_durably(name + ".part", name);
     });
-    // Every rank holds the new set (collectively() synchronised): drop this rank's older ones.
+    // Every rank holds the new set (collectively() synchronised): keep it and
+    // the newest older one, drop the rest of this rank's files.
+    const std::vector<unsigned> present  = checkpoint_steps(prm.output_directory, rank);
+    unsigned                    previous = step;
+    for (const unsigned s : present)
+      if (s < step && (previous == step || s > previous))
+        previous = s;
     std::error_code ec;
-    for (const auto &e : std::filesystem::directory_iterator(prm.output_directory, ec))
-      {
-        unsigned s = 0, r = 0;
-        if (parse_checkpoint_name(e.path().filename().string(), s, r) && r == rank && s != step)
-          std::filesystem::remove(e.path(), ec);
-      }
+    for (const unsigned s : present)
+      if (s != step && s != previous)
+        std::filesystem::remove(checkpoint_name(prm.output_directory, s, rank), ec);
   }
 
-  unsigned WellboreProblem::newest_complete_checkpoint() const
+  void WellboreProblem::keep_only_checkpoint(unsigned step) const
   {
-    // Rank 0 lists the directory: the newest step for which every rank's file exists.
-    const unsigned n_ranks = Utilities::MPI::n_mpi_processes(comm);
-    long           chosen  = -1;
+    collectively(comm, [] {}); // every rank has written `step`
+    std::error_code ec;
+    for (const unsigned s : checkpoint_steps(prm.output_directory, rank))
+      if (s != step)
+        std::filesystem::remove(checkpoint_name(prm.output_directory, s, rank), ec);
+  }
+
+  std::vector<unsigned> WellboreProblem::complete_checkpoints() const
+  {
+    // Rank 0 lists the directory: the steps for which every rank's file exists, newest first.
+    const unsigned        n_ranks = Utilities::MPI::n_mpi_processes(comm);
+    std::vector<unsigned> complete;
     collectively(comm, [&] {
       if (rank != 0)
         return;
@@ -125,32 +152,59 @@ namespace mhbs::macro::wellbore
           if (parse_checkpoint_name(e.path().filename().string(), s, r))
             ranks_of_step[s].push_back(r);
         }
-      for (auto it = ranks_of_step.rbegin(); it != ranks_of_step.rend() && chosen < 0; ++it)
+      for (auto it = ranks_of_step.rbegin(); it != ranks_of_step.rend(); ++it)
         {
           std::vector<unsigned> &r = it->second;
           std::sort(r.begin(), r.end());
-          const bool complete = r.size() == n_ranks && r.back() == n_ranks - 1;
-          if (complete)
-            chosen = it->first;
-          else if (!r.empty() && r.back() >= n_ranks)
+          if (r.size() == n_ranks && r.back() == n_ranks - 1)
+            complete.push_back(it->first);
+          else if (complete.empty() && !r.empty() && r.back() >= n_ranks)
             throw InputError("restart/directory", prm.restart_directory,
                              "its checkpoint was written by " + std::to_string(r.back() + 1) +
                                  " or more ranks; allowed: the same mpirun -np as the run that wrote it (" +
                                  std::to_string(n_ranks) + " now)");
         }
-      if (chosen < 0)
+      if (complete.empty())
         throw InputError("restart/directory", prm.restart_directory,
                          ranks_of_step.empty()
                              ? "holds no checkpoint; allowed: an output written with output/checkpoint_interval > 0"
                              : "holds no complete checkpoint set for " + std::to_string(n_ranks) +
                                    " rank(s); allowed: the same mpirun -np as the run that wrote it");
     });
-    return unsigned(Utilities::MPI::broadcast(comm, chosen, 0));
+    return Utilities::MPI::broadcast(comm, complete, 0);
+  }
+
+  unsigned WellboreProblem::newest_intact_checkpoint() const
+  {
+    // Each rank checks its own files (they may be rank-local): the newest set
+    // whose every file has a matching checksum. Damaged sets before it are
+    // named in one line each; if none is intact, the refusal is the only line.
+    const std::vector<unsigned> candidates = complete_checkpoints();
+    std::vector<std::string>    damage(candidates.size());
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      {
+        const std::string name = checkpoint_name(prm.restart_directory, candidates[k], rank);
+        const std::string why  = Hdf5File::damage(name);
+        for (const auto &w : Utilities::MPI::all_gather(comm, why.empty() ? std::string() : name + ": " + why))
+          if (damage[k].empty() && !w.empty())
+            damage[k] = w;
+      }
+    for (std::size_t k = 0; k < candidates.size(); ++k)
+      if (damage[k].empty())
+        {
+          for (std::size_t j = 0; j < k && rank == 0; ++j)
+            std::cerr << "wellbore: the checkpoint of step " << candidates[j] << " is refused (" << damage[j]
+                      << "); continuing from step " << candidates[k] << "\n";
+          return candidates[k];
+        }
+    throw InputError("restart/directory", prm.restart_directory,
+                     "no intact checkpoint set: " + damage.front() +
+                         "; allowed: an output whose checkpoint files are as mhbs wrote them");
   }
 
   void WellboreProblem::read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res)
   {
-    const unsigned    chosen = newest_complete_checkpoint();
+    const unsigned    chosen = newest_intact_checkpoint();
     const std::string dir    = prm.restart_directory;
     std::string       their_run;
     auto              refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };

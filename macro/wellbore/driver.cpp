@@ -6,10 +6,40 @@
 
 #include <chrono>
 #include <iomanip>
+#include <mutex>
 #include <random>
 
 namespace mhbs::macro::wellbore
 {
+  namespace
+  {
+    /// The material with progress lines for RVE preparations (rank 0, verbose):
+    /// at most one line every 2 s, so a normal preparation (under a second) prints none.
+    MaterialSpec with_preparation_progress(MaterialSpec m, bool print)
+    {
+      if (!print)
+        return m;
+      using clock = std::chrono::steady_clock;
+      struct Throttle
+      {
+        std::mutex        mutex;
+        clock::time_point last = clock::now();
+      };
+      auto              throttle = std::make_shared<Throttle>();
+      const std::size_t disks    = m.rve.base.sample.particles;
+      m.rve_progress             = [throttle, disks](const std::string &stage, double f) {
+        std::lock_guard<std::mutex> lock(throttle->mutex); // independent realisations prepare on threads
+        if (clock::now() - throttle->last < std::chrono::seconds(2))
+          return;
+        throttle->last = clock::now();
+        std::cerr << "wellbore: preparing an RVE of " << disks << " disks: " << stage << ", "
+                  << (stage == "generate" ? "" : "step bound ") << int(100 * f) << " % "
+                  << (stage == "generate" ? "done" : "used") << "\n";
+      };
+      return m;
+    }
+  } // namespace
+
   WellboreProblem::WellboreProblem(const WellboreParameters &p)
     : prm(p)
     , comm(MPI_COMM_WORLD)
@@ -22,7 +52,7 @@ namespace mhbs::macro::wellbore
     , dof_handler(triangulation)
     , quadrature(p.fe_degree + 1)
     , face_quadrature(p.fe_degree + 1)
-    , factory(p.material)
+    , factory(with_preparation_progress(p.material, rank == 0 && p.verbose))
   {
     // In-situ effective stress; σzz from plane-strain loading, ν(σxx + σyy).
     sigma0    = Mandel6::Zero();
@@ -170,6 +200,9 @@ namespace mhbs::macro::wellbore
     // Every output with checkpoints ends with one, so that it can be continued.
     if (prm.checkpoint_interval > 0 && checkpointed_step != long(step))
       write_checkpoint(lambda, d_lambda, step, res);
+    if (prm.checkpoint_interval > 0 && !prm.output_directory.empty())
+      keep_only_checkpoint(step); // the fallback set is not needed once the run has ended
+
     {
       TimerOutput::Scope scope(timer, "post-processing");
       const auto         profile = gather_profile(theta0_id);

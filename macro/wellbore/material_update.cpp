@@ -9,6 +9,8 @@
 #include <omp.h>
 #endif
 
+#include <atomic>
+
 namespace mhbs::macro::wellbore
 {
   namespace
@@ -32,17 +34,20 @@ namespace mhbs::macro::wellbore
     std::string for_each_item(long n, unsigned threads, F &&f)
     {
       std::vector<std::string> errors(n);
+      std::atomic<bool>        failed{false}; // an error ends the pass: the items after it are not started
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, threads))
 #endif
       for (long i = 0; i < n; ++i)
         try
           {
-            f(i);
+            if (!failed.load(std::memory_order_relaxed))
+              f(i);
           }
         catch (const std::exception &e)
           {
             errors[i] = *e.what() ? e.what() : "error";
+            failed    = true;
           }
       for (auto &e : errors)
         if (!e.empty())
@@ -68,6 +73,13 @@ namespace mhbs::macro::wellbore
               todo.emplace_back(gps[q].get(), realisation_id(cell->id(), q));
             }
         }
+    // Every point of a dem_rve model holds its RVE twice (trial and committed),
+    // the prototype too: refuse what this rank's memory cannot hold before any
+    // is prepared. (Adaptive points hold one only once they switch.)
+    collectively(comm, [&] {
+      if (prm.material.model == "dem_rve")
+        micro::dem::check_sample_memory(prm.material.rve.base.sample.particles, 2 * todo.size() + 2, "rve/particles");
+    });
     // One prepared prototype per distinct (σ0, h where it matters), cloned per
     // point; independent realisations are prepared per point, in parallel. A
     // failure on one rank stops every rank.

@@ -247,9 +247,12 @@ namespace mhbs::macro::wellbore
     void write_csv(const WellboreResult &res) const;
 
     // checkpoint.cpp
-    void     write_checkpoint(double lambda, double d_lambda, unsigned step, const WellboreResult &res) const;
-    unsigned newest_complete_checkpoint() const;
-    void     read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res);
+    void write_checkpoint(double lambda, double d_lambda, unsigned step, const WellboreResult &res) const;
+    /// Removes every checkpoint set but `step`'s (a finished output keeps one).
+    void                  keep_only_checkpoint(unsigned step) const;
+    std::vector<unsigned> complete_checkpoints() const;
+    unsigned              newest_intact_checkpoint() const;
+    void                  read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res);
 
     const WellboreParameters &prm;
     MPI_Comm                  comm;

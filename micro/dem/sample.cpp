@@ -229,11 +229,15 @@ namespace mhbs::micro::dem
         progress);
   }
 
-  void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps)
+  void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps,
+                                const std::function<void(double)> &progress)
   {
-    expand_radii(sys, spec, growth_steps, [](PeriodicSystem &s, double W, double H) {
-      s.cell.set_cell(W, 0.0, 0.0, H);
-      s.cell.L[0][0] = s.cell.L[0][1] = s.cell.L[1][0] = s.cell.L[1][1] = 0.0;
-    });
+    expand_radii(
+        sys, spec, growth_steps,
+        [](PeriodicSystem &s, double W, double H) {
+          s.cell.set_cell(W, 0.0, 0.0, H);
+          s.cell.L[0][0] = s.cell.L[0][1] = s.cell.L[1][0] = s.cell.L[1][1] = 0.0;
+        },
+        progress);
   }
 } // namespace mhbs::micro::dem

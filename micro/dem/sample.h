@@ -55,7 +55,8 @@ namespace mhbs::micro::dem
 
   /// The same radius expansion in a W × H periodic cell (no walls: the images
   /// hold the packing); the cell is at rest (L = 0) afterwards.
-  void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000);
+  void generate_periodic_sample(PeriodicSystem &sys, const SampleSpec &spec, std::uint64_t growth_steps = 4000,
+                                const std::function<void(double)> &progress = {});
 
   /// Upper estimate of the memory one bonded disk takes in a DemSystem [bytes]:
   /// its arrays, ~4 candidate pairs with history and force, ~2 bonds, the
