@@ -21,6 +21,9 @@ namespace mhbs::app
     int              mpi_size = 1;
     /// --resume: the directory with the checkpoint to continue from ("" otherwise).
     std::string resume_from;
+    /// Set by a command whose results are worth keeping although it failed (compare
+    /// without its reference): main() commits them, then reports this one line, exit 2.
+    std::string error_after_commit;
   };
 
   struct Command

@@ -170,7 +170,7 @@ namespace mhbs::app
       dir.set_work_path(ctx.output->file(s.directory), "");
       if (ctx.mpi_rank == 0)
         std::filesystem::create_directories(dir.work_path());
-      RunContext         sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size, ""};
+      RunContext         sub_ctx{&dir, false, ctx.mpi_rank, ctx.mpi_size, "", ""};
       const BiaxialTests tests = run_biaxial_tests(sub, sub_ctx);
       if (ctx.mpi_rank == 0)
         write_file_atomically(dir.file("summary.json"), tests.summary.dump(2) + "\n");

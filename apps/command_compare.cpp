@@ -8,8 +8,10 @@
 //                surrogate.prm of `mhbs calibrate`) instead of section material
 //   :margin      adaptive only: adaptive/switch_margin of this variant
 //   @R           mesh/global_refinements of this variant
-// The reference is the full-DEM variant when there is one (the most expensive),
-// else the closed form when every run has it, else the most expensive run.
+// The reference is fixed before any run: compare/reference, else the full-DEM
+// variant with the most refinements, else each run's own closed form (the costliest
+// run that ran where one has none). A failed reference is never replaced: the
+// table of what ran is kept and the command exits with code 2.
 #include "apps/command_compare.h"
 
 #include "apps/command_wellbore.h"
@@ -17,6 +19,7 @@
 #include "macro/analytic_solutions.h"
 #include "micro/input_error.h"
 #include "micro/input_text.h"
+#include "micro/interrupt.h"
 
 #include <deal.II/base/mpi.h>
 
@@ -86,7 +89,8 @@ namespace mhbs::app
           std::string rest = x.text = item;
           auto        bad           = [&] { return InputError("compare/variants", "'" + item + "'", allowed); };
           long        ref           = default_refinements;
-          if (const auto at = rest.find('@'); at != std::string::npos)
+          const auto  at            = rest.find('@');
+          if (at != std::string::npos)
             {
               if (!parse_integer(rest.substr(at + 1), ref) || ref < 0 || ref > 8)
                 throw bad();
@@ -109,6 +113,10 @@ namespace mhbs::app
           x.refinements = unsigned(ref);
           if ((!x.closed_form() && macro::model_id(x.model) < 0) || (std::isfinite(x.margin) && x.model != "adaptive"))
             throw bad();
+          if (x.closed_form() && at != std::string::npos) // no mesh: '@R' would be silently ignored
+            throw InputError("compare/variants", "'" + item + "'",
+                             "the closed form has no mesh to refine; allowed: closed_form or closed_form/fitted "
+                             "without @refinements");
           for (const auto &y : v)
             if (y.text == x.text)
               throw InputError("compare/variants", "'" + item + "' twice", "allowed: each variant once");
@@ -137,6 +145,27 @@ namespace mhbs::app
       m.nu      = f.real("material/poisson_ratio");
       m.psi_deg = f.real("material/dilatancy_angle");
       return m;
+    }
+
+    /// The reference, from the variants alone (before any run, so that a failure
+    /// cannot change it): compare/reference, else the full-DEM variant with the most
+    /// refinements (the costliest; the first of equals), else -1: each run's closed form.
+    long choose_reference(const std::string &named, const std::vector<Variant> &v)
+    {
+      long best = -1;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (named == "auto" ? v[i].model == "dem_rve" && (best < 0 || v[i].refinements > v[best].refinements)
+                            : v[i].text == named)
+          best = long(i);
+      if (named != "auto" && best < 0)
+        {
+          std::string names;
+          for (const auto &x : v)
+            names += (names.empty() ? "" : ", ") + x.text;
+          throw InputError("compare/reference", "'" + named + "'",
+                           "allowed: auto or one of compare/variants (" + names + ")");
+        }
+      return best;
     }
 
     double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
@@ -183,6 +212,42 @@ namespace mhbs::app
       bool                  has_closed_form = false; ///< run.reference is valid
       std::string           failure;                 ///< the run's one-line error (no equilibrium, ...); empty: it ran
     };
+
+    /// After the runs: with a variant as the reference, whether it ran; with
+    /// each run's closed form, whether every mesh run that ran has one (else
+    /// the costliest of them is the reference, as the warnings say). Returns ""
+    /// or the one line why no errors can be measured.
+    std::string settle_reference(const std::vector<Variant> &v, const std::vector<Outcome> &out, long &reference,
+                                 bool &analytic)
+    {
+      if (reference >= 0)
+        return out[reference].failure.empty()
+                   ? ""
+                   : InputError("compare/reference", "'" + v[reference].text + "'",
+                                "the reference failed (" + out[reference].failure +
+                                    "), so no errors were measured; allowed: a reference that runs")
+                         .what();
+      bool        ran = false;
+      std::string first_failure;
+      analytic = true;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (!v[i].closed_form() && out[i].failure.empty())
+          ran = true, analytic = analytic && out[i].has_closed_form;
+        else if (!v[i].closed_form() && first_failure.empty())
+          first_failure = v[i].text + ": " + out[i].failure;
+      if (!ran && !first_failure.empty())
+        {
+          analytic = false;
+          return "compare/variants: every variant on the mesh failed (" + first_failure +
+                 "), so nothing was measured; allowed: variants that run";
+        }
+      if (!analytic)
+        for (std::size_t i = 0; i < v.size(); ++i)
+          if (!v[i].closed_form() && out[i].failure.empty() &&
+              (reference < 0 || out[i].wall_time > out[reference].wall_time))
+            reference = long(i);
+      return "";
+    }
   } // namespace
 
   nlohmann::json run_compare(const ParameterSet &prm, RunContext &ctx)
@@ -193,6 +258,8 @@ namespace mhbs::app
         parse_variants(prm.string("compare/variants"), unsigned(prm.integer("mesh/global_refinements")));
     const double sH = base.sigma_H - base.pore_pressure, sh = base.sigma_h - base.pore_pressure;
     const double pw = base.mud_pressure - base.pore_pressure;
+
+    long reference = choose_reference(prm.string("compare/reference"), variants);
 
     // Every variant's parameters, checked before any run: a bad variant fails at once.
     std::optional<macro::MohrCoulombMaterial> fitted;
@@ -243,6 +310,12 @@ namespace mhbs::app
           }
         catch (const InputError &e) // collective: every rank has the same error
           {
+            if (const int s = interrupt_signal()) // a signal during the RVEs' preparation: not a result
+              {
+                if (ctx.mpi_rank == 0)
+                  std::cerr << std::endl;
+                throw Interrupted(s);
+              }
             // A variant that finds no equilibrium is a result of the comparison
             // (the model cannot carry the load), not a reason to lose the others.
             o.failure   = e.what();
@@ -252,6 +325,12 @@ namespace mhbs::app
             if (ctx.mpi_rank == 0)
               std::cerr << " failed after " << std::setprecision(3) << o.wall_time << " s\n";
             continue;
+          }
+        catch (...) // an interruption: its own line, not glued to the progress line
+          {
+            if (ctx.mpi_rank == 0)
+              std::cerr << std::endl;
+            throw;
           }
         for (const auto &w : validity_warnings(params[i], o.run))
           warnings.push_back(variants[i].text + ": " + w);
@@ -264,37 +343,8 @@ namespace mhbs::app
           std::cerr << " " << std::setprecision(3) << o.wall_time << " s\n";
       }
 
-    // The reference.
-    long reference = -1;
-    if (const std::string r = prm.string("compare/reference"); r != "auto")
-      {
-        for (std::size_t i = 0; i < variants.size(); ++i)
-          if (variants[i].text == r)
-            reference = long(i);
-        if (reference < 0)
-          throw InputError("compare/reference", "'" + r + "'", "allowed: auto or one of compare/variants");
-        if (!out[reference].failure.empty())
-          throw InputError("compare/reference", "'" + r + "'",
-                           "this variant failed (" + out[reference].failure +
-                               "); the other results are in the variants' directories; allowed: a reference that runs");
-      }
-    else
-      for (std::size_t i = 0; i < variants.size(); ++i)
-        if (variants[i].model == "dem_rve" && out[i].failure.empty() &&
-            (reference < 0 || out[i].wall_time > out[reference].wall_time))
-          reference = long(i);
-    bool analytic = false; // errors from each run's own closed form (mesh convergence)
-    if (reference < 0)
-      {
-        analytic = true;
-        for (std::size_t i = 0; i < variants.size(); ++i)
-          analytic = analytic && (variants[i].closed_form() || out[i].has_closed_form || !out[i].failure.empty());
-        if (!analytic)
-          for (std::size_t i = 0; i < variants.size(); ++i)
-            if (!variants[i].closed_form() && out[i].failure.empty() &&
-                (reference < 0 || out[i].wall_time > out[reference].wall_time))
-              reference = long(i);
-      }
+    bool              analytic          = false; // errors from each run's own closed form (mesh convergence)
+    const std::string reference_failure = settle_reference(variants, out, reference, analytic);
 
     // Closed-form variants, at the reference's radii (or the wall-graded radii of the first run).
     for (std::size_t i = 0; i < variants.size(); ++i)
@@ -316,43 +366,39 @@ namespace mhbs::app
             }
           o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         }
-    if (reference >= 0 && variants[reference].closed_form())
-      analytic = false;
-
-    const double ref_time = reference >= 0 ? out[reference].wall_time : 0.0;
-    double       slowest  = 0;
+    double slowest = 0;
     for (const auto &o : out)
       slowest = std::max(slowest, o.wall_time);
-    nlohmann::json table = nlohmann::json::array();
+    const double   ref_time = reference >= 0 && reference_failure.empty() ? out[reference].wall_time : slowest;
+    nlohmann::json table    = nlohmann::json::array();
     for (std::size_t i = 0; i < variants.size(); ++i)
       {
         const Outcome &o = out[i];
         const auto    &r = o.run;
-        nlohmann::json e = {
-            {"variant", variants[i].text},
-            {"model", variants[i].model},
-            {"constants", variants[i].fitted ? "fitted" : "material"},
-            {"global_refinements",
-             variants[i].closed_form() ? nlohmann::json() : nlohmann::json(variants[i].refinements)},
-            {"dofs", r.n_dofs},
-            {"gauss_points", r.n_gauss_points},
-            {"wall_time_s", o.wall_time},
-            {"speedup", variants[i].closed_form()
-                            ? nlohmann::json() // no mesh, no solve: not a speedup
-                            : nlohmann::json((reference >= 0 ? ref_time : slowest) / std::max(o.wall_time, 1e-9))},
-            {"newton_iterations", r.total_newton_iterations},
-            {"cutbacks", r.cutbacks},
-            {"dem_points", r.dem_points},
-            {"model_switches", r.switches},
-            {"model_switches_ahead", r.switches_ahead},
-            {"recomputed_steps", r.recomputed_steps},
-            {"contact_updates", r.contact_updates},
-            {"wall_displacement", o.closure},
-            {"plastic_radius", o.plastic_radius}};
+        nlohmann::json e = {{"variant", variants[i].text},
+                            {"model", variants[i].model},
+                            {"constants", variants[i].fitted ? "fitted" : "material"},
+                            {"global_refinements",
+                             variants[i].closed_form() ? nlohmann::json() : nlohmann::json(variants[i].refinements)},
+                            {"dofs", r.n_dofs},
+                            {"gauss_points", r.n_gauss_points},
+                            {"wall_time_s", o.wall_time},
+                            {"speedup", variants[i].closed_form()
+                                            ? nlohmann::json() // no mesh, no solve: not a speedup
+                                            : nlohmann::json(ref_time / std::max(o.wall_time, 1e-9))},
+                            {"newton_iterations", r.total_newton_iterations},
+                            {"cutbacks", r.cutbacks},
+                            {"dem_points", r.dem_points},
+                            {"model_switches", r.switches},
+                            {"model_switches_ahead", r.switches_ahead},
+                            {"recomputed_steps", r.recomputed_steps},
+                            {"contact_updates", r.contact_updates},
+                            {"wall_displacement", o.closure},
+                            {"plastic_radius", o.plastic_radius}};
         if (std::isfinite(variants[i].margin))
           e["switch_margin"] = variants[i].margin;
         e["status"] = o.failure.empty() ? "ok" : "failed: " + o.failure;
-        if (!o.failure.empty() || (reference < 0 && !analytic))
+        if (!o.failure.empty() || !reference_failure.empty())
           {
             for (const char *k : {"error_wall_displacement", "error_plastic_radius", "error_stress_l2"})
               e[k] = nullptr;
@@ -379,9 +425,10 @@ namespace mhbs::app
           }
         table.push_back(e);
       }
-    const std::string reference_name = analytic         ? "the closed form of each run"
-                                       : reference >= 0 ? "variant " + variants[reference].text
-                                                        : "nothing (every variant failed)";
+    const std::string reference_name =
+        analytic ? "the closed form of each run"
+                 : (reference >= 0 ? "variant " + variants[reference].text : std::string("nothing")) +
+                       (reference_failure.empty() ? "" : " (failed: no errors)");
 
     if (ctx.mpi_rank == 0)
       {
@@ -480,12 +527,15 @@ namespace mhbs::app
           }
       }
     print_warnings(warnings, ctx);
+    if (!reference_failure.empty())
+      ctx.error_after_commit = reference_failure;
     return {
         {"variants", table},
         {"warnings", warnings},
         {"reference", analytic         ? "closed_form"
                       : reference >= 0 ? variants[reference].text
                                        : ""},
+        {"reference_status", reference_failure.empty() ? "ok" : "failed: " + reference_failure},
         {"material", material},
         {"files", {"comparison.csv", "comparison.md", "profiles.csv", "<variant>/"}},
         {"units",

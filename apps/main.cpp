@@ -206,7 +206,7 @@ namespace mhbs::app
       const std::string work = broadcast(out.work_path()), resume_from = broadcast(out.resume_from());
       if (rank != 0)
         out.set_work_path(work, resume_from);
-      RunContext     ctx{&out, a.json, rank, size, resume_from};
+      RunContext     ctx{&out, a.json, rank, size, resume_from, ""};
       nlohmann::json summary;
       try
         {
@@ -230,9 +230,11 @@ namespace mhbs::app
         {
           if (a.json)
             std::cout << summary.dump(2) << std::endl;
-          else
+          else if (ctx.error_after_commit.empty())
             std::cerr << "mhbs " << a.command->name << ": results in " << out.final_path() << "/\n";
         }
+      if (!ctx.error_after_commit.empty()) // collective: every rank has the same results
+        throw InputError(ctx.error_after_commit + "; the results of what ran are in " + out.final_path() + "/");
       return 0;
     }
 

@@ -345,3 +345,103 @@ TEST(CompareCli, AVariantWithoutEquilibriumIsAResultNotALossOfTheOthers)
       EXPECT_NE(b.err.find("compare/variants"), std::string::npos) << b.err;
     }
 }
+
+namespace
+{
+  nlohmann::json read_json(const std::string &path)
+  {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+  }
+
+  /// The last line of `err`, without its newline.
+  std::string last_line(std::string err)
+  {
+    if (!err.empty() && err.back() == '\n')
+      err.pop_back();
+    const auto nl = err.rfind('\n');
+    return nl == std::string::npos ? err : err.substr(nl + 1);
+  }
+} // namespace
+
+TEST(CompareCli, EveryVariantFailingExitsTwoButKeepsTheTable)
+{
+  // The only variant finds no equilibrium: nothing was measured, so the exit code
+  // is 2 (it was 0), with one error line; the table says what failed.
+  const auto d = fresh_output_dir("compare_all_failed");
+  const auto r = run_mhbs("compare --set compare/variants=mohr_coulomb@0 " + no_equilibrium_drawdown + "--output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.find("mhbs: error:"), r.err.rfind("mhbs: error:")) << "one error line: " << r.err;
+  EXPECT_EQ(last_line(r.err).rfind("mhbs: error: compare/variants: every variant", 0), 0u) << r.err;
+  ASSERT_TRUE(fs::exists(d + "/comparison.csv")) << "the table of what ran is kept";
+  const auto j = read_json(d + "/summary.json");
+  EXPECT_EQ(j["variants"][0]["status"].get<std::string>().rfind("failed: ", 0), 0u);
+  EXPECT_EQ(j["reference_status"].get<std::string>().rfind("failed: ", 0), 0u);
+}
+
+TEST(CompareCli, AFailedReferenceIsNeverReplacedAndWhatRanIsKept)
+{
+  // A named reference that fails: exit 2 with one line naming it, no errors
+  // measured (null, not against another variant), the variant that ran is in
+  // the table with its closure (before: exit 2 and every result discarded).
+  const auto d = fresh_output_dir("compare_ref_failed");
+  const auto r =
+      run_mhbs("compare --set compare/variants=mohr_coulomb@0,elastic@0 --set compare/reference=mohr_coulomb@0 " +
+               no_equilibrium_drawdown + "--output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(last_line(r.err).rfind("mhbs: error: compare/reference = 'mohr_coulomb@0': the reference failed", 0), 0u)
+      << r.err;
+  EXPECT_NE(last_line(r.err).find(d), std::string::npos) << "says where the results are: " << r.err;
+  ASSERT_TRUE(fs::exists(d + "/summary.json")) << r.err;
+  const auto j = read_json(d + "/summary.json");
+  EXPECT_EQ(j["reference"], "mohr_coulomb@0");
+  EXPECT_EQ(j["variants"][1]["status"], "ok");
+  EXPECT_GT(j["variants"][1]["wall_displacement"].get<double>(), 0.0);
+  for (const auto &v : j["variants"])
+    EXPECT_TRUE(v["error_wall_displacement"].is_null()) << v;
+  std::ifstream csv(d + "/comparison.csv");
+  std::string   comment;
+  std::getline(csv, comment);
+  EXPECT_NE(comment.find("failed"), std::string::npos) << comment;
+}
+
+TEST(CompareCli, AFailedFullDemReferenceIsNotSwappedForAnotherVariant)
+{
+  // The automatic reference is the full-DEM variant; when it fails (its RVE
+  // increments exceed rve/max_strain_increment = 1e-5 at once: a failure in
+  // seconds) the elastic run must not silently become the reference (it did, exit 0).
+  const auto d = fresh_output_dir("compare_dem_failed");
+  const auto r = run_mhbs(std::string("compare ") + MHBS_SOURCE_DIR +
+                          "/examples/wellbore_fem_dem.prm --set compare/variants=elastic@0,dem_rve@0 "
+                          "--set rve/particles=200 --set rve/max_strain_increment=1e-5 " +
+                          no_equilibrium_drawdown + "--output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(last_line(r.err).rfind("mhbs: error: compare/reference = 'dem_rve@0'", 0), 0u) << r.err;
+  ASSERT_TRUE(fs::exists(d + "/summary.json"));
+  const auto j = read_json(d + "/summary.json");
+  EXPECT_EQ(j["reference"], "dem_rve@0");
+  EXPECT_EQ(j["variants"][0]["status"], "ok");
+  EXPECT_TRUE(j["variants"][0]["error_wall_displacement"].is_null());
+}
+
+TEST(CompareCli, BadReferenceAndMeaninglessSuffixesAreRefusedBeforeAnyRun)
+{
+  // No variant runs (no progress line) before a reference that is not a variant,
+  // or a closed form with @refinements (it has no mesh: @1 was ignored).
+  for (const char *bad : {"--set compare/variants=elastic@0 --set compare/reference=nonexistent",
+                          "--set compare/variants=closed_form@1,mohr_coulomb@0"})
+    {
+      const auto d = fresh_output_dir("compare_refused");
+      const auto r = run_mhbs(std::string("compare ") + bad + " --output " + d);
+      EXPECT_EQ(r.code, 2) << bad;
+      EXPECT_EQ(r.err.find("compare: variant"), std::string::npos) << "nothing ran: " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_FALSE(fs::exists(d));
+    }
+  const auto r = run_mhbs("compare --set compare/variants=closed_form@1 --output " + fresh_output_dir("cf"));
+  EXPECT_NE(r.err.find("compare/variants = 'closed_form@1'"), std::string::npos) << r.err;
+  const auto q = run_mhbs("compare --set compare/variants=elastic@0 --set compare/reference=nonexistent --output " +
+                          fresh_output_dir("ref"));
+  EXPECT_NE(q.err.find("compare/reference = 'nonexistent'"), std::string::npos) << q.err;
+  EXPECT_NE(q.err.find("elastic@0"), std::string::npos) << "lists the allowed: " << q.err;
+}
