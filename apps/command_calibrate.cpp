@@ -113,6 +113,29 @@ namespace mhbs::app
       return path;
     }
 
+    /// Refuses, before any DEM work, a σ3' the RVE cannot carry. A 2D disk pack
+    /// under σ has contact overlaps of about σ/kn diameters (force per length
+    /// σ d on springs kn): 0.05 kn keeps them under ~5 % of a diameter, where the
+    /// linear contact law still describes grains and the periodic cell stays
+    /// wider than the interaction reach (higher σ3' shrinks it into an internal
+    /// error, or into paths without a peak).
+    void check_confinement(const std::vector<double> &s3, double kn, const std::string &source, const ParameterSet &prm)
+    {
+      const double max_sigma3 = 0.05 * kn;
+      for (const double s : s3)
+        if (!(s <= max_sigma3))
+          {
+            const std::string allowed = "sigma3' = " + to_string_exact(s) + " Pa is beyond what the RVE carries; " +
+                                        "allowed: 0 < sigma3' <= 0.05 rve/kn = " + to_string_exact(max_sigma3) +
+                                        " Pa (mean overlap under 5 % of a diameter)";
+            if (source == "calibrate/sigma3")
+              throw InputError("calibrate/sigma3", "'" + prm.string("calibrate/sigma3") + "'", allowed);
+            throw InputError("calibrate/sigma3 (default: from in_situ/sigma_H, in_situ/sigma_h, "
+                             "loading/mud_pressure and state/sigma_w)",
+                             "''", allowed);
+          }
+    }
+
     /// σ3' of the paths: calibrate/sigma3, or the wellbore's effective mud
     /// pressure, in-situ minor effective stress and their mean.
     std::vector<double> confining_stresses(const ParameterSet &prm, std::string &source)
@@ -229,6 +252,7 @@ namespace mhbs::app
                        "allowed: < calibrate/max_strain = " + to_string_exact(set.max_strain));
     macro::MaterialSpec m;
     read_rve_parameters(prm, m); // checks the RVE specification, names the bad key
+    check_confinement(sigma3s, m.rve.base.contact.kn, sigma3_source, prm);
     const double nu_zz   = prm.real("material/poisson_ratio");
     const int    threads = static_cast<int>(prm.integer("calibrate/threads"));
     const bool   rank0   = ctx.mpi_rank == 0;

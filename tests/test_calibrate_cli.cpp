@@ -112,3 +112,26 @@ TEST(CalibrateCli, OneConfiningStressIsRefused)
   EXPECT_NE(m.err.find("loading/mud_pressure"), std::string::npos) << m.err;
   EXPECT_FALSE(std::filesystem::exists(d));
 }
+
+TEST(CalibrateCli, ConfiningStressesBeyondTheGrainStiffnessAreRefusedUpFront)
+{
+  // sigma3' above 0.05 rve/kn (mean overlap over ~5 % of a diameter) is refused
+  // before any DEM work: no path starts (was an internal error after 17 s for
+  // 1e300, and an E50 message blaming calibrate/max_strain for 1e10).
+  for (const char *s3 : {"1e300,3e6", "3e6,1e10"})
+    {
+      const auto d = fresh_output_dir("calibrate_sigma3");
+      const auto r =
+          run_mhbs("calibrate " + fe2_prm + " --set rve/particles=160 --set calibrate/sigma3=" + s3 + " --output " + d);
+      EXPECT_EQ(r.code, 2) << s3 << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_EQ(r.err.rfind("mhbs: error: calibrate/sigma3 = '", 0), 0u) << r.err;
+      EXPECT_NE(r.err.find("0.05 rve/kn = 50000000 Pa"), std::string::npos) << "the allowed range: " << r.err;
+      EXPECT_FALSE(std::filesystem::exists(d));
+    }
+  // The bound follows rve/kn: 3e6 is beyond 0.05 x 5e7.
+  const auto r = run_mhbs("calibrate " + fe2_prm + " --set rve/kn=5e7 --set calibrate/sigma3=1e6,3e6 --output " +
+                          fresh_output_dir("calibrate_kn"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("2500000 Pa"), std::string::npos) << r.err;
+}
