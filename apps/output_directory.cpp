@@ -16,6 +16,7 @@
 #include <iostream>
 #include <set>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -47,6 +48,32 @@ namespace mhbs::app
       if (!r.has_filename() && r.has_parent_path() && r != r.root_path())
         r = r.parent_path();
       return r;
+    }
+
+    /// The deepest existing directory of `p` (itself or a parent).
+    fs::path existing_ancestor(fs::path p)
+    {
+      std::error_code ec;
+      while (!p.empty() && p != p.root_path() && !fs::exists(p, ec))
+        p = p.parent_path();
+      return p.empty() ? fs::path("/") : p;
+    }
+
+    /// Why the results could not be put at `t`, before any work: "" if they can.
+    /// The swap renames the working directory into t's place, so t must not be a
+    /// mount point, and the working directory is made beside t (the parent must
+    /// be writable), and the old results are removed from t (t must be writable).
+    std::string unwritable_reason(const fs::path &t, bool exists)
+    {
+      if (exists && is_mount_point(t.string()))
+        return "is a mount point, which the final rename cannot replace; allowed: a directory inside it, or "
+               "another directory";
+      const fs::path parent = existing_ancestor(t.parent_path());
+      for (const fs::path &p : exists ? std::vector<fs::path>{parent, t} : std::vector<fs::path>{parent})
+        if (::access(p.c_str(), W_OK) != 0)
+          return "cannot be written (" + p.string() + ": " + std::strerror(errno) +
+                 "); allowed: a directory in a writable place";
+      return "";
     }
 
     struct Manifest
@@ -193,11 +220,17 @@ namespace mhbs::app
       }
     const auto st = fs::status(t, ec);
     if (!fs::exists(st))
-      return;
+      {
+        if (const std::string why = unwritable_reason(t, false); !why.empty())
+          refuse(why);
+        return;
+      }
     const std::string or_overwrite = " (--overwrite replaces it)";
     if (!fs::is_directory(st))
       refuse("exists and is not a directory; allowed: a new or empty directory, or an earlier output of mhbs " +
              command_);
+    if (const std::string why = unwritable_reason(t, true); !why.empty())
+      refuse(why);
     if (fs::is_empty(t, ec))
       return;
     if (options_.overwrite)
@@ -368,6 +401,22 @@ namespace mhbs::app
     committed_ = true;
     for (const auto &d : stale_) // superseded interrupted runs
       fs::remove_all(d, ec);
+  }
+
+  bool is_mount_point(const std::string &dir)
+  {
+    // The mount id tells bind mounts apart too (same device as the parent);
+    // kernels before 5.8 report none: then the device numbers decide.
+    struct statx a
+    {
+    }, b{};
+    const std::string parent = dir + "/..";
+    if (::statx(AT_FDCWD, dir.c_str(), 0, STATX_MNT_ID, &a) != 0 ||
+        ::statx(AT_FDCWD, parent.c_str(), 0, STATX_MNT_ID, &b) != 0)
+      return false;
+    if ((a.stx_mask & STATX_MNT_ID) && (b.stx_mask & STATX_MNT_ID))
+      return a.stx_mnt_id != b.stx_mnt_id;
+    return a.stx_dev_major != b.stx_dev_major || a.stx_dev_minor != b.stx_dev_minor;
   }
 
   void write_file_atomically(const std::string &path, const std::string &text)

@@ -10,7 +10,8 @@
 //   lists them); anything else is refused unless `--overwrite`;
 // - never, not even with --overwrite: `/`, the home directory, the current
 //   directory or one of its parents, a directory that holds an input of the run,
-//   or a path that is not a directory;
+//   a path that is not a directory, a mount point (no rename can replace it) or
+//   a place that cannot be written (a read-only DIR or parent);
 // - a run that dies leaves its `DIR.tmp-<id>`; while it runs it holds a lock on
 //   `.lock` inside, so a later run knows it is dead: one that left a checkpoint
 //   can be continued with `--resume` (the directory is adopted and finished),
@@ -82,6 +83,11 @@ namespace mhbs::app
     void scan_siblings();
     void choose_resume_source();
   };
+
+  /// Whether directory `dir` is the root of a mount (a file system or a bind
+  /// mount): its mount differs from its parent's, so no rename can move or
+  /// replace it (EBUSY). False if either cannot be examined.
+  bool is_mount_point(const std::string &dir);
 
   /// Writes `text` to `path` through a temporary name and a rename.
   void write_file_atomically(const std::string &path, const std::string &text);

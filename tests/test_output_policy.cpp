@@ -11,6 +11,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
 
@@ -211,4 +212,36 @@ TEST(OutputPolicy, HelpOnEveryCommand)
   const auto r = run_mhbs("hydrate --resume --output " + mhbs::test::fresh_output_dir("resume_hydrate"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+}
+
+TEST(OutputPolicy, AMountPointOrAnUnwritablePlaceIsRefusedBeforeAnyWork)
+{
+  // A mount point cannot be renamed: the run computed everything, then failed at
+  // the swap (EBUSY) and lost its results. It is refused up front, even with
+  // --overwrite (which would otherwise accept a non-empty /proc). /proc is a
+  // mount point on Linux; skipped where it is not a separate file system.
+  struct stat a
+  {
+  }, b{};
+  if (stat("/proc", &a) != 0 || stat("/", &b) != 0 || a.st_dev == b.st_dev)
+    GTEST_SKIP() << "/proc is not a separate file system here";
+  for (const char *extra : {"", " --overwrite"})
+    {
+      const auto r = run_mhbs(std::string("hydrate --set state/sigma_w=10e6 --output /proc") + extra);
+      expect_one_line_refusal(r, "/proc");
+      EXPECT_NE(r.err.find("is a mount point"), std::string::npos) << r.err;
+    }
+  // An unwritable parent: /proc/sys refuses writes even to root; a chmod 0555
+  // directory does for other users.
+  Sandbox box("readonly");
+  fs::create_directories(box.root / "ro");
+  fs::permissions(box.root / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  for (const std::string parent : {(box.root / "ro").string(), std::string("/proc/sys")})
+    if (access(parent.c_str(), W_OK) != 0)
+      {
+        const auto r = run_mhbs("hydrate --set state/sigma_w=10e6 --output " + parent + "/out");
+        expect_one_line_refusal(r, parent);
+        EXPECT_NE(r.err.find("cannot be written (" + parent), std::string::npos) << r.err;
+      }
+  fs::permissions(box.root / "ro", fs::perms::owner_all);
 }
