@@ -135,7 +135,15 @@ namespace mhbs::app
                          "allowed: a surrogate.prm written by mhbs calibrate (needed by the /fitted variants)");
       ParameterSet f;
       declare_wellbore(f);
-      f.parse_file(path); // a missing or malformed file: one line naming it
+      try
+        {
+          f.parse_file(path);
+        }
+      catch (const InputError &e) // a missing or malformed file: one line naming the parameter and the file
+        {
+          throw InputError("compare/fitted_surrogate: " + std::string(e.what()) +
+                           " (a relative name is relative to the .prm file that sets it)");
+        }
       if (f.string("material/parameters") != "explicit")
         throw InputError("compare/fitted_surrogate", path,
                          "allowed: a file that sets material/parameters = explicit (as mhbs calibrate writes)");
@@ -268,7 +276,7 @@ namespace mhbs::app
       {
         macro::WellboreParameters p = base;
         if (v.fitted && !fitted)
-          fitted = read_fitted_constants(prm.string("compare/fitted_surrogate"), base.material.constants);
+          fitted = read_fitted_constants(prm.file_name("compare/fitted_surrogate"), base.material.constants);
         if (v.fitted)
           p.material.constants = *fitted;
         p.material.model     = v.closed_form() ? "mohr_coulomb" : v.model;

@@ -96,7 +96,7 @@ namespace mhbs::app
         if (path.empty())
           throw InputError("fit/table", "'" + table + "'",
                            "allowed: comma-separated paths of campaign CSVs, none empty");
-        const auto part = fit::read_campaign_table(path);
+        const auto part = fit::read_campaign_table(prm.file_name("fit/table", path));
         records.insert(records.end(), part.begin(), part.end());
       }
     fit::MacroLawConstants   k = read_law_constants(prm);

@@ -106,7 +106,7 @@ namespace mhbs::app
         p.snapshot_steps.push_back(unsigned(s));
       }
     p.checkpoint_interval = prm.integer("output/checkpoint_interval");
-    p.restart_directory   = prm.string("restart/directory");
+    p.restart_directory   = prm.file_name("restart/directory");
     p.stop_after_steps    = prm.integer("loading/stop_after_steps");
 
     // Effective in-situ stresses must be compressive: name the keys, not the

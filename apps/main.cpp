@@ -159,8 +159,8 @@ namespace mhbs::app
       std::vector<std::string> in = a.prm_files;
       std::error_code          ec;
       for (const auto &[path, value] : prm.values(true))
-        if (!value.empty() && std::filesystem::exists(value, ec))
-          in.push_back(value);
+        if (const std::string name = prm.file_name(path, value); !name.empty() && std::filesystem::exists(name, ec))
+          in.push_back(name);
       return in;
     }
 

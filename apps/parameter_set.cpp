@@ -103,6 +103,8 @@ namespace mhbs::app
     std::map<std::string, Entry> entries; // ordered by path for printing; not used in hot code
     std::vector<std::string>     order;
     std::set<std::string>        given; // set by a file or --set (not left at the default)
+    /// The directory of the .prm file that set the current value ("" after --set).
+    std::map<std::string, std::string> origin;
 
     /// validate() is the one syntax of a value: deal.II only stores the text.
     void declare(const std::string &path, const Entry &e)
@@ -238,7 +240,19 @@ namespace mhbs::app
     for (std::size_t i = 0; i + 1 < parts.size(); ++i)
       impl_->prm.leave_subsection();
     impl_->given.insert(path);
+    impl_->origin.erase(path); // parse_file() records its directory after this
   }
+
+  std::string ParameterSet::file_name(const std::string &path, const std::string &name) const
+  {
+    impl_->entry(path);
+    const auto it = impl_->origin.find(path);
+    if (name.empty() || name.front() == '/' || it == impl_->origin.end() || it->second.empty())
+      return name;
+    return (it->second == "/" ? "" : it->second) + "/" + name;
+  }
+
+  std::string ParameterSet::file_name(const std::string &path) const { return file_name(path, string(path)); }
 
   bool ParameterSet::given(const std::string &path) const
   {
@@ -305,6 +319,8 @@ namespace mhbs::app
             try
               {
                 set(path, rest.substr(eq + 1));
+                if (const auto slash = filename.rfind('/'); slash != std::string::npos)
+                  impl_->origin[path] = filename.substr(0, slash == 0 ? 1 : slash);
               }
             catch (const InputError &err)
               {
@@ -361,6 +377,8 @@ namespace mhbs::app
           set(path, other.impl_->raw(path));
           if (!other.impl_->given.count(path)) // a copied default stays a default
             impl_->given.erase(path);
+          if (const auto it = other.impl_->origin.find(path); it != other.impl_->origin.end())
+            impl_->origin[path] = it->second; // file names stay relative to their .prm file
         }
   }
 

@@ -56,6 +56,14 @@ namespace mhbs::app
     /// Parses "section/key=value" (the --set syntax).
     void set_assignment(const std::string &assignment);
 
+    /// `name`, a file or directory name that parameter `path` gives, as the run
+    /// opens it: a relative name set in a .prm file is relative to that file's
+    /// directory (so a case file works from any directory); one from --set or the
+    /// default is relative to the working directory, as on a command line.
+    std::string file_name(const std::string &path, const std::string &name) const;
+    /// file_name(path, string(path)); "" stays "".
+    std::string file_name(const std::string &path) const;
+
     /// Whether a .prm file or --set gave this parameter a value (else: the default).
     bool given(const std::string &path) const;
 

@@ -27,7 +27,7 @@ for sw in 5 10 15 20; do
                sw, peq/1e6, e/1e6, sc/1e6, st/1e6, e50/1e6, c/1e6, phi }'
 done
 echo
-cd "$root" # compare_demo.prm names examples/surrogate_rve.prm relative to the checkout
+cd "$root" # the example paths below are relative to the checkout
 # A second demo: remove the pictures the first one drew (plot_compare.py's, not
 # mhbs's files, so the output policy would keep the directory and refuse).
 rm -f "$out/compare/front.png" "$out/compare/profiles.png" "$out/compare/maps.png"

@@ -1,12 +1,39 @@
-// Helpers of the mhbs program: the mount-point test of the output policy.
+// Helpers of the mhbs program: file names relative to their .prm file and the
+// mount-point test of the output policy.
 #include "apps/output_directory.h"
+#include "apps/parameter_set.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sys/stat.h>
 
 namespace fs = std::filesystem;
+using mhbs::app::ParameterSet;
+
+TEST(CliFileNames, RelativeNamesFollowThePrmFileThatSetsThem)
+{
+  const fs::path dir = fs::path(testing::TempDir()) / "mhbs_file_names" / "case";
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.prm") << "subsection fit\n  set table = data.csv\n  set other = /abs/t.csv\nend\n";
+  ParameterSet prm;
+  prm.declare_string("fit/table", "", "a table");
+  prm.declare_string("fit/other", "", "another table");
+  EXPECT_EQ(prm.file_name("fit/table"), "") << "unset stays unset";
+  prm.parse_file((dir / "a.prm").string());
+  EXPECT_EQ(prm.file_name("fit/table"), (dir / "data.csv").string());
+  EXPECT_EQ(prm.file_name("fit/table", "b.csv"), (dir / "b.csv").string()) << "each name of a list";
+  EXPECT_EQ(prm.file_name("fit/other"), "/abs/t.csv") << "absolute names stay";
+  prm.set_assignment("fit/table=data.csv"); // --set: relative to the working directory
+  EXPECT_EQ(prm.file_name("fit/table"), "data.csv");
+  std::ofstream(dir / "here.prm") << "subsection fit\n  set table = x.csv\nend\n";
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  prm.parse_file("here.prm"); // a .prm named without a directory: the working directory
+  fs::current_path(cwd);
+  EXPECT_EQ(prm.file_name("fit/table"), "x.csv");
+}
 
 TEST(OutputDirectoryMounts, AMountPointIsToldFromAPlainDirectory)
 {

@@ -445,3 +445,31 @@ TEST(CompareCli, BadReferenceAndMeaninglessSuffixesAreRefusedBeforeAnyRun)
   EXPECT_NE(q.err.find("compare/reference = 'nonexistent'"), std::string::npos) << q.err;
   EXPECT_NE(q.err.find("elastic@0"), std::string::npos) << "lists the allowed: " << q.err;
 }
+
+TEST(CompareCli, FittedSurrogateIsRelativeToThePrmFileThatNamesIt)
+{
+  // A case directory with its .prm and the surrogate beside it, run from elsewhere:
+  // the relative name is found next to the .prm (it was looked up in the working
+  // directory). From --set, a relative name stays relative to the working directory.
+  const fs::path dir = fs::path(fresh_output_dir("case")) / "sub";
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(MHBS_SOURCE_DIR) / "examples/surrogate_rve.prm", dir / "fitted.prm");
+  std::ofstream(dir / "case.prm") << "subsection compare\n  set variants = mohr_coulomb/fitted@0\n"
+                                     "  set fitted_surrogate = fitted.prm\nend\n";
+  const auto r = run_mhbs("compare " + (dir / "case.prm").string() + " --set loading/load_steps=2 --output " +
+                          fresh_output_dir("case_out"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto cwd =
+      run_mhbs("compare --set compare/variants=mohr_coulomb/fitted@0 --set compare/fitted_surrogate=fitted.prm "
+               "--set loading/load_steps=2 --output " +
+                   fresh_output_dir("cwd_out"),
+               "cd '" + dir.string() + "' &&");
+  EXPECT_EQ(cwd.code, 0) << cwd.err;
+  const auto missing = run_mhbs("compare --set compare/variants=mohr_coulomb/fitted@0 "
+                                "--set compare/fitted_surrogate=missing.prm --output " +
+                                fresh_output_dir("missing"));
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.err.rfind("mhbs: error: compare/fitted_surrogate: ", 0), 0u)
+      << "names the parameter: " << missing.err;
+  EXPECT_NE(missing.err.find("missing.prm"), std::string::npos) << missing.err;
+}
