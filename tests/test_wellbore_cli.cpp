@@ -473,3 +473,64 @@ TEST(CompareCli, FittedSurrogateIsRelativeToThePrmFileThatNamesIt)
       << "names the parameter: " << missing.err;
   EXPECT_NE(missing.err.find("missing.prm"), std::string::npos) << missing.err;
 }
+
+namespace
+{
+  /// Runs `mhbs args`, sends SIGTERM `delay` after `marker` appears on its stderr
+  /// (≤ 120 s), and returns the exit code and stderr.
+  mhbs::test::CliResult terminate_after(const std::string &args, const std::string &marker,
+                                        std::chrono::milliseconds delay)
+  {
+    const std::string err = fresh_output_dir("sigterm_err") + ".txt";
+    const pid_t       pid = fork();
+    if (pid == 0)
+      {
+        freopen(err.c_str(), "w", stderr);
+        freopen("/dev/null", "w", stdout);
+        execl("/bin/sh", "sh", "-c", ("exec " + std::string(MHBS_EXECUTABLE) + " " + args).c_str(), (char *)nullptr);
+        _exit(127);
+      }
+    auto read_err = [&] {
+      std::ifstream in(err);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (read_err().find(marker) == std::string::npos && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(delay);
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", read_err()};
+  }
+
+  const std::string small_fe2 = std::string(MHBS_SOURCE_DIR) +
+                                "/examples/wellbore_fem_dem.prm --set mesh/global_refinements=0 "
+                                "--set rve/particles=200 --set loading/load_steps=2 --set loading/mud_pressure=14e6 ";
+} // namespace
+
+TEST(WellboreCli, SigtermDuringANewtonStepIsAnInterruptionNotANonConvergence)
+{
+  // The RVEs stop inside their DEM loop; that failed update looked like
+  // non-convergence ("no convergence ..., cutting the step") before the
+  // interruption line. 0.3 s after setup the run is inside the first step's
+  // RVE updates (each Newton iteration updates 72 RVEs, ~1 s).
+  const auto d = fresh_output_dir("sigterm_newton");
+  const auto r = terminate_after("wellbore " + small_fe2 + "--set output/checkpoint_interval=0 --output " + d,
+                                 "model dem_rve", std::chrono::milliseconds(300));
+  EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(r.err.find("no convergence"), std::string::npos) << r.err;
+  EXPECT_NE(last_line(r.err).find("interrupted by signal 15"), std::string::npos) << r.err;
+}
+
+TEST(CompareCli, TheInterruptionLineIsNotGluedToTheProgressLine)
+{
+  // The progress line "compare: variant 1/1 ... " has no newline until the
+  // variant ends; an interruption must end it first.
+  const auto d = fresh_output_dir("sigterm_compare");
+  const auto r = terminate_after("compare " + small_fe2 + "--set compare/variants=dem_rve@0 --output " + d,
+                                 "compare: variant 1/1", std::chrono::milliseconds(1500));
+  EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
+  EXPECT_EQ(last_line(r.err).rfind("mhbs: error: interrupted by signal 15", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(d));
+}

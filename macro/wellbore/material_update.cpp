@@ -117,6 +117,9 @@ namespace mhbs::macro::wellbore
             gp.response.status = UpdateStatus::failed;
           }
       }
+    // An RVE stopped by a signal reports a failed update: that is an
+    // interruption to propagate, not a non-convergence to cut back.
+    throw_if_interrupted(comm);
     unsigned long failed = 0, inaccurate = 0;
     for (const GaussPoint *gp : points)
       failed += gp->response.status == UpdateStatus::failed,
