@@ -2,6 +2,7 @@
 // linear elastic rock), verified against the closed forms where they apply.
 #include "apps/command_wellbore.h"
 
+#include "apps/one_line.h"
 #include "apps/rve_parameters.h"
 #include "apps/state_parameters.h"
 #include "macro/analytic_solutions.h"
@@ -243,7 +244,7 @@ namespace mhbs::app
   {
     if (ctx.mpi_rank == 0)
       for (const auto &w : warnings)
-        std::cerr << "mhbs: warning: " << escape_control_bytes(w) << "\n";
+        std::cerr << "mhbs: warning: " << one_line(w) << "\n";
   }
 
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)

@@ -9,6 +9,7 @@
 #include "apps/command_fit.h"
 #include "apps/command_laws.h"
 #include "apps/command_wellbore.h"
+#include "apps/one_line.h"
 #include "micro/input_error.h"
 #include "micro/interrupt.h"
 
@@ -63,6 +64,7 @@ namespace mhbs::app
       const Command           *command = nullptr;
       std::vector<std::string> prm_files; ///< read in order: later files override earlier ones
       std::string              output;
+      bool                     output_given = false;
       std::vector<std::string> assignments;
       bool                     json = false, print_parameters = false, help = false, overwrite = false, resume = false;
     };
@@ -96,9 +98,9 @@ namespace mhbs::app
           else if (arg.rfind("--set=", 0) == 0)
             a.assignments.push_back(arg.substr(6));
           else if (arg == "--output" || arg == "-o")
-            a.output = next("a directory");
+            a.output = next("a directory"), a.output_given = true;
           else if (arg.rfind("--output=", 0) == 0)
-            a.output = arg.substr(9);
+            a.output = arg.substr(9), a.output_given = true;
           else if (arg == "--json")
             a.json = true;
           else if (arg == "--print-parameters")
@@ -114,6 +116,9 @@ namespace mhbs::app
           else
             throw InputError("argument", "'" + arg + "'", std::string("allowed: ") + options_usage);
         }
+      if (a.output_given && a.output.empty()) // an unset shell variable, not a wish for the default
+        throw InputError("--output", "''",
+                         std::string("allowed: a directory name (omit --output for out/") + a.command->name + ")");
       if (a.output.empty())
         a.output = std::string("out/") + a.command->name;
       else if (a.output.find('\0') != std::string::npos || a.output.find_first_of("\n\r") != std::string::npos)
@@ -269,15 +274,6 @@ namespace mhbs::app
       std::cerr << line << " (MPI rank " << rank << ")" << std::endl;
       MPI_Abort(MPI_COMM_WORLD, code);
       return code;
-    }
-
-    /// One line: deal.II exceptions carry multi-line traces, inputs may carry control bytes.
-    std::string one_line(std::string msg)
-    {
-      for (char &ch : msg)
-        if (ch == '\n' || ch == '\r' || ch == '\t')
-          ch = ' ';
-      return msg;
     }
   } // namespace
 } // namespace mhbs::app

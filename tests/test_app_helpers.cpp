@@ -1,5 +1,6 @@
-// Helpers of the mhbs program: file names relative to their .prm file and the
-// mount-point test of the output policy.
+// Helpers of the mhbs program: file names relative to their .prm file, the
+// mount-point test of the output policy, and the one-line, UTF-8 error text.
+#include "apps/one_line.h"
 #include "apps/output_directory.h"
 #include "apps/parameter_set.h"
 
@@ -57,4 +58,23 @@ TEST(OutputDirectoryMounts, AMountPointIsToldFromAPlainDirectory)
     }
   if (checked == 0)
     GTEST_SKIP() << "none of /proc, /dev/shm, /sys is a separate file system here";
+}
+
+TEST(CliOneLine, ControlBytesAndBytesOutsideUtf8AreEscaped)
+{
+  using mhbs::app::one_line;
+  EXPECT_EQ(one_line("a\nb\tc"), "a b c");
+  EXPECT_EQ(one_line("bell\x07"), "bell\\x07");
+  EXPECT_EQ(one_line("T = 1 \xc2\xb0"
+                     "C, \xcf\x83w"),
+            "T = 1 \xc2\xb0"
+            "C, \xcf\x83w")
+      << "valid UTF-8 stays";
+  EXPECT_EQ(one_line("caf\xe9"), "caf\\xe9") << "Latin-1";
+  EXPECT_EQ(one_line("\xff\xfe"), "\\xff\\xfe");
+  EXPECT_EQ(one_line("\xc0\xaf"), "\\xc0\\xaf") << "overlong '/'";
+  EXPECT_EQ(one_line("\xed\xa0\x80"), "\\xed\\xa0\\x80") << "a surrogate";
+  EXPECT_EQ(one_line("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80") << "above U+10FFFF";
+  EXPECT_EQ(one_line("x\xe2\x82"), "x\\xe2\\x82") << "truncated";
+  EXPECT_EQ(one_line("\xf0\x9f\x98\x80"), "\xf0\x9f\x98\x80") << "4-byte sequences stay";
 }

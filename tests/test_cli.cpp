@@ -171,3 +171,34 @@ TEST(Cli, WellboreFlagsResultsOutsideTheModelsValidity)
       EXPECT_TRUE(has(j["warnings"], "closed form does not apply")) << set << ": " << j["warnings"];
     }
 }
+
+TEST(Cli, AnEmptyOutputIsRefusedNotTheDefault)
+{
+  // --output "" (an unset shell variable) wrote to out/<command>: refused in one line.
+  const std::string dir = tmp_out("empty_output_cwd");
+  fs::create_directories(dir);
+  const auto r = run_mhbs("hydrate --set state/sigma_w=10e6 --output ''", "cd '" + dir + "' &&");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err, "mhbs: error: --output = '': allowed: a directory name (omit --output for out/hydrate)\n");
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+  const auto e = run_mhbs("hydrate --set state/sigma_w=10e6 --output=", "cd '" + dir + "' &&");
+  EXPECT_EQ(e.code, 2) << e.err;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST(Cli, BytesThatAreNotUtf8AreEscapedInErrors)
+{
+  // A Latin-1 file name and a stray byte in a value: the terminal gets \xNN, never
+  // the raw byte (which is not valid UTF-8); valid UTF-8 (a degree sign) stays.
+  const auto r = run("surrogate \"$(printf 'caf\\351.prm')\" --output " + tmp_out("latin1"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("caf\\xe9.prm"), std::string::npos) << r.err;
+  const auto v = run("surrogate --set \"state/sigma_w=$(printf '1e6\\377')\" --output " + tmp_out("byte"));
+  EXPECT_EQ(v.code, 2);
+  EXPECT_NE(v.err.find("1e6\\xff"), std::string::npos) << v.err;
+  for (const auto &e : {r.err, v.err})
+    for (const char ch : e)
+      EXPECT_LT(static_cast<unsigned char>(ch), 0x80) << "no raw non-ASCII byte: " << e;
+  const auto u = run("surrogate --set state/sigma_w=2e6 --output " + tmp_out("utf8"));
+  EXPECT_NE(u.err.find("\xc2\xb0"), std::string::npos) << "the degree sign of 'T = 1 °C' is kept: " << u.err;
+}
