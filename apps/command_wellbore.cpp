@@ -104,6 +104,9 @@ namespace mhbs::app
       {
         if (s != std::floor(s))
           throw InputError("output/rve_snapshot_steps", to_string_exact(s), "allowed: whole load-step numbers >= 1");
+        if (s > double(p.load_steps)) // a step that never comes would silently write nothing
+          throw InputError("output/rve_snapshot_steps", to_string_exact(s),
+                           "allowed: load steps 1 to loading/load_steps = " + std::to_string(p.load_steps));
         p.snapshot_steps.push_back(unsigned(s));
       }
     p.checkpoint_interval = prm.integer("output/checkpoint_interval");

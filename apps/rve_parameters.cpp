@@ -1,6 +1,9 @@
 #include "apps/rve_parameters.h"
 
 #include "apps/state_parameters.h"
+#include "micro/input_error.h"
+
+#include <cmath>
 
 namespace mhbs::app
 {
@@ -50,6 +53,26 @@ namespace mhbs::app
                      "size of the three tangent probes (Mandel components)");
   }
 
+  namespace
+  {
+    /// DEM steps above which one increment is no longer a run but a hang.
+    constexpr double max_steps_per_increment = 1e8;
+
+    /// The smallest rve/strain_rate for which an increment of
+    /// rve/max_strain_increment can take at most max_steps_per_increment steps.
+    /// It uses an upper bound of the time step, dt <= safety sqrt(m_max / kn)
+    /// (the largest disk on one grain contact; bonds and more contacts only
+    /// shorten it), so no rate it refuses could have run in fewer steps.
+    double min_strain_rate(const micro::RveSpec &r, double max_increment)
+    {
+      const micro::BondedSampleSpec &b      = r.base;
+      const double                   d_max  = b.sample.psd.diameters.back();
+      const double                   m_max  = b.sample.density * b.density_scaling * M_PI * 0.25 * d_max * d_max;
+      const double                   dt_max = b.dt_safety * std::sqrt(m_max / b.contact.kn);
+      return max_increment / (max_steps_per_increment * dt_max);
+    }
+  } // namespace
+
   void read_rve_parameters(const ParameterSet &prm, macro::MaterialSpec &m)
   {
     micro::RveSpec          &r = m.rve;
@@ -80,5 +103,10 @@ namespace mhbs::app
     m.rve_continue_trial       = prm.string("rve/newton_path") == "continue";
     m.rve_max_increment        = prm.real("rve/max_strain_increment");
     micro::PeriodicRve check(r); // names the first bad field (rve/..., or the hydrate state)
+    if (const double min_rate = min_strain_rate(r, m.rve_max_increment); !(r.strain_rate >= min_rate))
+      throw InputError(
+          "rve/strain_rate", to_string_exact(r.strain_rate),
+          "an increment of rve/max_strain_increment = " + to_string_exact(m.rve_max_increment) +
+              " would take more than 1e8 DEM steps; allowed: rve/strain_rate >= " + to_string_exact(min_rate) + " 1/s");
   }
 } // namespace mhbs::app

@@ -202,3 +202,30 @@ TEST(Cli, BytesThatAreNotUtf8AreEscapedInErrors)
   const auto u = run("surrogate --set state/sigma_w=2e6 --output " + tmp_out("utf8"));
   EXPECT_NE(u.err.find("\xc2\xb0"), std::string::npos) << "the degree sign of 'T = 1 °C' is kept: " << u.err;
 }
+
+TEST(Cli, RveSnapshotStepsBeyondTheLoadStepsAreRefused)
+{
+  // A snapshot after step 99 of 2 never comes: it was ignored without a word.
+  const auto d = tmp_out("snap");
+  const auto r = run("wellbore --set loading/load_steps=2 --set output/rve_snapshot_steps=1,99 --output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err, "mhbs: error: output/rve_snapshot_steps = 99: allowed: load steps 1 to loading/load_steps = 2\n");
+  EXPECT_FALSE(fs::exists(d));
+}
+
+TEST(Cli, AnRveStrainRateThatWouldNeverFinishAnIncrementIsRefused)
+{
+  // rve/strain_rate = 1e-30 needs ~1e27 DEM steps per increment; it failed after
+  // the cutbacks with advice for a gentler drawdown. Refused up front, naming the
+  // bound (computed from an upper bound of the time step: the default 0.3 1/s is
+  // far above it).
+  const std::string fe2 = std::string(MHBS_SOURCE_DIR) + "/examples/wellbore_fem_dem.prm";
+  const auto        d   = tmp_out("rate");
+  const auto        r   = run("wellbore " + fe2 + " --set rve/strain_rate=1e-30 --output " + d);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("mhbs: error: rve/strain_rate = 1e-30: an increment of rve/max_strain_increment", 0), 0u)
+      << r.err;
+  EXPECT_NE(r.err.find("allowed: rve/strain_rate >= "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("drawdown"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d));
+}
