@@ -2,6 +2,7 @@
 // linear elastic rock), verified against the closed forms where they apply.
 #include "apps/command_wellbore.h"
 
+#include "apps/one_line.h"
 #include "apps/rve_parameters.h"
 #include "apps/state_parameters.h"
 #include "macro/analytic_solutions.h"
@@ -103,10 +104,13 @@ namespace mhbs::app
       {
         if (s != std::floor(s))
           throw InputError("output/rve_snapshot_steps", to_string_exact(s), "allowed: whole load-step numbers >= 1");
+        if (s > double(p.load_steps)) // a step that never comes would silently write nothing
+          throw InputError("output/rve_snapshot_steps", to_string_exact(s),
+                           "allowed: load steps 1 to loading/load_steps = " + std::to_string(p.load_steps));
         p.snapshot_steps.push_back(unsigned(s));
       }
     p.checkpoint_interval = prm.integer("output/checkpoint_interval");
-    p.restart_directory   = prm.string("restart/directory");
+    p.restart_directory   = prm.file_name("restart/directory");
     p.stop_after_steps    = prm.integer("loading/stop_after_steps");
 
     // Effective in-situ stresses must be compressive: name the keys, not the
@@ -243,7 +247,7 @@ namespace mhbs::app
   {
     if (ctx.mpi_rank == 0)
       for (const auto &w : warnings)
-        std::cerr << "mhbs: warning: " << escape_control_bytes(w) << "\n";
+        std::cerr << "mhbs: warning: " << one_line(w) << "\n";
   }
 
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)
