@@ -403,7 +403,10 @@ TEST(WellboreCli, ADamagedCheckpointIsRefusedAndThePreviousSetIsUsed)
   EXPECT_NE(r.err.find("checksum does not match"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
 
+namespace
+{
   nlohmann::json read_json(const std::string &path)
   {
     std::ifstream in(path);
