@@ -129,8 +129,9 @@ TEST(CalibrateCli, ConfiningStressesBeyondTheGrainStiffnessAreRefusedUpFront)
       EXPECT_NE(r.err.find("0.05 rve/kn = 50000000 Pa"), std::string::npos) << "the allowed range: " << r.err;
       EXPECT_FALSE(std::filesystem::exists(d));
     }
-  // The bound follows rve/kn: 3e6 is beyond 0.05 x 5e7.
-  const auto r = run_mhbs("calibrate " + fe2_prm + " --set rve/kn=5e7 --set calibrate/sigma3=1e6,3e6 --output " +
+  // The bound follows rve/kn: 3e6 is beyond 0.05 x 5e7 (rve/ks at most rve/kn).
+  const auto r = run_mhbs("calibrate " + fe2_prm +
+                          " --set rve/kn=5e7 --set rve/ks=2.5e7 --set calibrate/sigma3=1e6,3e6 --output " +
                           fresh_output_dir("calibrate_kn"));
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("2500000 Pa"), std::string::npos) << r.err;
