@@ -1,5 +1,6 @@
 #include "apps/output_directory.h"
 
+#include "micro/durable_file.h"
 #include "micro/input_error.h"
 
 #include <nlohmann/json.hpp>
@@ -375,6 +376,7 @@ namespace mhbs::app
     write_manifest(work_, command_, true);
     std::error_code ec;
     fs::remove(fs::path(work_) / lock_name, ec);
+    sync_tree(work_); // a power cut after the swap must find the files' data, not empty names
     crash_point("swap");
     if (!fs::exists(fs::symlink_status(target_, ec)))
       {
@@ -396,11 +398,25 @@ namespace mhbs::app
       }
     else
       throw InputError("--output", user_path_, std::string("cannot move results into place: ") + std::strerror(errno));
+    const std::string parent = fs::path(target_).parent_path().string();
+    sync_directory(parent.empty() ? "." : parent); // the swap itself
     if (lock_fd_ >= 0)
       ::close(lock_fd_), lock_fd_ = -1;
     committed_ = true;
     for (const auto &d : stale_) // superseded interrupted runs
       fs::remove_all(d, ec);
+  }
+
+  void sync_tree(const std::string &dir)
+  {
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec))
+      if (it->is_regular_file(ec))
+        sync_file(it->path().string());
+      else if (it->is_directory(ec))
+        sync_directory(it->path().string());
+    sync_directory(dir);
   }
 
   bool is_mount_point(const std::string &dir)
@@ -429,6 +445,7 @@ namespace mhbs::app
       if (!out)
         throw InputError("cannot write '" + path + "'");
     }
-    fs::rename(tmp, path);
+    sync_file(tmp);
+    rename_durably(tmp, path);
   }
 } // namespace mhbs::app

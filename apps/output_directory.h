@@ -84,6 +84,10 @@ namespace mhbs::app
     void choose_resume_source();
   };
 
+  /// fsync of every file and directory under `dir`, and of `dir`: its contents
+  /// are on disk before a rename publishes them (power-cut safety of the swap).
+  void sync_tree(const std::string &dir);
+
   /// Whether directory `dir` is the root of a mount (a file system or a bind
   /// mount): its mount differs from its parent's, so no rename can move or
   /// replace it (EBUSY). False if either cannot be examined.

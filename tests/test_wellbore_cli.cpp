@@ -575,7 +575,8 @@ TEST(WellboreCli, SigtermDuringANewtonStepIsAnInterruptionNotANonConvergence)
   // interruption line. 0.3 s after setup the run is inside the first step's
   // RVE updates (each Newton iteration updates 72 RVEs, ~1 s).
   const auto d = fresh_output_dir("sigterm_newton");
-  const auto r = terminate_after("wellbore " + small_fe2 + "--set output/checkpoint_interval=0 --output " + d,
+  const auto r = terminate_after("wellbore " + small_fe2 +
+                                     "--set loading/load_steps=40 --set output/checkpoint_interval=0 --output " + d,
                                  "model dem_rve", std::chrono::milliseconds(300));
   EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
   EXPECT_EQ(r.err.find("no convergence"), std::string::npos) << r.err;
@@ -587,8 +588,11 @@ TEST(CompareCli, TheInterruptionLineIsNotGluedToTheProgressLine)
   // The progress line "compare: variant 1/1 ... " has no newline until the
   // variant ends; an interruption must end it first.
   const auto d = fresh_output_dir("sigterm_compare");
-  const auto r = terminate_after("compare " + small_fe2 + "--set compare/variants=dem_rve@0 --output " + d,
-                                 "compare: variant 1/1", std::chrono::milliseconds(1500));
+  // 40 load steps: the variant runs for many seconds, so the signal (0.5 s after
+  // the progress line) always lands inside it, however fast the machine.
+  const auto r = terminate_after("compare " + small_fe2 +
+                                     "--set loading/load_steps=40 --set compare/variants=dem_rve@0 --output " + d,
+                                 "compare: variant 1/1", std::chrono::milliseconds(500));
   EXPECT_EQ(r.code, 128 + SIGTERM) << r.err;
   EXPECT_EQ(last_line(r.err).rfind("mhbs: error: interrupted by signal 15", 0), 0u) << r.err;
   EXPECT_FALSE(fs::exists(d));
