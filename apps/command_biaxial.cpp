@@ -127,8 +127,11 @@ namespace mhbs::app
     prm.declare_real("sample/density_scaling", d.density_scaling, "-", RealRange::positive(),
                      "mass scaling factor for quasi-static runs (see inertial_number)");
 
-    prm.declare_real("contact/kn", d.contact.kn, "N/m^2", RealRange::positive(), "grain normal stiffness");
-    prm.declare_real("contact/ks", d.contact.ks, "N/m^2", RealRange::non_negative(), "grain tangential stiffness");
+    prm.declare_real("contact/kn", d.contact.kn, "N/m^2",
+                     RealRange::closed(micro::min_grain_stiffness, micro::max_grain_stiffness),
+                     "grain normal stiffness (the range the engine resolves in a bounded number of steps)");
+    prm.declare_real("contact/ks", d.contact.ks, "N/m^2", RealRange::non_negative(),
+                     "grain tangential stiffness, at most contact/kn");
     prm.declare_real("contact/mu", d.contact.mu, "-", RealRange::non_negative(), "grain friction coefficient");
     prm.declare_real("contact/damping", d.damping, "-", RealRange{0.0, 1.0, true, false},
                      "PFC local non-viscous damping coefficient");
@@ -146,7 +149,7 @@ namespace mhbs::app
                      "README: calibration against the paper)");
 
     prm.declare_real("test/sigma_consolidation", d.sigma_consolidation, "Pa", RealRange::positive(),
-                     "isotropic effective pressure of bonding");
+                     "isotropic effective pressure of bonding, 1e-6 ... 0.05 x contact/kn");
     prm.declare_real("test/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
                      "axial strain rate of the platens (the default with test/pause_on_break is rate-converged "
                      "within ~2 %: README, rate convergence; 1 with pause_on_break=false is 4-23 % too strong)");

@@ -31,8 +31,10 @@ namespace mhbs::app
         {"surrogate", "Mohr-Coulomb surrogate E50, c, phi (Eqs 12/14/16) at a state", declare_surrogate, run_surrogate},
         {"biaxial", "bonded DEM biaxial test (paper section 4.1): curve, peak, E50, dilation", declare_biaxial,
          run_biaxial},
-        {"wellbore", "plane-strain wellbore drawdown (deal.II), Mohr-Coulomb surrogate or elastic", declare_wellbore,
-         run_wellbore_command, true},
+        {"wellbore",
+         "plane-strain wellbore drawdown (deal.II): elastic, Mohr-Coulomb surrogate, DEM RVE per Gauss point (FE2) or "
+         "adaptive",
+         declare_wellbore, run_wellbore_command, true},
         {"campaign", "biaxial tests over S_MH x sigma_w x sigma3', then the fits of the laws -> surrogate.prm",
          declare_campaign, run_campaign, true},
         {"fit", "least-squares fits of Eqs 8, 10a, 10b, 12, 14, 16 to a campaign table -> surrogate.prm", declare_fit,
@@ -40,7 +42,7 @@ namespace mhbs::app
         {"calibrate",
          "Mohr-Coulomb surrogate fitted to the FE2 RVE (biaxial paths at several sigma3') -> surrogate.prm",
          declare_calibrate, run_calibrate},
-        {"compare", "wellbore variants against the closed form (later: full DEM): speed and error table",
+        {"compare", "wellbore variants (surrogates, adaptive, full DEM) against a reference: speed and error table",
          declare_compare, run_compare},
     };
     return list;

@@ -25,12 +25,15 @@ namespace mhbs::app
     prm.declare_real("rve/max_strain_increment", 0.01, "-", RealRange{0.0, 0.2, false, true},
                      "an update with a larger in-plane strain increment fails and cuts the load step back");
     prm.declare_real("rve/porosity", b.sample.porosity, "-", RealRange::open(0.08, 0.5), "target porosity");
-    prm.declare_real("rve/kn", b.contact.kn, "N/m^2", RealRange::positive(), "grain normal stiffness");
-    prm.declare_real("rve/ks", b.contact.ks, "N/m^2", RealRange::non_negative(), "grain tangential stiffness");
+    prm.declare_real("rve/kn", b.contact.kn, "N/m^2",
+                     RealRange::closed(micro::min_grain_stiffness, micro::max_grain_stiffness),
+                     "grain normal stiffness (the range the engine resolves in a bounded number of steps)");
+    prm.declare_real("rve/ks", b.contact.ks, "N/m^2", RealRange::non_negative(),
+                     "grain tangential stiffness, at most rve/kn");
     prm.declare_real("rve/mu", b.contact.mu, "-", RealRange::non_negative(), "grain friction coefficient");
     prm.declare_real("rve/damping", b.damping, "-", RealRange{0.0, 1.0, true, false}, "PFC local damping");
     prm.declare_real("rve/sigma_consolidation", b.sigma_consolidation, "Pa", RealRange::positive(),
-                     "effective pressure at bonding");
+                     "effective pressure at bonding, 1e-6 ... 0.05 x rve/kn (mean grain overlap under 5 %)");
     prm.declare_real("rve/bond_stiffness_factor", b.bond_stiffness_factor, "-", RealRange::positive(),
                      "multiplies the Eq 2 bond stiffness Kn, Ks, Kr, not the strength (as bond/stiffness_factor of "
                      "mhbs biaxial; 1: the paper as printed)");

@@ -44,3 +44,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/fit.cmake)
 find_program(MHBS_CLANG_FORMAT clang-format REQUIRED)
 add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
 set_tests_properties(format PROPERTIES LABELS unit)
+
+# docs/parameters.md is what the program declares (scripts/parameters_doc.py regenerates it).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME parameters_doc
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/parameters_doc.py --check --mhbs $<TARGET_FILE:mhbs>)
+set_tests_properties(parameters_doc PROPERTIES LABELS unit)
