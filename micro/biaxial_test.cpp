@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace mhbs::micro
 {
@@ -185,6 +186,196 @@ namespace mhbs::micro
     prep_time_    = seconds_since(t0);
   }
 
+  namespace
+  {
+    using dem::DemSystem;
+    using dem::Stress;
+
+    /// Stage 6 of a biaxial test: the platens close at ε̇·H0 while the lateral
+    /// walls hold σ3'; curve points, pauses (after a break or an increment), the
+    /// adaptive rate rule, and a copy of the state at the curve's peak for the
+    /// rate indicators' hold.
+    class Shear
+    {
+    public:
+      Shear(const BiaxialSpec &spec, DemSystem &sys, BiaxialResult &res, const BiaxialProgress &progress,
+            const BiaxialSnapshot &snapshot)
+        : spec_(spec)
+        , sys_(sys)
+        , res_(res)
+        , progress_(progress)
+        , snapshot_(snapshot)
+        , sigma3_(res.sigma3)
+        , H0_(sys.cell.walls.height())
+        , A0_(sys.cell.walls.width() * H0_)
+        , v_(spec.strain_rate * H0_)
+        , total_(static_cast<std::uint64_t>(std::ceil(spec.max_strain * H0_ / (v_ * sys.dt))))
+        , every_(std::max<std::uint64_t>(1, total_ / std::max(1, spec.curve_points)))
+        , snaps_(spec.snapshot_strains)
+      {
+        std::sort(snaps_.begin(), snaps_.end());
+      }
+
+      /// The loading loop to max_strain, then the snapshots beyond the end.
+      void load();
+      /// Rate indicators at the curve's peak: hold the copied peak state for hold_steps.
+      void                hold_at_peak();
+      const StepResponse &step_response() const { return *fine_; }
+      double              ufr_sum() const { return ufr_sum_; }
+
+    private:
+      void record();
+      void feed() { fine_->add((H0_ - sys_.cell.walls.height()) / H0_, q_of(sys_.cell.walls.stress())); }
+      void move(double vp)
+      {
+        sys_.cell.walls.vel[dem::wall_bottom] = 0.5 * vp, sys_.cell.walls.vel[dem::wall_top] = -0.5 * vp;
+      }
+      void          pause(double v_after);
+      static double q_of(const Stress &w) { return w.yy - w.xx; }
+
+      const BiaxialSpec          &spec_;
+      DemSystem                  &sys_;
+      BiaxialResult              &res_;
+      const BiaxialProgress      &progress_;
+      const BiaxialSnapshot      &snapshot_;
+      const double                sigma3_, H0_, A0_, v_;
+      const std::uint64_t         total_, every_;
+      std::vector<double>         snaps_;
+      std::size_t                 next_snap_ = 0;
+      double                      ufr_sum_   = 0;
+      DemSystem                   peak_state_; // the state at the best curve point so far (a copy)
+      double                      peak_curve_t_ = -std::numeric_limits<double>::infinity();
+      std::optional<StepResponse> fine_;
+    };
+
+    void Shear::record()
+    {
+      CurvePoint   c;
+      const Stress w  = sys_.cell.walls.stress();
+      const Stress lw = sys_.love_weber_stress();
+      c.eps_a         = (H0_ - sys_.cell.walls.height()) / H0_;
+      c.eps_v         = (sys_.cell.walls.width() * sys_.cell.walls.height() - A0_) / A0_;
+      c.sxx = w.xx, c.syy = w.yy, c.s = 0.5 * (w.xx + w.yy), c.t = 0.5 * (w.yy - w.xx);
+      c.sxx_lw = lw.xx, c.syy_lw = lw.yy;
+      c.intact_fraction = res_.bonds_formed ? double(sys_.bonds.intact) / res_.bonds_formed : 0.0;
+      c.coordination    = sys_.coordination_number();
+      c.ufr             = sys_.unbalanced_force_ratio();
+      res_.curve.push_back(c);
+      if (spec_.hold_steps > 0 && c.t > peak_curve_t_)
+        peak_state_ = sys_, peak_curve_t_ = c.t;
+      if (res_.curve.size() > 1)
+        {
+          ufr_sum_ += c.ufr;
+          res_.ufr_max              = std::max(res_.ufr_max, c.ufr);
+          res_.sigma3_max_deviation = std::max(res_.sigma3_max_deviation, std::abs(c.sxx / sigma3_ - 1));
+        }
+      while (snapshot_ && next_snap_ < snaps_.size() && snaps_[next_snap_] <= c.eps_a + 1e-12)
+        snapshot_(snaps_[next_snap_++], sys_);
+    }
+
+    // A pause: platens stopped, lateral servo on, until the unbalanced-force ratio
+    // is below its tolerance (checked every relax_check_steps) or max_relax_steps.
+    void Shear::pause(double v_after)
+    {
+      move(0);
+      std::uint64_t k       = 0;
+      bool          relaxed = false;
+      while (k < spec_.max_relax_steps && !relaxed)
+        {
+          const std::uint64_t m = std::min(spec_.relax_check_steps, spec_.max_relax_steps - k);
+          for (std::uint64_t j = 0; j < m; ++j)
+            {
+              servo_walls(sys_, true, sigma3_, spec_.servo_gain);
+              sys_.step();
+              feed();
+            }
+          k += m;
+          relaxed = sys_.unbalanced_force_ratio() < spec_.relax_ufr_tolerance;
+        }
+      res_.relax_steps += k, ++res_.pauses;
+      if (!relaxed)
+        ++res_.unrelaxed_pauses;
+      move(v_after);
+    }
+
+    void Shear::load()
+    {
+      record();
+      fine_.emplace(res_.curve.front().eps_a, q_of(sys_.cell.walls.stress()), spec_.secant_strain, spec_.tangent_from,
+                    spec_.tangent_to);
+      const double        eps_step = v_ * sys_.dt / H0_; // axial strain of one loading step at the full rate
+      const std::uint64_t incr_steps =
+          spec_.relax_increment > 0 ? std::max<std::uint64_t>(1, std::llround(spec_.relax_increment / eps_step)) : 0;
+      // The loading progress p counts steps at the full rate (exact integers at a
+      // constant rate, so those runs record where they always did): a curve point
+      // every `every` of them, the end at `total`. f is the platen rate over
+      // strain_rate; the adaptive rule halves it when the unbalanced-force ratio
+      // exceeds adaptive_ufr and raises it by 1/4 below half of that.
+      const bool    adaptive = spec_.adaptive_ufr > 0;
+      const double  f_min    = adaptive ? spec_.min_strain_rate / spec_.strain_rate : 1.0;
+      double        f = 1, p = 0;
+      std::uint64_t n = 0, next_record = every_, next_increment = incr_steps;
+      move(v_);
+      while (p < double(total_))
+        {
+          servo_walls(sys_, true, sigma3_, spec_.servo_gain);
+          const std::size_t intact = sys_.bonds.intact;
+          sys_.step();
+          feed();
+          ++n, p += f;
+          const bool broke = sys_.bonds.intact != intact;
+          if (adaptive && n % spec_.relax_check_steps == 0)
+            {
+              const double u = sys_.unbalanced_force_ratio();
+              if (u > spec_.adaptive_ufr)
+                f = std::max(f_min, 0.5 * f);
+              else if (u < 0.5 * spec_.adaptive_ufr)
+                f = std::min(1.0, 1.25 * f);
+              move(f * v_);
+            }
+          const bool end = p >= double(total_);
+          if (!end && spec_.pause_on_break && broke)
+            pause(f * v_);
+          if (incr_steps && p >= double(next_increment))
+            {
+              next_increment += incr_steps;
+              if (!end)
+                pause(f * v_);
+            }
+          if (p >= double(next_record) || end)
+            {
+              next_record += every_;
+              record();
+              if (progress_)
+                progress_("shear", std::min(1.0, p / double(total_)), res_.curve.back().eps_a);
+            }
+        }
+      res_.loading_steps    = n;
+      res_.mean_strain_rate = res_.curve.back().eps_a / (double(n + res_.relax_steps) * sys_.dt);
+      while (snapshot_ && next_snap_ < snaps_.size()) // strains beyond the end
+        snapshot_(snaps_[next_snap_++], sys_);
+    }
+
+    void Shear::hold_at_peak()
+    {
+      if (spec_.hold_steps == 0 || !std::isfinite(peak_curve_t_))
+        return;
+      DemSystem   &h  = peak_state_;
+      const double ek = h.kinetic_energy(), ee = stored_elastic_energy(h);
+      res_.kinetic_energy_fraction_peak  = ee > 0 ? ek / ee : 0.0;
+      const std::size_t intact0          = h.bonds.intact;
+      h.cell.walls.vel[dem::wall_bottom] = 0, h.cell.walls.vel[dem::wall_top] = 0;
+      for (std::uint64_t n = 0; n < spec_.hold_steps; ++n)
+        {
+          servo_walls(h, true, sigma3_, spec_.servo_gain);
+          h.step();
+        }
+      const Stress w            = h.cell.walls.stress();
+      res_.hold_t_drop          = peak_curve_t_ > 0 ? 1 - 0.5 * (w.yy - w.xx) / peak_curve_t_ : 0.0;
+      res_.hold_broken_fraction = res_.bonds_formed ? double(intact0 - h.bonds.intact) / res_.bonds_formed : 0.0;
+    }
+  } // namespace
+
   BiaxialResult BiaxialTest::shear(const HydrateState &test_state, double sigma3, const BiaxialProgress &progress,
                                    const BiaxialSnapshot &snapshot) const
   {
@@ -212,123 +403,8 @@ namespace mhbs::micro
         res.bonds_formed ? double(res.bonds_formed - sys.bonds.intact) / res.bonds_formed : 0.0;
 
     // 6. Shear: platens close at ε̇·H0, lateral walls hold σ3'.
-    const double        H0 = sys.cell.walls.height(), A0 = sys.cell.walls.width() * H0;
-    const double        v     = spec_.strain_rate * H0;
-    const std::uint64_t total = static_cast<std::uint64_t>(std::ceil(spec_.max_strain * H0 / (v * sys.dt)));
-    const std::uint64_t every = std::max<std::uint64_t>(1, total / std::max(1, spec_.curve_points));
-    std::vector<double> snaps = spec_.snapshot_strains;
-    std::sort(snaps.begin(), snaps.end());
-    std::size_t next_snap = 0;
-    double      ufr_sum   = 0;
-    // The state at the best curve point so far: the hold of the rate indicator
-    // starts from it (a copy, so the test itself is untouched).
-    DemSystem peak_state;
-    double    peak_curve_t = -std::numeric_limits<double>::infinity();
-    auto      record       = [&]() {
-      CurvePoint   c;
-      const Stress w  = sys.cell.walls.stress();
-      const Stress lw = sys.love_weber_stress();
-      c.eps_a         = (H0 - sys.cell.walls.height()) / H0;
-      c.eps_v         = (sys.cell.walls.width() * sys.cell.walls.height() - A0) / A0;
-      c.sxx = w.xx, c.syy = w.yy, c.s = 0.5 * (w.xx + w.yy), c.t = 0.5 * (w.yy - w.xx);
-      c.sxx_lw = lw.xx, c.syy_lw = lw.yy;
-      c.intact_fraction = res.bonds_formed ? double(sys.bonds.intact) / res.bonds_formed : 0.0;
-      c.coordination    = sys.coordination_number();
-      c.ufr             = sys.unbalanced_force_ratio();
-      res.curve.push_back(c);
-      if (spec_.hold_steps > 0 && c.t > peak_curve_t)
-        peak_state = sys, peak_curve_t = c.t;
-      if (res.curve.size() > 1)
-        {
-          ufr_sum += c.ufr;
-          res.ufr_max              = std::max(res.ufr_max, c.ufr);
-          res.sigma3_max_deviation = std::max(res.sigma3_max_deviation, std::abs(c.sxx / sigma3 - 1));
-        }
-      while (snapshot && next_snap < snaps.size() && snaps[next_snap] <= c.eps_a + 1e-12)
-        snapshot(snaps[next_snap++], sys);
-    };
-    record();
-    const auto   q_of = [](const Stress &w) { return w.yy - w.xx; };
-    StepResponse fine(res.curve.front().eps_a, q_of(sys.cell.walls.stress()), spec_.secant_strain, spec_.tangent_from,
-                      spec_.tangent_to);
-    const auto   feed = [&] { fine.add((H0 - sys.cell.walls.height()) / H0, q_of(sys.cell.walls.stress())); };
-    const auto   move = [&](double vp) {
-      sys.cell.walls.vel[wall_bottom] = 0.5 * vp, sys.cell.walls.vel[wall_top] = -0.5 * vp;
-    };
-    // A pause: platens stopped, lateral servo on, until the unbalanced-force ratio
-    // is below its tolerance (checked every relax_check_steps) or max_relax_steps.
-    const auto pause = [&](double v_after) {
-      move(0);
-      std::uint64_t k       = 0;
-      bool          relaxed = false;
-      while (k < spec_.max_relax_steps && !relaxed)
-        {
-          const std::uint64_t m = std::min(spec_.relax_check_steps, spec_.max_relax_steps - k);
-          for (std::uint64_t j = 0; j < m; ++j)
-            {
-              servo_walls(sys, true, sigma3, spec_.servo_gain);
-              sys.step();
-              feed();
-            }
-          k += m;
-          relaxed = sys.unbalanced_force_ratio() < spec_.relax_ufr_tolerance;
-        }
-      res.relax_steps += k, ++res.pauses;
-      if (!relaxed)
-        ++res.unrelaxed_pauses;
-      move(v_after);
-    };
-    const double        eps_step = v * sys.dt / H0; // axial strain of one loading step at the full rate
-    const std::uint64_t incr_steps =
-        spec_.relax_increment > 0 ? std::max<std::uint64_t>(1, std::llround(spec_.relax_increment / eps_step)) : 0;
-    // The loading progress p counts steps at the full rate (exact integers at a
-    // constant rate, so those runs record where they always did): a curve point
-    // every `every` of them, the end at `total`. f is the platen rate over
-    // strain_rate; the adaptive rule halves it when the unbalanced-force ratio
-    // exceeds adaptive_ufr and raises it by 1/4 below half of that.
-    const bool    adaptive = spec_.adaptive_ufr > 0;
-    const double  f_min    = adaptive ? spec_.min_strain_rate / spec_.strain_rate : 1.0;
-    double        f = 1, p = 0;
-    std::uint64_t n = 0, next_record = every, next_increment = incr_steps;
-    move(v);
-    while (p < double(total))
-      {
-        servo_walls(sys, true, sigma3, spec_.servo_gain);
-        const std::size_t intact = sys.bonds.intact;
-        sys.step();
-        feed();
-        ++n, p += f;
-        const bool broke = sys.bonds.intact != intact;
-        if (adaptive && n % spec_.relax_check_steps == 0)
-          {
-            const double u = sys.unbalanced_force_ratio();
-            if (u > spec_.adaptive_ufr)
-              f = std::max(f_min, 0.5 * f);
-            else if (u < 0.5 * spec_.adaptive_ufr)
-              f = std::min(1.0, 1.25 * f);
-            move(f * v);
-          }
-        const bool end = p >= double(total);
-        if (!end && spec_.pause_on_break && broke)
-          pause(f * v);
-        if (incr_steps && p >= double(next_increment))
-          {
-            next_increment += incr_steps;
-            if (!end)
-              pause(f * v);
-          }
-        if (p >= double(next_record) || end)
-          {
-            next_record += every;
-            record();
-            if (progress)
-              progress("shear", std::min(1.0, p / double(total)), res.curve.back().eps_a);
-          }
-      }
-    res.loading_steps    = n;
-    res.mean_strain_rate = res.curve.back().eps_a / (double(n + res.relax_steps) * sys.dt);
-    while (snapshot && next_snap < snaps.size()) // strains beyond the end
-      snapshot(snaps[next_snap++], sys);
+    Shear shear(spec_, sys, res, progress, snapshot);
+    shear.load();
 
     res.particles                = sys.particles.size();
     res.bonds_intact_end         = sys.bonds.intact;
@@ -337,12 +413,13 @@ namespace mhbs::micro
       ++res.breaks_by_mode[static_cast<int>(sys.bonds.mode[k])];
     res.breaks_by_mode[0] = 0;
     res.breaks            = sys.bonds.breaks;
-    res.ufr_mean          = res.curve.size() > 1 ? ufr_sum / (res.curve.size() - 1) : 0.0;
+    res.ufr_mean          = res.curve.size() > 1 ? shear.ufr_sum() / (res.curve.size() - 1) : 0.0;
     res.inertial_number   = spec_.strain_rate * d50_ * std::sqrt(spec_.sample.density * spec_.density_scaling / sigma3);
     res.steps             = prep_steps_ + (sys.steps - steps0);
     res.contact_updates   = prep_updates_ + (sys.contact_updates - updates0);
     res.shear_rebuilds    = sys.rebuilds - rebuilds0;
     evaluate_curve(res);
+    const StepResponse &fine      = shear.step_response();
     res.E50                       = fine.E50();
     res.E_secant                  = fine.secant();
     res.E_tangent                 = fine.tangent();
@@ -352,22 +429,7 @@ namespace mhbs::micro
     res.step_record_max           = fine.max_stored();
 
     // Rate indicators at the curve's peak, on the copy of that state.
-    if (spec_.hold_steps > 0 && std::isfinite(peak_curve_t))
-      {
-        DemSystem   &h  = peak_state;
-        const double ek = h.kinetic_energy(), ee = stored_elastic_energy(h);
-        res.kinetic_energy_fraction_peak = ee > 0 ? ek / ee : 0.0;
-        const std::size_t intact0        = h.bonds.intact;
-        h.cell.walls.vel[wall_bottom] = 0, h.cell.walls.vel[wall_top] = 0;
-        for (std::uint64_t n = 0; n < spec_.hold_steps; ++n)
-          {
-            servo_walls(h, true, sigma3, spec_.servo_gain);
-            h.step();
-          }
-        const Stress w           = h.cell.walls.stress();
-        res.hold_t_drop          = peak_curve_t > 0 ? 1 - 0.5 * (w.yy - w.xx) / peak_curve_t : 0.0;
-        res.hold_broken_fraction = res.bonds_formed ? double(intact0 - h.bonds.intact) / res.bonds_formed : 0.0;
-      }
+    shear.hold_at_peak();
     res.wall_time_s = prep_time_ + seconds_since(t0);
     return res;
   }

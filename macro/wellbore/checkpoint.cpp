@@ -202,92 +202,110 @@ namespace mhbs::macro::wellbore
                          "; allowed: an output whose checkpoint files are as mhbs wrote them");
   }
 
+  void WellboreProblem::check_checkpoint_identity(const Hdf5File &f, unsigned chosen) const
+  {
+    const std::string dir    = prm.restart_directory;
+    auto              refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
+    if (!f.has_attribute("format") || f.attribute("format") != checkpoint_format)
+      refuse("its checkpoint is of an older format; allowed: a checkpoint of this mhbs version");
+    const double ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
+    if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
+      refuse("its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
+             " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
+    if (f.attribute("step") != chosen)
+      refuse("the checkpoint file " + checkpoint_name(dir, chosen, rank) +
+             " holds another step; allowed: files written by mhbs");
+    // The problem must be the one the checkpoint belongs to.
+    std::map<std::string, std::string> theirs;
+    std::istringstream                 lines(f.text_attribute("parameters"));
+    for (std::string line; std::getline(lines, line);)
+      if (const auto eq = line.find('='); eq != std::string::npos)
+        theirs[line.substr(0, eq)] = line.substr(eq + 1);
+    for (const auto &[key, value] : prm.problem_parameters)
+      {
+        const auto it = theirs.find(key);
+        if (it == theirs.end() || it->second != value)
+          throw InputError(key, value,
+                           "the checkpoint in " + dir + " was written with " + key + " = " +
+                               (it == theirs.end() ? "(not set)" : it->second) +
+                               "; a restart continues the same problem: allowed to change are " +
+                               prm.restart_may_change);
+      }
+  }
+
+  void WellboreProblem::restore_from(const Hdf5File &f, double &lambda, double &d_lambda, unsigned &step,
+                                     WellboreResult &res)
+  {
+    auto refuse  = [&](const std::string &why) { throw InputError("restart/directory", prm.restart_directory, why); };
+    step         = unsigned(f.attribute("step"));
+    lambda       = f.attribute("lambda");
+    d_lambda     = f.attribute("d_lambda");
+    res.cutbacks = unsigned(f.attribute("cutbacks"));
+    res.switches = static_cast<unsigned long>(f.attribute("switches"));
+    res.switches_ahead          = static_cast<unsigned long>(f.attribute("switches_ahead"));
+    res.recomputed_steps        = static_cast<unsigned long>(f.attribute("recomputed_steps"));
+    res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
+    const auto u = f.read("displacement"), steps = f.read("load_steps");
+    vtu_steps = f.read("vtu_steps");
+    if (u.size() != locally_owned.n_elements())
+      refuse("its checkpoint does not match this rank's mesh part; allowed: the same mesh and -np");
+    std::size_t k = 0;
+    for (const auto i : locally_owned)
+      u_owned[i] = u[k++];
+    StateArchive states;
+    states.set_models_text(f.text_attribute("gauss_point_models"));
+    states.index    = f.read("gauss_point_index");
+    states.reals    = f.read("gauss_point_reals");
+    states.integers = f.read("gauss_point_integers");
+    // Each state names its model: a point whose model switched since the
+    // start (an adaptive run) gets that model back.
+    StateArchive::Reader reader(states);
+    for (GaussPoint *gp : points)
+      {
+        const ModelState st = reader.next();
+        if (st.model != gp->model->model_name())
+          gp->model = factory.create(st.model, sigma0, gp->cell_size);
+        gp->model->restore_state(st);
+      }
+    if (!reader.at_end())
+      refuse("its Gauss-point states outnumber the Gauss points; allowed: the same mesh and -np");
+    for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
+      {
+        LoadStepRecord r;
+        r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
+        r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
+        r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
+        r.dem_points = static_cast<unsigned long>(steps[i + 7]);
+        res.steps.push_back(r);
+      }
+  }
+
   void WellboreProblem::read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res)
   {
-    const unsigned    chosen = newest_intact_checkpoint();
-    const std::string dir    = prm.restart_directory;
-    std::string       their_run;
-    auto              refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
+    const unsigned chosen = newest_intact_checkpoint();
+    std::string    their_run;
     collectively(comm, [&] {
-      const std::string name = checkpoint_name(dir, chosen, rank);
-      const Hdf5File    f(name, Hdf5File::Mode::read);
-      if (!f.has_attribute("format") || f.attribute("format") != checkpoint_format)
-        refuse("its checkpoint is of an older format; allowed: a checkpoint of this mhbs version");
-      const double ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
-      if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
-        refuse("its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
-               " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
-      if (f.attribute("step") != chosen)
-        refuse("the checkpoint file " + name + " holds another step; allowed: files written by mhbs");
-      // The problem must be the one the checkpoint belongs to.
-      std::map<std::string, std::string> theirs;
-      std::istringstream                 lines(f.text_attribute("parameters"));
-      for (std::string line; std::getline(lines, line);)
-        if (const auto eq = line.find('='); eq != std::string::npos)
-          theirs[line.substr(0, eq)] = line.substr(eq + 1);
-      for (const auto &[key, value] : prm.problem_parameters)
-        {
-          const auto it = theirs.find(key);
-          if (it == theirs.end() || it->second != value)
-            throw InputError(key, value,
-                             "the checkpoint in " + dir + " was written with " + key + " = " +
-                                 (it == theirs.end() ? "(not set)" : it->second) +
-                                 "; a restart continues the same problem: allowed to change are " +
-                                 prm.restart_may_change);
-        }
-      their_run                   = f.text_attribute("run_id");
-      step                        = unsigned(f.attribute("step"));
-      lambda                      = f.attribute("lambda");
-      d_lambda                    = f.attribute("d_lambda");
-      res.cutbacks                = unsigned(f.attribute("cutbacks"));
-      res.switches                = static_cast<unsigned long>(f.attribute("switches"));
-      res.switches_ahead          = static_cast<unsigned long>(f.attribute("switches_ahead"));
-      res.recomputed_steps        = static_cast<unsigned long>(f.attribute("recomputed_steps"));
-      res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
-      const auto   u = f.read("displacement"), steps = f.read("load_steps");
-      StateArchive states;
-      states.set_models_text(f.text_attribute("gauss_point_models"));
-      states.index    = f.read("gauss_point_index");
-      states.reals    = f.read("gauss_point_reals");
-      states.integers = f.read("gauss_point_integers");
-      vtu_steps       = f.read("vtu_steps");
-      if (u.size() != locally_owned.n_elements())
-        refuse("its checkpoint does not match this rank's mesh part; allowed: the same mesh and -np");
-      std::size_t k = 0;
-      for (const auto i : locally_owned)
-        u_owned[i] = u[k++];
-      // Each state names its model: a point whose model switched since the
-      // start (an adaptive run) gets that model back.
-      StateArchive::Reader reader(states);
-      for (GaussPoint *gp : points)
-        {
-          const ModelState st = reader.next();
-          if (st.model != gp->model->model_name())
-            gp->model = factory.create(st.model, sigma0, gp->cell_size);
-          gp->model->restore_state(st);
-        }
-      if (!reader.at_end())
-        refuse("its Gauss-point states outnumber the Gauss points; allowed: the same mesh and -np");
-      for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
-        {
-          LoadStepRecord r;
-          r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
-          r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
-          r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
-          r.dem_points = static_cast<unsigned long>(steps[i + 7]);
-          res.steps.push_back(r);
-        }
+      const Hdf5File f(checkpoint_name(prm.restart_directory, chosen, rank), Hdf5File::Mode::read);
+      check_checkpoint_identity(f, chosen);
+      their_run = f.text_attribute("run_id");
+      restore_from(f, lambda, d_lambda, step, res);
     });
     // A set is one run's: every rank's file must carry the same run identity.
     for (const auto &id : Utilities::MPI::all_gather(comm, their_run))
       if (id != their_run)
-        refuse("its checkpoint files of step " + std::to_string(chosen) +
-               " come from different runs; allowed: one run's complete set");
+        throw InputError("restart/directory", prm.restart_directory,
+                         "its checkpoint files of step " + std::to_string(chosen) +
+                             " come from different runs; allowed: one run's complete set");
     u_owned.compress(VectorOperation::insert);
     u_committed_owned = u_owned;
+    adopt_earlier_vtu_files(res);
+  }
 
+  void WellboreProblem::adopt_earlier_vtu_files(WellboreResult &res)
+  {
     // The output is whole: the restarted run lists (and, from another directory,
     // copies) the VTU files of the steps before the checkpoint.
+    const std::string dir = prm.restart_directory;
     pvd_records.clear();
     for (std::size_t i = 0; i + 1 < vtu_steps.size(); i += 2)
       pvd_records.emplace_back(vtu_steps[i + 1], vtu_stem(unsigned(vtu_steps[i])) + ".pvtu");

@@ -26,6 +26,7 @@
 #include "macro/mandel.h"
 #include "macro/material_factory.h"
 #include "macro/wellbore.h"
+#include "micro/hdf5_file.h"
 #include "micro/input_error.h"
 #include "micro/interrupt.h"
 
@@ -253,6 +254,11 @@ namespace mhbs::macro::wellbore
     std::vector<unsigned> complete_checkpoints() const;
     unsigned              newest_intact_checkpoint() const;
     void                  read_checkpoint(double &lambda, double &d_lambda, unsigned &step, WellboreResult &res);
+    /// Refuses a checkpoint of another format, mesh, -np, step or problem.
+    void check_checkpoint_identity(const Hdf5File &f, unsigned chosen) const;
+    /// Displacements, Gauss-point states, load-step history and counters from `f`.
+    void restore_from(const Hdf5File &f, double &lambda, double &d_lambda, unsigned &step, WellboreResult &res);
+    void adopt_earlier_vtu_files(WellboreResult &res);
 
     const WellboreParameters &prm;
     MPI_Comm                  comm;
