@@ -194,11 +194,12 @@ namespace
   BiaxialSpec walled_spec(long n, bool bonded)
   {
     BiaxialSpec spec;
-    spec.sample.particles      = static_cast<std::size_t>(n);
-    spec.bonded                = bonded;
-    spec.max_equilibrium_steps = 20000; // enough for a representative packing
-    spec.ufr_tolerance         = 0.05;
-    spec.stress_tolerance      = 0.02;
+    spec.sample.particles                 = static_cast<std::size_t>(n);
+    spec.bonded                           = bonded;
+    spec.max_equilibrium_steps            = 20000; // enough for a representative packing
+    spec.accept_unconverged_consolidation = true;  // the packing, not its stress, is what is timed
+    spec.ufr_tolerance                    = 0.05;
+    spec.stress_tolerance                 = 0.02;
     return spec;
   }
   /// One prepared workload: its name, sizes of what is timed, and how to time it.

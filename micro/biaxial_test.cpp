@@ -160,13 +160,14 @@ namespace mhbs::micro
                                           if (progress)
                                             progress(stage, f, 0.0);
                                         });
-    if (n >= spec_.max_equilibrium_steps)
+    if (n >= spec_.max_equilibrium_steps && !spec_.accept_unconverged_consolidation)
       throw InputError("biaxial preparation: stage '" + std::string(stage) + "' did not reach " + to_string_exact(p) +
-                       " Pa within " + std::to_string(spec_.max_equilibrium_steps) +
+                       " Pa within test/max_equilibrium_steps = " + std::to_string(spec_.max_equilibrium_steps) +
                        " DEM steps (contact/kn = " + to_string_exact(spec_.contact.kn) +
                        " N/m^2, test/sigma_consolidation = " + to_string_exact(spec_.sigma_consolidation) +
                        " Pa, sample/porosity = " + to_string_exact(spec_.sample.porosity) +
-                       "); allowed: a grain stiffness and stresses the sample resolves (the defaults do)");
+                       "); allowed: more test/max_equilibrium_steps, or a grain stiffness and stresses the sample "
+                       "resolves (the defaults do)");
   }
 
   void BiaxialTest::prepare(const BiaxialProgress &progress)

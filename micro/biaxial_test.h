@@ -39,9 +39,13 @@ namespace mhbs::micro
     int    curve_points = 300;  ///< points of the stress–strain curve
     double servo_gain =
         1.5; ///< stress error removed per step, relative to the wall-contact stiffness (the sample behind is softer: > 1 is stable) [-]
-    double              stress_tolerance      = 0.005; ///< equilibrium: |σ/σ_target − 1| [-]
-    double              ufr_tolerance         = 0.01;  ///< equilibrium: unbalanced-force ratio [-]
-    std::uint64_t       max_equilibrium_steps = 400000;
+    double        stress_tolerance      = 0.005; ///< equilibrium: |σ/σ_target − 1| [-]
+    double        ufr_tolerance         = 0.01;  ///< equilibrium: unbalanced-force ratio [-]
+    std::uint64_t max_equilibrium_steps = 400000;
+    /// A consolidation stage that ends at max_equilibrium_steps short of its
+    /// stress is an error (false), or accepted as it stands (true: benchmarks
+    /// that need a representative packing, not the stress).
+    bool                accept_unconverged_consolidation = false;
     std::vector<double> snapshot_strains; ///< axial strains of the VTK snapshots
     /// Step-level stiffness (StepResponse): the secant at this axial strain, and
     /// the initial tangent as the least-squares slope of q over this strain range

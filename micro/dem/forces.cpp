@@ -440,24 +440,35 @@ namespace mhbs::micro::dem
     const int nt = detail::team_size(), t = detail::thread_id();
     if (!lists_ready)
       detail::team_single([&] { prepare_force_lists(nt); });
+    // This thread's busy time, waits at the barriers excluded (rebalance_shares()).
+    double start = detail::wall_clock(), busy = 0;
+    for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
+      particles.fx[q] = particles.fy[q] = particles.torque[q] = 0.0;
+    pair_phase(h, t, nt, touching);
+    if (bonds.intact > 0 && bonds_by_row_)
+      bond_phase_by_rows(h, t, nt, evals, broken);
+    else if (bonds.intact > 0)
+      bond_phase_by_shares(h, t, evals, broken, busy, start);
+    busy_[t] += busy + (detail::wall_clock() - start);
+    if (t == 0)
+      ++busy_steps_;
+  }
+
+  template <class Cell>
+  std::size_t System<Cell>::range_of(std::uint32_t q, int nt) const
+  {
+    return nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), q) - part_lo_.begin() - 1;
+  }
+
+  template <class Cell>
+  void System<Cell>::pair_phase(double h, int t, int nt, std::uint64_t &touching)
+  {
     const auto           pair   = pair_kernel(*this, h);
-    const auto           bond   = bond_kernel(*this, h);
     const auto           stored = detail::pair_force_view(*this);
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
     const double        *fs = pairs.fs.data(), *r = particles.r.data();
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    const auto         *bs = bp_start_.data(), *br = bp_ref_.data();
-    const double       *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
-    const bool          any_bond = bonds.intact > 0;
-    const std::uint32_t lo = part_lo_[t], hi = part_lo_[t + 1];
-    // The thread whose range holds disk q, a disk beyond this one's (two threads: the other).
-    const auto range_of = [&](std::uint32_t q) -> std::size_t {
-      return nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), q) - part_lo_.begin() - 1;
-    };
-    // This thread's busy time, waits at the barriers excluded (rebalance_shares()).
-    double start = detail::wall_clock(), busy = 0;
-    for (std::uint32_t q = lo; q < hi; ++q)
-      Fx[q] = Fy[q] = T[q] = 0.0;
+    const std::uint32_t hi = part_lo_[t + 1];
     double              gx, gy, ta, tb;
     const std::uint64_t e = force_passes_;
     // A in ascending pair order, published every 16 pairs: the earlier thread
@@ -485,7 +496,7 @@ namespace mhbs::micro::dem
             const std::uint32_t b = pj[k];
             if (b >= hi) // a cross pair, evaluated in A by the owner of b
               {
-                cross_marks_[range_of(b)].wait_for(e, k + 1); // its A has stored pair k
+                cross_marks_[range_of(b, nt)].wait_for(e, k + 1); // its A has stored pair k
                 double fx, fy, lx, ly;
                 if (stored(k, fx, fy, lx, ly))
                   sx -= fx, sy -= fy, st += -r[a] * fs[k];
@@ -499,77 +510,90 @@ namespace mhbs::micro::dem
           }
         Fx[a] = sx, Fy[a] = sy, T[a] = st;
       }
-    if (any_bond && bonds_by_row_) // C by rows
+  }
+
+  template <class Cell>
+  void System<Cell>::bond_phase_by_rows(double h, int t, int nt, std::uint64_t &evals, std::uint64_t &broken)
+  {
+    const auto           bond = bond_kernel(*this, h);
+    const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
+    const double        *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
+    const std::uint32_t hi = part_lo_[t + 1];
+    double              gx, gy, ta, tb;
+    const std::uint64_t e = force_passes_;
+    for (std::uint32_t c = cross_b_start_[t]; c < cross_b_start_[t + 1]; ++c) // C1
       {
-        const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
-        for (std::uint32_t c = cross_b_start_[t]; c < cross_b_start_[t + 1]; ++c) // C1
+        const std::uint32_t k = cross_b_[c];
+        const int           u = bond(k, gx, gy, ta, tb);
+        evals += u != 0, broken += u == 2;
+        if (u == 1) // its end in this range is the larger one
           {
-            const std::uint32_t k = cross_b_[c];
-            const int           u = bond(k, gx, gy, ta, tb);
-            evals += u != 0, broken += u == 2;
-            if (u == 1) // its end in this range is the larger one
-              {
-                if (bj[k] > bi[k])
-                  Fx[bj[k]] += gx, Fy[bj[k]] += gy, T[bj[k]] += tb;
-                else
-                  Fx[bi[k]] -= gx, Fy[bi[k]] -= gy, T[bi[k]] += ta;
-              }
-            if ((c - cross_b_start_[t]) % 16 == 15)
-              bond_marks_[t].publish(e, k + 1);
+            if (bj[k] > bi[k])
+              Fx[bj[k]] += gx, Fy[bj[k]] += gy, T[bj[k]] += tb;
+            else
+              Fx[bi[k]] -= gx, Fy[bi[k]] -= gy, T[bi[k]] += ta;
           }
-        bond_marks_[t].publish(e, detail::PassMark::all_items);
-        for (std::uint32_t k = part_b_[t], end = part_b_[t + 1]; k < end; ++k) // C2
+        if ((c - cross_b_start_[t]) % 16 == 15)
+          bond_marks_[t].publish(e, k + 1);
+      }
+    bond_marks_[t].publish(e, detail::PassMark::all_items);
+    for (std::uint32_t k = part_b_[t], end = part_b_[t + 1]; k < end; ++k) // C2
+      {
+        const std::uint32_t a = bi[k], b = bj[k], larger = std::max(a, b);
+        if (larger >= hi) // a cross bond, evaluated in C1 by the owner of its larger end
           {
-            const std::uint32_t a = bi[k], b = bj[k], larger = std::max(a, b);
-            if (larger >= hi) // a cross bond, evaluated in C1 by the owner of its larger end
-              {
-                bond_marks_[range_of(larger)].wait_for(e, k + 1);
-                // A broken bond's stored forces are +0, which leave the sums' bits alone.
-                if (a < b)
-                  Fx[a] -= bfx[k], Fy[a] -= bfy[k], T[a] += bti[k];
-                else
-                  Fx[b] += bfx[k], Fy[b] += bfy[k], T[b] += btj[k];
-                continue;
-              }
-            const int u = bond(k, gx, gy, ta, tb);
-            evals += u != 0, broken += u == 2;
-            if (u == 1) // a bond broken this step adds nothing
-              {
-                Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
-                Fx[b] += gx, Fy[b] += gy, T[b] += tb;
-              }
+            bond_marks_[range_of(larger, nt)].wait_for(e, k + 1);
+            // A broken bond's stored forces are +0, which leave the sums' bits alone.
+            if (a < b)
+              Fx[a] -= bfx[k], Fy[a] -= bfy[k], T[a] += bti[k];
+            else
+              Fx[b] += bfx[k], Fy[b] += bfy[k], T[b] += btj[k];
+            continue;
+          }
+        const int u = bond(k, gx, gy, ta, tb);
+        evals += u != 0, broken += u == 2;
+        if (u == 1) // a bond broken this step adds nothing
+          {
+            Fx[a] -= gx, Fy[a] -= gy, T[a] += ta;
+            Fx[b] += gx, Fy[b] += gy, T[b] += tb;
           }
       }
-    else if (any_bond) // C by shares and the bond lists
+  }
+
+  template <class Cell>
+  void System<Cell>::bond_phase_by_shares(double h, int t, std::uint64_t &evals, std::uint64_t &broken, double &busy,
+                                          double &start)
+  {
+    const auto    bond = bond_kernel(*this, h);
+    const auto   *bs = bp_start_.data(), *br = bp_ref_.data();
+    const double *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
+    double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
+    double gx, gy, ta, tb;
+    for (std::int64_t k = part_b_[t]; k < part_b_[t + 1]; ++k)
       {
-        for (std::int64_t k = part_b_[t]; k < part_b_[t + 1]; ++k)
-          {
-            const int u = bond(k, gx, gy, ta, tb);
-            evals += u != 0, broken += u == 2;
-          }
-        busy += detail::wall_clock() - start;
-        detail::team_barrier();
-        start = detail::wall_clock();
-        for (std::uint32_t q = lo; q < hi; ++q)
-          {
-            double sx = Fx[q], sy = Fy[q], st = T[q];
-            for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
-              {
-                // No intact test: a broken bond's stored forces are +0, and
-                // adding +0 leaves these sums' bits alone (they start at +0
-                // and so never become −0); the test read a BondState per bond.
-                const std::uint32_t ref = br[s], k = ref >> 1;
-                if (ref & 1u)
-                  sx += bfx[k], sy += bfy[k], st += btj[k];
-                else
-                  sx -= bfx[k], sy -= bfy[k], st += bti[k];
-              }
-            Fx[q] = sx, Fy[q] = sy, T[q] = st;
-          }
+        const int u = bond(k, gx, gy, ta, tb);
+        evals += u != 0, broken += u == 2;
       }
-    busy_[t] += busy + (detail::wall_clock() - start);
-    if (t == 0)
-      ++busy_steps_;
+    busy += detail::wall_clock() - start;
+    detail::team_barrier();
+    start = detail::wall_clock();
+    for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
+      {
+        double sx = Fx[q], sy = Fy[q], st = T[q];
+        for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
+          {
+            // No intact test: a broken bond's stored forces are +0, and
+            // adding +0 leaves these sums' bits alone (they start at +0
+            // and so never become −0); the test read a BondState per bond.
+            const std::uint32_t ref = br[s], k = ref >> 1;
+            if (ref & 1u)
+              sx += bfx[k], sy += bfy[k], st += btj[k];
+            else
+              sx -= bfx[k], sy -= bfy[k], st += bti[k];
+          }
+        Fx[q] = sx, Fy[q] = sy, T[q] = st;
+      }
   }
 
 #define MHBS_INSTANTIATE(Cell)                                                                             \

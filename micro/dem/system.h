@@ -230,10 +230,16 @@ namespace mhbs::micro::dem
     /// parallel_forces()'s work for the calling thread of an enclosing region;
     /// `lists_ready`: prepare_force_lists() was called for this team already.
     void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken, bool lists_ready);
-    void prepare_force_lists(int nt);     // bond lists and thread partition, where stale
-    bool force_lists_stale(int nt) const; // whether prepare_force_lists() has work
-    void start_force_pass();              // before a region's force_pass(): its number, the marks
-    void build_partition(int nt);         // particle ranges and cross pairs per thread
+    // force_pass()'s phases for thread t of nt: A + B (the pairs), C by rows or by shares (the bonds).
+    void        pair_phase(double h, int t, int nt, std::uint64_t &touching);
+    void        bond_phase_by_rows(double h, int t, int nt, std::uint64_t &evals, std::uint64_t &broken);
+    void        bond_phase_by_shares(double h, int t, std::uint64_t &evals, std::uint64_t &broken, double &busy,
+                                     double &start);
+    std::size_t range_of(std::uint32_t q, int nt) const; // the thread whose range holds disk q, beyond this one's
+    void        prepare_force_lists(int nt);             // bond lists and thread partition, where stale
+    bool        force_lists_stale(int nt) const;         // whether prepare_force_lists() has work
+    void        start_force_pass();                      // before a region's force_pass(): its number, the marks
+    void        build_partition(int nt);                 // particle ranges and cross pairs per thread
     /// Thread t's disks [lo, hi) of nt: its force-pass range where the partition
     /// is current for nt threads (a slower core has fewer), else an equal share.
     void team_range(int t, int nt, std::size_t &lo, std::size_t &hi) const
