@@ -16,7 +16,12 @@ function(mhbs_add_test name)
   target_compile_definitions(${name} PRIVATE
     MHBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MHBS_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   # A hung test (e.g. an MPI deadlock) fails after 5 minutes instead of stalling CI.
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+  # The labels are set after discovery, from the discovered list: passed through
+  # gtest_discover_tests, a second label became a property name.
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file} "foreach(t IN LISTS ${name}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
 
 mhbs_add_test(test_laws LABELS unit
