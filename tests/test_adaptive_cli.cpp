@@ -203,6 +203,21 @@ TEST(AdaptiveCli, StoppedAndRestartedAdaptiveRunEndsBitwiseWhereTheFullRunEnds)
   std::stringstream sa, sb;
   sa << fa.rdbuf(), sb << fb.rdbuf();
   EXPECT_EQ(sa.str(), sb.str()) << "models in use and switch steps per cell";
+  // Continuing the finished output (after its final checkpoint) keeps the
+  // yielding zone: DEM points' last-step breaks are part of their saved state
+  // (the plastic radius fell to the wall's, 0.1 m, before).
+  ASSERT_GT(a["plastic_radius"].get<double>(), 0.1) << "points must yield beyond the wall for this to mean anything";
+  const auto again = fresh_output_dir("adaptive_again");
+  const auto c     = run(setup + " --set restart/directory=" + full, again);
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(a["plastic_radius"], c["plastic_radius"]);
+  for (const char *f : {"/profile.csv", "/cells.csv", "/wall.csv"})
+    {
+      std::ifstream     x(full + f), y(again + f);
+      std::stringstream sx, sy;
+      sx << x.rdbuf(), sy << y.rdbuf();
+      EXPECT_EQ(sx.str(), sy.str()) << f;
+    }
 }
 
 TEST(AdaptiveCli, SwitchingAheadSolvesMostStepsOnceForNearlyTheSameClosure)
