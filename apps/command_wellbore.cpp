@@ -80,6 +80,73 @@ namespace mhbs::app
                         "stop after this many load steps of this run, to restart later (0: run to the end)");
   }
 
+  namespace
+  {
+    /// The material section (and, for DEM models, section rve) of a wellbore:
+    /// the surrogate's constants from the laws or given, checked against the in-situ state.
+    void read_wellbore_material(const ParameterSet &prm, macro::WellboreParameters &p, nlohmann::json *info)
+    {
+      macro::MaterialSpec &m        = p.material;
+      m.model                       = prm.string("material/model");
+      m.constants.nu                = prm.real("material/poisson_ratio");
+      m.constants.psi_deg           = prm.real("material/dilatancy_angle");
+      m.constants.softening_modulus = prm.real("material/softening_modulus");
+      m.softening_length            = prm.real("material/softening_length");
+      m.constants.c_residual        = prm.real("material/residual_cohesion");
+      if (prm.string("material/parameters") == "explicit")
+        {
+          m.constants.E       = prm.real("material/E");
+          m.constants.c       = prm.real("material/c");
+          m.constants.phi_deg = prm.real("material/phi");
+          if (info)
+            *info = {{"source", "explicit"}};
+        }
+      else
+        {
+          // σ3' of Eq 12: the minor in-plane principal effective stress in situ.
+          fit::MacroState s = read_state(prm, false);
+          s.sigma3          = std::min(p.sigma_H, p.sigma_h) - p.pore_pressure;
+          const auto mc     = fit::surrogate_parameters(s, read_law_constants(prm));
+          m.constants.E = mc.E50, m.constants.c = mc.c, m.constants.phi_deg = mc.phi;
+          if (info)
+            *info = {{"source", "surrogate (Eqs 12, 14, 16)"}, {"sigma3", s.sigma3}};
+        }
+      if (m.constants.psi_deg > m.constants.phi_deg)
+        throw InputError("material/dilatancy_angle", to_string_exact(m.constants.psi_deg),
+                         "allowed: 0 <= psi <= phi = " + to_string_exact(m.constants.phi_deg) + " deg");
+      if (m.model == "mohr_coulomb" || m.model == "adaptive")
+        check_in_situ_state(p, prm.string("material/parameters") == "explicit");
+      m.switch_margin = prm.real("adaptive/switch_margin");
+      m.switch_ahead  = prm.boolean("adaptive/switch_ahead");
+      if (m.model == "dem_rve" || m.model == "adaptive")
+        read_rve_parameters(prm, m);
+      if (m.model == "dem_rve")
+        {
+          if (info)
+            *info = {{"source", "dem_rve (section rve)"},
+                     {"rve_particles", m.rve.base.sample.particles},
+                     {"S_MH", m.rve.base.S_MH},
+                     {"realisations", m.independent_realisations ? "independent" : "shared"},
+                     {"newton_path", m.rve_continue_trial ? "continue" : "rollback"},
+                     {"nu_zz", m.constants.nu}};
+          return;
+        }
+      if (info)
+        {
+          (*info)["E"]   = m.constants.E;
+          (*info)["c"]   = m.constants.c;
+          (*info)["phi"] = m.constants.phi_deg;
+          (*info)["psi"] = m.constants.psi_deg;
+          (*info)["nu"]  = m.constants.nu;
+          if (m.model == "adaptive")
+            {
+              (*info)["switch_margin"] = m.switch_margin;
+              (*info)["switch_ahead"]  = m.switch_ahead;
+            }
+        }
+    }
+  } // namespace
+
   macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *info)
   {
     macro::WellboreParameters p;
@@ -122,66 +189,10 @@ namespace mhbs::app
                          "allowed: a total stress above the pore pressure state/sigma_w = " +
                              to_string_exact(p.pore_pressure) + " Pa");
 
-    macro::MaterialSpec &m        = p.material;
-    m.model                       = prm.string("material/model");
-    m.constants.nu                = prm.real("material/poisson_ratio");
-    m.constants.psi_deg           = prm.real("material/dilatancy_angle");
-    m.constants.softening_modulus = prm.real("material/softening_modulus");
-    m.softening_length            = prm.real("material/softening_length");
-    m.constants.c_residual        = prm.real("material/residual_cohesion");
-    if (prm.string("material/parameters") == "explicit")
-      {
-        m.constants.E       = prm.real("material/E");
-        m.constants.c       = prm.real("material/c");
-        m.constants.phi_deg = prm.real("material/phi");
-        if (info)
-          *info = {{"source", "explicit"}};
-      }
-    else
-      {
-        // σ3' of Eq 12: the minor in-plane principal effective stress in situ.
-        fit::MacroState s = read_state(prm, false);
-        s.sigma3          = std::min(p.sigma_H, p.sigma_h) - p.pore_pressure;
-        const auto mc     = fit::surrogate_parameters(s, read_law_constants(prm));
-        m.constants.E = mc.E50, m.constants.c = mc.c, m.constants.phi_deg = mc.phi;
-        if (info)
-          *info = {{"source", "surrogate (Eqs 12, 14, 16)"}, {"sigma3", s.sigma3}};
-      }
-    if (m.constants.psi_deg > m.constants.phi_deg)
-      throw InputError("material/dilatancy_angle", to_string_exact(m.constants.psi_deg),
-                       "allowed: 0 <= psi <= phi = " + to_string_exact(m.constants.phi_deg) + " deg");
-    if (m.model == "mohr_coulomb" || m.model == "adaptive")
-      check_in_situ_state(p, prm.string("material/parameters") == "explicit");
-    m.switch_margin = prm.real("adaptive/switch_margin");
-    m.switch_ahead  = prm.boolean("adaptive/switch_ahead");
-    if (m.model == "dem_rve" || m.model == "adaptive")
-      read_rve_parameters(prm, m);
-    if (m.model == "dem_rve")
-      {
-        if (info)
-          *info = {{"source", "dem_rve (section rve)"},
-                   {"rve_particles", m.rve.base.sample.particles},
-                   {"S_MH", m.rve.base.S_MH},
-                   {"realisations", m.independent_realisations ? "independent" : "shared"},
-                   {"newton_path", m.rve_continue_trial ? "continue" : "rollback"},
-                   {"nu_zz", m.constants.nu}};
-        return p;
-      }
-    if (info)
-      {
-        (*info)["E"]   = m.constants.E;
-        (*info)["c"]   = m.constants.c;
-        (*info)["phi"] = m.constants.phi_deg;
-        (*info)["psi"] = m.constants.psi_deg;
-        (*info)["nu"]  = m.constants.nu;
-        if (m.model == "adaptive")
-          {
-            (*info)["switch_margin"] = m.switch_margin;
-            (*info)["switch_ahead"]  = m.switch_ahead;
-          }
-      }
+    read_wellbore_material(prm, p, info);
     return p;
   }
+
 
   void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material)
   {
