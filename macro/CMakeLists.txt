@@ -7,10 +7,12 @@ add_library(mhbs_macro_core STATIC analytic_solutions.cpp material_factory.cpp s
   adaptive_point.cpp)
 target_link_libraries(mhbs_macro_core PUBLIC mhbs_constitutive mhbs_fit mhbs_micro)
 
-# The deal.II wellbore boundary-value problem, one file per job (macro/wellbore/problem.h).
+# The deal.II wellbore boundary-value problem, one file per job (macro/wellbore/problem.h),
+# and the comparison of material variants on it (macro/comparison.h).
 add_library(mhbs_macro STATIC
   wellbore/log_polar_mesh.cpp wellbore/loading.cpp wellbore/material_update.cpp wellbore/assembly.cpp
-  wellbore/newton.cpp wellbore/postprocess.cpp wellbore/output.cpp wellbore/checkpoint.cpp wellbore/driver.cpp)
+  wellbore/newton.cpp wellbore/postprocess.cpp wellbore/output.cpp wellbore/checkpoint.cpp wellbore/driver.cpp
+  comparison.cpp)
 target_link_libraries(mhbs_macro mhbs_macro_core MPI::MPI_C)
 # The material-update pass is OpenMP-parallel over the Gauss points (optional).
 if(TARGET OpenMP::OpenMP_CXX)
