@@ -1,9 +1,12 @@
 #include "fit/rve_calibration.h"
 
 #include "fit/least_squares.h"
+#include "micro/input_error.h"
+#include "micro/interrupt.h"
 #include "micro/strength_envelope.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +16,96 @@ namespace mhbs::fit
   {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     constexpr double deg = 180 / M_PI;
+
+    Eigen::Matrix2d cell_matrix(const micro::PeriodicRve &rve)
+    {
+      const auto     &cell = rve.system().cell;
+      Eigen::Matrix2d H;
+      H << cell.H[0][0], cell.H[0][1], cell.H[1][0], cell.H[1][1];
+      return H;
+    }
+
+    PathPoint measure(const micro::PeriodicRve &rve, const Eigen::Matrix2d &H0_inv)
+    {
+      const Eigen::Matrix2d F = cell_matrix(rve) * H0_inv; // deformation gradient since the prepared state
+      const micro::Matrix2  s = rve.stress();
+      const auto           &b = rve.system().bonds;
+      PathPoint             p;
+      p.eps_a = -std::log(F(1, 1)), p.eps_lat = -std::log(F(0, 0)), p.eps_v = std::log(F.determinant());
+      p.sigma1 = s(1, 1), p.sigma3 = s(0, 0);
+      p.intact_fraction = b.size() ? double(b.intact) / double(b.size()) : 1.0;
+      return p;
+    }
+
+    double mean(const std::vector<double> &v)
+    {
+      double m = 0;
+      for (double x : v)
+        m += x / double(v.size());
+      return m;
+    }
+
+    /// Per path the quantities the surrogate averages (psi: finite ones only).
+    struct PathValues
+    {
+      std::vector<double> s, t, E50s, Ms, nus, psis, secants;
+    };
+
+    PathValues collect(const std::vector<CalibrationPath> &paths, const SurrogateOptions &o)
+    {
+      PathValues v;
+      for (const CalibrationPath &p : paths)
+        {
+          v.s.push_back(p.summary.peak_s), v.t.push_back(p.summary.peak_t);
+          v.E50s.push_back(p.summary.E50), v.Ms.push_back(p.elastic.M), v.nus.push_back(p.elastic.nu);
+          v.secants.push_back(p.summary.E_secant);
+          if (std::isfinite(p.summary.psi_deg))
+            v.psis.push_back(p.summary.psi_deg);
+          if (!std::isfinite(p.summary.E50) || !(p.summary.E50 > 0))
+            throw InputError("calibrate/max_strain", to_string_exact(o.max_strain),
+                             "the path at sigma3' = " + to_string_exact(p.sigma3) +
+                                 " Pa has no rise to half its peak (E50 undefined); allowed: a longer path or a "
+                                 "smaller calibrate/strain_increment");
+        }
+      return v;
+    }
+
+    double surrogate_nu(const PathValues &v, const SurrogateOptions &o)
+    {
+      const double nu = o.poisson_ratio == "material" ? o.material_nu : mean(v.nus);
+      if (!(nu >= 0 && nu < 0.5))
+        throw InputError("calibrate/poisson_ratio", o.poisson_ratio,
+                         "the paths' tangents give a mean nu = " + to_string_exact(nu) +
+                             ", outside [0, 0.5) (an RVE whose probes break bonds); allowed: material (the value of "
+                             "material/poisson_ratio)");
+      return nu;
+    }
+
+    StrengthFit surrogate_line(const PathValues &v, const SurrogateOptions &o)
+    {
+      const StrengthFit line = fit_peak_line(v.s, v.t);
+      if (!(line.phi_deg > 0 && line.phi_deg < 90) || !(line.c >= 0))
+        throw InputError("calibrate/sigma3", "'" + o.sigma3_text + "'",
+                         "the peak t-s line gives c = " + to_string_exact(line.c) +
+                             " Pa, phi = " + to_string_exact(line.phi_deg) +
+                             " deg, not a Mohr-Coulomb material (c >= 0, 0 < phi < 90); allowed: more or more widely "
+                             "spaced confining stresses, or a larger rve/particles");
+      return line;
+    }
+
+    double surrogate_E(const PathValues &v, const SurrogateOptions &o, double plane_strain_factor)
+    {
+      const std::string &m = o.modulus;
+      const double       E = plane_strain_factor * (m == "E50"       ? mean(v.E50s)
+                                                    : m == "initial" ? mean(v.Ms)
+                                                                     : mean(v.secants));
+      if (!(E > 0) || !std::isfinite(E))
+        throw InputError("calibrate/modulus", m,
+                         "gives E = " + to_string_exact(E) +
+                             " Pa (a path shorter than calibrate/secant_strain, or a softening start); allowed: E50, "
+                             "or a secant_strain inside every path");
+      return E;
+    }
   } // namespace
 
   double secant_modulus_at_half_peak(const std::vector<double> &strain, const std::vector<double> &q)
@@ -102,5 +195,57 @@ namespace mhbs::fit
     f.r2   = ss_tot > 0 ? 1 - ss_res / ss_tot : 1.0;
     f.rmse = std::sqrt(ss_res / n);
     return f;
+  }
+
+  void follow_biaxial_path(micro::PeriodicRve &rve, double sigma3, const PathSettings &set, CalibrationPath &path)
+  {
+    using clock                    = std::chrono::steady_clock;
+    const auto t1                  = clock::now();
+    path.sigma3                    = sigma3;
+    path.tangent                   = rve.tangent();
+    path.elastic                   = plane_strain_isotropic(path.tangent);
+    path.tangent_s                 = std::chrono::duration<double>(clock::now() - t1).count();
+    const Eigen::Matrix2d H0_inv   = cell_matrix(rve).inverse();
+    const std::uint64_t   updates0 = rve.system().contact_updates;
+    path.curve.push_back(measure(rve, H0_inv));
+    path.steps.push_back(0);
+    const long n    = std::lround(std::ceil(set.max_strain / set.increment - 1e-9));
+    double     peak = path.curve[0].t(), peak_strain = 0;
+    for (long k = 1; k <= n; ++k)
+      {
+        throw_if_interrupted();
+        rve.apply_mixed_increment(set.increment, sigma3);
+        const auto &inc = rve.last_increment();
+        path.curve.push_back(measure(rve, H0_inv));
+        path.steps.push_back(inc.loading_steps + inc.relax_steps);
+        path.unrelaxed_increments += inc.converged ? 0 : 1;
+        path.lateral_max_deviation =
+            std::max(path.lateral_max_deviation, std::abs(path.curve.back().sigma3 / sigma3 - 1));
+        const double t = path.curve.back().t();
+        if (t > peak)
+          peak = t, peak_strain = path.curve.back().eps_a;
+        // A bond-break cascade of a small RVE drops t for a few increments: only
+        // a drop that persists stop_window past the peak ends the path.
+        if (t < (1 - set.stop_after_peak) * peak && path.curve.back().eps_a >= peak_strain + set.stop_window)
+          {
+            path.stopped_after_peak = true;
+            break;
+          }
+      }
+    path.contact_updates = rve.system().contact_updates - updates0;
+    path.summary         = summarise_path(path.curve, set.secant_strain);
+  }
+
+  Surrogate fit_surrogate(const std::vector<CalibrationPath> &paths, const SurrogateOptions &options)
+  {
+    // The checks in this order: each names the parameter that fixes it.
+    const PathValues v = collect(paths, options);
+    Surrogate        r;
+    r.nu                  = surrogate_nu(v, options);
+    r.plane_strain_factor = 1 - r.nu * r.nu;
+    r.line                = surrogate_line(v, options);
+    r.E                   = surrogate_E(v, options, r.plane_strain_factor);
+    r.psi_deg = options.fitted_dilatancy && !v.psis.empty() ? std::clamp(mean(v.psis), 0.0, r.line.phi_deg) : 0.0;
+    return r;
   }
 } // namespace mhbs::fit

@@ -1,12 +1,17 @@
-// Post-processing of the biaxial stress paths of `mhbs calibrate`: per path the
-// peak, E50 and the dilation angle; the isotropic plane-strain constants of a
-// probed RVE tangent; the Mohr–Coulomb line through the peaks in the t–s plane.
+// The biaxial stress paths of `mhbs calibrate` on a prepared RVE and their
+// post-processing: per path the peak, E50 and the dilation angle; the isotropic
+// plane-strain constants of a probed RVE tangent; the Mohr–Coulomb line through
+// the peaks in the t–s plane; the surrogate's constants.
 // Compression positive, SI units, angles in degrees. No deal.II.
 #pragma once
+
+#include "micro/rve.h"
 
 #include <Eigen/Dense>
 
 #include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 namespace mhbs::fit
@@ -73,4 +78,54 @@ namespace mhbs::fit
   };
   /// At least two distinct s (InputError otherwise).
   StrengthFit fit_peak_line(const std::vector<double> &s, const std::vector<double> &t);
+
+  /// The settings of one run of biaxial paths of `mhbs calibrate`.
+  struct PathSettings
+  {
+    double max_strain = 0, increment = 0, stop_after_peak = 0, stop_window = 0, secant_strain = 1e-3;
+  };
+
+  /// One biaxial path on a freshly prepared RVE, and what it cost.
+  struct CalibrationPath
+  {
+    double                     sigma3 = 0;
+    std::vector<PathPoint>     curve; ///< curve[0]: the prepared state
+    std::vector<std::uint64_t> steps; ///< DEM steps of each increment (0 for the start)
+    PathSummary                summary;
+    ElasticConstants           elastic;
+    micro::Tangent3            tangent;
+    double                     beta = 0, S_MH = 0, prepare_s = 0, tangent_s = 0, wall_s = 0;
+    double                     lateral_max_deviation = 0; ///< max |σxx/σ3' − 1| after an increment
+    std::uint64_t              contact_updates = 0, unrelaxed_increments = 0;
+    bool                       stopped_after_peak = false;
+  };
+
+  /// On an RVE prepared at the isotropic σ3': the probed tangent there, then mixed
+  /// increments Δεyy with σxx held at σ3' until max_strain or the drop after the
+  /// peak. Fills every field of `path` but beta, S_MH, prepare_s and wall_s.
+  void follow_biaxial_path(micro::PeriodicRve &rve, double sigma3, const PathSettings &set, CalibrationPath &path);
+
+  /// How the surrogate's constants come from the paths (`calibrate/modulus`,
+  /// `calibrate/poisson_ratio`, `calibrate/dilatancy`).
+  struct SurrogateOptions
+  {
+    std::string modulus          = "E50";      ///< E50 | initial | secant
+    std::string poisson_ratio    = "material"; ///< material | tangent
+    bool        fitted_dilatancy = true;
+    double      material_nu      = 0; ///< ν of `poisson_ratio = material`
+    double      max_strain       = 0; ///< of the paths, for the messages
+    std::string sigma3_text;          ///< calibrate/sigma3 as given, for the messages
+  };
+
+  /// The Mohr–Coulomb surrogate: the peak line, E, ν, ψ.
+  struct Surrogate
+  {
+    StrengthFit line;
+    double      plane_strain_factor = 1; ///< 1 − ν²: plane-strain biaxial modulus -> Young's modulus
+    double      E = 0, nu = 0, psi_deg = 0;
+  };
+
+  /// The surrogate's constants from the paths; InputError (naming the calibrate/
+  /// parameter) when they do not define a Mohr–Coulomb material.
+  Surrogate fit_surrogate(const std::vector<CalibrationPath> &paths, const SurrogateOptions &options);
 } // namespace mhbs::fit
