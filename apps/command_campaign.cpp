@@ -174,8 +174,8 @@ namespace mhbs::app
       const BiaxialTests tests = run_biaxial_tests(sub, sub_ctx);
       if (ctx.mpi_rank == 0)
         write_file_atomically(dir.file("summary.json"), tests.summary.dump(2) + "\n");
-      s.contact_updates = tests.contact_updates, s.wall_time_s = tests.wall_time_s;
-      for (const BiaxialRun &run : tests.runs)
+      s.contact_updates = tests.series.contact_updates, s.wall_time_s = tests.series.wall_time_s;
+      for (const micro::BiaxialSeriesRun &run : tests.series.runs)
         {
           fit::CampaignRecord r;
           r.state.hydrate = {run.sigma_w, T, rho};
@@ -184,15 +184,15 @@ namespace mhbs::app
           r.E50           = run.result.E50;
           r.seed          = s.seed;
           r.c = r.phi = std::nan("");
-          for (const auto &[sigma_w, line] : tests.strength_lines)
-            if (sigma_w == run.sigma_w)
-              r.c = line.c, r.phi = line.phi_deg;
+          for (const micro::BiaxialSeriesLine &l : tests.series.lines)
+            if (l.sigma_w == run.sigma_w)
+              r.c = l.line.c, r.phi = l.line.phi_deg;
           s.records.push_back(r);
           s.peak_t.push_back(run.result.peak_t);
         }
       s.entry = {{"seed", s.seed},
                  {"S_MH_target", s.S_target},
-                 {"beta", tests.beta},
+                 {"beta", tests.series.beta},
                  {"directory", s.directory},
                  {"peak_fits", tests.summary["peak_fits"]}};
       return s;

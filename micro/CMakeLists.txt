@@ -18,6 +18,7 @@ add_library(mhbs_micro STATIC
   bonding.cpp
   bonded_sample.cpp
   biaxial_test.cpp
+  biaxial_series.cpp
   strength_envelope.cpp
   flat_state.cpp
   durable_file.cpp
