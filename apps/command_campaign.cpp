@@ -1,8 +1,7 @@
-// `mhbs campaign`: biaxial tests over seeds × S_MH × σw × σ3' (one bonded sample
-// per seed and S_MH, every σw and σ3' sheared from a copy of it), E50 per test and
-// c, φ per (seed, S_MH, σw) from the peak t–s line, their scatter over the seeds,
-// then the least-squares fits of the macroscopic laws: campaign.csv,
-// campaign_stats.csv, surrogate.prm, one sub-directory per sample.
+// `mhbs campaign`: parameters, the checkpoint (--resume), one biaxial run per
+// sample, campaign.csv, campaign_stats.csv, surrogate.prm, law_curves.csv,
+// summary.json. The plan, the parallel samples, the scatter over the seeds and
+// the law fits are fit/campaign and fit/law_fits.
 //
 // A finished sample is recorded in checkpoint_campaign.json, so an interrupted
 // campaign continues with `--resume` from the next sample (README "Campaign").
@@ -10,20 +9,16 @@
 
 #include "apps/command_biaxial.h"
 #include "apps/command_fit.h"
-#include "fit/law_fits.h"
+#include "fit/campaign.h"
 #include "micro/input_error.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <sstream>
-#include <thread>
-#include <tuple>
 
 namespace mhbs::app
 {
@@ -31,24 +26,15 @@ namespace mhbs::app
   {
     const char *checkpoint_name = "checkpoint_campaign.json";
 
-    /// One finished sample: its tests as campaign rows, and what the summary says of it.
-    struct CampaignSample
-    {
-      long                             seed     = 0;
-      double                           S_target = 0;
-      std::string                      directory;
-      std::vector<fit::CampaignRecord> records;
-      std::vector<double>              peak_t; ///< per record [Pa]
-      nlohmann::json                   entry;  ///< the summary's `samples[]` item
-      std::uint64_t                    contact_updates = 0;
-      double                           wall_time_s     = 0;
-    };
+    /// Per sample directory, the summary's `samples[]` item (null until finished).
+    /// Filled with every planned directory first: workers then only assign.
+    using SampleEntries = std::map<std::string, nlohmann::json>;
 
     // JSON has no NaN (c, φ of a group without a line): null stands for it.
     nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
     double         number(const nlohmann::json &j) { return j.is_null() ? std::nan("") : j.get<double>(); }
 
-    nlohmann::json sample_json(const CampaignSample &s)
+    nlohmann::json sample_json(const fit::CampaignSample &s, const nlohmann::json &entry)
     {
       nlohmann::json rows = nlohmann::json::array();
       for (std::size_t i = 0; i < s.records.size(); ++i)
@@ -61,16 +47,16 @@ namespace mhbs::app
               {"S_MH_target", s.S_target},
               {"directory", s.directory},
               {"rows", rows},
-              {"entry", s.entry},
+              {"entry", entry},
               {"contact_updates", s.contact_updates},
               {"wall_time_s", s.wall_time_s}};
     }
 
-    CampaignSample sample_from_json(const nlohmann::json &j)
+    fit::CampaignSample sample_from_json(const nlohmann::json &j)
     {
-      CampaignSample s;
+      fit::CampaignSample s;
       s.seed = j.at("seed").get<long>(), s.S_target = j.at("S_MH_target").get<double>();
-      s.directory = j.at("directory").get<std::string>(), s.entry = j.at("entry");
+      s.directory       = j.at("directory").get<std::string>();
       s.contact_updates = j.at("contact_updates").get<std::uint64_t>();
       s.wall_time_s     = j.at("wall_time_s").get<double>();
       for (const auto &row : j.at("rows"))
@@ -97,15 +83,10 @@ namespace mhbs::app
       return p;
     }
 
-    /// With --resume: the samples the interrupted campaign finished, after checking
-    /// that it ran the same problem. Samples finished outside the working directory
-    /// (resuming a completed DIR) are copied in, so the result is whole.
-    std::vector<CampaignSample> resumed_samples(const ParameterSet &prm, const RunContext &ctx)
+    /// The checkpoint of the interrupted campaign, after checking that it ran the
+    /// same problem.
+    nlohmann::json read_checkpoint(const ParameterSet &prm, const std::string &path)
     {
-      if (ctx.resume_from.empty())
-        return {};
-      namespace fs            = std::filesystem;
-      const std::string  path = (fs::path(ctx.resume_from) / checkpoint_name).string();
       std::ifstream      in(path);
       nlohmann::json     j;
       std::ostringstream text;
@@ -125,9 +106,25 @@ namespace mhbs::app
                            "changed since the interrupted campaign (was '" +
                                (then.contains(key) ? then[key].get<std::string>() : std::string("not set")) +
                                "'); allowed: the same parameters with --resume, or a run without it");
-      std::vector<CampaignSample> done;
+      return j;
+    }
+
+    /// With --resume: the samples the interrupted campaign finished (their entries
+    /// into `entries`). Samples finished outside the working directory (resuming a
+    /// completed DIR) are copied in, so the result is whole.
+    std::vector<fit::CampaignSample> resumed_samples(const ParameterSet &prm, const RunContext &ctx,
+                                                     SampleEntries &entries)
+    {
+      if (ctx.resume_from.empty())
+        return {};
+      namespace fs                       = std::filesystem;
+      const nlohmann::json             j = read_checkpoint(prm, (fs::path(ctx.resume_from) / checkpoint_name).string());
+      std::vector<fit::CampaignSample> done;
       for (const auto &s : j.at("samples"))
-        done.push_back(sample_from_json(s));
+        {
+          done.push_back(sample_from_json(s));
+          entries[done.back().directory] = s.at("entry");
+        }
       if (fs::path(ctx.resume_from) != fs::path(ctx.output->work_path()) && ctx.mpi_rank == 0)
         for (const auto &s : done)
           fs::copy(fs::path(ctx.resume_from) / s.directory, ctx.output->file(s.directory),
@@ -135,16 +132,16 @@ namespace mhbs::app
       return done;
     }
 
-    /// The finished samples, in plan order (the caller holds the lock).
-    void write_checkpoint(const ParameterSet &prm, const RunContext &ctx, const std::vector<CampaignSample> &plan,
-                          const std::vector<bool> &finished)
+    /// The finished samples, in plan order (called under the campaign's lock).
+    void write_checkpoint(const ParameterSet &prm, const RunContext &ctx, const fit::CampaignProgress &progress,
+                          const SampleEntries &entries)
     {
       if (ctx.mpi_rank != 0)
         return;
       nlohmann::json samples = nlohmann::json::array();
-      for (std::size_t i = 0; i < plan.size(); ++i)
-        if (finished[i])
-          samples.push_back(sample_json(plan[i]));
+      for (std::size_t i = 0; i < progress.plan.size(); ++i)
+        if (progress.finished[i])
+          samples.push_back(sample_json(progress.plan[i], entries.at(progress.plan[i].directory)));
       write_file_atomically(ctx.output->file(checkpoint_name),
                             nlohmann::json{{"parameters", defining_parameters(prm)}, {"samples", samples}}.dump(1) +
                                 "\n");
@@ -153,7 +150,8 @@ namespace mhbs::app
     /// Generates, bonds and shears one planned sample (seed, S_target, directory)
     /// in its sub-directory: every σw × σ3' test of the campaign. Workers call it
     /// at once: it only reads `prm` (const reads of a ParameterSet are thread-safe).
-    CampaignSample run_sample(const ParameterSet &prm, const RunContext &ctx, CampaignSample s)
+    fit::CampaignSample run_sample(const ParameterSet &prm, const RunContext &ctx, fit::CampaignSample s,
+                                   nlohmann::json &entry)
     {
       ParameterSet sub;
       declare_biaxial(sub);
@@ -163,7 +161,6 @@ namespace mhbs::app
       sub.set("test/sigma_w_values", prm.string("campaign/sigma_w_values"));
       sub.set("test/sigma3_values", prm.string("campaign/sigma3_values"));
       sub.set("output/snapshot_strains", "");
-      const double T = prm.real("state/T"), rho = prm.real("state/rho");
       // A plain sub-directory of the campaign's working directory, which is
       // swapped into place as a whole when the campaign succeeds.
       OutputDirectory dir(ctx.output->file(s.directory), "biaxial", {}, false);
@@ -174,101 +171,95 @@ namespace mhbs::app
       const BiaxialTests tests = run_biaxial_tests(sub, sub_ctx);
       if (ctx.mpi_rank == 0)
         write_file_atomically(dir.file("summary.json"), tests.summary.dump(2) + "\n");
-      s.contact_updates = tests.series.contact_updates, s.wall_time_s = tests.series.wall_time_s;
-      for (const micro::BiaxialSeriesRun &run : tests.series.runs)
-        {
-          fit::CampaignRecord r;
-          r.state.hydrate = {run.sigma_w, T, rho};
-          r.state.S_MH    = run.result.S_MH;
-          r.state.sigma3  = run.sigma3;
-          r.E50           = run.result.E50;
-          r.seed          = s.seed;
-          r.c = r.phi = std::nan("");
-          for (const micro::BiaxialSeriesLine &l : tests.series.lines)
-            if (l.sigma_w == run.sigma_w)
-              r.c = l.line.c, r.phi = l.line.phi_deg;
-          s.records.push_back(r);
-          s.peak_t.push_back(run.result.peak_t);
-        }
-      s.entry = {{"seed", s.seed},
-                 {"S_MH_target", s.S_target},
-                 {"beta", tests.series.beta},
-                 {"directory", s.directory},
-                 {"peak_fits", tests.summary["peak_fits"]}};
+      fit::record_series(s, tests.series, prm.real("state/T"), prm.real("state/rho"));
+      entry = {{"seed", s.seed},
+               {"S_MH_target", s.S_target},
+               {"beta", tests.series.beta},
+               {"directory", s.directory},
+               {"peak_fits", tests.summary["peak_fits"]}};
       return s;
     }
 
-    /// Mean and sample standard deviation (NaN below two values) of the finite x.
-    struct Scatter
+    nlohmann::json states_json(const std::vector<fit::StateScatter> &states)
     {
-      double mean = std::nan(""), sd = std::nan("");
-      int    n = 0;
-    };
-    Scatter scatter(const std::vector<double> &x)
-    {
-      Scatter s;
-      double  sum = 0, sq = 0;
-      for (double v : x)
-        if (std::isfinite(v))
-          sum += v, ++s.n;
-      if (s.n == 0)
-        return s;
-      s.mean = sum / s.n;
-      for (double v : x)
-        if (std::isfinite(v))
-          sq += (v - s.mean) * (v - s.mean);
-      if (s.n >= 2)
-        s.sd = std::sqrt(sq / (s.n - 1));
-      return s;
-    }
-
-    /// Seed scatter per state (S_MH target, σw, σ3'): one row per state, E50 and
-    /// peak t per test, c and φ of the state's peak lines (one per seed).
-    std::pair<std::string, nlohmann::json> state_statistics(const std::vector<CampaignSample> &samples)
-    {
-      using Key = std::tuple<double, double, double>;
-      std::map<Key, std::vector<std::array<double, 5>>> groups; // S_MH, E50, peak t, c, φ
-      std::vector<Key>                                  order;
-      for (const auto &s : samples)
-        for (std::size_t i = 0; i < s.records.size(); ++i)
-          {
-            const auto &r = s.records[i];
-            const Key   k{s.S_target, r.state.hydrate.sigma_w, r.state.sigma3};
-            if (!groups.count(k))
-              order.push_back(k);
-            groups[k].push_back({{r.state.S_MH, r.E50, s.peak_t[i], r.c, r.phi}});
-          }
-      std::ostringstream csv;
-      csv << "# mhbs campaign: scatter over the seeds per state (sd: sample standard deviation, n: seeds)\n"
-          << "S_MH_target[-],sigma_w[Pa],sigma3[Pa],n[-],S_MH_mean[-],E50_mean[Pa],E50_sd[Pa],peak_t_mean[Pa],"
-             "peak_t_sd[Pa],c_mean[Pa],c_sd[Pa],phi_mean[deg],phi_sd[deg]\n";
-      csv.precision(10);
+      const auto     pair = [](const fit::Scatter &x) { return nlohmann::json{number(x.mean), number(x.sd)}; };
       nlohmann::json json = nlohmann::json::array();
-      for (const Key &k : order)
+      for (const auto &s : states)
+        json.push_back({{"S_MH_target", s.S_target},
+                        {"sigma_w", s.sigma_w},
+                        {"sigma3", s.sigma3},
+                        {"n", s.n},
+                        {"E50", pair(s.E50)},
+                        {"peak_t", pair(s.peak_t)},
+                        {"c", pair(s.c)},
+                        {"phi", pair(s.phi)}});
+      return json;
+    }
+
+    /// The saturations of campaign/S_MH_values, checked (with the other lists).
+    std::vector<double> campaign_saturations(const ParameterSet &prm)
+    {
+      // The laws are fitted over S_MH and σw, which host sand has not.
+      if (!prm.boolean("bond/enabled"))
+        throw InputError("bond/enabled", "false",
+                         "a campaign fits the laws of hydrate-bonded sand over S_MH and sigma_w; allowed: true "
+                         "(host sand: mhbs biaxial --set bond/enabled=false)");
+      const auto S_values = prm.real_list("campaign/S_MH_values", RealRange::open(0, 1));
+      prm.real_list("campaign/sigma_w_values", RealRange::positive()); // validated here, used by biaxial
+      if (prm.real_list("campaign/sigma3_values", RealRange::positive()).size() < 2)
+        throw InputError("campaign/sigma3_values", "'" + prm.string("campaign/sigma3_values") + "'",
+                         "allowed: at least two values (c and phi come from the peak t-s line)");
+      if (S_values.empty())
+        throw InputError("campaign/S_MH_values", "''", "allowed: at least one saturation");
+      // One sub-directory per sample, named by its exact values: refuse repeats.
+      const double S_MH0 = prm.real("bond/S_MH0");
+      for (std::size_t a = 0; a < S_values.size(); ++a)
         {
-          const auto         &g = groups[k];
-          std::vector<double> col[5];
-          for (const auto &v : g)
-            for (int q = 0; q < 5; ++q)
-              col[q].push_back(v[q]);
-          Scatter sc[5];
-          for (int q = 0; q < 5; ++q)
-            sc[q] = scatter(col[q]);
-          const auto [S, sw, s3] = k;
-          csv << S << ',' << sw << ',' << s3 << ',' << g.size() << ',' << sc[0].mean;
-          for (int q = 1; q < 5; ++q)
-            csv << ',' << sc[q].mean << ',' << sc[q].sd;
-          csv << '\n';
-          json.push_back({{"S_MH_target", S},
-                          {"sigma_w", sw},
-                          {"sigma3", s3},
-                          {"n", g.size()},
-                          {"E50", {number(sc[1].mean), number(sc[1].sd)}},
-                          {"peak_t", {number(sc[2].mean), number(sc[2].sd)}},
-                          {"c", {number(sc[3].mean), number(sc[3].sd)}},
-                          {"phi", {number(sc[4].mean), number(sc[4].sd)}}});
+          if (!(S_values[a] > S_MH0))
+            throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
+                             "allowed: saturations above bond/S_MH0 = " + to_string_exact(S_MH0) + " (" +
+                                 to_string_exact(S_values[a]) + " is not)");
+          for (std::size_t b = 0; b < a; ++b)
+            if (S_values[a] == S_values[b])
+              throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
+                               "allowed: distinct saturations (" + to_string_exact(S_values[a]) + " is given twice)");
         }
-      return {csv.str(), json};
+      return S_values;
+    }
+
+    /// campaign/seeds, or sample/seed alone (`one_seed`).
+    std::vector<long> campaign_seeds(const ParameterSet &prm, bool &one_seed)
+    {
+      std::vector<long> seeds;
+      for (double x : prm.real_list("campaign/seeds", RealRange::closed(0, 2147483647)))
+        {
+          if (x != std::floor(x) || std::find(seeds.begin(), seeds.end(), long(x)) != seeds.end())
+            throw InputError("campaign/seeds", "'" + prm.string("campaign/seeds") + "'",
+                             "allowed: distinct integers 0 ... 2147483647");
+          seeds.push_back(long(x));
+        }
+      one_seed = seeds.empty();
+      if (one_seed)
+        seeds.push_back(prm.integer("sample/seed"));
+      return seeds;
+    }
+
+    /// campaign.csv, campaign_stats.csv, surrogate.prm, law_curves.csv.
+    void write_campaign_files(const RunContext &ctx, const std::vector<fit::CampaignRecord> &records,
+                              const fit::MacroLawConstants &k, const std::vector<fit::LawFit> &fits,
+                              const std::vector<fit::StateScatter> &states)
+    {
+      std::ostringstream table;
+      table << "# mhbs campaign: one row per biaxial test; c, phi from the peak t-s line of its (seed, S_MH, "
+               "sigma_w) group\n"
+            << fit::campaign_table_header();
+      for (const auto &r : records)
+        table << fit::campaign_table_row(r);
+      write_file_atomically(ctx.output->file("campaign.csv"), table.str());
+      write_file_atomically(ctx.output->file("campaign_stats.csv"), fit::state_statistics_csv(states));
+      write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, "campaign.csv"));
+      // The fitted laws through the points (scripts/plot_campaign.py).
+      write_file_atomically(ctx.output->file("law_curves.csv"), fit::law_curves_csv(k, fits, records));
     }
   } // namespace
 
@@ -291,117 +282,23 @@ namespace mhbs::app
 
   nlohmann::json run_campaign(const ParameterSet &prm, RunContext &ctx)
   {
-    // The laws are fitted over S_MH and σw, which host sand has not.
-    if (!prm.boolean("bond/enabled"))
-      throw InputError("bond/enabled", "false",
-                       "a campaign fits the laws of hydrate-bonded sand over S_MH and sigma_w; allowed: true "
-                       "(host sand: mhbs biaxial --set bond/enabled=false)");
-    const auto S_values = prm.real_list("campaign/S_MH_values", RealRange::open(0, 1));
-    prm.real_list("campaign/sigma_w_values", RealRange::positive()); // validated here, used by biaxial
-    if (prm.real_list("campaign/sigma3_values", RealRange::positive()).size() < 2)
-      throw InputError("campaign/sigma3_values", "'" + prm.string("campaign/sigma3_values") + "'",
-                       "allowed: at least two values (c and phi come from the peak t-s line)");
-    if (S_values.empty())
-      throw InputError("campaign/S_MH_values", "''", "allowed: at least one saturation");
-    // One sub-directory per sample, named by its exact values: refuse repeats.
-    const double S_MH0 = prm.real("bond/S_MH0");
-    for (std::size_t a = 0; a < S_values.size(); ++a)
-      {
-        if (!(S_values[a] > S_MH0))
-          throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
-                           "allowed: saturations above bond/S_MH0 = " + to_string_exact(S_MH0) + " (" +
-                               to_string_exact(S_values[a]) + " is not)");
-        for (std::size_t b = 0; b < a; ++b)
-          if (S_values[a] == S_values[b])
-            throw InputError("campaign/S_MH_values", "'" + prm.string("campaign/S_MH_values") + "'",
-                             "allowed: distinct saturations (" + to_string_exact(S_values[a]) + " is given twice)");
-      }
-    std::vector<long> seeds;
-    for (double x : prm.real_list("campaign/seeds", RealRange::closed(0, 2147483647)))
-      {
-        if (x != std::floor(x) || std::find(seeds.begin(), seeds.end(), long(x)) != seeds.end())
-          throw InputError("campaign/seeds", "'" + prm.string("campaign/seeds") + "'",
-                           "allowed: distinct integers 0 ... 2147483647");
-        seeds.push_back(long(x));
-      }
-    const bool one_seed = seeds.empty();
-    if (one_seed)
-      seeds.push_back(prm.integer("sample/seed"));
-
-    // The plan: one sample per seed and saturation, in this order.
-    std::vector<CampaignSample> plan;
-    for (long seed : seeds)
-      for (double S : S_values)
-        {
-          CampaignSample s;
-          s.seed = seed, s.S_target = S;
-          // Exact: the shortest text that reads back as S.
-          s.directory = "S_MH_" + to_string_exact(S) + (one_seed ? "" : "_seed_" + std::to_string(seed));
-          plan.push_back(s);
-        }
-    std::vector<bool> finished(plan.size(), false);
-    const auto        resumed = resumed_samples(prm, ctx);
-    for (const auto &r : resumed)
-      {
-        const auto it =
-            std::find_if(plan.begin(), plan.end(), [&](const auto &p) { return p.directory == r.directory; });
-        if (it == plan.end())
-          throw InputError("--resume", r.directory,
-                           "the checkpoint holds a sample this campaign does not plan; allowed: run without --resume");
-        *it = r, finished[std::size_t(it - plan.begin())] = true;
-      }
+    const std::vector<double> S_values = campaign_saturations(prm);
+    bool                      one_seed = false;
+    const std::vector<long>   seeds    = campaign_seeds(prm, one_seed);
+    SampleEntries             entries;
+    const auto                plan     = fit::plan_campaign(seeds, S_values, one_seed);
+    const auto                resumed  = resumed_samples(prm, ctx, entries);
+    fit::CampaignProgress     progress = fit::resume_campaign(plan, resumed);
+    for (const auto &s : plan)
+      entries.emplace(s.directory, nullptr);
     if (!resumed.empty())
       std::cerr << "mhbs campaign: resuming after " << resumed.size() << " finished sample(s)\n";
 
-    // Samples are independent: `campaign/parallel_samples` workers take the next
-    // unfinished one; each sample's results are the same whoever runs it. `lock`
-    // guards the plan and the checkpoint.
-    const std::size_t  stop    = std::size_t(prm.integer("campaign/stop_after_samples"));
-    std::size_t        started = resumed.size(), next = 0;
-    std::mutex         lock;
-    std::exception_ptr failure;
-    auto               worker = [&] {
-      for (;;)
-        {
-          std::size_t i;
-          {
-            std::lock_guard<std::mutex> g(lock);
-            while (next < plan.size() && finished[next])
-              ++next;
-            if (failure || next >= plan.size() || (stop > 0 && started >= stop))
-              return;
-            i = next++, ++started;
-          }
-          try
-            {
-              CampaignSample              s = run_sample(prm, ctx, plan[i]);
-              std::lock_guard<std::mutex> g(lock);
-              plan[i] = std::move(s), finished[i] = true;
-              write_checkpoint(prm, ctx, plan, finished);
-            }
-          catch (...)
-            {
-              std::lock_guard<std::mutex> g(lock);
-              if (!failure)
-                failure = std::current_exception();
-              return;
-            }
-        }
-    };
-    const long               workers = prm.integer("campaign/parallel_samples");
-    std::vector<std::thread> pool;
-    for (long w = 1; w < workers; ++w)
-      pool.emplace_back(worker);
-    worker();
-    for (auto &t : pool)
-      t.join();
-    if (failure)
-      std::rethrow_exception(failure);
-    std::vector<CampaignSample> done;
-    for (std::size_t i = 0; i < plan.size(); ++i)
-      if (finished[i])
-        done.push_back(plan[i]);
-    const bool stopped = done.size() < plan.size();
+    const auto run = [&](const fit::CampaignSample &s) { return run_sample(prm, ctx, s, entries.at(s.directory)); };
+    const auto finished = [&](const fit::CampaignProgress &p) { write_checkpoint(prm, ctx, p, entries); };
+    fit::run_campaign_samples(progress, prm.integer("campaign/parallel_samples"),
+                              std::size_t(prm.integer("campaign/stop_after_samples")), run, finished);
+    const std::vector<fit::CampaignSample> done = fit::finished_samples(progress);
 
     std::vector<fit::CampaignRecord> records;
     nlohmann::json                   samples = nlohmann::json::array();
@@ -410,33 +307,23 @@ namespace mhbs::app
     for (const auto &s : done)
       {
         records.insert(records.end(), s.records.begin(), s.records.end());
-        samples.push_back(s.entry);
+        samples.push_back(entries.at(s.directory));
         updates += s.contact_updates, wall += s.wall_time_s;
       }
     fit::MacroLawConstants k;
-    k.S_MH0                  = S_MH0;
-    const auto fits          = fit::fit_laws(records, k);
-    const auto [stats, json] = state_statistics(done);
+    k.S_MH0           = prm.real("bond/S_MH0");
+    const auto fits   = fit::fit_laws(records, k);
+    const auto states = fit::state_statistics(done);
     if (ctx.mpi_rank == 0)
       {
-        std::ostringstream table;
-        table << "# mhbs campaign: one row per biaxial test; c, phi from the peak t-s line of its (seed, S_MH, "
-                 "sigma_w) group\n"
-              << fit::campaign_table_header();
-        for (const auto &r : records)
-          table << fit::campaign_table_row(r);
-        write_file_atomically(ctx.output->file("campaign.csv"), table.str());
-        write_file_atomically(ctx.output->file("campaign_stats.csv"), stats);
-        write_file_atomically(ctx.output->file("surrogate.prm"), fit::surrogate_prm(k, fits, "campaign.csv"));
-        // The fitted laws through the points (scripts/plot_campaign.py).
-        write_file_atomically(ctx.output->file("law_curves.csv"), fit::law_curves_csv(k, fits, records));
+        write_campaign_files(ctx, records, k, fits, states);
         print_fits(fits, "campaign: fit");
       }
     return {{"tests", records.size()},
-            {"complete", !stopped},
+            {"complete", done.size() == progress.plan.size()},
             {"seeds", seeds},
             {"samples", samples},
-            {"states", json},
+            {"states", states_json(states)},
             {"laws", fits_json(fits)},
             {"contact_updates", updates},
             {"wall_time_s", wall},

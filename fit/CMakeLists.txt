@@ -4,5 +4,6 @@ add_library(mhbs_fit STATIC
   least_squares.cpp
   law_fits.cpp
   rve_calibration.cpp
+  campaign.cpp
 )
 target_link_libraries(mhbs_fit PUBLIC mhbs_micro)
