@@ -138,3 +138,77 @@ TEST(RveCalibration, SecantAtAFixedStrainIsTheHandValueAtAnySampling)
     }
   EXPECT_TRUE(std::isnan(mhbs::fit::secant_modulus_at_strain({0, 1e-4}, {0, 1e5}, 1e-3))) << "curve too short";
 }
+
+namespace
+{
+  /// A path whose summary and elastic fit are given directly (no DEM).
+  CalibrationPath synthetic_path(double sigma3, double peak_s, double peak_t, double E50, double psi, double nu)
+  {
+    CalibrationPath p;
+    p.sigma3          = sigma3;
+    p.summary.peak_s  = peak_s;
+    p.summary.peak_t  = peak_t;
+    p.summary.E50     = E50;
+    p.summary.psi_deg = psi;
+    p.elastic.nu      = nu;
+    p.elastic.M       = 2 * E50;
+    return p;
+  }
+} // namespace
+
+TEST(RveCalibration, SurrogateOfExactPeaksAndItsChoices)
+{
+  // Peaks on t = c cos φ + s sin φ with c = 1 MPa, φ = 30°.
+  const double                 c = 1e6, phi = M_PI / 6;
+  std::vector<CalibrationPath> paths;
+  for (double s : {4e6, 8e6, 12e6})
+    paths.push_back(synthetic_path(s / 2, s, c * std::cos(phi) + s * std::sin(phi), 1e9, 50, 0.1));
+  SurrogateOptions o;
+  o.material_nu     = 0.25;
+  const Surrogate f = fit_surrogate(paths, o);
+  EXPECT_NEAR(f.line.c, c, 1e-6 * c);
+  EXPECT_NEAR(f.line.phi_deg, 30, 1e-9);
+  EXPECT_DOUBLE_EQ(f.nu, 0.25);
+  EXPECT_DOUBLE_EQ(f.E, (1 - 0.25 * 0.25) * 1e9);
+  EXPECT_NEAR(f.psi_deg, 30, 1e-9); // the mean ψ clipped to φ
+  o.modulus = "initial", o.poisson_ratio = "tangent", o.fitted_dilatancy = false;
+  const Surrogate g = fit_surrogate(paths, o);
+  EXPECT_DOUBLE_EQ(g.nu, 0.1);
+  EXPECT_DOUBLE_EQ(g.E, (1 - 0.1 * 0.1) * 2e9);
+  EXPECT_EQ(g.psi_deg, 0);
+}
+
+TEST(RveCalibration, SurrogateRefusalsNameTheParameter)
+{
+  const auto refused = [](std::vector<CalibrationPath> paths, SurrogateOptions o) {
+    try
+      {
+        fit_surrogate(paths, o);
+      }
+    catch (const mhbs::InputError &e)
+      {
+        return e.parameter();
+      }
+    return std::string("accepted");
+  };
+  std::vector<CalibrationPath> good{synthetic_path(1e6, 2e6, 2e6, 1e9, 5, 0.1),
+                                    synthetic_path(2e6, 4e6, 3e6, 1e9, 5, 0.1)};
+  SurrogateOptions             o;
+  o.material_nu = 0.25;
+  EXPECT_EQ(refused(good, o), "accepted");
+  auto no_E50           = good;
+  no_E50[1].summary.E50 = std::nan("");
+  EXPECT_EQ(refused(no_E50, o), "calibrate/max_strain");
+  auto bad_nu          = o;
+  bad_nu.poisson_ratio = "tangent", good[0].elastic.nu = good[1].elastic.nu = -0.2;
+  EXPECT_EQ(refused(good, bad_nu), "calibrate/poisson_ratio");
+  std::vector<CalibrationPath> falling{synthetic_path(1e6, 2e6, 3e6, 1e9, 5, 0.1),
+                                       synthetic_path(2e6, 4e6, 2e6, 1e9, 5, 0.1)};
+  EXPECT_EQ(refused(falling, o), "calibrate/sigma3"); // φ < 0
+  auto secant    = o;
+  secant.modulus = "secant"; // E_secant 0 in every path
+  EXPECT_EQ(refused(std::vector<CalibrationPath>{synthetic_path(1e6, 2e6, 2e6, 1e9, 5, 0.1),
+                                                 synthetic_path(2e6, 4e6, 3e6, 1e9, 5, 0.1)},
+                    secant),
+            "calibrate/modulus");
+}
