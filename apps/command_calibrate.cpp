@@ -144,13 +144,11 @@ namespace mhbs::app
       table << "# mhbs calibrate: per sigma3' path at the peak of t; compression positive; E50: secant of "
                "sigma1 - sigma3 to half its peak (plane strain); E_initial, nu: "
                "isotropic plane-strain fit of the probed tangent of the prepared RVE; M_initial: its axial modulus "
-               "with "
-               "sigma_xx held; E50_young = E50 (1 - nu_s^2) with the surrogate's nu_s; psi: post-peak dilation angle\n"
+               "with sigma_xx held; E50_young = E50 (1 - nu_s^2) with the surrogate's nu_s; psi: post-peak dilation "
+               "angle\n"
             << "sigma3 [Pa],peak_t [Pa],peak_s [Pa],axial_strain_at_peak [-],E50 [Pa],E50_young [Pa],"
                "E_initial [Pa],nu [-],M_initial [Pa],G_shear [Pa],intact_bond_fraction_at_peak [-],psi [deg],"
-               "increments "
-               "[-],"
-               "wall_time [s]\n";
+               "increments [-],wall_time [s]\n";
       for (const fit::CalibrationPath &p : cal.paths)
         {
           const auto &r = p.summary;
