@@ -79,17 +79,12 @@ namespace mhbs::micro::dem
 
   namespace
   {
-    /// The shared generation of generate_sample() and generate_periodic_sample():
-    /// `fresh` carries the engine settings; place(fresh, W, H) sets up the boundary
-    /// (walls or cell) of the W × H box.
-    template <class Sys, class Place>
-    void expand_radii(Sys &sys, const SampleSpec &spec, std::uint64_t growth_steps, Place &&place,
-                      const std::function<void(double)> &progress = {})
+    /// The radii of spec.particles disks in the number fractions of the PSD
+    /// (∝ mass fraction / d², counts by largest remainder), shuffled by `rng`.
+    std::vector<double> shuffled_radii(const SampleSpec &spec, Rng &rng)
     {
-      Rng               rng(spec.seed);
-      const std::size_t N   = spec.particles;
-      const auto       &psd = spec.psd;
-      // Number fractions ∝ mass fraction / d²; counts by largest remainder.
+      const std::size_t   N   = spec.particles;
+      const auto         &psd = spec.psd;
       std::vector<double> w(psd.diameters.size());
       for (std::size_t k = 0; k < w.size(); ++k)
         w[k] = psd.mass_fractions[k] / (psd.diameters[k] * psd.diameters[k]);
@@ -112,6 +107,20 @@ namespace mhbs::micro::dem
         radii.insert(radii.end(), count[k], 0.5 * psd.diameters[k]);
       for (std::size_t k = radii.size(); k > 1; --k) // Fisher–Yates
         std::swap(radii[k - 1], radii[rng.below(k)]);
+      return radii;
+    }
+
+    /// The shared generation of generate_sample() and generate_periodic_sample():
+    /// `fresh` carries the engine settings; place(fresh, W, H) sets up the boundary
+    /// (walls or cell) of the W × H box.
+    template <class Sys, class Place>
+    void expand_radii(Sys &sys, const SampleSpec &spec, std::uint64_t growth_steps, Place &&place,
+                      const std::function<void(double)> &progress = {})
+    {
+      Rng                       rng(spec.seed);
+      const std::size_t         N     = spec.particles;
+      const auto               &psd   = spec.psd;
+      const std::vector<double> radii = shuffled_radii(spec, rng);
 
       double As = 0, rmax = 0;
       for (double r : radii)
