@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
+#include <string>
 
 namespace mhbs::fit
 {
@@ -77,48 +79,94 @@ namespace mhbs::fit
     return k.h0 + (k.h4 - k.h0) * std::exp(-X / k.h1);
   }
 
+  const std::vector<LawConstant> &law_constants()
+  {
+    using K                                     = MacroLawConstants;
+    static const std::vector<LawConstant> table = {
+        {"S_MH0", &K::S_MH0, "threshold saturation of bonding"},
+        {"A1", &K::A1, "Eq 8"},
+        {"A2", &K::A2, "Eq 8"},
+        {"A3", &K::A3, "Eq 8"},
+        {"A4", &K::A4, "Eq 8"},
+        {"B1", &K::B1, "Eq 10a"},
+        {"B2", &K::B2, "Eq 10a"},
+        {"B3", &K::B3, "Eq 10a"},
+        {"C0", &K::C0, "Eq 10b [deg]"},
+        {"C1", &K::C1, "Eq 10b [deg] (+0.14: the printed sign is a misprint)"},
+        {"C2", &K::C2, "Eq 10b"},
+        {"a1", &K::a1, "Eq 12"},
+        {"a2", &K::a2, "Eq 12"},
+        {"a3", &K::a3, "Eq 12"},
+        {"b1", &K::b1, "Eq 14"},
+        {"b2", &K::b2, "Eq 14"},
+        {"phi_host", &K::phi_host, "Eq 16, host-sand friction angle [deg]"},
+        {"c1", &K::c1, "Eq 16 [deg]"},
+        {"c2", &K::c2, "Eq 16"},
+        {"t0", &K::t0, "the E50 transition law (not the paper's) [Pa]: sand modulus t0 + t1 sigma3'"},
+        {"t1", &K::t1, "the E50 transition law [-]: t1 sigma3', given (not fitted)"},
+        {"t2", &K::t2, "the E50 transition law: bonded modulus t2 E_MH (S - S0)^t3"},
+        {"t3", &K::t3, "the E50 transition law"},
+        {"t4", &K::t4, "the E50 transition law: sigma* = t4 sigma_tMH (S - S0)^t5"},
+        {"t5", &K::t5, "the E50 transition law"},
+        {"t6", &K::t6,
+         "the E50 transition law: sharpness of 1 / (1 + (sigma3'/sigma*)^t6), given (fit/free = t6 fits it)"},
+        {"f0", &K::f0, "the linear phi law (not the paper's) [deg]: f0 - f1 (S - S0) - f2 sigma_tMH/pa"},
+        {"f1", &K::f1, "the linear phi law [deg]"},
+        {"f2", &K::f2, "the linear phi law [deg]"},
+        {"g1", &K::g1, "the linear c law (not the paper's): pa (g1 sigma_tMH/pa + g2 + g4 (S - S0)) (S - S0)^g3"},
+        {"g2", &K::g2, "the linear c law"},
+        {"g3", &K::g3, "the linear c law"},
+        {"g4", &K::g4, "the linear c law"},
+        {"h0", &K::h0,
+         "the phi decay law (not the paper's) [deg]: h0 + (h4 - h0) exp(-max(0, sigma_tMH/pa - h2) (S - S0)^h3 / h1)"},
+        {"h1", &K::h1, "the phi decay law"},
+        {"h2", &K::h2, "the phi decay law: sigma_tMH/pa below which phi is the host's"},
+        {"h3", &K::h3, "the phi decay law"},
+        {"h4", &K::h4, "the phi decay law [deg]: the host sand's angle, given (not fitted)"},
+    };
+    return table;
+  }
+
+  namespace
+  {
+    /// (name, member) of the named constants, from the one table (a name not in it is a bug).
+    std::vector<std::pair<const char *, double MacroLawConstants::*>> named(std::initializer_list<const char *> names)
+    {
+      std::vector<std::pair<const char *, double MacroLawConstants::*>> r;
+      for (const char *n : names)
+        {
+          const auto &t = law_constants();
+          const auto  c =
+              std::find_if(t.begin(), t.end(), [&](const LawConstant &k) { return std::string(k.name) == n; });
+          if (c == t.end())
+            throw std::logic_error(std::string("law constant '") + n + "' is not in law_constants()");
+          r.emplace_back(c->name, c->member);
+        }
+      return r;
+    }
+  } // namespace
+
   const std::vector<Law> &laws()
   {
-    using K                             = MacroLawConstants;
     static const std::vector<Law> table = {
-        {"eq8", "Eq 8", "E50", E50_eq8, {{"A1", &K::A1}, {"A2", &K::A2}, {"A3", &K::A3}, {"A4", &K::A4}}},
-        {"eq10a", "Eq 10a", "c", cohesion_eq10a, {{"B1", &K::B1}, {"B2", &K::B2}, {"B3", &K::B3}}},
-        {"eq10b", "Eq 10b", "phi", friction_angle_eq10b, {{"C0", &K::C0}, {"C1", &K::C1}, {"C2", &K::C2}}},
-        {"eq12", "Eq 12", "E50", E50_eq12, {{"a1", &K::a1}, {"a2", &K::a2}, {"a3", &K::a3}}},
-        {"eq14", "Eq 14", "c", cohesion_eq14, {{"b1", &K::b1}, {"b2", &K::b2}}},
-        {"eq16", "Eq 16", "phi", friction_angle_eq16, {{"phi_host", &K::phi_host}, {"c1", &K::c1}, {"c2", &K::c2}}},
-        {"E50_transition",
-         "E50 transition law",
-         "E50",
-         E50_transition,
+        {"eq8", "Eq 8", "E50", E50_eq8, named({"A1", "A2", "A3", "A4"})},
+        {"eq10a", "Eq 10a", "c", cohesion_eq10a, named({"B1", "B2", "B3"})},
+        {"eq10b", "Eq 10b", "phi", friction_angle_eq10b, named({"C0", "C1", "C2"})},
+        {"eq12", "Eq 12", "E50", E50_eq12, named({"a1", "a2", "a3"})},
+        {"eq14", "Eq 14", "c", cohesion_eq14, named({"b1", "b2"})},
+        {"eq16", "Eq 16", "phi", friction_angle_eq16, named({"phi_host", "c1", "c2"})},
+        {"E50_transition", "E50 transition law", "E50", E50_transition,
          // t6, the sharpness, is given by default: σ3' = 1, 2, 3 MPa hardly
          // resolve it (a free t6 ran to a step on 18 tests); with the σ3' sweep of
          // fit/data/dem_sweep_sigma3.csv `fit/free = t6` fits it (the
          // dem_campaign preset). t1 is given (free, the sand's modulus falls with σ3').
-         {{"t0", &K::t0}, {"t2", &K::t2}, {"t3", &K::t3}, {"t4", &K::t4}, {"t5", &K::t5}},
-         false,
-         {{"t1", &K::t1}, {"t6", &K::t6}}},
-        {"phi_linear",
-         "phi linear law",
-         "phi",
-         friction_angle_linear,
-         {{"f0", &K::f0}, {"f1", &K::f1}, {"f2", &K::f2}},
-         false},
-        {"c_linear",
-         "c linear law",
-         "c",
-         cohesion_linear,
-         {{"g1", &K::g1}, {"g2", &K::g2}, {"g3", &K::g3}, {"g4", &K::g4}},
-         false},
+         named({"t0", "t2", "t3", "t4", "t5"}), false, named({"t1", "t6"})},
+        {"phi_linear", "phi linear law", "phi", friction_angle_linear, named({"f0", "f1", "f2"}), false},
+        {"c_linear", "c linear law", "c", cohesion_linear, named({"g1", "g2", "g3", "g4"}), false},
         // h4, the host sand's angle that φ starts from, is given (the data do not
         // reach X = 0: free, it extrapolates to 31 ± 3°).
-        {"phi_decay",
-         "phi decay law",
-         "phi",
-         friction_angle_decay,
-         {{"h0", &K::h0}, {"h1", &K::h1}, {"h2", &K::h2}, {"h3", &K::h3}},
-         false,
-         {{"h4", &K::h4}}},
+        {"phi_decay", "phi decay law", "phi", friction_angle_decay, named({"h0", "h1", "h2", "h3"}), false,
+         named({"h4"})},
     };
     return table;
   }

@@ -97,6 +97,17 @@ namespace mhbs::fit
   double cohesion_linear(const MacroState &s, const MacroLawConstants &k = {});
   double friction_angle_decay(const MacroState &s, const MacroLawConstants &k = {});
 
+  /// A constant of the laws: its name (laws/<name>), the member of
+  /// MacroLawConstants, and its doc (the parameter's description).
+  struct LawConstant
+  {
+    const char *name;
+    double MacroLawConstants::*member;
+    const char                *doc;
+  };
+  /// Every constant of MacroLawConstants, once: S_MH0, then each law's in the laws() order.
+  const std::vector<LawConstant> &law_constants();
+
   /// One law as a table row: the fits choose its free constants from it, the
   /// checks name them.
   struct Law

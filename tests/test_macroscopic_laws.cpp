@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 
 using namespace mhbs::fit;
 
@@ -115,4 +118,28 @@ TEST(MacroscopicLaws, NonFiniteOrOutOfRangeResultsNameTheLawAndItsConstants)
   k.phi_host = 200;
   EXPECT_NE(message(k).find("laws/phi_host"), std::string::npos) << message(k);
   EXPECT_EQ(message({}), "");
+}
+
+// One table of the law constants: every constant once, and every law's fitted
+// and given constants are its rows (same member), so a parameter laws/<name>
+// reaches exactly the member the fits change.
+TEST(MacroscopicLaws, TheLawsConstantsAreTheRowsOfOneTable)
+{
+  const auto           &table = mhbs::fit::law_constants();
+  std::set<std::string> names;
+  for (const auto &c : table)
+    EXPECT_TRUE(names.insert(c.name).second) << c.name << " twice";
+  EXPECT_EQ(table.front().name, std::string("S_MH0"));
+  std::size_t in_laws = 0;
+  for (const auto &law : mhbs::fit::laws())
+    for (const auto *list : {&law.constants, &law.given})
+      for (const auto &[name, member] : *list)
+        {
+          ++in_laws;
+          const auto row = std::find_if(table.begin(), table.end(),
+                                        [&](const mhbs::fit::LawConstant &c) { return std::string(c.name) == name; });
+          ASSERT_NE(row, table.end()) << name;
+          EXPECT_TRUE(row->member == member) << name;
+        }
+  EXPECT_EQ(in_laws + 1, table.size()) << "every constant but S_MH0 belongs to one law";
 }
