@@ -5,6 +5,8 @@
 #include "micro/consolidation.h"
 #include "micro/dem/vtk.h"
 #include "micro/input_error.h"
+#include "micro/interrupt.h"
+#include "micro/numerical_failure.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,9 +82,13 @@ namespace mhbs::macro
         s        = rve_.apply_strain_increment(to_compression_2d(d_strain - applied_));
         applied_ = d_strain;
       }
-    catch (const std::exception &)
+    catch (const NumericalFailure &)
       {
         return fail(0.5); // e.g. a shear beyond the cell's minimum-image reach: a smaller step may pass
+      }
+    catch (const Interrupted &)
+      {
+        return fail(0.5); // a signal: the update pass rethrows it on every rank
       }
     contact_updates_ += rve_.last_increment().contact_updates;
     breaks_last_            = rve_.system().bonds.breaks.size() - breaks_committed_;

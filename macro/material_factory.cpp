@@ -127,17 +127,17 @@ namespace mhbs::macro
       std::lock_guard<std::mutex> lock(mutex_);
       // A preparation that failed fails again at once for every point of its key.
       if (const auto f = failures_.find(key); f != failures_.end())
-        throw InputError(f->second);
+        std::rethrow_exception(f->second); // with its type: a bug stays an internal error
       auto &slot = prototypes_[key];
       if (!slot)
         try
           {
             slot = m.create(spec_, sigma0, by_size ? h : 0.0, 0);
           }
-        catch (const std::exception &e)
+        catch (...)
           {
             prototypes_.erase(key);
-            failures_[key] = e.what();
+            failures_[key] = std::current_exception();
             throw;
           }
       proto = slot;

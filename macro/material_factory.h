@@ -8,6 +8,7 @@
 #include "micro/rve.h"
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -120,7 +121,7 @@ namespace mhbs::macro
     MaterialSpec spec_;
     using Key = std::pair<std::string, std::vector<double>>;
     mutable std::map<Key, std::shared_ptr<const MaterialPoint>> prototypes_;
-    mutable std::map<Key, std::string>                          failures_; ///< a prototype that could not be made
+    mutable std::map<Key, std::exception_ptr>                   failures_; ///< a prototype that could not be made
     mutable std::mutex                                          mutex_;
   };
 

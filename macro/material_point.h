@@ -93,8 +93,9 @@ namespace mhbs::macro
     /// Stress (and the requested tangent) for the total strain increment
     /// `d_strain` accumulated since the last commit(). Sets the trial state; may
     /// be called many times per load step (every Newton iteration) from the same
-    /// committed state. Never throws for a numerical failure: it says so in
-    /// `status` (so that updates can run in parallel).
+    /// committed state. A numerical failure is said in `status`, or thrown as
+    /// mhbs::NumericalFailure (which the update pass turns into that status); any
+    /// other exception is a bug or a bad input and ends the run.
     MaterialResponse update(const Mandel6 &d_strain, TangentRequest tangent = TangentRequest::consistent)
     {
       ++updates_;

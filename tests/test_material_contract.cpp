@@ -6,12 +6,16 @@
 #include "macro/material_factory.h"
 #include "macro/mohr_coulomb.h"
 #include "macro/state_archive.h"
+#include "macro/update_pass.h"
 #include "micro/input_error.h"
+#include "micro/numerical_failure.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <thread>
 
 using namespace mhbs;
@@ -201,4 +205,99 @@ TEST(MaterialContract, ConcurrentUpdatesOfClonesEqualTheSerialLoop)
     }
   EXPECT_GT(yielding, n / 10) << "the increments exercise the plastic returns too";
   EXPECT_LT(yielding, n) << "and elastic steps";
+}
+
+namespace
+{
+  /// A test-only model whose compute runs `body` (which may throw).
+  class ThrowingPoint final : public MaterialPoint
+  {
+  public:
+    explicit ThrowingPoint(std::function<void()> body)
+      : body_(std::move(body))
+    {}
+    void                           commit() override {}
+    void                           rollback() override {}
+    Mandel6                        committed_stress() const override { return Mandel6::Zero(); }
+    Tangent6                       elastic_tangent() const override { return Tangent6::Identity(); }
+    const char                    *model_name() const override { return "throwing"; }
+    std::unique_ptr<MaterialPoint> clone() const override { return std::make_unique<ThrowingPoint>(body_); }
+    ModelState                     save_state() const override { return {"throwing", {}, {}}; }
+    void                           restore_state(const ModelState &) override {}
+
+  protected:
+    MaterialResponse compute(const Mandel6 &, TangentRequest) override
+    {
+      body_();
+      MaterialResponse r;
+      r.tangent = Tangent6::Identity();
+      return r;
+    }
+
+  private:
+    std::function<void()> body_;
+  };
+} // namespace
+
+// A numerical failure inside a model's compute is that point's failed status:
+// the load step is cut back.
+TEST(MaterialUpdatePass, ANumericalFailureIsAFailedStatus)
+{
+  ThrowingPoint    p([] { throw NumericalFailure("increment too large"); });
+  MaterialResponse r = update_or_fail(p, Mandel6::Zero(), TangentRequest::consistent);
+  EXPECT_EQ(r.status, UpdateStatus::failed);
+  EXPECT_EQ(p.cost().updates, 1u);
+}
+
+// A bug inside a model's compute (here a std::logic_error) is not a cutback:
+// it leaves the update with its type and message.
+TEST(MaterialUpdatePass, ABugIsNotACutback)
+{
+  ThrowingPoint p([] { throw std::logic_error("a bug in the model"); });
+  try
+    {
+      update_or_fail(p, Mandel6::Zero(), TangentRequest::consistent);
+      FAIL() << "the logic_error was swallowed";
+    }
+  catch (const std::logic_error &e)
+    {
+      EXPECT_STREQ(e.what(), "a bug in the model");
+    }
+}
+
+// Over many points on several threads: the numerical failures are failed
+// statuses, the first other exception in point order is returned with its type
+// (the same for any thread count), and a pass without one returns null.
+TEST(MaterialUpdatePass, TheFirstBugInPointOrderKeepsItsType)
+{
+  std::vector<std::unique_ptr<MaterialPoint>> points;
+  for (int i = 0; i < 64; ++i)
+    points.push_back(std::make_unique<ThrowingPoint>([i] {
+      if (i % 5 == 0)
+        throw NumericalFailure("too large");
+      if (i == 37)
+        throw std::out_of_range("point 37");
+      if (i == 50)
+        throw std::logic_error("point 50");
+    }));
+  for (unsigned threads : {1u, 4u})
+    {
+      std::vector<MaterialResponse> r(points.size());
+      const auto                    pass = [&](long end) {
+        return first_exception(end, threads, 16, [&](long i) {
+          r[i] = update_or_fail(*points[i], Mandel6::Zero(), TangentRequest::consistent);
+        });
+      };
+      EXPECT_FALSE(pass(37)) << threads << " threads";
+      for (int i = 0; i < 37; ++i)
+        EXPECT_EQ(r[i].status, i % 5 == 0 ? UpdateStatus::failed : UpdateStatus::ok) << i;
+      const std::exception_ptr error = pass(64);
+      ASSERT_TRUE(error);
+      EXPECT_THROW(std::rethrow_exception(error), std::out_of_range) << threads << " threads";
+    }
+}
+
+TEST(MaterialUpdatePass, ANumericalFailureMessageIsOneLine)
+{
+  EXPECT_STREQ(NumericalFailure("a\nb\x1b").what(), "a\\x0ab\\x1b");
 }

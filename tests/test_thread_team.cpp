@@ -4,6 +4,7 @@
 // different calling threads do not mix. A broken barrier or a lost wake-up
 // shows as a wrong sum or a hang (the ctest timeout).
 #include "micro/dem/thread_team.h"
+#include "micro/numerical_failure.h"
 
 #include <gtest/gtest.h>
 
@@ -85,6 +86,32 @@ TEST(ThreadTeam, AnExceptionOfAWorkerReachesTheCallerAndTheTeamStaysUsable)
   };
   team.run(add);
   EXPECT_EQ(sum, 1);
+}
+
+// A numerical failure on a worker (a too-large RVE increment) reaches the
+// caller as a NumericalFailure with its message: the caller cuts the step back
+// for it and for nothing else.
+TEST(ThreadTeam, AWorkersExceptionKeepsItsTypeAndMessage)
+{
+  ThreadTeam &team            = ThreadTeam::of_this_thread(2);
+  auto        numerical_fault = [](int t) {
+    if (t == 1)
+      throw mhbs::NumericalFailure("periodic cell narrower than twice the interaction reach");
+  };
+  try
+    {
+      team.run(numerical_fault);
+      FAIL() << "nothing was rethrown";
+    }
+  catch (const mhbs::NumericalFailure &e)
+    {
+      EXPECT_STREQ(e.what(), "periodic cell narrower than twice the interaction reach");
+    }
+  auto bug = [](int t) {
+    if (t == 1)
+      throw std::out_of_range("a bug");
+  };
+  EXPECT_THROW(team.run(bug), std::out_of_range);
 }
 
 // Idle for longer than the workers spin (about a millisecond), they sleep; the

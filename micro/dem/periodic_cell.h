@@ -4,6 +4,7 @@
 
 #include "micro/dem/cell_common.h"
 #include "micro/dem/particles.h"
+#include "micro/numerical_failure.h"
 
 #include <algorithm>
 #include <cmath>
@@ -139,10 +140,11 @@ namespace mhbs::micro::dem
     }
 
     /// The minimum image is exact while twice the reach fits in both widths.
+    /// A numerical failure: a too-large shear increment narrows the cell (a smaller step may pass).
     void check_reach(double h) const
     {
       if (!(2 * h < std::min(width_across(1), width_across(0))))
-        throw std::runtime_error("periodic cell narrower than twice the interaction reach");
+        throw NumericalFailure("periodic cell narrower than twice the interaction reach");
     }
     void save_reference()
     {
