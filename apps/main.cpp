@@ -12,6 +12,7 @@
 #include "apps/one_line.h"
 #include "micro/input_error.h"
 #include "micro/interrupt.h"
+#include "micro/numerical_failure.h"
 
 #include <deal.II/base/mpi.h>
 
@@ -294,6 +295,11 @@ int main(int argc, char **argv)
       return mhbs::app::run(argc, argv, rank, size);
     }
   catch (const mhbs::InputError &e)
+    {
+      const int s = mhbs::interrupt_signal();
+      return fail(s ? 128 + s : 2, "mhbs: error: " + one_line(e.what()), rank, size, error_comm);
+    }
+  catch (const mhbs::NumericalFailure &e) // no equilibrium: the user is told, as of a bad input
     {
       const int s = mhbs::interrupt_signal();
       return fail(s ? 128 + s : 2, "mhbs: error: " + one_line(e.what()), rank, size, error_comm);

@@ -6,6 +6,7 @@
 #include "micro/input_error.h"
 #include "micro/input_text.h"
 #include "micro/interrupt.h"
+#include "micro/numerical_failure.h"
 
 #include <deal.II/base/mpi.h>
 
@@ -223,21 +224,27 @@ namespace mhbs::macro
       std::filesystem::create_directories(parameters_[i].output_directory);
     MPI_Barrier(MPI_COMM_WORLD);
     notify(hooks_.run_started, i);
-    const auto start = std::chrono::steady_clock::now();
+    const auto start  = std::chrono::steady_clock::now();
+    const auto failed = [&](const std::exception &e) {
+      if (const int s = interrupt_signal()) // a signal during the RVEs' preparation: not a result
+        {
+          notify(hooks_.run_aborted, i);
+          throw Interrupted(s);
+        }
+      record_failure(i, e.what(), seconds_since(start));
+      notify(hooks_.run_finished, i, outcomes_[i]);
+    };
     try
       {
         outcomes_[i].run = run_wellbore(parameters_[i]);
       }
     catch (const InputError &e) // collective: every rank has the same error
       {
-        if (const int s = interrupt_signal()) // a signal during the RVEs' preparation: not a result
-          {
-            notify(hooks_.run_aborted, i);
-            throw Interrupted(s);
-          }
-        record_failure(i, e.what(), seconds_since(start));
-        notify(hooks_.run_finished, i, outcomes_[i]);
-        return;
+        return failed(e);
+      }
+    catch (const NumericalFailure &e) // no equilibrium: collective too
+      {
+        return failed(e);
       }
     catch (...) // an interruption
       {

@@ -127,6 +127,6 @@ namespace mhbs::macro
   };
 
   /// Runs the whole analysis (collective over MPI_COMM_WORLD). Throws InputError
-  /// on bad parameters or when Newton fails after max_cutbacks.
+  /// on bad parameters, NumericalFailure when Newton fails after max_cutbacks.
   WellboreResult run_wellbore(const WellboreParameters &p);
 } // namespace mhbs::macro

@@ -3,7 +3,9 @@
 // for associated and non-associated flow.
 #include "macro/analytic_solutions.h"
 #include "macro/wellbore.h"
+#include "macro/wellbore/problem.h"
 #include "micro/input_error.h"
+#include "micro/numerical_failure.h"
 
 #include <gtest/gtest.h>
 
@@ -187,4 +189,43 @@ TEST(WellboreInput, BadParametersAreInputErrors)
   p         = base("mohr_coulomb", 1, 1);
   p.sigma_H = 5e6; // below the pore pressure
   EXPECT_THROW(run_wellbore(p), mhbs::InputError);
+}
+
+// No equilibrium after the cutbacks is a numerical failure, not a bad input.
+TEST(WellboreInput, NoEquilibriumIsANumericalFailure)
+{
+  auto p                  = base("mohr_coulomb", 2, 2);
+  p.mud_pressure          = 0;
+  p.load_steps            = 1;
+  p.max_cutbacks          = 0;
+  p.max_newton_iterations = 3;
+  try
+    {
+      run_wellbore(p);
+      FAIL() << "the drawdown found an equilibrium";
+    }
+  catch (const mhbs::NumericalFailure &e)
+    {
+      EXPECT_EQ(std::string(e.what()).rfind("wellbore: no equilibrium at mud pressure", 0), 0u) << e.what();
+    }
+}
+
+// How a pass over the points ends: a bug with its own type at once (an internal
+// error), a bad input or a model that cannot start as one InputError on every rank.
+TEST(WellboreInput, APassEndsOnABugWithItsType)
+{
+  using mhbs::macro::wellbore::end_collectively;
+  EXPECT_NO_THROW(end_collectively(MPI_COMM_WORLD, nullptr));
+  EXPECT_THROW(end_collectively(MPI_COMM_WORLD, std::make_exception_ptr(std::logic_error("a bug"))), std::logic_error);
+  EXPECT_THROW(end_collectively(MPI_COMM_WORLD, std::make_exception_ptr(std::out_of_range("a bug"))),
+               std::out_of_range);
+  try
+    {
+      end_collectively(MPI_COMM_WORLD, std::make_exception_ptr(mhbs::NumericalFailure("rve preparation: no reach")));
+      FAIL() << "nothing was thrown";
+    }
+  catch (const mhbs::InputError &e)
+    {
+      EXPECT_STREQ(e.what(), "rve preparation: no reach");
+    }
 }

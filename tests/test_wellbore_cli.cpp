@@ -68,6 +68,10 @@ TEST(WellboreCli, NonConvergingDrawdownFailsCleanly)
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("Newton did not converge"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("loading/load_steps"), std::string::npos) << "the advice names a real key: " << r.err;
+  // One line, the last, as for a bad input (a NumericalFailure, not an internal error).
+  const auto at = r.err.find("mhbs: error: wellbore: no equilibrium at mud pressure");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n', at), r.err.size() - 1) << r.err;
   EXPECT_FALSE(fs::exists(d));
 }
 

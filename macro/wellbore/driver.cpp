@@ -145,12 +145,12 @@ namespace mhbs::macro::wellbore
             rollback_gauss_points();
             u_owned = u_committed_owned;
             if (++res.cutbacks > prm.max_cutbacks)
-              throw InputError("wellbore: no equilibrium at mud pressure " +
-                               to_string_exact(effective_wall_pressure(target) + prm.pore_pressure) +
-                               " Pa: Newton did not converge at load factor " + to_string_exact(target) + " after " +
-                               std::to_string(prm.max_cutbacks) +
-                               " cutbacks; allowed: a gentler drawdown (more loading/load_steps), more "
-                               "solver/max_cutbacks, or a mud pressure nearer the in-situ stress");
+              throw NumericalFailure("wellbore: no equilibrium at mud pressure " +
+                                     to_string_exact(effective_wall_pressure(target) + prm.pore_pressure) +
+                                     " Pa: Newton did not converge at load factor " + to_string_exact(target) +
+                                     " after " + std::to_string(prm.max_cutbacks) +
+                                     " cutbacks; allowed: a gentler drawdown (more loading/load_steps), more "
+                                     "solver/max_cutbacks, or a mud pressure nearer the in-situ stress");
             d_lambda *= 0.5;
             pcerr << "wellbore: no convergence at lambda " << target << ", cutting the step to " << d_lambda << "\n";
             continue;

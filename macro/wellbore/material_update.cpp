@@ -1,6 +1,7 @@
 // The Gauss points and their update pass (as step-44's update_qph_incremental):
 // the material is updated for the whole rank first, in parallel, and assembly
 // then only reads the stored responses.
+#include "macro/update_pass.h"
 #include "macro/wellbore/problem.h"
 
 #include <deal.II/fe/fe_values.h>
@@ -9,7 +10,6 @@
 #include <omp.h>
 #endif
 
-#include <atomic>
 
 namespace mhbs::macro::wellbore
 {
@@ -25,35 +25,6 @@ namespace mhbs::macro::wellbore
       return h >> 11; // < 2^53
     }
 
-    /// f(i) for every i < n on `threads` threads, one item at a time (items of
-    /// very different cost: RVE preparations, model switches). An exception of
-    /// item i is kept as its message (it must not leave the OpenMP region); the
-    /// first one in item order is returned, empty if none: the same for any
-    /// thread count.
-    template <class F>
-    std::string for_each_item(long n, unsigned threads, F &&f)
-    {
-      std::vector<std::string> errors(n);
-      std::atomic<bool>        failed{false}; // an error ends the pass: the items after it are not started
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1u, threads))
-#endif
-      for (long i = 0; i < n; ++i)
-        try
-          {
-            if (!failed.load(std::memory_order_relaxed))
-              f(i);
-          }
-        catch (const std::exception &e)
-          {
-            errors[i] = *e.what() ? e.what() : "error";
-            failed    = true;
-          }
-      for (auto &e : errors)
-        if (!e.empty())
-          return e;
-      return {};
-    }
   } // namespace
 
   void WellboreProblem::setup_gauss_points()
@@ -83,13 +54,10 @@ namespace mhbs::macro::wellbore
     // One prepared prototype per distinct (σ0, h where it matters), cloned per
     // point; independent realisations are prepared per point, in parallel. A
     // failure on one rank stops every rank.
-    const std::string error = for_each_item(long(todo.size()), prm.threads, [&](long i) {
+    const auto error = first_exception(long(todo.size()), prm.threads, 1, [&](long i) {
       todo[i].first->model = factory.create(sigma0, todo[i].first->cell_size, todo[i].second);
     });
-    collectively(comm, [&] {
-      if (!error.empty())
-        throw InputError(error);
-    });
+    end_collectively(comm, error);
   }
 
   bool WellboreProblem::update_material_points(TangentRequest tangent)
@@ -110,28 +78,16 @@ namespace mhbs::macro::wellbore
         }
 
     // The model updates: independent per point, each writes only its own slot.
-    // A model reports failure through its status; an exception (which must not
-    // leave an OpenMP region) is turned into a failed status of that point.
-    const long n = long(points.size());
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 16) num_threads(std::max(1u, prm.threads))
-#endif
-    for (long i = 0; i < n; ++i)
-      {
-        GaussPoint &gp = *points[i];
-        try
-          {
-            gp.response = gp.model->update(gp.d_strain, tangent);
-          }
-        catch (const std::exception &)
-          {
-            gp.response        = MaterialResponse{};
-            gp.response.status = UpdateStatus::failed;
-          }
-      }
+    // A model reports failure through its status or a NumericalFailure (a
+    // cutback); any other exception is a bug or a bad input and ends the run.
+    const auto error = first_exception(long(points.size()), prm.threads, 16, [&](long i) {
+      GaussPoint &gp = *points[i];
+      gp.response    = update_or_fail(*gp.model, gp.d_strain, tangent);
+    });
     // An RVE stopped by a signal reports a failed update: that is an
     // interruption to propagate, not a non-convergence to cut back.
     throw_if_interrupted(comm);
+    end_collectively(comm, error);
     unsigned long failed = 0, inaccurate = 0;
     for (const GaussPoint *gp : points)
       failed += gp->response.status == UpdateStatus::failed,
@@ -170,12 +126,9 @@ namespace mhbs::macro::wellbore
   {
     TimerOutput::Scope scope(timer, "model switches");
     std::vector<char>  switched(points.size(), 0);
-    const std::string  error =
-        for_each_item(long(points.size()), prm.threads, [&](long i) { switched[i] = try_switch(*points[i]->model); });
-    collectively(comm, [&] {
-      if (!error.empty())
-        throw InputError(error);
-    });
+    const auto         error = first_exception(long(points.size()), prm.threads, 1,
+                                               [&](long i) { switched[i] = try_switch(*points[i]->model); });
+    end_collectively(comm, error);
     unsigned long count = 0;
     for (const char s : switched)
       count += s;

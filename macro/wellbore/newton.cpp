@@ -10,6 +10,18 @@ namespace mhbs::macro::wellbore
 {
   void WellboreProblem::solve_linear(TrilinosWrappers::MPI::Vector &du)
   {
+    try
+      {
+        solve_linear_system(du);
+      }
+    catch (const dealii::ExceptionBase &e) // a singular tangent, GMRES not converging: the step may be too large
+      {
+        throw NumericalFailure(std::string("wellbore: the linear solve failed: ") + e.get_exc_name());
+      }
+  }
+
+  void WellboreProblem::solve_linear_system(TrilinosWrappers::MPI::Vector &du)
+  {
     TimerOutput::Scope scope(timer, "linear solve");
     if (prm.linear_solver == "direct")
       {
@@ -90,7 +102,7 @@ namespace mhbs::macro::wellbore
           {
             solve_linear(du);
           }
-        catch (const std::exception &)
+        catch (const NumericalFailure &)
           {
             ok = 0;
           }

@@ -29,6 +29,7 @@
 #include "micro/hdf5_file.h"
 #include "micro/input_error.h"
 #include "micro/interrupt.h"
+#include "micro/numerical_failure.h"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
@@ -48,6 +49,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -151,6 +153,30 @@ namespace mhbs::macro::wellbore
         throw InputError(e);
   }
 
+  /// Ends a pass that stopped at `error` (null: none anywhere). A bad input or
+  /// a numerical failure (a model that cannot start) becomes the same one-line
+  /// InputError on every rank, as collectively(); any other exception (a bug) is
+  /// rethrown with its type at once on its rank: the program reports an
+  /// internal error (and aborts the other ranks).
+  inline void end_collectively(MPI_Comm comm, const std::exception_ptr &error)
+  {
+    if (error)
+      try
+        {
+          std::rethrow_exception(error);
+        }
+      catch (const InputError &)
+        {}
+      catch (const NumericalFailure &)
+        {}
+      catch (const Interrupted &)
+        {}
+    collectively(comm, [&] {
+      if (error)
+        std::rethrow_exception(error);
+    });
+  }
+
   /// A termination signal on any rank stops every rank at the same point.
   inline void throw_if_interrupted(MPI_Comm comm)
   {
@@ -205,7 +231,9 @@ namespace mhbs::macro::wellbore
     void add_material_cost(WellboreResult &res) const;
 
     // newton.cpp
+    /// δu from the tangent system; a solver's failure is a NumericalFailure (a cutback).
     void solve_linear(TrilinosWrappers::MPI::Vector &du);
+    void solve_linear_system(TrilinosWrappers::MPI::Vector &du);
     /// Material update, then assembly: ‖R‖, or NaN if a material point failed.
     double residual(double lambda, TangentRequest tangent);
     bool   solve_load_step(double lambda, unsigned &iterations);
