@@ -127,7 +127,7 @@ namespace mhbs::app
                      {"rve_particles", m.rve.base.sample.particles},
                      {"S_MH", m.rve.base.S_MH},
                      {"realisations", m.independent_realisations ? "independent" : "shared"},
-                     {"newton_path", m.rve_continue_trial ? "continue" : "rollback"},
+                     {"newton_path", newton_path_name(m.dem_rve.path)},
                      {"nu_zz", m.constants.nu}};
           return;
         }

@@ -7,22 +7,33 @@
 
 namespace mhbs::app
 {
+  const char *tangent_refresh_name(macro::TangentRefresh t)
+  {
+    return t == macro::TangentRefresh::committed ? "committed" : "initial";
+  }
+
+  const char *newton_path_name(macro::NewtonPath p)
+  {
+    return p == macro::NewtonPath::continue_trial ? "continue" : "rollback";
+  }
+
   void declare_rve_parameters(ParameterSet &prm)
   {
     const micro::RveSpec           d;
     const micro::BondedSampleSpec &b = d.base;
+    const macro::DemRveSettings    p;
     prm.declare_integer("rve/particles", 400, 16, 1000000, "disks of one RVE");
     prm.declare_integer("rve/seed", 1, 0, 2147483647, "random seed of the RVE generation");
     prm.declare_choice("rve/realisations", "shared", "shared|independent",
                        "shared: one prepared RVE copied to every point of one in-situ stress; independent: a "
                        "realisation per Gauss point, seeded from its global cell id and quadrature index");
-    prm.declare_choice("rve/tangent", "initial", "initial|committed",
+    prm.declare_choice("rve/tangent", tangent_refresh_name(p.tangent), "initial|committed",
                        "the probed RVE tangent Newton uses: the prepared state's (stiff, positive definite: "
                        "robust), or re-probed at every committed load step (kept only while positive definite)");
-    prm.declare_choice("rve/newton_path", "continue", "continue|rollback",
+    prm.declare_choice("rve/newton_path", newton_path_name(p.path), "continue|rollback",
                        "continue: each Newton update applies the correction to the last trial RVE (cheap); "
                        "rollback: it restarts from the committed RVE and applies the whole step increment");
-    prm.declare_real("rve/max_strain_increment", 0.01, "-", RealRange{0.0, 0.2, false, true},
+    prm.declare_real("rve/max_strain_increment", p.max_increment, "-", RealRange{0.0, 0.2, false, true},
                      "an update with a larger in-plane strain increment fails and cuts the load step back");
     prm.declare_real("rve/porosity", b.sample.porosity, "-", RealRange::open(0.08, 0.5), "target porosity");
     prm.declare_real("rve/kn", b.contact.kn, "N/m^2",
@@ -76,6 +87,17 @@ namespace mhbs::app
     }
   } // namespace
 
+  macro::DemRveSettings read_dem_rve_settings(const ParameterSet &prm)
+  {
+    macro::DemRveSettings s;
+    s.tangent =
+        prm.string("rve/tangent") == "committed" ? macro::TangentRefresh::committed : macro::TangentRefresh::initial;
+    s.path =
+        prm.string("rve/newton_path") == "continue" ? macro::NewtonPath::continue_trial : macro::NewtonPath::rollback;
+    s.max_increment = prm.real("rve/max_strain_increment");
+    return s;
+  }
+
   void read_rve_parameters(const ParameterSet &prm, macro::MaterialSpec &m)
   {
     micro::RveSpec          &r = m.rve;
@@ -102,14 +124,12 @@ namespace mhbs::app
     r.probe_strain             = prm.real("rve/probe_strain");
     r.stress_accuracy          = prm.real("rve/stress_accuracy");
     m.independent_realisations = prm.string("rve/realisations") == "independent";
-    m.refresh_tangent          = prm.string("rve/tangent") == "committed";
-    m.rve_continue_trial       = prm.string("rve/newton_path") == "continue";
-    m.rve_max_increment        = prm.real("rve/max_strain_increment");
+    m.dem_rve                  = read_dem_rve_settings(prm);
     micro::PeriodicRve check(r); // names the first bad field (rve/..., or the hydrate state)
-    if (const double min_rate = min_strain_rate(r, m.rve_max_increment); !(r.strain_rate >= min_rate))
+    if (const double min_rate = min_strain_rate(r, m.dem_rve.max_increment); !(r.strain_rate >= min_rate))
       throw InputError(
           "rve/strain_rate", to_string_exact(r.strain_rate),
-          "an increment of rve/max_strain_increment = " + to_string_exact(m.rve_max_increment) +
+          "an increment of rve/max_strain_increment = " + to_string_exact(m.dem_rve.max_increment) +
               " would take more than 1e8 DEM steps; allowed: rve/strain_rate >= " + to_string_exact(min_rate) + " 1/s");
   }
 } // namespace mhbs::app

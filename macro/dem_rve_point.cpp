@@ -13,16 +13,14 @@
 namespace mhbs::macro
 {
 
-  DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz,
-                           TangentRefresh refresh, NewtonPath path, double max_increment)
+  DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress,
+                           const DemRveSettings &settings, double nu_zz)
     : rve_(prepared)
     , sigma0_(initial_stress)
     , sigma_n_(initial_stress)
     , sigma_(initial_stress)
+    , settings_(settings)
     , nu_zz_(nu_zz)
-    , refresh_(refresh)
-    , path_(path)
-    , max_increment_(max_increment)
   {
     rve_.commit();
     rve_reference_    = rve_.stress();
@@ -67,9 +65,9 @@ namespace mhbs::macro
     // An increment far beyond what one load step of a quasi-static analysis
     // needs (a wild Newton iterate) would cost steps in proportion: cut back.
     const double size = to_compression_2d(d_strain).norm();
-    if (!(size <= max_increment_))
-      return fail(std::isfinite(size) ? std::max(0.1, 0.5 * max_increment_ / size) : 0.5);
-    if (path_ == NewtonPath::rollback)
+    if (!(size <= settings_.max_increment))
+      return fail(std::isfinite(size) ? std::max(0.1, 0.5 * settings_.max_increment / size) : 0.5);
+    if (settings_.path == NewtonPath::rollback)
       {
         rve_.rollback();
         applied_ = Mandel6::Zero();
@@ -107,7 +105,7 @@ namespace mhbs::macro
     sigma_n_               = sigma_;
     breaks_committed_      = rve_.system().bonds.breaks.size();
     breaks_committed_step_ = breaks_last_;
-    if (refresh_ == TangentRefresh::committed)
+    if (settings_.tangent == TangentRefresh::committed)
       refresh_tangent();
   }
 
@@ -236,7 +234,7 @@ namespace mhbs::macro
                        ", " + to_string_exact(target(1, 1)) + ", " + to_string_exact(target(0, 1)) +
                        ") Pa (xx, yy, xy, compression positive) within rve max_relax_steps: it lies beyond the "
                        "RVE's strength");
-    auto p              = std::make_unique<DemRvePoint>(rve, sigma, nu_zz_, refresh_, path_, max_increment_);
+    auto p              = std::make_unique<DemRvePoint>(rve, sigma, settings_, nu_zz_);
     p->contact_updates_ = rve.system().contact_updates - updates0;
     return p;
   }

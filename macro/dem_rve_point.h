@@ -11,34 +11,54 @@
 
 namespace mhbs::macro
 {
+  /// When a DemRvePoint's probed tangent is refreshed: only at construction
+  /// (cheap: clones copy it), or at every commit (three more RVE increments per
+  /// load step).
+  enum class TangentRefresh
+  {
+    initial,
+    committed
+  };
+  /// How successive updates of one load step drive the RVE. rollback: every
+  /// update restarts from the committed state and applies the whole Δε, so σ
+  /// is a function of Δε alone (bond breaks make it a discontinuous one).
+  /// continue_trial: an update applies Δε − Δε_previous to the last trial
+  /// state, so Newton's corrections are small increments (cheap) and σ depends
+  /// on the iterates' path within the step (see the README).
+  enum class NewtonPath
+  {
+    rollback,
+    continue_trial
+  };
+
+  /// A DemRvePoint's own knobs, with the program's defaults: the one place they
+  /// are set (MaterialSpec holds one; apps/rve_parameters.cpp declares rve/tangent,
+  /// rve/newton_path and rve/max_strain_increment with these as defaults).
+  /// The out-of-plane ν is not one of them: it is the material's Poisson ratio.
+  struct DemRveSettings
+  {
+    TangentRefresh tangent       = TangentRefresh::initial;
+    NewtonPath     path          = NewtonPath::continue_trial;
+    double         max_increment = 0.01; ///< largest |Δε| (Frobenius, in plane) of one update [-]
+  };
+  inline bool operator==(const DemRveSettings &a, const DemRveSettings &b)
+  {
+    return a.tangent == b.tangent && a.path == b.path && a.max_increment == b.max_increment;
+  }
+  inline bool operator!=(const DemRveSettings &a, const DemRveSettings &b) { return !(a == b); }
+
   class DemRvePoint final : public MaterialPoint
   {
   public:
-    /// When the probed tangent is refreshed: only at construction (cheap: clones
-    /// copy it), or at every commit (three more RVE increments per load step).
-    enum class TangentRefresh
-    {
-      initial,
-      committed
-    };
-    /// How successive updates of one load step drive the RVE. rollback: every
-    /// update restarts from the committed state and applies the whole Δε, so σ
-    /// is a function of Δε alone (bond breaks make it a discontinuous one).
-    /// continue_trial: an update applies Δε − Δε_previous to the last trial
-    /// state, so Newton's corrections are small increments (cheap) and σ depends
-    /// on the iterates' path within the step (see the README).
-    enum class NewtonPath
-    {
-      rollback,
-      continue_trial
-    };
+    using TangentRefresh = macro::TangentRefresh;
+    using NewtonPath     = macro::NewtonPath;
 
     /// `prepared`: a PeriodicRve after prepare() (consolidated to the in-situ mean
-    /// effective stress). `nu_zz`: the plane-strain out-of-plane stress change is
-    /// ν (Δσxx + Δσyy), which a 2D RVE does not give.
-    DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, double nu_zz = 0.3,
-                TangentRefresh refresh = TangentRefresh::committed, NewtonPath path = NewtonPath::rollback,
-                double max_increment = 0.01);
+    /// effective stress). `settings`: the program's by default. `nu_zz`: the
+    /// plane-strain out-of-plane stress change is ν (Δσxx + Δσyy), which a 2D RVE
+    /// does not give (the factory passes the material's Poisson ratio).
+    DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress, const DemRveSettings &settings = {},
+                double nu_zz = 0.3);
 
     /// Commits the RVE and, with TangentRefresh::committed, probes its tangent again.
     void                           commit() override;
@@ -58,6 +78,7 @@ namespace mhbs::macro
     Tangent6                  elastic_tangent() const override { return C_; }
     double                    stress_accuracy() const override { return rve_.spec().stress_accuracy; }
     const micro::PeriodicRve &rve() const { return rve_; }
+    const DemRveSettings     &settings() const { return settings_; }
     /// The probed tangent in use (Mandel, tension positive).
     const Tangent6 &probed_tangent() const { return C_; }
     /// A point of the same RVE and settings that starts at the stress σ (tension
@@ -86,10 +107,8 @@ namespace mhbs::macro
     Mandel6            sigma0_, sigma_n_, sigma_;
     Mandel6            applied_ = Mandel6::Zero(); ///< Δε the trial RVE holds since the commit
     Tangent6           C_       = Tangent6::Zero();
+    DemRveSettings     settings_;
     double             nu_zz_;
-    TangentRefresh     refresh_;
-    NewtonPath         path_;
-    double             max_increment_; ///< largest |Δε| (Frobenius, in plane) of one update [-]
     std::size_t        breaks_committed_ = 0, breaks_last_ = 0;
     std::size_t   breaks_committed_step_ = 0; ///< bonds broken in the last committed step: yielding() after a restart
     std::uint64_t contact_updates_       = 0;

@@ -35,11 +35,8 @@ namespace mhbs::macro
       micro::RveSpec rve = spec.rve;
       if (spec.independent_realisations)
         rve.base.sample.seed = rve.base.sample.seed * 0x9E3779B97F4A7C15ull + realisation;
-      return std::make_unique<DemRvePoint>(
-          prepare_rve_at(rve, sigma0, spec.rve_progress), sigma0, spec.constants.nu,
-          spec.refresh_tangent ? DemRvePoint::TangentRefresh::committed : DemRvePoint::TangentRefresh::initial,
-          spec.rve_continue_trial ? DemRvePoint::NewtonPath::continue_trial : DemRvePoint::NewtonPath::rollback,
-          spec.rve_max_increment);
+      return std::make_unique<DemRvePoint>(prepare_rve_at(rve, sigma0, spec.rve_progress), sigma0, spec.dem_rve,
+                                           spec.constants.nu);
     }
 
     std::unique_ptr<MaterialPoint> make_dem_rve(const MaterialSpec &spec, const Mandel6 &sigma0, double,

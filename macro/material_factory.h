@@ -3,6 +3,7 @@
 // for points and never looks inside them.
 #pragma once
 
+#include "macro/dem_rve_point.h"
 #include "macro/material_point.h"
 #include "macro/mohr_coulomb.h"
 #include "micro/rve.h"
@@ -38,14 +39,9 @@ namespace mhbs::macro
     /// (false), or an independent realisation per point, seeded from the
     /// point's global position in the mesh (true; never from the rank).
     bool independent_realisations = false;
-    /// dem_rve: re-probe the RVE tangent at every commit (3 increments per load
-    /// step) or keep the tangent of the prepared state.
-    bool refresh_tangent = false;
-    /// dem_rve: Newton's updates continue from the last trial state (true) or
-    /// restart from the committed state (false); see DemRvePoint::NewtonPath.
-    bool rve_continue_trial = true;
-    /// dem_rve: an update with a larger in-plane |Δε| fails (a cutback) [-].
-    double rve_max_increment = 0.01;
+    /// dem_rve, adaptive: the DEM point's knobs (tangent refresh, Newton path,
+    /// largest update |Δε|); see DemRveSettings. Its ν is constants.nu.
+    DemRveSettings dem_rve;
     /// adaptive: a point switches from the surrogate (`constants`) to a DEM RVE
     /// (`rve`) when its mobilised strength t/t_f reaches 1 − switch_margin (see
     /// macro/adaptive_point.h); 1: every point switches at the first load step.

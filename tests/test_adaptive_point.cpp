@@ -26,7 +26,6 @@ namespace
     s.rve.base.S_MH             = 0.4;
     s.rve.base.bond_state.rho   = 900.0;
     s.rve.base.sample.seed      = 3;
-    s.rve_max_increment         = 0.01;
     return s;
   }
 

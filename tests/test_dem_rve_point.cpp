@@ -1,6 +1,8 @@
 // The DEM RVE behind the MaterialPoint interface: in-situ stress reproduced,
 // signs and Mandel conversion against the RVE's own tangent, MFront-like
-// commit/rollback semantics (every update starts from the committed state).
+// commit/rollback semantics. A point built without settings is the one the
+// program builds (DemRveSettings{}); tests of another Newton path or tangent
+// refresh pass it explicitly.
 #include "macro/dem_rve_point.h"
 #include "macro/mandel.h"
 #include "micro/input_error.h"
@@ -41,11 +43,29 @@ namespace
     s[2]        = -0.6e6;
     return s;
   }
+
+  /// The program's settings with every update restarting from the committed
+  /// state (NewtonPath::rollback): σ a function of Δε alone.
+  macro::DemRveSettings rollback_path()
+  {
+    macro::DemRveSettings s;
+    s.path = macro::NewtonPath::rollback;
+    return s;
+  }
+
+  /// The program's settings with the tangent re-probed at every commit.
+  macro::DemRveSettings committed_tangent()
+  {
+    macro::DemRveSettings s;
+    s.tangent = macro::TangentRefresh::committed;
+    return s;
+  }
 } // namespace
 
 TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
 {
-  macro::DemRvePoint p(prepared(), insitu());
+  // Several updates measured against the committed state: the rollback path.
+  macro::DemRvePoint p(prepared(), insitu(), rollback_path());
   EXPECT_STREQ(p.model_name(), "dem_rve");
   // Zero increment: only the relaxation noise of the RVE (< 1 % of the stress).
   const auto r0 = p.update(macro::Mandel6::Zero());
@@ -75,9 +95,9 @@ TEST(DemRvePoint, ReproducesInSituStressAndTheRveTangent)
   EXPECT_EQ(p.committed_stress(), insitu()) << "updates never commit";
 }
 
-TEST(DemRvePoint, UpdatesStartFromTheCommittedState)
+TEST(DemRvePoint, UpdatesStartFromTheCommittedStateOnTheRollbackPath)
 {
-  macro::DemRvePoint p(prepared(), insitu());
+  macro::DemRvePoint p(prepared(), insitu(), rollback_path());
   macro::Mandel6     de = macro::Mandel6::Zero();
   de[5]                 = 2e-4; // shear
   const auto a = p.update(de), b = p.update(de);
@@ -97,15 +117,17 @@ TEST(DemRvePoint, UpdatesStartFromTheCommittedState)
 TEST(DemRvePoint, ASavedStateContinuesBitwise)
 {
   // The FE² checkpoint: a point restored from save_state() into a fresh point
-  // (another RVE history) continues exactly like the original.
-  macro::DemRvePoint p(prepared(), insitu());
+  // (another RVE history) continues exactly like the original. A refreshed
+  // tangent, so that the restored one differs from a fresh point's.
+  macro::DemRvePoint p(prepared(), insitu(), committed_tangent());
   macro::Mandel6     de = macro::Mandel6::Zero();
   de[1] = -3e-4, de[5] = 1e-4;
   p.update(de);
   p.commit();
   const macro::ModelState s = p.save_state();
   EXPECT_EQ(s.model, "dem_rve");
-  macro::DemRvePoint q(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  macro::DemRvePoint q(prepared(), insitu(), committed_tangent());
+  EXPECT_NE(q.probed_tangent(), p.probed_tangent());
   q.restore_state(s);
   EXPECT_EQ(q.committed_stress(), p.committed_stress());
   EXPECT_EQ(q.probed_tangent(), p.probed_tangent());
@@ -126,8 +148,9 @@ TEST(DemRvePoint, ContinueTrialAppliesOnlyTheCorrectionLikeAStandaloneRve)
   // Newton path continue_trial: updates Δε1, Δε2 of one load step apply Δε1,
   // then Δε2 − Δε1, to the trial RVE, so the point's stress change equals that
   // of the standalone RVE driven by the same two increments, bit for bit.
-  macro::DemRvePoint p(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial,
-                       macro::DemRvePoint::NewtonPath::continue_trial);
+  macro::DemRveSettings continuing;
+  continuing.path = macro::NewtonPath::continue_trial;
+  macro::DemRvePoint p(prepared(), insitu(), continuing);
   micro::PeriodicRve rve(prepared());
   const auto         ref = rve.stress();
   macro::Mandel6     d1 = macro::Mandel6::Zero(), d2 = macro::Mandel6::Zero();
@@ -140,11 +163,7 @@ TEST(DemRvePoint, ContinueTrialAppliesOnlyTheCorrectionLikeAStandaloneRve)
   EXPECT_EQ(r.stress[1], insitu()[1] - (s(1, 1) - ref(1, 1)));
   // Rolled back, the next update starts from the committed RVE again.
   p.rollback();
-  EXPECT_EQ(p.update(d2).stress,
-            macro::DemRvePoint(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial,
-                               macro::DemRvePoint::NewtonPath::rollback)
-                .update(d2)
-                .stress);
+  EXPECT_EQ(p.update(d2).stress, macro::DemRvePoint(prepared(), insitu(), rollback_path()).update(d2).stress);
 }
 
 TEST(DemRvePoint, AWildIncrementFailsWithAStepRatioInsteadOfRunningForever)
@@ -161,13 +180,13 @@ TEST(DemRvePoint, AWildIncrementFailsWithAStepRatioInsteadOfRunningForever)
   EXPECT_EQ(p.cost().contact_updates, 0u) << "no DEM step was taken";
 }
 
-TEST(DemRvePoint, TangentIsRefreshedAtCommitUnlessAskedNot)
+TEST(DemRvePoint, TangentIsRefreshedAtCommitOnlyWhenAsked)
 {
   // A committed compression of 0.05 % changes the RVE's stiffness (contacts
   // close); the tangent in use follows it only with TangentRefresh::committed,
   // and only while the probed one is positive definite.
-  macro::DemRvePoint refreshed(prepared(), insitu());
-  macro::DemRvePoint frozen(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  macro::DemRvePoint refreshed(prepared(), insitu(), committed_tangent());
+  macro::DemRvePoint frozen(prepared(), insitu()); // the program's default: TangentRefresh::initial
   EXPECT_EQ(refreshed.probed_tangent(), frozen.probed_tangent()) << "same RVE, same probes";
   macro::Mandel6 de = macro::Mandel6::Zero();
   de[1]             = -5e-4;
@@ -198,11 +217,11 @@ TEST(DemRvePoint, AnUnrelaxedRveSaysInaccurate)
   tight.max_relax_steps         = 10;
   micro::PeriodicRve capped(tight);
   capped.restore(rve.save());
-  macro::DemRvePoint p(capped, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  macro::DemRvePoint p(capped, insitu());
   macro::Mandel6     de = macro::Mandel6::Zero();
   de[0]                 = -1e-4;
   EXPECT_EQ(p.update(de).status, macro::UpdateStatus::inaccurate);
-  macro::DemRvePoint relaxed(rve, insitu(), 0.3, macro::DemRvePoint::TangentRefresh::initial);
+  macro::DemRvePoint relaxed(rve, insitu());
   EXPECT_EQ(relaxed.update(de).status, macro::UpdateStatus::ok);
 }
 
@@ -211,8 +230,9 @@ TEST(DemRvePoint, AnRveWhoseBondsHaveAllBrokenGoesOnAsSand)
   // Pure shear at constant volume far past the peak (8 %): the bonds break, the
   // point goes on as a frictional packing: every update returns a finite,
   // compressive stress and the probed tangent stays positive definite.
-  macro::DemRvePoint p(prepared(), insitu(), 0.3, macro::DemRvePoint::TangentRefresh::committed,
-                       macro::DemRvePoint::NewtonPath::rollback);
+  macro::DemRveSettings refreshed_rollback = rollback_path();
+  refreshed_rollback.tangent               = macro::TangentRefresh::committed;
+  macro::DemRvePoint p(prepared(), insitu(), refreshed_rollback);
   macro::Mandel6     de = macro::Mandel6::Zero();
   de[0] = 5e-3, de[1] = -5e-3;
   for (int k = 0; k < 16; ++k)
