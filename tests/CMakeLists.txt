@@ -29,7 +29,7 @@ mhbs_add_test(test_laws LABELS unit
           test_saturation.cpp test_macroscopic_laws.cpp test_strength_envelope.cpp
   LIBS mhbs_fit mhbs_micro)
 
-mhbs_add_test(test_parameters LABELS unit SOURCES test_parameter_set.cpp test_app_helpers.cpp LIBS mhbs_app GTest::gtest_main DEALII)
+mhbs_add_test(test_parameters LABELS unit SOURCES test_parameter_set.cpp test_app_helpers.cpp test_rve_settings.cpp LIBS mhbs_app GTest::gtest_main DEALII)
 
 mhbs_add_test(test_cli LABELS integration SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
