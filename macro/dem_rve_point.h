@@ -91,10 +91,12 @@ namespace mhbs::macro
     std::unique_ptr<DemRvePoint> at_stress(const Mandel6 &sigma) const;
 
   protected:
-    /// Rolls the RVE back to the committed state and applies Δε as a homogeneous
-    /// cell deformation (quasi-static, relaxed). The tangent (elastic and
-    /// consistent requests alike) is the probed RVE tangent of the committed state:
-    /// secant-like, so Newton converges linearly on DEM points. An RVE that did not
+    /// Applies Δε as a homogeneous cell deformation (quasi-static, relaxed): the
+    /// whole Δε to the committed RVE (NewtonPath::rollback), or Δε − Δε_previous
+    /// to the last trial RVE (continue_trial, the default). The tangent (elastic
+    /// and consistent requests alike) is the probed RVE tangent: the prepared
+    /// state's (TangentRefresh::initial, the default) or the last committed
+    /// state's; secant-like, so Newton converges linearly on DEM points. An RVE that did not
     /// relax to its tolerance reports `inaccurate`; one that threw, `failed`.
     MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) override;
     std::uint64_t    contact_updates() const override { return contact_updates_; }
