@@ -121,25 +121,17 @@ namespace mhbs::app
     micro::BiaxialSpec read_biaxial_spec(const ParameterSet &prm, const micro::HydrateState &state)
     {
       micro::BiaxialSpec spec;
-      spec.sample.particles      = static_cast<std::size_t>(prm.integer("sample/particles"));
-      spec.sample.seed           = static_cast<std::uint64_t>(prm.integer("sample/seed"));
+      read_bonded_sample(prm, biaxial_sample_keys, spec);
       spec.sample.aspect         = prm.real("sample/aspect");
       spec.sample.density        = prm.real("sample/density");
-      spec.sample.porosity       = prm.real("sample/porosity");
       spec.mu_generation         = prm.real("sample/mu_generation");
       spec.density_scaling       = prm.real("sample/density_scaling");
-      spec.contact.kn            = prm.real("contact/kn");
-      spec.contact.ks            = prm.real("contact/ks");
-      spec.contact.mu            = prm.real("contact/mu");
-      spec.damping               = prm.real("contact/damping");
       spec.wall_kn               = prm.real("contact/wall_kn");
       spec.bonded                = prm.boolean("bond/enabled");
       spec.bond_state            = {prm.real("bond/sigma_w"), prm.real("bond/T"), state.rho};
       spec.S_MH                  = prm.real("state/S_MH");
       spec.S_MH0                 = prm.real("bond/S_MH0");
       spec.t0_ratio              = prm.real("bond/t0_ratio");
-      spec.bond_stiffness_factor = prm.real("bond/stiffness_factor");
-      spec.sigma_consolidation   = prm.real("test/sigma_consolidation");
       spec.strain_rate           = prm.real("test/strain_rate");
       spec.max_strain            = prm.real("test/max_strain");
       spec.curve_points          = static_cast<int>(prm.integer("test/curve_points"));

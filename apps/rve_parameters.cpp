@@ -103,15 +103,7 @@ namespace mhbs::app
     micro::RveSpec          &r = m.rve;
     micro::BondedSampleSpec &b = r.base;
     const fit::MacroState    s = read_state(prm, false);
-    b.sample.particles         = static_cast<std::size_t>(prm.integer("rve/particles"));
-    b.sample.seed              = static_cast<std::uint64_t>(prm.integer("rve/seed"));
-    b.sample.porosity          = prm.real("rve/porosity");
-    b.contact.kn               = prm.real("rve/kn");
-    b.contact.ks               = prm.real("rve/ks");
-    b.contact.mu               = prm.real("rve/mu");
-    b.damping                  = prm.real("rve/damping");
-    b.sigma_consolidation      = prm.real("rve/sigma_consolidation");
-    b.bond_stiffness_factor    = prm.real("rve/bond_stiffness_factor");
+    read_bonded_sample(prm, rve_sample_keys, b);
     b.S_MH                     = s.S_MH;
     r.test_state               = s.hydrate;
     b.bond_state.rho           = s.hydrate.rho;

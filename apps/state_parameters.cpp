@@ -92,4 +92,17 @@ namespace mhbs::app
         k.*(law_member(key)) = prm.string(key);
     return k;
   }
+
+  void read_bonded_sample(const ParameterSet &prm, const BondedSampleKeys &keys, micro::BondedSampleSpec &b)
+  {
+    b.sample.particles      = static_cast<std::size_t>(prm.integer(keys.particles));
+    b.sample.seed           = static_cast<std::uint64_t>(prm.integer(keys.seed));
+    b.sample.porosity       = prm.real(keys.porosity);
+    b.contact.kn            = prm.real(keys.kn);
+    b.contact.ks            = prm.real(keys.ks);
+    b.contact.mu            = prm.real(keys.mu);
+    b.damping               = prm.real(keys.damping);
+    b.sigma_consolidation   = prm.real(keys.sigma_consolidation);
+    b.bond_stiffness_factor = prm.real(keys.stiffness_factor);
+  }
 } // namespace mhbs::app
