@@ -31,26 +31,28 @@ namespace mhbs::macro
 
   /// f(i) for every i < n on `threads` OpenMP threads (dynamic chunks of
   /// `chunk`). An exception must not leave the region: the first one in item
-  /// order is returned with its type, null if none (the same for any thread
-  /// count); after one, the items not yet started are skipped.
+  /// order is returned with its type, null if none. After a failure the items
+  /// beyond it are skipped, those before it still run, so the one returned is
+  /// the same for any thread count.
   template <class F>
   std::exception_ptr first_exception(long n, unsigned threads, int chunk, F &&f)
   {
     std::vector<std::exception_ptr> errors(n);
-    std::atomic<bool>               failed{false};
+    std::atomic<long>               first_failed{n};
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, chunk) num_threads(std::max(1u, threads))
 #endif
     for (long i = 0; i < n; ++i)
       try
         {
-          if (!failed.load(std::memory_order_relaxed))
+          if (i < first_failed.load(std::memory_order_relaxed))
             f(i);
         }
       catch (...)
         {
           errors[i] = std::current_exception();
-          failed    = true;
+          for (long k = first_failed.load(); i < k && !first_failed.compare_exchange_weak(k, i);)
+            ;
         }
     (void)chunk;
     for (auto &e : errors)

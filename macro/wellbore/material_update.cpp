@@ -10,7 +10,6 @@
 #include <omp.h>
 #endif
 
-
 namespace mhbs::macro::wellbore
 {
   namespace
