@@ -303,7 +303,14 @@ namespace mhbs::app
         {"files", r.files},
         {"units",
          {{"wall_displacement", "m, inward radial displacement of the wall (closure), mean over the quarter wall"},
-          {"plastic_radius", "m, along theta = 0"}}}};
+          {"plastic_radius", "m, along theta = 0"},
+          {"intact_bond_fraction",
+           "intact / formed bonds of the DEM points' RVEs, after preparation and at the end"}}}};
+    if (std::isfinite(r.prepared_intact_mean))
+      j["intact_bond_fraction"] = {{"prepared_mean", r.prepared_intact_mean},
+                                   {"prepared_min", r.prepared_intact_min},
+                                   {"final_mean", r.final_intact_mean},
+                                   {"final_min", r.final_intact_min}};
     if (r.reference.available)
       j["reference"] = {{"solution", r.reference.name},
                         {"wall_displacement", r.reference.wall_closure_exact},

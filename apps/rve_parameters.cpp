@@ -22,6 +22,12 @@ namespace mhbs::app
     const micro::RveSpec           d;
     const micro::BondedSampleSpec &b = d.base;
     const macro::DemRveSettings    p;
+    prm.declare_choice("rve/formation", d.formation == micro::Formation::in_situ ? "in_situ" : "laboratory",
+                       "in_situ|laboratory",
+                       "how the hydrate bonds formed: in_situ, the host sand consolidated to the point's in-situ "
+                       "effective stress and bonded there (natural hydrate); laboratory, the paper's test sequence "
+                       "(bonded at rve/sigma_consolidation and sigma_w = 4 MPa, then consolidated to the point's "
+                       "stress, which breaks most bonds)");
     prm.declare_integer("rve/particles", 400, 16, 1000000, "disks of one RVE");
     prm.declare_integer("rve/seed", 1, 0, 2147483647, "random seed of the RVE generation");
     prm.declare_choice("rve/realisations", "shared", "shared|independent",
@@ -44,7 +50,8 @@ namespace mhbs::app
     prm.declare_real("rve/mu", b.contact.mu, "-", RealRange::non_negative(), "grain friction coefficient");
     prm.declare_real("rve/damping", b.damping, "-", RealRange{0.0, 1.0, true, false}, "PFC local damping");
     prm.declare_real("rve/sigma_consolidation", b.sigma_consolidation, "Pa", RealRange::positive(),
-                     "effective pressure at bonding, 1e-6 ... 0.05 x rve/kn (mean grain overlap under 5 %)");
+                     "effective pressure at bonding in the laboratory formation, 1e-6 ... 0.05 x rve/kn (mean grain "
+                     "overlap under 5 %)");
     prm.declare_real("rve/bond_stiffness_factor", b.bond_stiffness_factor, "-", RealRange::positive(),
                      "multiplies the Eq 2 bond stiffness Kn, Ks, Kr, not the strength (as bond/stiffness_factor of "
                      "mhbs biaxial; 1: the paper as printed)");
@@ -104,10 +111,11 @@ namespace mhbs::app
     micro::BondedSampleSpec &b = r.base;
     const fit::MacroState    s = read_state(prm, false);
     read_bonded_sample(prm, rve_sample_keys, b);
-    b.S_MH                     = s.S_MH;
-    r.test_state               = s.hydrate;
-    b.bond_state.rho           = s.hydrate.rho;
-    r.strain_rate              = prm.real("rve/strain_rate");
+    b.S_MH           = s.S_MH;
+    r.test_state     = s.hydrate;
+    b.bond_state.rho = s.hydrate.rho;
+    r.formation   = prm.string("rve/formation") == "in_situ" ? micro::Formation::in_situ : micro::Formation::laboratory;
+    r.strain_rate = prm.real("rve/strain_rate");
     r.ufr_tolerance            = prm.real("rve/ufr_tolerance");
     r.relax_rule               = prm.string("rve/relax_rule") == "stress_change" ? micro::RelaxRule::stress_change
                                                                                  : micro::RelaxRule::unbalanced_force;

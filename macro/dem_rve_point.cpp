@@ -14,6 +14,14 @@
 
 namespace mhbs::macro
 {
+  namespace
+  {
+    /// Intact bonds over the bonds formed (0 without bonds).
+    double intact_fraction(const micro::dem::PeriodicSystem &sys)
+    {
+      return sys.bonds.i.empty() ? 0.0 : double(sys.bonds.intact) / double(sys.bonds.i.size());
+    }
+  } // namespace
 
   DemRvePoint::DemRvePoint(const micro::PeriodicRve &prepared, const Mandel6 &initial_stress,
                            const DemRveSettings &settings, double nu_zz)
@@ -27,6 +35,7 @@ namespace mhbs::macro
     rve_.commit();
     rve_reference_    = rve_.stress();
     breaks_committed_ = rve_.system().bonds.breaks.size();
+    prepared_intact_  = intact_fraction(rve_.system());
     refresh_tangent();
   }
 
@@ -147,8 +156,9 @@ namespace mhbs::macro
   {
     const auto         &sys = rve_.system();
     MaterialDiagnostics d;
-    d.intact_bond_fraction = sys.bonds.i.empty() ? 0.0 : double(sys.bonds.intact) / double(sys.bonds.i.size());
-    d.coordination_number  = sys.coordination_number();
+    d.intact_bond_fraction          = intact_fraction(sys);
+    d.prepared_intact_bond_fraction = prepared_intact_;
+    d.coordination_number           = sys.coordination_number();
     return d;
   }
 
@@ -178,6 +188,7 @@ namespace mhbs::macro
     f.set_attribute("point_breaks_committed", double(breaks_committed_));
     f.set_attribute("point_breaks_committed_step", double(breaks_committed_step_));
     f.set_attribute("point_contact_updates", double(contact_updates_));
+    f.set_attribute("point_prepared_intact", prepared_intact_);
     return {model_name(), f.reals(), f.integers()};
   }
 
@@ -195,6 +206,7 @@ namespace mhbs::macro
     breaks_committed_      = std::size_t(f.attribute("point_breaks_committed"));
     breaks_committed_step_ = std::size_t(f.attribute("point_breaks_committed_step"));
     contact_updates_       = std::uint64_t(f.attribute("point_contact_updates"));
+    prepared_intact_       = f.attribute("point_prepared_intact");
     sigma_                 = sigma_n_;
     applied_               = Mandel6::Zero();
     breaks_last_           = breaks_committed_step_; // yielding() is the committed step's, as before the save
@@ -256,6 +268,32 @@ namespace mhbs::macro
     micro::check_resolvable_stress(target(0, 0), kn, "in_situ/sigma_H (effective)", "rve/kn");
     micro::check_resolvable_stress(target(1, 1), kn, "in_situ/sigma_h (effective)", "rve/kn");
     micro::PeriodicRve rve(spec);
+    if (spec.formation == micro::Formation::in_situ)
+      {
+        // The host sand is unbonded while it is consolidated: a stress it cannot
+        // carry ends the preparation naming that stress.
+        auto refuse = [&](const std::exception &e) {
+          throw InputError("in_situ/sigma_H, in_situ/sigma_h",
+                           to_string_exact(target(0, 0)) + ", " + to_string_exact(target(1, 1)) + " Pa (effective)",
+                           "rve/formation = in_situ consolidates the unbonded host sand to this stress before the "
+                           "bonds form, and it did not get there (" +
+                               std::string(e.what()) +
+                               "); allowed: a stress ratio the host sand carries, or rve/formation = laboratory");
+        };
+        try
+          {
+            rve.prepare_in_situ(target, progress); // at the tensor itself: no servo afterwards
+          }
+        catch (const InputError &e)
+          {
+            refuse(e);
+          }
+        catch (const NumericalFailure &e) // the cell collapsed under the deviator
+          {
+            refuse(e);
+          }
+        return rve;
+      }
     rve.prepare(progress);
     const double deviation = (target - spec.sigma * micro::Matrix2::Identity()).norm();
     if (deviation > spec.stress_tolerance * spec.sigma)

@@ -114,13 +114,15 @@ namespace mhbs::macro
     std::size_t        breaks_committed_ = 0, breaks_last_ = 0;
     std::size_t   breaks_committed_step_ = 0; ///< bonds broken in the last committed step: yielding() after a restart
     std::uint64_t contact_updates_       = 0;
+    double        prepared_intact_       = 0; ///< intact-bond fraction of the RVE at construction
   };
 
   /// An RVE prepared for a Gauss point at the in-situ effective stress σ0
-  /// (tension positive, in-plane part compressive): prepared (bonded, σw switch)
-  /// and consolidated isotropically to the mean in-plane σ', then, if σ0 is not
-  /// isotropic in plane, consolidated by the cell servo to the full 2×2 tensor
-  /// and relaxed. `spec.sigma` is replaced by the mean. Throws InputError if the
+  /// (tension positive, in-plane part compressive). spec.formation in_situ: the
+  /// host sand consolidated to σ0's in-plane tensor and bonded there. laboratory:
+  /// prepared (bonded, σw switch) and consolidated isotropically to the mean
+  /// in-plane σ', then, if σ0 is not isotropic in plane, consolidated by the cell
+  /// servo to the full 2×2 tensor and relaxed. `spec.sigma` is replaced by the mean. Throws InputError if the
   /// stresses are beyond what the RVE resolves or the servo cannot reach them.
   micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0,
                                     const micro::PreparationProgress &progress = {});

@@ -82,7 +82,9 @@ namespace mhbs::macro
   struct MaterialDiagnostics
   {
     double intact_bond_fraction = std::numeric_limits<double>::quiet_NaN(); ///< intact / formed bonds [-]
-    double coordination_number  = std::numeric_limits<double>::quiet_NaN(); ///< contacts per particle [-]
+    /// The same of the RVE the point started from (after its preparation) [-].
+    double prepared_intact_bond_fraction = std::numeric_limits<double>::quiet_NaN();
+    double coordination_number           = std::numeric_limits<double>::quiet_NaN(); ///< contacts per particle [-]
   };
 
   class MaterialPoint

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -116,6 +117,10 @@ namespace mhbs::macro
     unsigned long n_dofs = 0, n_cells = 0, n_gauss_points = 0;
     unsigned long dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
     unsigned long material_updates = 0;                ///< MaterialPoint::update() calls, all points
+    /// Intact-bond fraction over the Gauss points with a DEM RVE (NaN: none):
+    /// mean and least of their RVEs at preparation, and at the last step [-].
+    double prepared_intact_mean = std::numeric_limits<double>::quiet_NaN(), prepared_intact_min = prepared_intact_mean;
+    double final_intact_mean = prepared_intact_mean, final_intact_min = prepared_intact_mean;
     unsigned long failed_updates = 0, inaccurate_updates = 0;
     /// The elastic stiffness of the first Gauss point at the start (Mandel, in
     /// plane: xx, yy, √2 xy) [Pa]: for a DEM RVE, its probed tangent.

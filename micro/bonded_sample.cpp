@@ -86,10 +86,10 @@ namespace mhbs::micro
     generate(sys, ss, progress);
     r.d50           = size_statistics(sys.particles.r).d50;
     const double p0 = b.sigma_consolidation;
-    consolidate(p0, "settle at 0.2 MPa");
+    consolidate(p0, "settle at the bonding stress");
     // Test friction, re-equilibrated at the bonding pressure.
     sys.contact.mu = b.contact.mu;
-    consolidate(p0, "consolidate 0.2 MPa");
+    consolidate(p0, "consolidate at the bonding stress");
     const double A = sys.cell.area(), As = solid_area(sys.particles);
     r.e_p = (A - As) / As;
     if (b.bonded)

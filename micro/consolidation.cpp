@@ -125,11 +125,12 @@ namespace mhbs::micro
   }
 
   std::uint64_t consolidate_cell(PeriodicSystem &sys, const Eigen::Matrix2d &sigma, double gain, double max_rate,
-                                 double tol, double ufr_tol, std::uint64_t max_steps)
+                                 double tol, double ufr_tol, std::uint64_t max_steps,
+                                 const std::function<void(double)> &progress)
   {
     const Stress t{sigma(0, 0), sigma(1, 1), 0.5 * (sigma(0, 1) + sigma(1, 0))};
     if (!(t.xx > 0) || !(t.yy > 0))
       throw std::invalid_argument("consolidate_cell: the target's normal stresses must be positive");
-    return servo_cell(sys, t, true, gain, max_rate, tol, ufr_tol, max_steps);
+    return servo_cell(sys, t, true, gain, max_rate, tol, ufr_tol, max_steps, progress);
   }
 } // namespace mhbs::micro

@@ -79,5 +79,6 @@ namespace mhbs::micro
   /// and |σxy − σ'xy| < tol (σ'xx + σ'yy)/2, with the unbalanced-force ratio.
   /// Throws std::invalid_argument for a non-positive σ'xx or σ'yy.
   std::uint64_t consolidate_cell(dem::PeriodicSystem &sys, const Eigen::Matrix2d &sigma, double gain, double max_rate,
-                                 double tol, double ufr_tol, std::uint64_t max_steps);
+                                 double tol, double ufr_tol, std::uint64_t max_steps,
+                                 const std::function<void(double)> &progress = {});
 } // namespace mhbs::micro

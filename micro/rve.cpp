@@ -65,8 +65,19 @@ namespace mhbs::micro
     commit();
   }
 
+  void PeriodicRve::stage_failed(const char *stage, const std::string &target, const char *stress_name) const
+  {
+    throw InputError("rve preparation: stage '" + std::string(stage) + "' did not reach " + target + " Pa within " +
+                     std::to_string(spec_.max_relax_steps) +
+                     " DEM steps (rve/kn = " + to_string_exact(spec_.base.contact.kn) + " N/m^2, " + stress_name +
+                     ", rve/porosity = " + to_string_exact(spec_.base.sample.porosity) +
+                     "); allowed: a grain stiffness and stresses the RVE resolves (the defaults do)");
+  }
+
   void PeriodicRve::prepare(const PreparationProgress &progress)
   {
+    if (spec_.formation == Formation::in_situ)
+      return prepare_in_situ(spec_.sigma * Matrix2::Identity(), progress);
     PeriodicSystem &sys        = sys_;
     sys                        = PeriodicSystem{};
     const std::uint64_t steps0 = sys.steps, updates0 = sys.contact_updates;
@@ -79,12 +90,8 @@ namespace mhbs::micro
                                                    progress(stage, f);
                                                });
       if (n >= spec_.max_relax_steps)
-        throw InputError("rve preparation: stage '" + std::string(stage) + "' did not reach " + to_string_exact(s) +
-                         " Pa within " + std::to_string(spec_.max_relax_steps) +
-                         " DEM steps (rve/kn = " + to_string_exact(spec_.base.contact.kn) +
-                         " N/m^2, rve/sigma_consolidation = " + to_string_exact(spec_.base.sigma_consolidation) +
-                         " Pa, rve/porosity = " + to_string_exact(spec_.base.sample.porosity) +
-                         "); allowed: a grain stiffness and stresses the RVE resolves (the defaults do)");
+        stage_failed(stage, to_string_exact(s),
+                     ("rve/sigma_consolidation = " + to_string_exact(spec_.base.sigma_consolidation) + " Pa").c_str());
     };
     const PreparedSample r = prepare_bonded_sample(sys, spec_.base, consolidate_to, progress);
     d50_ = r.d50, beta_ = r.beta, S_MH_ = r.S_MH;
@@ -94,13 +101,54 @@ namespace mhbs::micro
         sys.dt = sys.critical_time_step(spec_.base.dt_safety);
       }
     consolidate_to(spec_.sigma, "consolidate");
+    finish_preparation(steps0, updates0);
+  }
+
+  void PeriodicRve::prepare_in_situ(const Matrix2 &sigma, const PreparationProgress &progress)
+  {
+    require(sigma(0, 0) > 0 && sigma(1, 1) > 0, "rve: the in-situ formation stress (xx, yy)", sigma(0, 0),
+            "allowed: compressive normal stresses (> 0, compression positive)");
+    sys_                       = PeriodicSystem{};
+    const std::uint64_t steps0 = sys_.steps, updates0 = sys_.contact_updates;
+    // The formation's own bonding: at the in-situ mean stress (Eq 6's pore
+    // space at that density) and the formation's hydrate state.
+    BondedSampleSpec b       = spec_.base;
+    b.sigma_consolidation    = 0.5 * (sigma(0, 0) + sigma(1, 1));
+    b.bond_state             = spec_.test_state;
+    const std::string target = "(" + to_string_exact(sigma(0, 0)) + ", " + to_string_exact(sigma(1, 1)) + ", " +
+                               to_string_exact(sigma(0, 1)) + ") (xx, yy, xy)";
+    // The settling under the low generation friction goes to the mean stress
+    // (that packing carries little deviator); every later stage to the tensor.
+    bool settled        = false;
+    auto consolidate_to = [&](double mean, const char *stage) {
+      const Matrix2       goal = settled ? sigma : Matrix2(mean * Matrix2::Identity());
+      const std::uint64_t n =
+          consolidate_cell(sys_, goal, spec_.servo_gain, spec_.servo_max_rate, spec_.stress_tolerance,
+                           spec_.ufr_tolerance * 10, spec_.max_relax_steps, [&](double f) {
+                             if (progress)
+                               progress(stage, f);
+                           });
+      if (n >= spec_.max_relax_steps)
+        stage_failed(stage, settled ? target : to_string_exact(mean), "rve/formation = in_situ");
+      settled = true;
+    };
+    const PreparedSample r = prepare_bonded_sample(sys_, b, consolidate_to, progress);
+    d50_ = r.d50, beta_ = r.beta, S_MH_ = r.S_MH;
+    if (spec_.base.bonded)
+      sys_.dt = sys_.critical_time_step(spec_.base.dt_safety); // the bonds stiffen the contacts
+    consolidate_to(b.sigma_consolidation, "consolidate");
+    finish_preparation(steps0, updates0);
+  }
+
+  void PeriodicRve::finish_preparation(std::uint64_t steps0, std::uint64_t updates0)
+  {
     // A tightly relaxed start (a one-off cost): every increment, and every
     // accuracy setting compared in bench/rve_accuracy, starts from equilibrium.
     last_ = {};
     relax(RelaxRule::unbalanced_force, spec_.prepare_ufr_tolerance, last_.relax_steps, nullptr, stress());
-    last_.loading_steps   = sys.steps - steps0 - last_.relax_steps;
-    last_.contact_updates = sys.contact_updates - updates0;
-    last_.ufr             = sys.unbalanced_force_ratio();
+    last_.loading_steps   = sys_.steps - steps0 - last_.relax_steps;
+    last_.contact_updates = sys_.contact_updates - updates0;
+    last_.ufr             = sys_.unbalanced_force_ratio();
     last_.converged       = last_.ufr < spec_.prepare_ufr_tolerance;
     commit();
   }

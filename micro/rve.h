@@ -4,10 +4,12 @@
 // returns the homogenised Love–Weber stress. Compression positive (SPEC §4),
 // like the rest of micro/: Δε > 0 shortens, σ > 0 compresses.
 //
-// Preparation is the biaxial test's (prepare_bonded_sample, bonded_sample.h) on the periodic engine:
-// radius expansion in the cell, consolidation to the bonding pressure by a
-// stress-controlled cell, bonding at σw = 4 MPa (β from the Eq 6 inverse for the
-// target S_MH), σw switch, consolidation to the material point's isotropic σ'.
+// Preparation is the biaxial test's (prepare_bonded_sample, bonded_sample.h) on the periodic engine,
+// in one of two formations (Formation): in situ (the default), the host sand is
+// consolidated by the stress-controlled cell to the material point's effective
+// stress and the bonds form there at its hydrate state; laboratory (the paper's
+// sequence), it is bonded at the bonding pressure and σw = 4 MPa (β from the
+// Eq 6 inverse for the target S_MH), switched to the test state and consolidated to σ'.
 //
 // The state is one PeriodicSystem (plain vectors): save()/restore() copy it;
 // write()/read() put it in an HDF5 file and a read state continues bitwise.
@@ -33,6 +35,19 @@ namespace mhbs::micro
     stress_change     ///< stress moved less than stress_change_tolerance over relax_check_steps
   };
 
+  /// How the RVE's hydrate bonds were formed, a choice the paper leaves open for
+  /// the field. laboratory: the paper's biaxial-test sequence (bonded at
+  /// base.sigma_consolidation and base.bond_state, switched to test_state, then
+  /// consolidated to σ'), which breaks most bonds on the way to a field stress
+  /// of several MPa. in_situ: natural hydrate, formed over geological time under
+  /// load: the host sand is consolidated to σ' (the full in-plane tensor) and the
+  /// bonds form there at test_state, stress-free.
+  enum class Formation
+  {
+    in_situ,
+    laboratory
+  };
+
   struct RveSpec
   {
     /// Sample, contact law, damping, time step, bonding (S_MH, σw = 4 MPa state,
@@ -42,8 +57,9 @@ namespace mhbs::micro
     /// are chosen from bench/rve_accuracy (README: "The RVE: accuracy against cost").
     BondedSampleSpec base = default_base();
     HydrateState     test_state{4e6, 1.0, 900.0}; ///< σw switch to this state after bonding
-    double           sigma            = 1e6;      ///< isotropic effective stress of the material point [Pa]
-    double           strain_rate      = 0.3;      ///< cell strain rate of an increment [1/s]
+    Formation        formation        = Formation::in_situ;
+    double           sigma            = 1e6;   ///< isotropic effective stress of the material point [Pa]
+    double           strain_rate      = 0.3;   ///< cell strain rate of an increment [1/s]
     double           servo_gain       = 0.5;   ///< stress error removed per step, relative to the affine stiffness [-]
     double           servo_max_rate   = 5;     ///< cap on the consolidation strain rate [1/s]
     double           stress_tolerance = 0.002; ///< consolidation and mixed control: |σ/σ' − 1| [-]
@@ -104,9 +120,15 @@ namespace mhbs::micro
     /// base.dt_safety differs): one preparation, several accuracy settings.
     PeriodicRve(RveSpec spec, const PeriodicRve &prepared);
 
-    /// Generation, consolidation, bonding, σw switch, consolidation to σ'.
-    /// Throws InputError if a stage cannot reach its stress within max_relax_steps.
+    /// Generation, consolidation and bonding in spec.formation, ending at the
+    /// isotropic σ' = spec.sigma, tightly relaxed and committed. Throws
+    /// InputError if a stage cannot reach its stress within max_relax_steps.
     void prepare(const PreparationProgress &progress = {});
+    /// The in-situ formation at the in-plane effective stress tensor σ'
+    /// (compression positive, σ'xx and σ'yy > 0): the host sand consolidated to
+    /// it by the cell servo (normal and shear components), the bonds formed
+    /// there at spec.test_state, relaxed and committed. Whatever spec.formation says.
+    void prepare_in_situ(const Matrix2 &sigma, const PreparationProgress &progress = {});
 
     /// Applies the strain increment (compression positive, symmetric part used)
     /// as a homogeneous cell deformation at spec.strain_rate (pausing on bond
@@ -161,6 +183,11 @@ namespace mhbs::micro
     double              beta_ = 0, S_MH_ = 0, d50_ = 0;
 
     struct Servo; // the lateral/shear stress control of a mixed increment
+    /// The end of every preparation: a tight relaxation, the cost of the
+    /// preparation since (steps0, updates0) in last_increment(), commit.
+    void finish_preparation(std::uint64_t steps0, std::uint64_t updates0);
+    /// The message of a preparation stage that did not reach `target` within max_relax_steps.
+    [[noreturn]] void stage_failed(const char *stage, const std::string &target, const char *stress_name) const;
     /// Relaxes with L = 0 (or the servo) until the relaxation rule holds; true if it did.
     bool relax(RelaxRule rule, double tol, std::uint64_t &steps, const Servo *servo, const Matrix2 &s_start);
     /// Loads for n steps at the cell's L (the servo's components refreshed each

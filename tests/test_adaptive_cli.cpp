@@ -117,9 +117,10 @@ TEST(AdaptiveCli, DrawdownBeyondCollapseWithDemPointsFailsNamingTheMudPressure)
 TEST(AdaptiveCli, AVeryLargeLoadStepIsCutBackAndConverges)
 {
   // One load step whose RVE increments exceed rve/max_strain_increment: the
-  // update fails, the step is halved until the increments fit.
+  // update fails, the step is halved until the increments fit (the in-situ RVE
+  // is stiff: about 3e-4 of wall strain for this 1 MPa step).
   const auto j = run("--set material/model=dem_rve --set loading/load_steps=1 --set loading/mud_pressure=14e6 "
-                     "--set rve/max_strain_increment=4e-4",
+                     "--set rve/max_strain_increment=1e-4",
                      fresh_output_dir("big_step"));
   ASSERT_FALSE(j.empty());
   EXPECT_GT(j["cutbacks"].get<long>(), 0);

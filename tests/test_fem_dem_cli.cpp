@@ -61,6 +61,10 @@ TEST(FemDemCli, SmallWellboreConvergesIndependentOfTheThreadCount)
   EXPECT_GT(a["contact_updates"].get<double>(), 1e5);
   EXPECT_EQ(a["cutbacks"], 0);
   EXPECT_GT(a["wall_displacement"].get<double>(), 0.0) << "a drawdown closes the well";
+  // The default in-situ formation bonds the host sand at each point's stress:
+  // the RVEs keep their bonds through the preparation (the 90 %).
+  EXPECT_GE(a["intact_bond_fraction"]["prepared_min"].get<double>(), 0.9);
+  EXPECT_LE(a["intact_bond_fraction"]["final_mean"].get<double>(), a["intact_bond_fraction"]["prepared_mean"]);
   for (const auto &n : a["newton_iterations_per_step"])
     EXPECT_LE(n.get<int>(), 15);
   for (const char *f : {"wall.csv", "profile.csv"})
@@ -139,10 +143,13 @@ TEST(FemDemCli, RestartFromTheFinalCheckpointKeepsTheBondBreakingZone)
   // must give the full run's profile and cells, yielding columns included. It
   // gave yielding 0 everywhere and a plastic radius equal to the wall's before.
   const auto full = fresh_output_dir("final_full"), again = fresh_output_dir("final_again");
-  const auto a = run("--set loading/mud_pressure=13.5e6", full);
+  // The laboratory formation: its RVEs, bonded at 0.2 MPa, break bonds at this drawdown.
+  const std::string lab = "--set rve/formation=laboratory --set loading/mud_pressure=13.5e6";
+  const auto        a   = run(lab, full);
   ASSERT_FALSE(a.empty());
   ASSERT_GT(a["plastic_radius"].get<double>(), 0.1) << "bonds must break beyond the wall for the test to mean anything";
-  const auto b = run("--set loading/mud_pressure=13.5e6 --set restart/directory=" + full, again);
+  EXPECT_LT(a["intact_bond_fraction"]["prepared_mean"].get<double>(), 0.5) << "the laboratory sequence breaks bonds";
+  const auto b = run(lab + " --set restart/directory=" + full, again);
   ASSERT_FALSE(b.empty());
   for (const char *f : {"wall.csv", "profile.csv", "cells.csv"})
     EXPECT_EQ(file(full + "/" + f), file(again + "/" + f)) << f;

@@ -571,3 +571,60 @@ TEST(PeriodicRve, ADamagedStateFileIsRefused)
     }
   std::remove(path.c_str());
 }
+
+namespace
+{
+  /// A 300-disk RVE of the demo's formation (σw = 10 MPa) at σ' = 5 MPa.
+  RveSpec formation_rve(Formation formation)
+  {
+    RveSpec s    = small_rve(true);
+    s.formation  = formation;
+    s.sigma      = 5e6;
+    s.test_state = {10e6, 1.0, 900.0};
+    return s;
+  }
+
+  double intact_fraction(const PeriodicRve &rve)
+  {
+    const auto &b = rve.system().bonds;
+    return b.i.empty() ? 0.0 : double(b.intact) / double(b.i.size());
+  }
+} // namespace
+
+TEST(PeriodicRve, InSituFormationKeepsItsBondsWhereTheLaboratorySequenceBreaksThem)
+{
+  // The criterion: bonds formed at the in-situ stress are intact after
+  // preparation (>= 90 %); the paper's laboratory sequence (bonded at 0.2 MPa,
+  // consolidated to 5 MPa) breaks most of them, so the same check fails on it.
+  PeriodicRve in_situ(formation_rve(Formation::in_situ)), laboratory(formation_rve(Formation::laboratory));
+  in_situ.prepare();
+  laboratory.prepare();
+  ASSERT_FALSE(in_situ.system().bonds.i.empty());
+  EXPECT_GE(intact_fraction(in_situ), 0.9);
+  EXPECT_LT(intact_fraction(laboratory), 0.9);
+  // Both end at the material point's stress, within the consolidation tolerance.
+  for (const PeriodicRve *r : {&in_situ, &laboratory})
+    {
+      EXPECT_NEAR(r->stress()(0, 0) / 5e6, 1.0, r->spec().stress_tolerance);
+      EXPECT_NEAR(r->stress()(1, 1) / 5e6, 1.0, r->spec().stress_tolerance);
+    }
+  EXPECT_TRUE(in_situ.last_increment().converged);
+}
+
+TEST(PeriodicRve, InSituFormationAtAnAnisotropicStressReachesTheTensorAndKeepsItsBonds)
+{
+  // σ' = (6, 4, 0.3) MPa: the host sand carries it (stress ratio 0.2); the
+  // tensor servo's tolerance is relative per normal component, and for the
+  // shear component relative to the mean (ConsolidateCell's contract).
+  RveSpec         s = formation_rve(Formation::in_situ);
+  PeriodicRve     rve(s);
+  Eigen::Matrix2d target;
+  target << 6e6, 0.3e6, 0.3e6, 4e6;
+  rve.prepare_in_situ(target);
+  const Eigen::Matrix2d sigma = rve.stress();
+  // Twice the tolerance: the tight relaxation after the servo moves σ a little.
+  EXPECT_NEAR(sigma(0, 0) / target(0, 0), 1.0, 2 * s.stress_tolerance);
+  EXPECT_NEAR(sigma(1, 1) / target(1, 1), 1.0, 2 * s.stress_tolerance);
+  EXPECT_NEAR(sigma(0, 1), target(0, 1), 2 * s.stress_tolerance * 5e6);
+  EXPECT_GE(intact_fraction(rve), 0.9);
+}

@@ -28,7 +28,7 @@ namespace mhbs::macro::wellbore
   {
     constexpr int    record_size = 8; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding, DEM points
     constexpr double checkpoint_format =
-        6; // 6: checksummed files, DEM points' last-step breaks (5: adaptive last increment)
+        7; // 7: DEM points' prepared intact-bond fraction (6: checksummed files, last-step breaks)
 
     std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {

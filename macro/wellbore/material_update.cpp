@@ -152,14 +152,36 @@ namespace mhbs::macro::wellbore
     return Utilities::MPI::sum(dem, comm);
   }
 
+  void WellboreProblem::add_intact_fractions(WellboreResult &res) const
+  {
+    // Sums and minima over the DEM points of this rank, then over the ranks.
+    double        prepared = 0, final = 0, prepared_min = 1e300, final_min = 1e300;
+    unsigned long n = 0;
+    for (const GaussPoint *gp : points)
+      if (const MaterialDiagnostics d = gp->model->diagnostics(); std::isfinite(d.prepared_intact_bond_fraction))
+        {
+          prepared += d.prepared_intact_bond_fraction, final += d.intact_bond_fraction, ++n;
+          prepared_min = std::min(prepared_min, d.prepared_intact_bond_fraction);
+          final_min    = std::min(final_min, d.intact_bond_fraction);
+        }
+    n = Utilities::MPI::sum(n, comm);
+    if (n == 0)
+      return;
+    res.prepared_intact_mean = Utilities::MPI::sum(prepared, comm) / double(n);
+    res.final_intact_mean    = Utilities::MPI::sum(final, comm) / double(n);
+    res.prepared_intact_min  = Utilities::MPI::min(prepared_min, comm);
+    res.final_intact_min     = Utilities::MPI::min(final_min, comm);
+  }
+
   void WellboreProblem::add_material_cost(WellboreResult &res) const
   {
     MaterialCost total;
     for (const GaussPoint *gp : points)
       total += gp->model->cost();
-    res.material_updates   = Utilities::MPI::sum(total.updates, comm);
-    res.contact_updates    = Utilities::MPI::sum(total.contact_updates, comm);
-    res.dem_points         = count_dem_points();
+    res.material_updates = Utilities::MPI::sum(total.updates, comm);
+    res.contact_updates  = Utilities::MPI::sum(total.contact_updates, comm);
+    res.dem_points       = count_dem_points();
+    add_intact_fractions(res);
     res.failed_updates     = Utilities::MPI::sum(failed_updates, comm);
     res.inaccurate_updates = Utilities::MPI::sum(inaccurate_updates, comm);
   }

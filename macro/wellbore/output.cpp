@@ -19,7 +19,7 @@ namespace mhbs::macro::wellbore
     struct CellModels
     {
       int    model = -1, first_switch = -1, micro_points = 0;
-      double intact = 0, coordination = 0;
+      double intact = 0, coordination = 0, prepared = 0;
     };
 
     template <class Points>
@@ -33,12 +33,13 @@ namespace mhbs::macro::wellbore
             c.first_switch = c.first_switch < 0 ? s : std::min(c.first_switch, s);
           const MaterialDiagnostics d = gp->model->diagnostics();
           if (std::isfinite(d.intact_bond_fraction))
-            c.intact += d.intact_bond_fraction, c.coordination += d.coordination_number, ++c.micro_points;
+            c.intact += d.intact_bond_fraction, c.coordination += d.coordination_number,
+                c.prepared += d.prepared_intact_bond_fraction, ++c.micro_points;
         }
       if (c.micro_points > 0)
-        c.intact /= c.micro_points, c.coordination /= c.micro_points;
+        c.intact /= c.micro_points, c.coordination /= c.micro_points, c.prepared /= c.micro_points;
       else
-        c.intact = c.coordination = std::numeric_limits<double>::quiet_NaN();
+        c.intact = c.coordination = c.prepared = std::numeric_limits<double>::quiet_NaN();
       return c;
     }
   } // namespace
@@ -156,7 +157,8 @@ namespace mhbs::macro::wellbore
     const auto p0 = gather_profile(theta0_id), p90 = gather_profile(theta90_id);
     // Rank 0 writes; a write error becomes every rank's error (no rank left waiting).
     // Per cell at the last step, for maps: centre, finest model in use, first
-    // switch, intact-bond fraction of its DEM points (NaN: none), yielding fraction.
+    // switch, intact-bond fraction of its DEM points now and after their preparation
+    // (NaN: none), yielding fraction.
     std::vector<double> cells;
     if (!prm.output_directory.empty())
       for (const auto &cell : triangulation.active_cell_iterators())
@@ -168,7 +170,8 @@ namespace mhbs::macro::wellbore
               plastic += gp->model->yielding() ? 1.0 / gps.size() : 0.0;
             const CellModels m = cell_models(gps);
             const Point<dim> c = cell->center();
-            cells.insert(cells.end(), {c[0], c[1], double(m.model), double(m.first_switch), m.intact, plastic});
+            cells.insert(cells.end(),
+                         {c[0], c[1], double(m.model), double(m.first_switch), m.intact, m.prepared, plastic});
           }
     const auto all_cells = Utilities::MPI::gather(comm, cells, 0);
     collectively(comm, [&] {
@@ -203,12 +206,13 @@ namespace mhbs::macro::wellbore
       std::ofstream c(prm.output_directory + "/cells.csv");
       c << "# every cell at the final load step; model ids: see material_model in the VTU files; "
            "switch_step -1: never switched\n"
-        << "x[m],y[m],material_model[-],switch_step[-],intact_bond_fraction[-],yielding_fraction[-]\n";
+        << "x[m],y[m],material_model[-],switch_step[-],intact_bond_fraction[-],prepared_intact_bond_fraction[-],"
+           "yielding_fraction[-]\n";
       c << std::setprecision(8);
       for (const auto &part : all_cells)
-        for (std::size_t i = 0; i + 6 <= part.size(); i += 6)
+        for (std::size_t i = 0; i + 7 <= part.size(); i += 7)
           c << part[i] << ',' << part[i + 1] << ',' << int(part[i + 2]) << ',' << int(part[i + 3]) << ',' << part[i + 4]
-            << ',' << part[i + 5] << '\n';
+            << ',' << part[i + 5] << ',' << part[i + 6] << '\n';
       check(c, prm.output_directory + "/cells.csv");
     });
   }

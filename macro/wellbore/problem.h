@@ -229,6 +229,7 @@ namespace mhbs::macro::wellbore
     void for_each_point(F &&f);
     /// Every point's cost and the number of DEM points, summed over the ranks.
     void add_material_cost(WellboreResult &res) const;
+    void add_intact_fractions(WellboreResult &res) const;
 
     // newton.cpp
     /// δu from the tangent system; a solver's failure is a NumericalFailure (a cutback).
