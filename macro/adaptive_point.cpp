@@ -11,21 +11,20 @@ namespace mhbs::macro
   }
 
   AdaptivePoint::AdaptivePoint(std::unique_ptr<MohrCoulombPoint>         surrogate,
-                               std::shared_ptr<const DemPrototypeSource> dem, double switch_margin, bool switch_ahead)
+                               std::shared_ptr<const DemPrototypeSource> dem,
+                               std::shared_ptr<const SwitchCriterion> criterion, bool switch_ahead)
     : surrogate_(std::move(surrogate))
     , source_(std::move(dem))
-    , margin_(switch_margin)
+    , criterion_(std::move(criterion))
     , ahead_(switch_ahead)
-  {
-    require(margin_ >= 0 && margin_ <= 1, "adaptive/switch_margin", margin_, "allowed: 0 <= margin <= 1");
-  }
+  {}
 
   AdaptivePoint::AdaptivePoint(const AdaptivePoint &o)
     : MaterialPoint(o)
     , surrogate_(std::make_unique<MohrCoulombPoint>(*o.surrogate_))
     , dem_(o.dem_ ? std::make_unique<DemRvePoint>(*o.dem_) : nullptr)
     , source_(o.source_)
-    , margin_(o.margin_)
+    , criterion_(o.criterion_)
     , ahead_(o.ahead_)
     , steps_committed_(o.steps_committed_)
     , switch_step_(o.switch_step_)
@@ -39,11 +38,6 @@ namespace mhbs::macro
     return active().update(d_strain, tangent);
   }
 
-  bool AdaptivePoint::crosses(const MohrCoulombPoint &committed) const
-  {
-    return committed.yielding() || committed.yield_margin() >= -margin_;
-  }
-
   void AdaptivePoint::switch_to_dem()
   {
     surrogate_->rollback();
@@ -55,11 +49,7 @@ namespace mhbs::macro
   {
     if (dem_)
       return false;
-    // The mobilised strength of the trial state: the surrogate's margin is of
-    // its committed stress, so ask a committed copy.
-    MohrCoulombPoint trial(*surrogate_);
-    trial.commit();
-    if (!crosses(trial))
+    if (!criterion_->crosses(*surrogate_)) // the converged trial state of the step
       return false;
     switch_to_dem();
     return true;
@@ -75,8 +65,7 @@ namespace mhbs::macro
     trial.rollback();
     if (trial.update(increment_ratio * last_increment_, TangentRequest::none).status == UpdateStatus::failed)
       return false; // no prediction: the check after the step decides
-    trial.commit();
-    if (!crosses(trial))
+    if (!criterion_->crosses(trial))
       return false;
     switch_to_dem();
     return true;

@@ -4,8 +4,9 @@
 // The criterion is the surrogate's mobilised strength. With t = τ_max of the
 // in-plane stress and t_f = c cos φ + s sin φ its Mohr–Coulomb strength at the
 // mean stress s, the point switches when t / t_f ≥ 1 − m (m: switch_margin),
-// i.e. yield_margin() = t/t_f − 1 ≥ −m, evaluated on the converged trial state
-// of a load step. Why this is safe: inside t/t_f < 1 − m the surrogate is
+// i.e. the surrogate's trial_yield_margin() = t/t_f − 1 ≥ −m, evaluated on the
+// converged trial state of a load step (MobilisedStrengthCriterion, behind the
+// SwitchCriterion interface of macro/switch_criterion.h). Why this is safe: inside t/t_f < 1 − m the surrogate is
 // elastic, and a bonded DEM sample is near-linear there too (bonds break first
 // near the peak: 0.007 % RVE error before breaks, README "The RVE"), so the
 // surrogate's error is its elastic-constant error; where bonds break and the
@@ -28,6 +29,7 @@
 #include "macro/dem_rve_point.h"
 #include "macro/material_point.h"
 #include "macro/mohr_coulomb.h"
+#include "macro/switch_criterion.h"
 
 #include <functional>
 #include <memory>
@@ -55,10 +57,10 @@ namespace mhbs::macro
   {
   public:
     /// `surrogate`: the point's Mohr–Coulomb model at the in-situ stress; `dem`:
-    /// where its RVE comes from; `switch_margin` m ∈ [0, 1] (1: switch at the
-    /// first load step, adaptive = full DEM).
+    /// where its RVE comes from; `criterion`: when it switches, asked with the
+    /// surrogate's trial state (e.g. MobilisedStrengthCriterion).
     AdaptivePoint(std::unique_ptr<MohrCoulombPoint> surrogate, std::shared_ptr<const DemPrototypeSource> dem,
-                  double switch_margin, bool switch_ahead = true);
+                  std::shared_ptr<const SwitchCriterion> criterion, bool switch_ahead = true);
     AdaptivePoint(const AdaptivePoint &o);
 
     bool refine_if_needed() override;
@@ -96,15 +98,13 @@ namespace mhbs::macro
   private:
     MaterialPoint       &active() { return dem_ ? static_cast<MaterialPoint &>(*dem_) : *surrogate_; }
     const MaterialPoint &active() const { return dem_ ? static_cast<const MaterialPoint &>(*dem_) : *surrogate_; }
-    /// Whether a surrogate state (trial committed) mobilises the switch criterion.
-    bool crosses(const MohrCoulombPoint &committed) const;
     /// Switches to a copy of the RVE consolidated to the committed stress.
     void switch_to_dem();
 
     std::unique_ptr<MohrCoulombPoint>         surrogate_;
     std::unique_ptr<DemRvePoint>              dem_; ///< null until the switch
     std::shared_ptr<const DemPrototypeSource> source_;
-    double                                    margin_;
+    std::shared_ptr<const SwitchCriterion>    criterion_;
     bool                                      ahead_;
     int                                       steps_committed_ = 0, switch_step_ = -1;
     Mandel6 trial_increment_ = Mandel6::Zero(); ///< the strain increment of the trial state

@@ -51,8 +51,10 @@ namespace mhbs::macro
     {
       auto dem = std::make_shared<DemPrototypeSource>(
           [spec, sigma0, realisation] { return dem_rve_point(spec, sigma0, realisation); });
-      return std::make_unique<AdaptivePoint>(mohr_coulomb_point(spec, sigma0, h), std::move(dem), spec.switch_margin,
-                                             spec.switch_ahead);
+      auto surrogate = mohr_coulomb_point(spec, sigma0, h);
+      return std::make_unique<AdaptivePoint>(
+          std::move(surrogate), std::move(dem), std::make_shared<MobilisedStrengthCriterion>(spec.switch_margin),
+          spec.switch_ahead);
     }
   } // namespace
 

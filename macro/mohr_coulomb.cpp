@@ -383,13 +383,16 @@ namespace mhbs::macro
     return out;
   }
 
-  double MohrCoulombPoint::yield_margin() const
+  double MohrCoulombPoint::yield_margin() const { return margin_of(sigma_n_, eps_p_n_); }
+
+  double MohrCoulombPoint::trial_yield_margin() const { return margin_of(sigma_, eps_p_); }
+
+  double MohrCoulombPoint::margin_of(const Mandel6 &s, double eps_p) const
   {
-    const Mandel6 &s   = sigma_n_;
-    const double   phi = m_.phi_deg * M_PI / 180, c = m_.cohesion(eps_p_n_);
-    const double   sm  = -0.5 * (s[0] + s[1]);
-    const double   tau = std::hypot(0.5 * (s[0] - s[1]), s[5] / std::sqrt(2.0));
-    const double   ref = 2 * c * std::cos(phi) + 2 * sm * std::sin(phi);
+    const double phi = m_.phi_deg * M_PI / 180, c = m_.cohesion(eps_p);
+    const double sm  = -0.5 * (s[0] + s[1]);
+    const double tau = std::hypot(0.5 * (s[0] - s[1]), s[5] / std::sqrt(2.0));
+    const double ref = 2 * c * std::cos(phi) + 2 * sm * std::sin(phi);
     return (2 * tau - 2 * sm * std::sin(phi) - 2 * c * std::cos(phi)) / (ref > 0 ? ref : 1.0);
   }
 

@@ -113,7 +113,10 @@ namespace mhbs::macro
     /// radius of the in-plane Mohr circle and c the committed cohesion: the yield
     /// function of plane strain while σz is the intermediate stress, and smooth in
     /// r across the elastic zone around a wellbore.
-    double                         yield_margin() const override;
+    double yield_margin() const override;
+    /// The same margin of the trial state (its stress and cohesion): what the
+    /// last update() reached, before commit() (the adaptive switch asks it).
+    double                         trial_yield_margin() const;
     Tangent6                       elastic_tangent() const override { return C_; }
     const char                    *model_name() const override { return "mohr_coulomb"; }
     std::unique_ptr<MaterialPoint> clone() const override;
@@ -134,6 +137,9 @@ namespace mhbs::macro
     MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) override;
 
   private:
+    /// yield_margin() of stress `s` at ε̄p = `eps_p`.
+    double margin_of(const Mandel6 &s, double eps_p) const;
+
     MohrCoulombMaterial m_;
     Tangent6            C_, S_; // elastic stiffness and compliance
     Mandel6             sigma_n_, sigma_;
