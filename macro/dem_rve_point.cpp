@@ -175,9 +175,9 @@ namespace mhbs::macro
     f.write("point_tangent", values(C_.data(), 36));
     f.write("point_reference", values(rve_reference_.data(), 4));
     f.set_attribute("point_nu_zz", nu_zz_);
-    f.set_attribute("point_breaks_committed", double(breaks_committed_));
-    f.set_attribute("point_breaks_committed_step", double(breaks_committed_step_));
-    f.set_attribute("point_contact_updates", double(contact_updates_));
+    f.set_integer_attribute("point_breaks_committed", std::int64_t(breaks_committed_));
+    f.set_integer_attribute("point_breaks_committed_step", std::int64_t(breaks_committed_step_));
+    f.set_integer_attribute("point_contact_updates", std::int64_t(contact_updates_));
     return {model_name(), f.reals(), f.integers()};
   }
 
@@ -192,9 +192,9 @@ namespace mhbs::macro
     assign(C_, f.read("point_tangent"));
     assign(rve_reference_, f.read("point_reference"));
     nu_zz_                 = f.attribute("point_nu_zz");
-    breaks_committed_      = std::size_t(f.attribute("point_breaks_committed"));
-    breaks_committed_step_ = std::size_t(f.attribute("point_breaks_committed_step"));
-    contact_updates_       = std::uint64_t(f.attribute("point_contact_updates"));
+    breaks_committed_      = std::size_t(f.integer_attribute("point_breaks_committed"));
+    breaks_committed_step_ = std::size_t(f.integer_attribute("point_breaks_committed_step"));
+    contact_updates_       = std::uint64_t(f.integer_attribute("point_contact_updates"));
     sigma_                 = sigma_n_;
     applied_               = Mandel6::Zero();
     breaks_last_           = breaks_committed_step_; // yielding() is the committed step's, as before the save

@@ -6,6 +6,7 @@
 
 #include "macro/material_point.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,10 +14,10 @@ namespace mhbs::macro
 {
   struct StateArchive
   {
-    std::vector<std::string> models;   ///< distinct model names
-    std::vector<double>      index;    ///< per state: model index, reals, integers
-    std::vector<double>      reals;    ///< all states' reals, in order
-    std::vector<double>      integers; ///< all states' integers (exact as doubles below 2^53)
+    std::vector<std::string>  models;   ///< distinct model names
+    std::vector<std::int64_t> index;    ///< per state: model index, reals, integers
+    std::vector<double>       reals;    ///< all states' reals, in order
+    std::vector<std::int64_t> integers; ///< all states' integers, in order
 
     void        add(const ModelState &state);
     std::size_t size() const { return index.size() / 3; }

@@ -100,60 +100,113 @@ namespace mhbs
     return "";
   }
 
+  namespace
+  {
+    void write_dataset(hid_t file, const std::string &path, const std::string &name, hid_t type, std::size_t count,
+                       const void *data)
+    {
+      const hsize_t n     = count;
+      const hid_t   space = H5Screate_simple(1, &n, nullptr);
+      const hid_t   set   = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      const herr_t  err   = set < 0 ? -1 : H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+      if (set >= 0)
+        H5Dclose(set);
+      H5Sclose(space);
+      if (err < 0)
+        throw InputError("cannot write dataset '" + name + "' to '" + path + "'");
+    }
+
+    /// The dataset as `type`; an integer one only from an integer dataset (a
+    /// count written as a double is a file of another format).
+    template <class T>
+    std::vector<T> read_dataset(hid_t file, const std::string &path, const std::string &name, hid_t type)
+    {
+      const hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+      if (set < 0)
+        throw InputError("checkpoint '" + path + "' has no dataset '" + name + "'");
+      const hid_t stored   = H5Dget_type(set);
+      const bool  integral = H5Tget_class(stored) == H5T_INTEGER;
+      H5Tclose(stored);
+      const hid_t space = H5Dget_space(set);
+      hsize_t     n     = 0;
+      H5Sget_simple_extent_dims(space, &n, nullptr);
+      std::vector<T> data(n);
+      const bool     convertible = integral || H5Tget_class(type) != H5T_INTEGER;
+      const herr_t   err         = convertible ? H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) : -1;
+      H5Sclose(space);
+      H5Dclose(set);
+      if (err < 0)
+        throw InputError("cannot read dataset '" + name + "' of '" + path + "'" +
+                         (convertible ? "" : ": it is not an integer dataset"));
+      return data;
+    }
+
+    void write_attribute(hid_t file, const std::string &path, const std::string &name, hid_t type, const void *value)
+    {
+      const hid_t  space = H5Screate(H5S_SCALAR);
+      const hid_t  attr  = H5Acreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+      const herr_t err   = attr < 0 ? -1 : H5Awrite(attr, type, value);
+      if (attr >= 0)
+        H5Aclose(attr);
+      H5Sclose(space);
+      if (err < 0)
+        throw InputError("cannot write attribute '" + name + "' to '" + path + "'");
+    }
+
+    void read_attribute(hid_t file, const std::string &path, const std::string &name, hid_t type, void *value)
+    {
+      const hid_t attr = H5Aopen(file, name.c_str(), H5P_DEFAULT);
+      if (attr < 0 || H5Aread(attr, type, value) < 0)
+        {
+          if (attr >= 0)
+            H5Aclose(attr);
+          throw InputError("checkpoint '" + path + "' has no attribute '" + name + "'");
+        }
+      H5Aclose(attr);
+    }
+  } // namespace
+
   void Hdf5File::write(const std::string &name, const std::vector<double> &data)
   {
-    const hsize_t n     = data.size();
-    const hid_t   space = H5Screate_simple(1, &n, nullptr);
-    const hid_t   set =
-        H5Dcreate2(hid_t(id_), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t err = set < 0 ? -1 : H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-    if (set >= 0)
-      H5Dclose(set);
-    H5Sclose(space);
-    if (err < 0)
-      throw InputError("cannot write dataset '" + name + "' to '" + path_ + "'");
+    write_dataset(hid_t(id_), path_, name, H5T_NATIVE_DOUBLE, data.size(), data.data());
   }
 
   std::vector<double> Hdf5File::read(const std::string &name) const
   {
-    const hid_t set = H5Dopen2(hid_t(id_), name.c_str(), H5P_DEFAULT);
-    if (set < 0)
-      throw InputError("checkpoint '" + path_ + "' has no dataset '" + name + "'");
-    const hid_t space = H5Dget_space(set);
-    hsize_t     n     = 0;
-    H5Sget_simple_extent_dims(space, &n, nullptr);
-    std::vector<double> data(n);
-    const herr_t        err = H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-    H5Sclose(space);
-    H5Dclose(set);
-    if (err < 0)
-      throw InputError("cannot read dataset '" + name + "' of '" + path_ + "'");
-    return data;
+    return read_dataset<double>(hid_t(id_), path_, name, H5T_NATIVE_DOUBLE);
+  }
+
+  void Hdf5File::write_integers(const std::string &name, const std::vector<std::int64_t> &data)
+  {
+    write_dataset(hid_t(id_), path_, name, H5T_NATIVE_INT64, data.size(), data.data());
+  }
+
+  std::vector<std::int64_t> Hdf5File::read_integers(const std::string &name) const
+  {
+    return read_dataset<std::int64_t>(hid_t(id_), path_, name, H5T_NATIVE_INT64);
   }
 
   void Hdf5File::set_attribute(const std::string &name, double value)
   {
-    const hid_t  space = H5Screate(H5S_SCALAR);
-    const hid_t  attr  = H5Acreate2(hid_t(id_), name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
-    const herr_t err   = attr < 0 ? -1 : H5Awrite(attr, H5T_NATIVE_DOUBLE, &value);
-    if (attr >= 0)
-      H5Aclose(attr);
-    H5Sclose(space);
-    if (err < 0)
-      throw InputError("cannot write attribute '" + name + "' to '" + path_ + "'");
+    write_attribute(hid_t(id_), path_, name, H5T_NATIVE_DOUBLE, &value);
   }
 
   double Hdf5File::attribute(const std::string &name) const
   {
-    const hid_t attr = H5Aopen(hid_t(id_), name.c_str(), H5P_DEFAULT);
-    double      v    = 0;
-    if (attr < 0 || H5Aread(attr, H5T_NATIVE_DOUBLE, &v) < 0)
-      {
-        if (attr >= 0)
-          H5Aclose(attr);
-        throw InputError("checkpoint '" + path_ + "' has no attribute '" + name + "'");
-      }
-    H5Aclose(attr);
+    double v = 0;
+    read_attribute(hid_t(id_), path_, name, H5T_NATIVE_DOUBLE, &v);
+    return v;
+  }
+
+  void Hdf5File::set_integer_attribute(const std::string &name, std::int64_t value)
+  {
+    write_attribute(hid_t(id_), path_, name, H5T_NATIVE_INT64, &value);
+  }
+
+  std::int64_t Hdf5File::integer_attribute(const std::string &name) const
+  {
+    std::int64_t v = 0;
+    read_attribute(hid_t(id_), path_, name, H5T_NATIVE_INT64, &v);
     return v;
   }
 

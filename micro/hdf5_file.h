@@ -1,4 +1,4 @@
-// A minimal HDF5 file of named double arrays and scalar and text attributes — enough for
+// A minimal HDF5 file of named double and integer arrays, scalar and text attributes — enough for
 // checkpoints (wellbore state, RVE states). Serial HDF5 API; with Debian's
 // parallel HDF5 each rank writes its own file. Errors throw mhbs::InputError.
 //
@@ -8,6 +8,7 @@
 // is refused instead of read (HDF5 checks only parts of its own metadata).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,12 @@ namespace mhbs
     std::vector<double> read(const std::string &name) const;
     void                set_attribute(const std::string &name, double value);
     double              attribute(const std::string &name) const;
+    /// 64-bit integer datasets and attributes (counts, ids, flags); reading an
+    /// integer dataset that was written as doubles is refused.
+    void                      write_integers(const std::string &name, const std::vector<std::int64_t> &data);
+    std::vector<std::int64_t> read_integers(const std::string &name) const;
+    void                      set_integer_attribute(const std::string &name, std::int64_t value);
+    std::int64_t              integer_attribute(const std::string &name) const;
     /// Text attributes (run identity, the parameters that define a problem).
     void        set_text_attribute(const std::string &name, const std::string &value);
     std::string text_attribute(const std::string &name) const;

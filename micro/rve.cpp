@@ -261,22 +261,23 @@ namespace mhbs::micro
 
   namespace
   {
+    // Indices, counts, modes and flags are stored as integers.
     template <class T>
-    std::vector<double> as_doubles(const std::vector<T> &v)
+    std::vector<std::int64_t> as_integers(const std::vector<T> &v)
     {
-      return std::vector<double>(v.begin(), v.end());
+      return std::vector<std::int64_t>(v.begin(), v.end());
     }
     template <class T>
-    void from_doubles(const std::vector<double> &d, std::vector<T> &v)
+    void from_integers(const std::vector<std::int64_t> &d, std::vector<T> &v)
     {
       v.resize(d.size());
       for (std::size_t k = 0; k < d.size(); ++k)
         v[k] = static_cast<T>(d[k]);
     }
-    template <class Obj, class F>
-    std::vector<double> field(const std::vector<Obj> &v, F f)
+    template <class R = double, class Obj, class F>
+    std::vector<R> field(const std::vector<Obj> &v, F f)
     {
-      std::vector<double> d(v.size());
+      std::vector<R> d(v.size());
       for (std::size_t k = 0; k < v.size(); ++k)
         d[k] = f(v[k]);
       return d;
@@ -310,9 +311,9 @@ namespace mhbs::micro
   void write_state(Sink &f, const PeriodicSystem &s)
   {
     for_each_array(s, [&](const char *name, const std::vector<double> &v) { f.write(name, v); });
-    f.write("pairs_i", as_doubles(s.pairs.i)), f.write("pairs_j", as_doubles(s.pairs.j));
+    f.write_integers("pairs_i", as_integers(s.pairs.i)), f.write_integers("pairs_j", as_integers(s.pairs.j));
     const auto &b = s.bonds;
-    f.write("bonds_i", as_doubles(b.i)), f.write("bonds_j", as_doubles(b.j));
+    f.write_integers("bonds_i", as_integers(b.i)), f.write_integers("bonds_j", as_integers(b.j));
     f.write("bonds_kn", field(b.params, [](auto &x) { return x.kn; }));
     f.write("bonds_ks", field(b.params, [](auto &x) { return x.ks; }));
     f.write("bonds_kr", field(b.params, [](auto &x) { return x.kr; }));
@@ -322,26 +323,27 @@ namespace mhbs::micro
     f.write("bonds_Fn", field(b.state, [](auto &x) { return x.Fn; }));
     f.write("bonds_Fs", field(b.state, [](auto &x) { return x.Fs; }));
     f.write("bonds_M", field(b.state, [](auto &x) { return x.M; }));
-    f.write("bonds_intact", field(b.state, [](auto &x) { return x.intact ? 1.0 : 0.0; }));
-    f.write("bonds_mode", field(b.mode, [](auto x) { return double(static_cast<int>(x)); }));
-    f.write("bonds_fresh_break", as_doubles(b.fresh_break));
-    f.write("breaks_step", field(b.breaks, [](auto &x) { return double(x.step); }));
+    f.write_integers("bonds_intact", field<std::int64_t>(b.state, [](auto &x) { return x.intact ? 1 : 0; }));
+    f.write_integers("bonds_mode", field<std::int64_t>(b.mode, [](auto x) { return static_cast<int>(x); }));
+    f.write_integers("bonds_fresh_break", as_integers(b.fresh_break));
+    f.write_integers("breaks_step", field<std::int64_t>(b.breaks, [](auto &x) { return x.step; }));
     f.write("breaks_time", field(b.breaks, [](auto &x) { return x.time; }));
     f.write("breaks_x", field(b.breaks, [](auto &x) { return x.x; }));
     f.write("breaks_y", field(b.breaks, [](auto &x) { return x.y; }));
-    f.write("breaks_bond", field(b.breaks, [](auto &x) { return double(x.bond); }));
-    f.write("breaks_mode", field(b.breaks, [](auto &x) { return double(static_cast<int>(x.mode)); }));
+    f.write_integers("breaks_bond", field<std::int64_t>(b.breaks, [](auto &x) { return x.bond; }));
+    f.write_integers("breaks_mode", field<std::int64_t>(b.breaks, [](auto &x) { return static_cast<int>(x.mode); }));
     f.write("cell_H", matrix(s.cell.H)), f.write("cell_L", matrix(s.cell.L));
     const auto ref = s.neighbour_reference();
     f.write("reference_x", ref.x), f.write("reference_y", ref.y);
     f.write("reference_H_inv", matrix(ref.boundary.H_inv));
     f.set_attribute("reference_reach", ref.reach);
-    f.set_attribute("bonds_intact", double(b.intact));
+    f.set_integer_attribute("bonds_intact", std::int64_t(b.intact));
     f.set_attribute("contact_kn", s.contact.kn), f.set_attribute("contact_ks", s.contact.ks);
     f.set_attribute("contact_mu", s.contact.mu), f.set_attribute("damping", s.damping);
     f.set_attribute("skin", s.skin), f.set_attribute("dt", s.dt), f.set_attribute("time", s.time);
-    f.set_attribute("steps", double(s.steps)), f.set_attribute("contact_updates", double(s.contact_updates));
-    f.set_attribute("rebuilds", double(s.rebuilds));
+    f.set_integer_attribute("steps", std::int64_t(s.steps));
+    f.set_integer_attribute("contact_updates", std::int64_t(s.contact_updates));
+    f.set_integer_attribute("rebuilds", std::int64_t(s.rebuilds));
   }
 
   template <class Source>
@@ -350,27 +352,29 @@ namespace mhbs::micro
     PeriodicSystem s;
     s.threads = out.threads, s.parallel_min_items = out.parallel_min_items; // run settings, not state
     for_each_array(s, [&](const char *name, std::vector<double> &v) { v = f.read(name); });
-    from_doubles(f.read("pairs_i"), s.pairs.i), from_doubles(f.read("pairs_j"), s.pairs.j);
+    from_integers(f.read_integers("pairs_i"), s.pairs.i), from_integers(f.read_integers("pairs_j"), s.pairs.j);
     auto &b = s.bonds;
-    from_doubles(f.read("bonds_i"), b.i), from_doubles(f.read("bonds_j"), b.j);
+    from_integers(f.read_integers("bonds_i"), b.i), from_integers(f.read_integers("bonds_j"), b.j);
     const std::size_t nb = b.i.size();
     b.params.resize(nb), b.state.resize(nb), b.mode.resize(nb);
     const auto kn = f.read("bonds_kn"), ks = f.read("bonds_ks"), kr = f.read("bonds_kr"), Rt = f.read("bonds_R_tb"),
                Rc = f.read("bonds_R_cb"), w = f.read("bonds_width"), Fn = f.read("bonds_Fn"), Fs = f.read("bonds_Fs"),
-               M = f.read("bonds_M"), in = f.read("bonds_intact"), mode = f.read("bonds_mode");
+               M  = f.read("bonds_M");
+    const auto in = f.read_integers("bonds_intact"), mode = f.read_integers("bonds_mode");
     for (std::size_t k = 0; k < nb; ++k)
       {
         b.params[k] = {kn[k], ks[k], kr[k], Rt[k], Rc[k], w[k]};
         b.state[k]  = {Fn[k], Fs[k], M[k], in[k] != 0};
         b.mode[k]   = static_cast<BreakMode>(static_cast<int>(mode[k]));
       }
-    from_doubles(f.read("bonds_fresh_break"), b.fresh_break);
-    const auto bs = f.read("breaks_step"), bt = f.read("breaks_time"), bx = f.read("breaks_x"), by = f.read("breaks_y"),
-               bb = f.read("breaks_bond"), bm = f.read("breaks_mode");
+    from_integers(f.read_integers("bonds_fresh_break"), b.fresh_break);
+    const auto bt = f.read("breaks_time"), bx = f.read("breaks_x"), by = f.read("breaks_y");
+    const auto bs = f.read_integers("breaks_step"), bb = f.read_integers("breaks_bond"),
+               bm = f.read_integers("breaks_mode");
     for (std::size_t k = 0; k < bs.size(); ++k)
       b.breaks.push_back({static_cast<std::uint64_t>(bs[k]), bt[k], bx[k], by[k], static_cast<std::uint32_t>(bb[k]),
                           static_cast<BreakMode>(static_cast<int>(bm[k]))});
-    b.intact = static_cast<std::size_t>(f.attribute("bonds_intact"));
+    b.intact = static_cast<std::size_t>(f.integer_attribute("bonds_intact"));
     double H[2][2];
     matrix(f.read("cell_H"), H);
     s.cell.set_cell(H[0][0], H[0][1], H[1][0], H[1][1]);
@@ -378,9 +382,9 @@ namespace mhbs::micro
     s.contact.kn = f.attribute("contact_kn"), s.contact.ks = f.attribute("contact_ks");
     s.contact.mu = f.attribute("contact_mu"), s.damping = f.attribute("damping");
     s.skin = f.attribute("skin"), s.dt = f.attribute("dt"), s.time = f.attribute("time");
-    s.steps           = static_cast<std::uint64_t>(f.attribute("steps"));
-    s.contact_updates = static_cast<std::uint64_t>(f.attribute("contact_updates"));
-    s.rebuilds        = static_cast<std::uint64_t>(f.attribute("rebuilds"));
+    s.steps           = static_cast<std::uint64_t>(f.integer_attribute("steps"));
+    s.contact_updates = static_cast<std::uint64_t>(f.integer_attribute("contact_updates"));
+    s.rebuilds        = static_cast<std::uint64_t>(f.integer_attribute("rebuilds"));
     PeriodicSystem::NeighbourReference ref;
     ref.x = f.read("reference_x"), ref.y = f.read("reference_y");
     matrix(f.read("reference_H_inv"), ref.boundary.H_inv);

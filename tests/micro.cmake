@@ -20,3 +20,6 @@ mhbs_add_test(test_thread_team LABELS unit SOURCES test_thread_team.cpp LIBS mhb
 
 # Checksummed, synced files: HDF5 checkpoints and RVE states.
 mhbs_add_test(test_durable_file LABELS unit SOURCES test_durable_file.cpp LIBS mhbs_micro)
+
+# Integers stored as integers in state records and HDF5 files.
+mhbs_add_test(test_integer_state LABELS unit SOURCES test_integer_state.cpp LIBS mhbs_micro)

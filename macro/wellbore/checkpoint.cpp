@@ -26,9 +26,11 @@ namespace mhbs::macro::wellbore
 
   namespace
   {
-    constexpr int    record_size = 8; // λ, mud pressure, closure mean/θ0/θ90, Newton, yielding, DEM points
-    constexpr double checkpoint_format =
-        6; // 6: checksummed files, DEM points' last-step breaks (5: adaptive last increment)
+    constexpr int record_size = 5; // λ, mud pressure, closure mean/θ0/θ90
+    constexpr int counts_size = 3; // Newton iterations, yielding points, DEM points
+    // 7: counts, ids and flags as integer datasets and attributes; 6: checksummed
+    // files, DEM points' last-step breaks (5: adaptive last increment).
+    constexpr std::int64_t checkpoint_format = 7;
 
     std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {
@@ -72,40 +74,45 @@ namespace mhbs::macro::wellbore
   {
     if (prm.output_directory.empty())
       return;
-    TimerOutput::Scope  scope(timer, "checkpoint");
-    std::vector<double> u, steps;
+    TimerOutput::Scope        scope(timer, "checkpoint");
+    std::vector<double>       u, steps;
+    std::vector<std::int64_t> counts;
     for (const auto i : locally_owned)
       u.push_back(u_committed_owned[i]);
     StateArchive states;
     for (const GaussPoint *gp : points)
       states.add(gp->model->save_state());
     for (const auto &r : res.steps)
-      steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y,
-                                 double(r.newton_iterations), double(r.yielding_points), double(r.dem_points)});
+      {
+        steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y});
+        counts.insert(counts.end(),
+                      {std::int64_t(r.newton_iterations), std::int64_t(r.yielding_points), std::int64_t(r.dem_points)});
+      }
     const std::string name = checkpoint_name(prm.output_directory, step, rank);
     collectively(comm, [&] {
       {
         Hdf5File f(name + ".part", Hdf5File::Mode::write);
-        f.set_attribute("format", checkpoint_format);
+        f.set_integer_attribute("format", checkpoint_format);
         f.set_text_attribute("run_id", run_id);
         f.set_text_attribute("parameters", join_parameters(prm.problem_parameters));
-        f.set_attribute("ranks", Utilities::MPI::n_mpi_processes(comm));
-        f.set_attribute("dofs", dof_handler.n_dofs());
-        f.set_attribute("cells", triangulation.n_global_active_cells());
-        f.set_attribute("step", step);
+        f.set_integer_attribute("ranks", Utilities::MPI::n_mpi_processes(comm));
+        f.set_integer_attribute("dofs", std::int64_t(dof_handler.n_dofs()));
+        f.set_integer_attribute("cells", std::int64_t(triangulation.n_global_active_cells()));
+        f.set_integer_attribute("step", step);
         f.set_attribute("lambda", lambda);
         f.set_attribute("d_lambda", d_lambda);
-        f.set_attribute("cutbacks", res.cutbacks);
-        f.set_attribute("switches", double(res.switches));
-        f.set_attribute("switches_ahead", double(res.switches_ahead));
-        f.set_attribute("recomputed_steps", double(res.recomputed_steps));
-        f.set_attribute("newton_iterations", res.total_newton_iterations);
+        f.set_integer_attribute("cutbacks", res.cutbacks);
+        f.set_integer_attribute("switches", std::int64_t(res.switches));
+        f.set_integer_attribute("switches_ahead", std::int64_t(res.switches_ahead));
+        f.set_integer_attribute("recomputed_steps", std::int64_t(res.recomputed_steps));
+        f.set_integer_attribute("newton_iterations", res.total_newton_iterations);
         f.write("displacement", u);
         f.set_text_attribute("gauss_point_models", states.models_text());
-        f.write("gauss_point_index", states.index);
+        f.write_integers("gauss_point_index", states.index);
         f.write("gauss_point_reals", states.reals);
-        f.write("gauss_point_integers", states.integers);
+        f.write_integers("gauss_point_integers", states.integers);
         f.write("load_steps", steps);
+        f.write_integers("load_step_counts", counts);
         f.write("vtu_steps", vtu_steps);
         f.close(); // checksummed and on disk before the rename publishes it
       }
@@ -206,13 +213,14 @@ namespace mhbs::macro::wellbore
   {
     const std::string dir    = prm.restart_directory;
     auto              refuse = [&](const std::string &why) { throw InputError("restart/directory", dir, why); };
-    if (!f.has_attribute("format") || f.attribute("format") != checkpoint_format)
+    // Read as a double: older formats stored it so.
+    if (!f.has_attribute("format") || f.attribute("format") != double(checkpoint_format))
       refuse("its checkpoint is of an older format; allowed: a checkpoint of this mhbs version");
-    const double ranks = f.attribute("ranks"), dofs = f.attribute("dofs");
-    if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != dof_handler.n_dofs())
-      refuse("its checkpoint has " + std::to_string(long(dofs)) + " dofs on " + std::to_string(long(ranks)) +
+    const std::int64_t ranks = f.integer_attribute("ranks"), dofs = f.integer_attribute("dofs");
+    if (ranks != Utilities::MPI::n_mpi_processes(comm) || dofs != std::int64_t(dof_handler.n_dofs()))
+      refuse("its checkpoint has " + std::to_string(dofs) + " dofs on " + std::to_string(ranks) +
              " ranks; allowed: the same mesh parameters and mpirun -np as the run that wrote it");
-    if (f.attribute("step") != chosen)
+    if (f.integer_attribute("step") != std::int64_t(chosen))
       refuse("the checkpoint file " + checkpoint_name(dir, chosen, rank) +
              " holds another step; allowed: files written by mhbs");
     // The problem must be the one the checkpoint belongs to.
@@ -237,16 +245,17 @@ namespace mhbs::macro::wellbore
                                      WellboreResult &res)
   {
     auto refuse  = [&](const std::string &why) { throw InputError("restart/directory", prm.restart_directory, why); };
-    step         = unsigned(f.attribute("step"));
+    step         = unsigned(f.integer_attribute("step"));
     lambda       = f.attribute("lambda");
     d_lambda     = f.attribute("d_lambda");
-    res.cutbacks = unsigned(f.attribute("cutbacks"));
-    res.switches = static_cast<unsigned long>(f.attribute("switches"));
-    res.switches_ahead          = static_cast<unsigned long>(f.attribute("switches_ahead"));
-    res.recomputed_steps        = static_cast<unsigned long>(f.attribute("recomputed_steps"));
-    res.total_newton_iterations = unsigned(f.attribute("newton_iterations"));
+    res.cutbacks = unsigned(f.integer_attribute("cutbacks"));
+    res.switches = static_cast<unsigned long>(f.integer_attribute("switches"));
+    res.switches_ahead          = static_cast<unsigned long>(f.integer_attribute("switches_ahead"));
+    res.recomputed_steps        = static_cast<unsigned long>(f.integer_attribute("recomputed_steps"));
+    res.total_newton_iterations = unsigned(f.integer_attribute("newton_iterations"));
     const auto u = f.read("displacement"), steps = f.read("load_steps");
-    vtu_steps = f.read("vtu_steps");
+    const auto counts = f.read_integers("load_step_counts");
+    vtu_steps         = f.read("vtu_steps");
     if (u.size() != locally_owned.n_elements())
       refuse("its checkpoint does not match this rank's mesh part; allowed: the same mesh and -np");
     std::size_t k = 0;
@@ -254,9 +263,9 @@ namespace mhbs::macro::wellbore
       u_owned[i] = u[k++];
     StateArchive states;
     states.set_models_text(f.text_attribute("gauss_point_models"));
-    states.index    = f.read("gauss_point_index");
+    states.index    = f.read_integers("gauss_point_index");
     states.reals    = f.read("gauss_point_reals");
-    states.integers = f.read("gauss_point_integers");
+    states.integers = f.read_integers("gauss_point_integers");
     // Each state names its model: a point whose model switched since the
     // start (an adaptive run) gets that model back.
     StateArchive::Reader reader(states);
@@ -269,13 +278,15 @@ namespace mhbs::macro::wellbore
       }
     if (!reader.at_end())
       refuse("its Gauss-point states outnumber the Gauss points; allowed: the same mesh and -np");
-    for (std::size_t i = 0; i + record_size <= steps.size(); i += record_size)
+    if (steps.size() / record_size != counts.size() / counts_size)
+      refuse("its checkpoint's load-step records are inconsistent; allowed: files written by mhbs");
+    for (std::size_t i = 0, c = 0; i + record_size <= steps.size(); i += record_size, c += counts_size)
       {
         LoadStepRecord r;
         r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
         r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
-        r.newton_iterations = unsigned(steps[i + 5]), r.yielding_points = unsigned(steps[i + 6]);
-        r.dem_points = static_cast<unsigned long>(steps[i + 7]);
+        r.newton_iterations = unsigned(counts[c]), r.yielding_points = unsigned(counts[c + 1]);
+        r.dem_points = static_cast<unsigned long>(counts[c + 2]);
         res.steps.push_back(r);
       }
   }
