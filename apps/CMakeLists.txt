@@ -2,10 +2,7 @@
 # deal_ii_setup_target() uses the plain target_link_libraries signature, so deal.II
 # targets here do too.
 add_library(mhbs_app STATIC
-  parameter_set.cpp
   output_directory.cpp
-  state_parameters.cpp
-  rve_parameters.cpp
   command_laws.cpp
   command_biaxial.cpp
   command_wellbore.cpp

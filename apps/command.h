@@ -3,7 +3,7 @@
 #pragma once
 
 #include "apps/output_directory.h"
-#include "apps/parameter_set.h"
+#include "micro/parameter_set.h"
 
 #include <nlohmann/json.hpp>
 

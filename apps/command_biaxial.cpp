@@ -2,7 +2,7 @@
 // snapshots / summary.json. The tests are micro/biaxial_series.
 #include "apps/command_biaxial.h"
 
-#include "apps/state_parameters.h"
+#include "fit/state_parameters.h"
 #include "micro/biaxial_series.h"
 #include "micro/dem/vtk.h"
 #include "micro/input_error.h"
@@ -121,7 +121,7 @@ namespace mhbs::app
     micro::BiaxialSpec read_biaxial_spec(const ParameterSet &prm, const micro::HydrateState &state)
     {
       micro::BiaxialSpec spec;
-      read_bonded_sample(prm, biaxial_sample_keys, spec);
+      fit::read_bonded_sample(prm, fit::biaxial_sample_keys, spec);
       spec.sample.aspect         = prm.real("sample/aspect");
       spec.sample.density        = prm.real("sample/density");
       spec.mu_generation         = prm.real("sample/mu_generation");
@@ -348,7 +348,7 @@ namespace mhbs::app
 
   void declare_biaxial(ParameterSet &prm)
   {
-    declare_state_parameters(prm);
+    fit::declare_state_parameters(prm);
     const micro::BiaxialSpec d;
     prm.declare_integer("sample/particles", 800, 4, 5000000, "number of disks");
     prm.declare_integer("sample/seed", 1, 0, 2147483647, "random seed of the generation");
@@ -387,7 +387,7 @@ namespace mhbs::app
 
   BiaxialTests run_biaxial_tests(const ParameterSet &prm, RunContext &ctx)
   {
-    const micro::HydrateState state     = read_hydrate_state(prm);
+    const micro::HydrateState state     = fit::read_hydrate_state(prm);
     const micro::BiaxialSpec  spec      = read_biaxial_spec(prm, state);
     const auto [sigma_ws, sigma3s]      = test_states(prm, spec.bonded, state);
     const bool                    rank0 = ctx.mpi_rank == 0;

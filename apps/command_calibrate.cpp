@@ -3,8 +3,8 @@
 #include "apps/command_calibrate.h"
 
 #include "apps/command_wellbore.h"
-#include "apps/rve_parameters.h"
 #include "macro/rve_calibration.h"
+#include "macro/rve_parameters.h"
 #include "micro/input_error.h"
 
 #include <algorithm>
@@ -408,7 +408,7 @@ namespace mhbs::app
     const std::vector<double>           sigma3s  = confining_stresses(prm, sigma3_source);
     const macro::RveCalibrationSettings settings = calibration_settings(prm);
     macro::MaterialSpec                 m;
-    read_rve_parameters(prm, m); // checks the RVE specification, names the bad key
+    macro::read_rve_parameters(prm, m); // checks the RVE specification, names the bad key
     check_confinement(sigma3s, m.rve.base.contact.kn, sigma3_source, prm);
     const bool rank0 = ctx.mpi_rank == 0;
     if (rank0)

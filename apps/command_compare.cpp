@@ -14,8 +14,8 @@
 #include "apps/command_compare.h"
 
 #include "apps/command_wellbore.h"
-#include "apps/rve_parameters.h"
 #include "macro/comparison.h"
+#include "macro/material_parameters.h"
 #include "micro/input_error.h"
 
 #include <algorithm>
@@ -74,7 +74,8 @@ namespace mhbs::app
     }
 
     /// The parts of a variant's parameters that come from sections this command
-    /// reads (rve, compare/fitted_surrogate, the in-situ check), and where its files go.
+    /// reads (compare/fitted_surrogate, the variant model's own sections and
+    /// checks), and where its files go.
     macro::ComparisonHooks parameter_hooks(const ParameterSet &prm, const macro::WellboreParameters &base,
                                            const RunContext &ctx)
     {
@@ -83,10 +84,9 @@ namespace mhbs::app
         return read_fitted_constants(prm.file_name("compare/fitted_surrogate"), base.material.constants);
       };
       h.complete_parameters = [&prm](const macro::ComparisonVariant &v, macro::WellboreParameters &p) {
-        if (v.model == "dem_rve" || v.model == "adaptive") // section rve, whatever material/model says
-          read_rve_parameters(prm, p.material);
-        if (p.material.model == "mohr_coulomb" || p.material.model == "adaptive")
-          check_in_situ_state(p, v.fitted || prm.string("material/parameters") == "explicit");
+        // The variant model's sections (e.g. rve), whatever material/model says.
+        const bool explicit_constants = v.fitted || prm.string("material/parameters") == "explicit";
+        macro::parse_model_parameters({prm, {p.sigma_H, p.sigma_h, p.pore_pressure}, explicit_constants}, p.material);
       };
       h.output_file       = [&ctx](const std::string &name) { return ctx.output->file(name); };
       h.validity_warnings = validity_warnings;

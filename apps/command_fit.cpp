@@ -4,8 +4,8 @@
 #include "apps/command_fit.h"
 
 #include "apps/output_directory.h"
-#include "apps/state_parameters.h"
 #include "fit/law_fits.h"
+#include "fit/state_parameters.h"
 #include "micro/input_error.h"
 
 #include <cmath>
@@ -16,7 +16,7 @@ namespace mhbs::app
 {
   void declare_fit(ParameterSet &prm)
   {
-    declare_law_constants(prm); // start values; S_MH0 is kept
+    fit::declare_law_constants(prm); // start values; S_MH0 is kept
     prm.declare_string("fit/table", "",
                        "campaign CSV: sigma_w[Pa],T[degC],rho[kg/m^3],S_MH[-],sigma3[Pa],E50[Pa],c[Pa],phi[deg]"
                        "[,seed[-]]; several, comma-separated, are fitted as one table (e.g. campaigns of "
@@ -99,7 +99,7 @@ namespace mhbs::app
         const auto part = fit::read_campaign_table(prm.file_name("fit/table", path));
         records.insert(records.end(), part.begin(), part.end());
       }
-    fit::MacroLawConstants   k = read_law_constants(prm);
+    fit::MacroLawConstants   k = fit::read_law_constants(prm);
     std::vector<std::string> free;
     for (const std::string &name : comma_list(prm.string("fit/free")))
       if (!name.empty())

@@ -2,16 +2,16 @@
 // σw-only forms 8/10a/10b) at one state.
 #include "apps/command_laws.h"
 
-#include "apps/state_parameters.h"
+#include "fit/state_parameters.h"
 #include "micro/hydrate_properties.h"
 
 namespace mhbs::app
 {
-  void declare_hydrate(ParameterSet &prm) { declare_hydrate_state_parameters(prm); }
+  void declare_hydrate(ParameterSet &prm) { fit::declare_hydrate_state_parameters(prm); }
 
   nlohmann::json run_hydrate(const ParameterSet &prm, RunContext &)
   {
-    const micro::HydrateState s = read_hydrate_state(prm);
+    const micro::HydrateState s = fit::read_hydrate_state(prm);
     const auto                h = micro::checked_hydrate_properties(s);
     return {{"sigma_w", s.sigma_w},
             {"T", s.T},
@@ -25,14 +25,14 @@ namespace mhbs::app
 
   void declare_surrogate(ParameterSet &prm)
   {
-    declare_state_parameters(prm);
-    declare_law_constants(prm);
+    fit::declare_state_parameters(prm);
+    fit::declare_law_constants(prm);
   }
 
   nlohmann::json run_surrogate(const ParameterSet &prm, RunContext &)
   {
-    const fit::MacroState        s = read_state(prm);
-    const fit::MacroLawConstants k = read_law_constants(prm);
+    const fit::MacroState        s = fit::read_state(prm);
+    const fit::MacroLawConstants k = fit::read_law_constants(prm);
     const auto                   m = fit::surrogate_parameters(s, k);
     return {{"E50", m.E50},
             {"c", m.c},

@@ -3,9 +3,9 @@
 #include "apps/command_wellbore.h"
 
 #include "apps/one_line.h"
-#include "apps/rve_parameters.h"
-#include "apps/state_parameters.h"
+#include "fit/state_parameters.h"
 #include "macro/analytic_solutions.h"
+#include "macro/material_parameters.h"
 #include "macro/mohr_coulomb.h"
 #include "micro/input_error.h"
 
@@ -17,9 +17,9 @@ namespace mhbs::app
 {
   void declare_wellbore(ParameterSet &prm)
   {
-    declare_state_parameters(prm, false);
-    declare_law_constants(prm);
-    declare_rve_parameters(prm);
+    fit::declare_state_parameters(prm, false);
+    fit::declare_law_constants(prm);
+    macro::declare_material_parameters(prm, macro::ParameterPart::formation);
     prm.declare_real("geometry/inner_radius", 0.1, "m", RealRange::positive(), "wellbore radius a");
     prm.declare_real("geometry/outer_radius_ratio", 20.0, "-", RealRange::closed(2.0, 1000.0),
                      "outer radius of the model over a");
@@ -35,30 +35,7 @@ namespace mhbs::app
     prm.declare_integer("loading/load_steps", 10, 1, 10000, "load steps of the drawdown");
     prm.declare_choice("loading/outer_boundary", "in_situ", "in_situ|exact",
                        "outer traction: in-situ stress, or the infinite-medium closed form (verification)");
-    prm.declare_choice("material/model", "mohr_coulomb", macro::material_model_names(),
-                       "constitutive model (the registry in macro/material_factory.cpp)");
-    prm.declare_choice("material/parameters", "surrogate", "surrogate|explicit",
-                       "surrogate: E = E50 (Eq 12 at the in-situ minor in-plane sigma3'), c (Eq 14), "
-                       "phi (Eq 16) from the state; explicit: the values below");
-    prm.declare_real("material/E", 100e6, "Pa", RealRange::positive(), "Young's modulus (explicit)");
-    prm.declare_real("material/c", 0.6e6, "Pa", RealRange::non_negative(), "cohesion (explicit)");
-    prm.declare_real("material/phi", 20.0, "deg", RealRange::open(0.0, 90.0), "friction angle (explicit)");
-    prm.declare_real("material/poisson_ratio", 0.3, "-", RealRange{0.0, 0.5, true, false}, "Poisson's ratio");
-    prm.declare_real("material/dilatancy_angle", 0.0, "deg", RealRange::closed(0.0, 90.0),
-                     "dilatancy angle psi <= phi (psi = phi: associated flow)");
-    prm.declare_real("material/softening_modulus", 0.0, "Pa", RealRange{-1e300, 0.0, true, true},
-                     "dc/d(eps_p) of linear cohesion softening (0: off)");
-    prm.declare_real("material/residual_cohesion", 0.0, "Pa", RealRange::non_negative(), "cohesion after softening");
-    prm.declare_real("material/softening_length", 0.0, "m", RealRange::non_negative(),
-                     "regularisation: softening_modulus holds for cells of this size, scaled by "
-                     "length/h elsewhere (0: off)");
-    prm.declare_real("adaptive/switch_margin", macro::MaterialSpec{}.switch_margin, "-", RealRange::closed(0.0, 1.0),
-                     "model adaptive: a Gauss point switches from the surrogate to a DEM RVE (section rve) when "
-                     "its mobilised strength t/t_f reaches 1 - margin (1: every point at the first step)");
-    prm.declare_bool("adaptive/switch_ahead", macro::MaterialSpec{}.switch_ahead,
-                     "model adaptive: also switch, before a load step, the points that the last step's strain "
-                     "increment (scaled to the coming load increment) would take past the margin; saves "
-                     "recomputing the steps whose switches it predicts (false: switch after the step only)");
+    macro::declare_material_parameters(prm, macro::ParameterPart::model);
     prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
@@ -79,73 +56,6 @@ namespace mhbs::app
     prm.declare_integer("loading/stop_after_steps", 0, 0, 100000,
                         "stop after this many load steps of this run, to restart later (0: run to the end)");
   }
-
-  namespace
-  {
-    /// The material section (and, for DEM models, section rve) of a wellbore:
-    /// the surrogate's constants from the laws or given, checked against the in-situ state.
-    void read_wellbore_material(const ParameterSet &prm, macro::WellboreParameters &p, nlohmann::json *info)
-    {
-      macro::MaterialSpec &m        = p.material;
-      m.model                       = prm.string("material/model");
-      m.constants.nu                = prm.real("material/poisson_ratio");
-      m.constants.psi_deg           = prm.real("material/dilatancy_angle");
-      m.constants.softening_modulus = prm.real("material/softening_modulus");
-      m.softening_length            = prm.real("material/softening_length");
-      m.constants.c_residual        = prm.real("material/residual_cohesion");
-      if (prm.string("material/parameters") == "explicit")
-        {
-          m.constants.E       = prm.real("material/E");
-          m.constants.c       = prm.real("material/c");
-          m.constants.phi_deg = prm.real("material/phi");
-          if (info)
-            *info = {{"source", "explicit"}};
-        }
-      else
-        {
-          // σ3' of Eq 12: the minor in-plane principal effective stress in situ.
-          fit::MacroState s = read_state(prm, false);
-          s.sigma3          = std::min(p.sigma_H, p.sigma_h) - p.pore_pressure;
-          const auto mc     = fit::surrogate_parameters(s, read_law_constants(prm));
-          m.constants.E = mc.E50, m.constants.c = mc.c, m.constants.phi_deg = mc.phi;
-          if (info)
-            *info = {{"source", "surrogate (Eqs 12, 14, 16)"}, {"sigma3", s.sigma3}};
-        }
-      if (m.constants.psi_deg > m.constants.phi_deg)
-        throw InputError("material/dilatancy_angle", to_string_exact(m.constants.psi_deg),
-                         "allowed: 0 <= psi <= phi = " + to_string_exact(m.constants.phi_deg) + " deg");
-      if (m.model == "mohr_coulomb" || m.model == "adaptive")
-        check_in_situ_state(p, prm.string("material/parameters") == "explicit");
-      m.switch_margin = prm.real("adaptive/switch_margin");
-      m.switch_ahead  = prm.boolean("adaptive/switch_ahead");
-      if (m.model == "dem_rve" || m.model == "adaptive")
-        read_rve_parameters(prm, m);
-      if (m.model == "dem_rve")
-        {
-          if (info)
-            *info = {{"source", "dem_rve (section rve)"},
-                     {"rve_particles", m.rve.base.sample.particles},
-                     {"S_MH", m.rve.base.S_MH},
-                     {"realisations", m.independent_realisations ? "independent" : "shared"},
-                     {"newton_path", newton_path_name(m.dem_rve.path)},
-                     {"nu_zz", m.constants.nu}};
-          return;
-        }
-      if (info)
-        {
-          (*info)["E"]   = m.constants.E;
-          (*info)["c"]   = m.constants.c;
-          (*info)["phi"] = m.constants.phi_deg;
-          (*info)["psi"] = m.constants.psi_deg;
-          (*info)["nu"]  = m.constants.nu;
-          if (m.model == "adaptive")
-            {
-              (*info)["switch_margin"] = m.switch_margin;
-              (*info)["switch_ahead"]  = m.switch_ahead;
-            }
-        }
-    }
-  } // namespace
 
   macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *info)
   {
@@ -189,32 +99,10 @@ namespace mhbs::app
                          "allowed: a total stress above the pore pressure state/sigma_w = " +
                              to_string_exact(p.pore_pressure) + " Pa");
 
-    read_wellbore_material(prm, p, info);
+    macro::parse_material_parameters(prm, {p.sigma_H, p.sigma_h, p.pore_pressure}, p.material, info);
     return p;
   }
 
-
-  void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material)
-  {
-    const macro::MaterialSpec        &m  = p.material;
-    const macro::MohrCoulombMaterial &mc = m.constants;
-    // In-situ effective stress, tension positive; sigma_z from plane strain.
-    const double   sx = -(p.sigma_H - p.pore_pressure), sy = -(p.sigma_h - p.pore_pressure);
-    macro::Mandel6 s0 = macro::Mandel6::Zero();
-    s0[0] = sx, s0[1] = sy, s0[2] = m.constants.nu * (sx + sy);
-    const double f = macro::mohr_coulomb_yield(mc, s0, 0.0);
-    if (!(f > 0))
-      return;
-    const std::string names = explicit_material ? "material/c, material/phi, material/poisson_ratio"
-                                                : "c, phi (surrogate Eqs 14, 16), material/poisson_ratio";
-    throw InputError(names,
-                     to_string_exact(mc.c) + " Pa, " + to_string_exact(mc.phi_deg) + " deg, " + to_string_exact(mc.nu),
-                     "the in-situ state is already outside the Mohr-Coulomb surface before any drawdown "
-                     "(effective sigma_x' = " +
-                         to_string_exact(-sx) + ", sigma_y' = " + to_string_exact(-sy) +
-                         ", sigma_z' = nu (sigma_x' + sigma_y') = " + to_string_exact(-s0[2]) +
-                         " Pa, f = " + to_string_exact(f) + " Pa > 0); allowed: a larger phi or c, or nu nearer 0.5");
-  }
 
   std::vector<std::string> validity_warnings(const macro::WellboreParameters &p, macro::WellboreResult &r)
   {

@@ -6,14 +6,11 @@
 namespace mhbs::app
 {
   void declare_wellbore(ParameterSet &prm);
-  /// The wellbore parameters as the solver sees them (material resolved from the
-  /// surrogate laws or given explicitly); `surrogate` receives the law values used.
+  /// The wellbore parameters as the solver sees them (the material read by the
+  /// registry: macro::parse_material_parameters()); `material_info` receives the
+  /// summary's material object.
   macro::WellboreParameters read_wellbore(const ParameterSet &prm, nlohmann::json *material_info);
   nlohmann::json            run_wellbore_command(const ParameterSet &prm, RunContext &ctx);
-  /// Refuses (InputError) a Mohr-Coulomb rock whose in-situ state is already
-  /// outside the yield surface: no drawdown could then converge. `explicit_material`:
-  /// c and phi are material/c, material/phi (else the surrogate laws').
-  void check_in_situ_state(const macro::WellboreParameters &p, bool explicit_material);
   /// Where the results leave the model's validity (small strain, uniform pore
   /// pressure) and where the closed form does not apply, one line each; clears
   /// r.reference.available in the latter case, so no reference errors are reported.

@@ -1,11 +1,12 @@
 add_library(mhbs_constitutive STATIC material_point.cpp linear_elastic.cpp mohr_coulomb.cpp)
 target_link_libraries(mhbs_constitutive PUBLIC mhbs_flags Eigen3::Eigen)
 
-# Closed-form references (Kirsch, Mohr-Coulomb cavity) and the model factory: no deal.II.
+# Closed-form references (Kirsch, Mohr-Coulomb cavity), the model registry with its
+# parameters and the model factory: no deal.II.
 # The HDF5 checkpoint file (micro/hdf5_file.h) comes with mhbs_micro.
-add_library(mhbs_macro_core STATIC analytic_solutions.cpp material_factory.cpp state_archive.cpp dem_rve_point.cpp
-  adaptive_point.cpp switch_criterion.cpp rve_calibration.cpp)
-target_link_libraries(mhbs_macro_core PUBLIC mhbs_constitutive mhbs_fit mhbs_micro)
+add_library(mhbs_macro_core STATIC analytic_solutions.cpp material_factory.cpp material_parameters.cpp
+  rve_parameters.cpp state_archive.cpp dem_rve_point.cpp adaptive_point.cpp switch_criterion.cpp rve_calibration.cpp)
+target_link_libraries(mhbs_macro_core PUBLIC mhbs_constitutive mhbs_fit mhbs_micro nlohmann_json::nlohmann_json)
 
 # The deal.II wellbore boundary-value problem, one file per job (macro/wellbore/problem.h),
 # and the comparison of material variants on it (macro/comparison.h).

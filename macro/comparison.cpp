@@ -189,10 +189,10 @@ namespace mhbs::macro
       p.material.constants = *fitted_;
     p.material.model     = v.closed_form() ? "mohr_coulomb" : v.model;
     p.global_refinements = v.refinements;
-    if (std::isfinite(v.margin))
-      p.material.switch_margin = v.margin;
     if (hooks_.complete_parameters)
       hooks_.complete_parameters(v, p);
+    if (std::isfinite(v.margin)) // after the hook, which may read the model's own sections
+      p.material.switch_margin = v.margin;
     if (v.closed_form() && !closed_form_of(p, p.material))
       throw InputError("compare/variants", "'" + v.text + "'",
                        "no closed form describes this problem (perfectly plastic Mohr-Coulomb with sigma_H = "

@@ -32,7 +32,7 @@ namespace mhbs::macro
   };
 
   /// A DemRvePoint's own knobs, with the program's defaults: the one place they
-  /// are set (MaterialSpec holds one; apps/rve_parameters.cpp declares rve/tangent,
+  /// are set (MaterialSpec holds one; macro/rve_parameters.cpp declares rve/tangent,
   /// rve/newton_path and rve/max_strain_increment with these as defaults).
   /// The out-of-plane ν is not one of them: it is the material's Poisson ratio.
   struct DemRveSettings

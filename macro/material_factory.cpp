@@ -3,7 +3,9 @@
 #include "macro/adaptive_point.h"
 #include "macro/dem_rve_point.h"
 #include "macro/linear_elastic.h"
+#include "macro/material_parameters.h"
 #include "macro/mohr_coulomb.h"
+#include "macro/rve_parameters.h"
 #include "micro/input_error.h"
 
 namespace mhbs::macro
@@ -52,23 +54,82 @@ namespace mhbs::macro
       auto dem = std::make_shared<DemPrototypeSource>(
           [spec, sigma0, realisation] { return dem_rve_point(spec, sigma0, realisation); });
       auto surrogate = mohr_coulomb_point(spec, sigma0, h);
-      return std::make_unique<AdaptivePoint>(
-          std::move(surrogate), std::move(dem), std::make_shared<MobilisedStrengthCriterion>(spec.switch_margin),
-          spec.switch_ahead);
+      return std::make_unique<AdaptivePoint>(std::move(surrogate), std::move(dem),
+                                             std::make_shared<MobilisedStrengthCriterion>(spec.switch_margin),
+                                             spec.switch_ahead);
+    }
+    // ----- the models' parameters: section material is read before these
+
+    void constants_info(const MaterialSpec &m, nlohmann::json *info)
+    {
+      if (!info)
+        return;
+      (*info)["E"]   = m.constants.E;
+      (*info)["c"]   = m.constants.c;
+      (*info)["phi"] = m.constants.phi_deg;
+      (*info)["psi"] = m.constants.psi_deg;
+      (*info)["nu"]  = m.constants.nu;
+    }
+
+    void parse_elastic(const MaterialParameterContext &ctx, MaterialSpec &m) { constants_info(m, ctx.info); }
+
+    void parse_mohr_coulomb(const MaterialParameterContext &ctx, MaterialSpec &m)
+    {
+      check_in_situ_state(m, ctx.in_situ, ctx.explicit_constants);
+      constants_info(m, ctx.info);
+    }
+
+    void declare_dem_rve(ParameterSet &prm, ParameterPart part)
+    {
+      if (part == ParameterPart::formation)
+        declare_rve_parameters(prm);
+    }
+
+    void parse_dem_rve(const MaterialParameterContext &ctx, MaterialSpec &m)
+    {
+      read_rve_parameters(ctx.prm, m);
+      if (ctx.info)
+        *ctx.info = {{"source", "dem_rve (section rve)"},
+                     {"rve_particles", m.rve.base.sample.particles},
+                     {"S_MH", m.rve.base.S_MH},
+                     {"realisations", m.independent_realisations ? "independent" : "shared"},
+                     {"newton_path", newton_path_name(m.dem_rve.path)},
+                     {"nu_zz", m.constants.nu}};
+    }
+
+    void declare_adaptive(ParameterSet &prm, ParameterPart part)
+    {
+      if (part == ParameterPart::model)
+        declare_adaptive_parameters(prm);
+    }
+
+    // The surrogate's sections and its own; the DEM RVE's section rve.
+    void parse_adaptive(const MaterialParameterContext &ctx, MaterialSpec &m)
+    {
+      check_in_situ_state(m, ctx.in_situ, ctx.explicit_constants);
+      read_adaptive_parameters(ctx.prm, m);
+      read_rve_parameters(ctx.prm, m);
+      constants_info(m, ctx.info);
+      if (ctx.info)
+        {
+          (*ctx.info)["switch_margin"] = m.switch_margin;
+          (*ctx.info)["switch_ahead"]  = m.switch_ahead;
+        }
     }
   } // namespace
 
   const std::vector<MaterialModel> &material_models()
   {
     static const std::vector<MaterialModel> models = {
-        {"elastic", 0, "isotropic linear elasticity (E, nu)", make_elastic, false, false},
+        {"elastic", 0, "isotropic linear elasticity (E, nu)", make_elastic, false, false, nullptr, parse_elastic},
         {"mohr_coulomb", 1, "Mohr-Coulomb with non-associated flow and optional cohesion softening", make_mohr_coulomb,
-         true, false},
-        {"dem_rve", 2, "a periodic bonded DEM RVE at every Gauss point (FE2; section rve)", make_dem_rve, false, true},
+         true, false, nullptr, parse_mohr_coulomb},
+        {"dem_rve", 2, "a periodic bonded DEM RVE at every Gauss point (FE2; section rve)", make_dem_rve, false, true,
+         declare_dem_rve, parse_dem_rve},
         {"adaptive", 3,
          "Mohr-Coulomb surrogate, switched to a DEM RVE where its mobilised strength exceeds 1 - "
          "adaptive/switch_margin",
-         make_adaptive, true, true},
+         make_adaptive, true, true, declare_adaptive, parse_adaptive},
     };
     return models;
   }

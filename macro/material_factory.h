@@ -1,6 +1,7 @@
 // Which constitutive model a Gauss point gets, and its constants. The model
-// registry is the one source of model names; the FE code asks a MaterialFactory
-// for points and never looks inside them.
+// registry is the one source of model names and of the models' parameters
+// (macro/material_parameters.h); the FE code asks a MaterialFactory for points
+// and never looks inside them.
 #pragma once
 
 #include "macro/dem_rve_point.h"
@@ -18,8 +19,16 @@
 #include <utility>
 #include <vector>
 
+namespace mhbs
+{
+  class ParameterSet;
+}
+
 namespace mhbs::macro
 {
+  enum class ParameterPart;
+  struct MaterialParameterContext;
+
   struct MaterialSpec
   {
     std::string model = "mohr_coulomb"; ///< a registry name (material_models())
@@ -83,6 +92,13 @@ namespace mhbs::macro
     bool depends_on_cell_size = false;
     /// Whether points may be independent realisations (MaterialSpec::independent_realisations).
     bool has_realisations = false;
+    /// Declares the parameter sections of the model's own, of one part (as
+    /// ASPECT's declare_parameters; section material is the registry's); may be empty.
+    std::function<void(ParameterSet &, ParameterPart)> declare_parameters;
+    /// Reads them into a spec whose section material is read, checks the spec
+    /// against the in-situ state where the model needs it and fills the
+    /// summary's material object (as ASPECT's parse_parameters); may be empty.
+    std::function<void(const MaterialParameterContext &, MaterialSpec &)> parse_parameters;
   };
 
   /// Every model that the FE code can be given, in id order.

@@ -1,6 +1,7 @@
 # Bonded DEM and hydrate laws. Eigen (and HDF5 for state files) only: no deal.II here.
 add_library(mhbs_micro STATIC
   input_text.cpp
+  parameter_set.cpp
   hydrate_properties.cpp
   bond_geometry.cpp
   bond_law.cpp

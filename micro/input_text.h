@@ -1,4 +1,4 @@
-// The text side of bad input, shared by the .prm reader (apps/parameter_set), the
+// The text side of bad input, shared by the .prm reader (micro/parameter_set), the
 // campaign table (fit/law_fits) and every message: one decimal-number syntax, one
 // guarded file reader, one exact number format (to_string_exact, input_error.h).
 #pragma once

@@ -2,7 +2,7 @@
 // mount-point test of the output policy, and the one-line, UTF-8 error text.
 #include "apps/one_line.h"
 #include "apps/output_directory.h"
-#include "apps/parameter_set.h"
+#include "micro/parameter_set.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 
 namespace fs = std::filesystem;
-using mhbs::app::ParameterSet;
+using mhbs::ParameterSet;
 
 TEST(CliFileNames, RelativeNamesFollowThePrmFileThatSetsThem)
 {

@@ -1,6 +1,6 @@
 // ParameterSet: declaration, .prm parsing, --set overrides, one-line errors.
-#include "apps/parameter_set.h"
 #include "micro/input_error.h"
+#include "micro/parameter_set.h"
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@
 #include <vector>
 
 using mhbs::InputError;
-using mhbs::app::ParameterSet;
-using mhbs::app::RealRange;
+using mhbs::ParameterSet;
+using mhbs::RealRange;
 
 namespace
 {

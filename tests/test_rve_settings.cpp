@@ -1,10 +1,10 @@
 // The one place of the DEM point's defaults: DemRveSettings{} is what
 // MaterialSpec holds and what section rve declares, so a DemRvePoint built
 // without settings (the unit tests') is the point the program builds.
-#include "apps/parameter_set.h"
-#include "apps/rve_parameters.h"
 #include "macro/dem_rve_point.h"
 #include "macro/material_factory.h"
+#include "macro/rve_parameters.h"
+#include "micro/parameter_set.h"
 
 #include <gtest/gtest.h>
 
@@ -18,25 +18,25 @@ TEST(DemRveSettings, TheDefaultsAreTheOnesTheProgramDeclares)
   EXPECT_EQ(d.max_increment, 0.01);
   EXPECT_TRUE(macro::MaterialSpec{}.dem_rve == d);
 
-  app::ParameterSet prm;
-  app::declare_rve_parameters(prm);
+  ParameterSet prm;
+  macro::declare_rve_parameters(prm);
   EXPECT_EQ(prm.string("rve/tangent"), "initial");
   EXPECT_EQ(prm.string("rve/newton_path"), "continue");
-  EXPECT_TRUE(app::read_dem_rve_settings(prm) == d) << "the declared defaults read back";
+  EXPECT_TRUE(macro::read_dem_rve_settings(prm) == d) << "the declared defaults read back";
 }
 
 TEST(DemRveSettings, EveryChoiceReadsBack)
 {
-  app::ParameterSet prm;
-  app::declare_rve_parameters(prm);
+  ParameterSet prm;
+  macro::declare_rve_parameters(prm);
   prm.set("rve/tangent", "committed");
   prm.set("rve/newton_path", "rollback");
   prm.set("rve/max_strain_increment", "0.005");
-  const macro::DemRveSettings s = app::read_dem_rve_settings(prm);
+  const macro::DemRveSettings s = macro::read_dem_rve_settings(prm);
   EXPECT_EQ(s.tangent, macro::TangentRefresh::committed);
   EXPECT_EQ(s.path, macro::NewtonPath::rollback);
   EXPECT_EQ(s.max_increment, 0.005);
   EXPECT_TRUE(s != macro::DemRveSettings{});
-  EXPECT_STREQ(app::tangent_refresh_name(s.tangent), "committed");
-  EXPECT_STREQ(app::newton_path_name(s.path), "rollback");
+  EXPECT_STREQ(macro::tangent_refresh_name(s.tangent), "committed");
+  EXPECT_STREQ(macro::newton_path_name(s.path), "rollback");
 }

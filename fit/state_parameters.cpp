@@ -1,6 +1,6 @@
-#include "apps/state_parameters.h"
+#include "fit/state_parameters.h"
 
-namespace mhbs::app
+namespace mhbs::fit
 {
   void declare_hydrate_state_parameters(ParameterSet &prm)
   {
@@ -105,4 +105,4 @@ namespace mhbs::app
     b.sigma_consolidation   = prm.real(keys.sigma_consolidation);
     b.bond_stiffness_factor = prm.real(keys.stiffness_factor);
   }
-} // namespace mhbs::app
+} // namespace mhbs::fit

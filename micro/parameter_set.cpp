@@ -1,9 +1,7 @@
-#include "apps/parameter_set.h"
+#include "micro/parameter_set.h"
 
 #include "micro/input_error.h"
 #include "micro/input_text.h"
-
-#include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
 #include <iostream>
@@ -11,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-namespace mhbs::app
+namespace mhbs
 {
   namespace
   {
@@ -99,22 +97,17 @@ namespace mhbs::app
       }
     };
 
-    dealii::ParameterHandler     prm;
-    std::map<std::string, Entry> entries; // ordered by path for printing; not used in hot code
-    std::vector<std::string>     order;
-    std::set<std::string>        given; // set by a file or --set (not left at the default)
+    std::map<std::string, Entry>       entries; // ordered by path for printing; not used in hot code
+    std::map<std::string, std::string> current; // the value of each path, as given (validated)
+    std::vector<std::string>           order;
+    std::set<std::string>              given; // set by a file or --set (not left at the default)
     /// The directory of the .prm file that set the current value ("" after --set).
     std::map<std::string, std::string> origin;
 
-    /// validate() is the one syntax of a value: deal.II only stores the text.
+    /// validate() is the one syntax of a value: `current` only stores the text.
     void declare(const std::string &path, const Entry &e)
     {
-      const auto parts = split_path(path);
-      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-        prm.enter_subsection(parts[i]);
-      prm.declare_entry(parts.back(), e.default_value, dealii::Patterns::Anything(), e.doc);
-      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-        prm.leave_subsection();
+      current[path] = e.default_value;
       if (!entries.count(path))
         order.push_back(path);
       entries[path] = e;
@@ -140,12 +133,8 @@ namespace mhbs::app
     std::string raw(const std::string &path) const
     {
       entry(path);
-      // The full-path get does not enter subsections: a const read changes
-      // nothing, so any number of threads may read at once.
-      auto              parts = split_path(path);
-      const std::string key   = parts.back();
-      parts.pop_back();
-      return prm.get(parts, key);
+      // A const read changes nothing, so any number of threads may read at once.
+      return current.at(path);
     }
 
     void validate(const std::string &path, const Entry &e, const std::string &v) const
@@ -233,12 +222,7 @@ namespace mhbs::app
     const std::string  value = trim(value_in);
     const Impl::Entry &e     = impl_->entry(path);
     impl_->validate(path, e, value);
-    const auto parts = split_path(path);
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-      impl_->prm.enter_subsection(parts[i]);
-    impl_->prm.set(parts.back(), value);
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-      impl_->prm.leave_subsection();
+    impl_->current[path] = value;
     impl_->given.insert(path);
     impl_->origin.erase(path); // parse_file() records its directory after this
   }
@@ -425,4 +409,4 @@ namespace mhbs::app
         out << "\n";
       }
   }
-} // namespace mhbs::app
+} // namespace mhbs

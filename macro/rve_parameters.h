@@ -3,10 +3,10 @@
 // formation state (σw, T, ρ) and S_MH come from section `state`.
 #pragma once
 
-#include "apps/parameter_set.h"
 #include "macro/material_factory.h"
+#include "micro/parameter_set.h"
 
-namespace mhbs::app
+namespace mhbs::macro
 {
   void declare_rve_parameters(ParameterSet &prm);
   /// The choice names of rve/tangent and rve/newton_path.
@@ -17,4 +17,4 @@ namespace mhbs::app
   macro::DemRveSettings read_dem_rve_settings(const ParameterSet &prm);
   /// Fills the dem_rve fields of `m` (rve, independent_realisations, dem_rve).
   void read_rve_parameters(const ParameterSet &prm, macro::MaterialSpec &m);
-} // namespace mhbs::app
+} // namespace mhbs::macro

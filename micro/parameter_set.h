@@ -1,7 +1,7 @@
-// Parameters of a command: declared next to the code that uses them, stored in a
-// deal.II ParameterHandler, read from .prm files and --set overrides, validated
-// with one-line errors (SPEC §8). deal.II stays behind a pimpl so command files
-// compile without its headers.
+// Parameters of a command: declared next to the code that uses them (the
+// commands, the material models of the registry), read from .prm files and --set
+// overrides, validated with one-line errors (SPEC §8). No deal.II: the values are
+// kept as the text they were given in.
 #pragma once
 
 #include <iosfwd>
@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace mhbs::app
+namespace mhbs
 {
   /// Allowed range of a real parameter; bounds may be open or closed.
   struct RealRange
@@ -90,4 +90,4 @@ namespace mhbs::app
     struct Impl;
     std::unique_ptr<Impl> impl_;
   };
-} // namespace mhbs::app
+} // namespace mhbs

@@ -1,12 +1,16 @@
-#include "apps/rve_parameters.h"
+#include "macro/rve_parameters.h"
 
-#include "apps/state_parameters.h"
+#include "fit/state_parameters.h"
 #include "micro/input_error.h"
 
 #include <cmath>
 
-namespace mhbs::app
+namespace mhbs::macro
 {
+  using fit::read_bonded_sample;
+  using fit::read_state;
+  using fit::rve_sample_keys;
+
   const char *tangent_refresh_name(macro::TangentRefresh t)
   {
     return t == macro::TangentRefresh::committed ? "committed" : "initial";
@@ -124,4 +128,4 @@ namespace mhbs::app
           "an increment of rve/max_strain_increment = " + to_string_exact(m.dem_rve.max_increment) +
               " would take more than 1e8 DEM steps; allowed: rve/strain_rate >= " + to_string_exact(min_rate) + " 1/s");
   }
-} // namespace mhbs::app
+} // namespace mhbs::macro

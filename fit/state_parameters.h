@@ -1,14 +1,14 @@
-// Parameters shared by several commands: the state (section `state`) and the
-// constants of the macroscopic laws (section `laws`, the paper's preset by default,
-// or a fitted surrogate.prm).
+// Parameters shared by several commands and material models: the state (section
+// `state`), the constants of the macroscopic laws (section `laws`, the paper's
+// preset by default, or a fitted surrogate.prm) and the bonded-sample fields.
 #pragma once
 
 #include "micro/bonded_sample.h"
 
-#include "apps/parameter_set.h"
 #include "fit/macroscopic_laws.h"
+#include "micro/parameter_set.h"
 
-namespace mhbs::app
+namespace mhbs::fit
 {
   /// state/sigma_w, state/T, state/rho.
   void                declare_hydrate_state_parameters(ParameterSet &prm);
@@ -39,4 +39,4 @@ namespace mhbs::app
   /// The one reader of those shared fields (sample, grain contact, bonding pressure, bond stiffness factor).
   void read_bonded_sample(const ParameterSet &prm, const BondedSampleKeys &keys, micro::BondedSampleSpec &b);
   fit::MacroLawConstants read_law_constants(const ParameterSet &prm);
-} // namespace mhbs::app
+} // namespace mhbs::fit
