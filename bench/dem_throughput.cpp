@@ -130,7 +130,7 @@ namespace
     for (long r = 0; r < repeat; ++r)
       {
         Sys sys              = base;
-        sys.threads          = threads;
+        sys.schedule.threads = threads;
         sys.reorder_interval = reorder > 0 ? int(reorder) : 0;
         if (reorder == -1)
           {

@@ -9,6 +9,7 @@ add_library(mhbs_micro STATIC
   interrupt.cpp
   dem/system.cpp
   dem/thread_team.cpp
+  dem/thread_schedule.cpp
   dem/neighbour_list.cpp
   dem/forces.cpp
   dem/integrator.cpp

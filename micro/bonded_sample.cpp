@@ -67,12 +67,12 @@ namespace mhbs::micro
   {
     using namespace dem;
     PreparedSample r;
-    sys.contact            = b.contact;
-    sys.contact.mu         = b.mu_generation;
-    sys.damping            = b.damping;
-    sys.threads            = b.threads;
-    sys.parallel_min_items = b.parallel_min_items;
-    SampleSpec ss          = b.sample;
+    sys.contact                     = b.contact;
+    sys.contact.mu                  = b.mu_generation;
+    sys.damping                     = b.damping;
+    sys.schedule.threads            = b.threads;
+    sys.schedule.parallel_min_items = b.parallel_min_items;
+    SampleSpec ss                   = b.sample;
     ss.density *= b.density_scaling;
     sys.dt = 0;
     // dt from the contact stiffness (no bonds yet) and the boundary's (walls:

@@ -29,7 +29,7 @@ namespace mhbs::micro
     double          dt_safety          = 0.5; ///< time step = safety × √(m/k)_min
     double          density_scaling    = 1;   ///< mass scaling factor for quasi-static runs [-]
     int             threads            = 1;
-    long            parallel_min_items = 8192; ///< see DemSystem::parallel_min_items
+    long            parallel_min_items = 8192; ///< see ThreadSchedule::parallel_min_items
 
     bool         bonded   = true;
     double       S_MH     = 0.4;              ///< target hydrate saturation [-]

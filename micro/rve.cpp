@@ -57,9 +57,9 @@ namespace mhbs::micro
   {
     sys_  = prepared.sys_;
     beta_ = prepared.beta_, S_MH_ = prepared.S_MH_, d50_ = prepared.d50_;
-    sys_.damping            = spec_.base.damping;
-    sys_.threads            = spec_.base.threads;
-    sys_.parallel_min_items = spec_.base.parallel_min_items;
+    sys_.damping                     = spec_.base.damping;
+    sys_.schedule.threads            = spec_.base.threads;
+    sys_.schedule.parallel_min_items = spec_.base.parallel_min_items;
     if (spec_.base.dt_safety != prepared.spec_.base.dt_safety)
       sys_.dt = sys_.critical_time_step(spec_.base.dt_safety);
     commit();
@@ -350,7 +350,7 @@ namespace mhbs::micro
   void read_state(const Source &f, PeriodicSystem &out)
   {
     PeriodicSystem s;
-    s.threads = out.threads, s.parallel_min_items = out.parallel_min_items; // run settings, not state
+    s.schedule = out.schedule; // run settings, not state
     for_each_array(s, [&](const char *name, std::vector<double> &v) { v = f.read(name); });
     from_integers(f.read_integers("pairs_i"), s.pairs.i), from_integers(f.read_integers("pairs_j"), s.pairs.j);
     auto &b = s.bonds;

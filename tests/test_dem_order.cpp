@@ -210,7 +210,8 @@ TEST(DemOrder, ReorderedRunIsBitwiseIndependentOfTheThreadCount)
   for (const int threads : {2, 3})
     {
       DemSystem one = base, many = base;
-      many.threads = threads, many.parallel_min_items = 0; // parallel_forces() even on this small sample
+      many.schedule.threads            = threads,
+      many.schedule.parallel_min_items = 0; // parallel_forces() even on this small sample
       one.run(300), many.run(300);
       EXPECT_EQ(one.particles.x, many.particles.x) << threads << " threads";
       EXPECT_EQ(one.particles.id, many.particles.id);
@@ -238,13 +239,13 @@ TEST(DemOrder, LoadBalancedSplitIsBitwiseIndependentOfTheShares)
   for (const Split &split : {Split{2, 1, {}}, Split{3, 1, {}}, Split{2, 0, {0.1, 0.9}}})
     {
       DemSystem one = base, many = base;
-      many.threads = split.threads, many.parallel_min_items = 0;
-      many.balance_interval = split.interval, many.balance_threads = split.interval > 0;
-      many.thread_shares = split.shares;
+      many.schedule.threads = split.threads, many.schedule.parallel_min_items = 0;
+      many.schedule.balance_interval = split.interval, many.schedule.balance_threads = split.interval > 0;
+      many.schedule.thread_shares = split.shares;
       one.run(300), many.run(300);
       if (!split.shares.empty())
         {
-          EXPECT_EQ(many.thread_shares, split.shares) << "a fixed split stays";
+          EXPECT_EQ(many.schedule.thread_shares, split.shares) << "a fixed split stays";
         }
       EXPECT_EQ(one.bonds.intact, base.bonds.size()) << "the bonds must carry load throughout";
       EXPECT_EQ(one.particles.x, many.particles.x) << split.threads << " threads";
@@ -285,7 +286,7 @@ TEST(DemOrder, BondsSplitLikeThePairsAreBitwiseIndependentOfTheThreadCount)
   for (const int threads : {2, 3})
     {
       PeriodicSystem one = base, many = base;
-      many.threads = threads, many.parallel_min_items = 0;
+      many.schedule.threads = threads, many.schedule.parallel_min_items = 0;
       one.run(300), many.run(300);
       EXPECT_GT(one.bonds.breaks.size(), 0u) << "the run must break bonds";
       EXPECT_LT(one.bonds.breaks.size(), nb / 2) << "and keep most";

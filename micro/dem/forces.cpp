@@ -47,7 +47,7 @@ namespace mhbs::micro::dem
   void System<Cell>::compute_forces(double h)
   {
     const std::int64_t most = static_cast<std::int64_t>(std::max({pairs.size(), bonds.size(), particles.size()}));
-    if (threads > 1 && most >= parallel_min_items)
+    if (schedule.parallel(most))
       parallel_forces(h);
     else
       {
@@ -269,144 +269,25 @@ namespace mhbs::micro::dem
   }
 
   template <class Cell>
-  void System<Cell>::build_partition(int nt)
-  {
-    // Particles split into nt contiguous ranges with about m/nt pairs each (pairs
-    // are sorted by i, so a range's own pairs are contiguous too); the cross
-    // pairs of a range are those whose j is in it and whose i is in an earlier one.
-    const std::size_t    n = particles.size(), m = pairs.size();
-    const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
-    rebalance_shares(nt);
-    part_lo_.assign(nt + 1, 0), part_k_.assign(nt + 1, 0);
-    part_lo_[nt] = static_cast<std::uint32_t>(n), part_k_[nt] = static_cast<std::uint32_t>(m);
-    // Bonds: by their smaller end's range where they come in that order
-    // (bonds_by_row_, force_pass()), else in contiguous ranges of the same shares
-    // (per-bond storage, then the bond lists: any split).
-    const std::size_t    nb = bonds.size();
-    const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
-    const auto           row = [&](std::size_t k) { return std::min(bi[k], bj[k]); };
-    part_b_.assign(nt + 1, 0), part_b_[nt] = static_cast<std::uint32_t>(nb);
-    double before = 0; // pairs' share of the ranges before t
-    for (int t = 1; t < nt; ++t)
-      {
-        before += thread_shares[t - 1];
-        const std::size_t target = std::min(m, static_cast<std::size_t>(before * static_cast<double>(m)));
-        std::uint32_t     lo     = target < m ? pi[target] : static_cast<std::uint32_t>(n);
-        lo                       = std::max(lo, part_lo_[t - 1]);
-        part_lo_[t]              = lo;
-        part_k_[t] = static_cast<std::uint32_t>(std::lower_bound(pairs.i.begin(), pairs.i.end(), lo) - pairs.i.begin());
-        std::size_t first = static_cast<std::size_t>(before * static_cast<double>(nb)); // the first bond of t
-        if (bonds_by_row_)
-          for (std::size_t a = part_b_[t - 1], b = nb; (first = a) < b;) // the first with row(k) >= lo
-            {
-              const std::size_t c = a + (b - a) / 2;
-              (row(c) < lo ? a = c + 1 : b = c);
-            }
-        part_b_[t] = static_cast<std::uint32_t>(std::min(nb, first));
-      }
-    std::vector<int> owner(n);
-    for (int t = 0; t < nt; ++t)
-      for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
-        owner[q] = t;
-    // Items [0, count) by the range that takes them (ascending index inside each
-    // range): of_k(k) is that range, or -1 for an item of its own range.
-    const auto by_range = [nt](std::size_t count, auto of_k, std::vector<std::uint32_t> &start,
-                               std::vector<std::uint32_t> &items) {
-      start.assign(nt + 1, 0);
-      for (std::size_t k = 0; k < count; ++k)
-        if (const int u = of_k(k); u >= 0)
-          ++start[u + 1];
-      for (int t = 0; t < nt; ++t)
-        start[t + 1] += start[t];
-      items.resize(start[nt]);
-      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t k = 0; k < count; ++k)
-        if (const int u = of_k(k); u >= 0)
-          items[fill[u]++] = static_cast<std::uint32_t>(k);
-    };
-    // A cross pair (bond) goes to the range of its larger end when the smaller
-    // one is in an earlier range.
-    const auto cross_of = [&](std::uint32_t smaller, std::uint32_t larger) {
-      const int u = owner[larger];
-      return smaller < part_lo_[u] ? u : -1;
-    };
-    by_range(
-        m, [&](std::size_t k) { return cross_of(pi[k], pj[k]); }, cross_start_, cross_);
-    by_range(
-        bonds_by_row_ ? nb : 0, [&](std::size_t k) { return cross_of(row(k), std::max(bi[k], bj[k])); }, cross_b_start_,
-        cross_b_);
-    part_threads_ = nt;
-  }
-
-  template <class Cell>
-  void System<Cell>::rebalance_shares(int nt)
-  {
-    // A thread that took T_t seconds for its share s_t runs at s_t / T_t: the
-    // new shares are proportional to the speeds (one step of the fixed point
-    // that equalises the times), at least a tenth of the equal share each.
-    const bool measured = balance_threads && busy_.size() == static_cast<std::size_t>(nt) && busy_steps_ >= 8 &&
-                          thread_shares.size() == busy_.size() &&
-                          std::all_of(busy_.begin(), busy_.end(), [](double b) { return b > 0; });
-    if (measured)
-      {
-        double sum = 0;
-        for (int t = 0; t < nt; ++t)
-          sum += thread_shares[t] /= busy_[t];
-        for (double &s : thread_shares)
-          s = std::max(s / sum, 0.1 / nt);
-      }
-    else if (thread_shares.size() != static_cast<std::size_t>(nt) ||
-             !std::all_of(thread_shares.begin(), thread_shares.end(), [](double s) { return s > 0; }))
-      thread_shares.assign(nt, 1.0 / nt);
-    double sum = 0;
-    for (const double s : thread_shares)
-      sum += s;
-    for (double &s : thread_shares)
-      s /= sum;
-    busy_.assign(nt, 0.0), busy_steps_ = 0;
-  }
-
-  template <class Cell>
-  void System<Cell>::start_force_pass()
-  {
-    if (cross_marks_.size() < static_cast<std::size_t>(threads))
-      cross_marks_.resize(threads), drift_marks_.resize(threads), bond_marks_.resize(threads);
-    if (++force_passes_ >= detail::PassMark::all_items) // the cross marks' progress keys need e < 2³²
-      {
-        for (auto *marks : {&cross_marks_, &drift_marks_, &bond_marks_})
-          for (detail::PassMark &m : *marks)
-            m.publish(0);
-        force_passes_ = 1;
-      }
-  }
-
-  template <class Cell>
-  bool System<Cell>::force_lists_stale(int nt) const
-  {
-    return bond_csr_size_ != bonds.size() || part_threads_ != nt ||
-           (balance_threads && balance_interval > 0 && busy_steps_ >= balance_interval);
-  }
-
-  template <class Cell>
   void System<Cell>::prepare_force_lists(int nt)
   {
-    if (!force_lists_stale(nt))
+    if (!team_.stale(schedule, nt, bonds.size()))
       return;
-    if (bond_csr_size_ != bonds.size()) // bonds added since: new bond ranges too
+    if (team_.bond_lists_size != bonds.size()) // bonds added since: new bond ranges too
       build_bond_csr();
-    build_partition(nt);
+    team_.build_partition(schedule, nt, particles.size(), pairs.i, pairs.j, bonds.i, bonds.j);
   }
 
   template <class Cell>
   void System<Cell>::parallel_forces(double h)
   {
-    start_force_pass();
-    detail::TeamCounts counts(threads);
+    team_.start_force_pass(schedule.threads);
+    detail::TeamCounts counts(schedule.threads);
     auto               body = [&](int t) {
       auto &c = counts[t];
       force_pass(h, c.touching, c.evals, c.broken, false);
     };
-    detail::ThreadTeam::of_this_thread(threads).run(body);
+    detail::ThreadTeam::of_this_thread(schedule.threads).run(body);
     std::uint64_t touching = 0, evals = 0, broken = 0;
     counts.sum(touching, evals, broken);
     contact_updates += touching + evals;
@@ -429,7 +310,7 @@ namespace mhbs::micro::dem
     //   B  its own pairs in order, adding a cross pair's force (recomputed from
     //      its stored fn, fs) for i, once the later threads' marks say stored;
     //   C  the bonds in bond order. Where they come by their smaller end
-    //      (bonds_by_row_), like the pairs: C1 its cross bonds (smaller end in
+    //      (team_.bonds_by_row), like the pairs: C1 its cross bonds (smaller end in
     //      an earlier range: their index is below every bond of its own, so
     //      they come first for its disks), adding into its end, stored and
     //      marked for the other; C2 its own bonds in order, adding a later
@@ -440,24 +321,18 @@ namespace mhbs::micro::dem
     const int nt = detail::team_size(), t = detail::thread_id();
     if (!lists_ready)
       detail::team_single([&] { prepare_force_lists(nt); });
-    // This thread's busy time, waits at the barriers excluded (rebalance_shares()).
+    // This thread's busy time, waits at the barriers excluded (TeamSchedule::rebalance_shares()).
     double start = detail::wall_clock(), busy = 0;
-    for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
+    for (std::uint32_t q = team_.part_lo[t]; q < team_.part_lo[t + 1]; ++q)
       particles.fx[q] = particles.fy[q] = particles.torque[q] = 0.0;
     pair_phase(h, t, nt, touching);
-    if (bonds.intact > 0 && bonds_by_row_)
+    if (bonds.intact > 0 && team_.bonds_by_row)
       bond_phase_by_rows(h, t, nt, evals, broken);
     else if (bonds.intact > 0)
       bond_phase_by_shares(h, t, evals, broken, busy, start);
-    busy_[t] += busy + (detail::wall_clock() - start);
+    team_.busy[t] += busy + (detail::wall_clock() - start);
     if (t == 0)
-      ++busy_steps_;
-  }
-
-  template <class Cell>
-  std::size_t System<Cell>::range_of(std::uint32_t q, int nt) const
-  {
-    return nt == 2 ? 1 : std::upper_bound(part_lo_.begin(), part_lo_.end(), q) - part_lo_.begin() - 1;
+      ++team_.busy_steps;
   }
 
   template <class Cell>
@@ -468,26 +343,27 @@ namespace mhbs::micro::dem
     const std::uint32_t *pi = pairs.i.data(), *pj = pairs.j.data();
     const double        *fs = pairs.fs.data(), *r = particles.r.data();
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    const std::uint32_t hi = part_lo_[t + 1];
+    const std::uint32_t hi = team_.part_lo[t + 1];
     double              gx, gy, ta, tb;
-    const std::uint64_t e = force_passes_;
+    const std::uint64_t e = team_.force_passes;
     // A in ascending pair order, published every 16 pairs: the earlier thread
     // needs a cross pair when it reaches its i, and a periodic cell's wrapped
     // pairs (i in the first rows) are needed at once, so it waits for those only.
-    for (std::uint32_t c = cross_start_[t]; c < cross_start_[t + 1]; ++c) // A
+    for (std::uint32_t c = team_.cross_start[t]; c < team_.cross_start[t + 1]; ++c) // A
       {
-        const std::uint32_t k = cross_[c];
+        const std::uint32_t k = team_.cross[c];
         if (pair(k, gx, gy, ta, tb))
           {
             ++touching;
             const std::uint32_t b = pj[k];
             Fx[b] += gx, Fy[b] += gy, T[b] += tb;
           }
-        if ((c - cross_start_[t]) % 16 == 15)
-          cross_marks_[t].publish(e, k + 1);
+        if ((c - team_.cross_start[t]) % 16 == 15)
+          team_.cross_marks[t].publish(e, k + 1);
       }
-    cross_marks_[t].publish(e, detail::PassMark::all_items);
-    for (std::uint32_t k = part_k_[t], end = part_k_[t + 1]; k < end;) // B, a's sums in registers (pair_forces())
+    team_.cross_marks[t].publish(e, detail::PassMark::all_items);
+    for (std::uint32_t k = team_.part_k[t], end = team_.part_k[t + 1];
+         k < end;) // B, a's sums in registers (pair_forces())
       {
         const std::uint32_t a  = pi[k];
         double              sx = Fx[a], sy = Fy[a], st = T[a];
@@ -496,7 +372,7 @@ namespace mhbs::micro::dem
             const std::uint32_t b = pj[k];
             if (b >= hi) // a cross pair, evaluated in A by the owner of b
               {
-                cross_marks_[range_of(b, nt)].wait_for(e, k + 1); // its A has stored pair k
+                team_.cross_marks[team_.range_of(b, nt)].wait_for(e, k + 1); // its A has stored pair k
                 double fx, fy, lx, ly;
                 if (stored(k, fx, fy, lx, ly))
                   sx -= fx, sy -= fy, st += -r[a] * fs[k];
@@ -519,12 +395,12 @@ namespace mhbs::micro::dem
     const std::uint32_t *bi = bonds.i.data(), *bj = bonds.j.data();
     const double        *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
-    const std::uint32_t hi = part_lo_[t + 1];
+    const std::uint32_t hi = team_.part_lo[t + 1];
     double              gx, gy, ta, tb;
-    const std::uint64_t e = force_passes_;
-    for (std::uint32_t c = cross_b_start_[t]; c < cross_b_start_[t + 1]; ++c) // C1
+    const std::uint64_t e = team_.force_passes;
+    for (std::uint32_t c = team_.cross_b_start[t]; c < team_.cross_b_start[t + 1]; ++c) // C1
       {
-        const std::uint32_t k = cross_b_[c];
+        const std::uint32_t k = team_.cross_b[c];
         const int           u = bond(k, gx, gy, ta, tb);
         evals += u != 0, broken += u == 2;
         if (u == 1) // its end in this range is the larger one
@@ -534,16 +410,16 @@ namespace mhbs::micro::dem
             else
               Fx[bi[k]] -= gx, Fy[bi[k]] -= gy, T[bi[k]] += ta;
           }
-        if ((c - cross_b_start_[t]) % 16 == 15)
-          bond_marks_[t].publish(e, k + 1);
+        if ((c - team_.cross_b_start[t]) % 16 == 15)
+          team_.bond_marks[t].publish(e, k + 1);
       }
-    bond_marks_[t].publish(e, detail::PassMark::all_items);
-    for (std::uint32_t k = part_b_[t], end = part_b_[t + 1]; k < end; ++k) // C2
+    team_.bond_marks[t].publish(e, detail::PassMark::all_items);
+    for (std::uint32_t k = team_.part_b[t], end = team_.part_b[t + 1]; k < end; ++k) // C2
       {
         const std::uint32_t a = bi[k], b = bj[k], larger = std::max(a, b);
         if (larger >= hi) // a cross bond, evaluated in C1 by the owner of its larger end
           {
-            bond_marks_[range_of(larger, nt)].wait_for(e, k + 1);
+            team_.bond_marks[team_.range_of(larger, nt)].wait_for(e, k + 1);
             // A broken bond's stored forces are +0, which leave the sums' bits alone.
             if (a < b)
               Fx[a] -= bfx[k], Fy[a] -= bfy[k], T[a] += bti[k];
@@ -566,11 +442,11 @@ namespace mhbs::micro::dem
                                           double &start)
   {
     const auto    bond = bond_kernel(*this, h);
-    const auto   *bs = bp_start_.data(), *br = bp_ref_.data();
+    const auto   *bs = team_.bond_start.data(), *br = team_.bond_ref.data();
     const double *bfx = bonds.fx.data(), *bfy = bonds.fy.data(), *bti = bonds.ti.data(), *btj = bonds.tj.data();
     double *const Fx = particles.fx.data(), *const Fy = particles.fy.data(), *const T = particles.torque.data();
     double gx, gy, ta, tb;
-    for (std::int64_t k = part_b_[t]; k < part_b_[t + 1]; ++k)
+    for (std::int64_t k = team_.part_b[t]; k < team_.part_b[t + 1]; ++k)
       {
         const int u = bond(k, gx, gy, ta, tb);
         evals += u != 0, broken += u == 2;
@@ -578,7 +454,7 @@ namespace mhbs::micro::dem
     busy += detail::wall_clock() - start;
     detail::team_barrier();
     start = detail::wall_clock();
-    for (std::uint32_t q = part_lo_[t]; q < part_lo_[t + 1]; ++q)
+    for (std::uint32_t q = team_.part_lo[t]; q < team_.part_lo[t + 1]; ++q)
       {
         double sx = Fx[q], sy = Fy[q], st = T[q];
         for (std::uint32_t s = bs[q]; s < bs[q + 1]; ++s)
@@ -601,10 +477,6 @@ namespace mhbs::micro::dem
   template void System<Cell>::parallel_forces(double);                                                     \
   template void System<Cell>::force_pass(double, std::uint64_t &, std::uint64_t &, std::uint64_t &, bool); \
   template void System<Cell>::prepare_force_lists(int);                                                    \
-  template bool System<Cell>::force_lists_stale(int) const;                                                \
-  template void System<Cell>::start_force_pass();                                                          \
-  template void System<Cell>::build_partition(int);                                                        \
-  template void System<Cell>::rebalance_shares(int);                                                       \
   template void System<Cell>::record_breaks();                                                             \
   template void System<Cell>::pair_forces(double);                                                         \
   template void System<Cell>::bond_forces(double);

@@ -80,7 +80,7 @@ namespace mhbs::micro::dem
     throw_if_interrupted(); // a consistent state: between two steps
     if (x_ref_.size() != particles.size())
       refresh();
-    if (threads > 1 && static_cast<std::int64_t>(particles.size()) >= parallel_min_items)
+    if (schedule.parallel(static_cast<std::int64_t>(particles.size())))
       return parallel_step();
     const HalfKick kick_k(particles, damping, 0.5 * dt);
     // First half kick and drift, fused; the largest displacement since the last
@@ -111,10 +111,10 @@ namespace mhbs::micro::dem
     time += dt;
     ++steps;
     std::exception_ptr failure; // a rebuild may throw: rethrown outside the region
-    if (team_moved_.size() < static_cast<std::size_t>(threads))
-      team_moved_.resize(threads);
-    start_force_pass();
-    detail::TeamCounts counts(threads);
+    if (team_.team_moved.size() < static_cast<std::size_t>(schedule.threads))
+      team_.team_moved.resize(schedule.threads);
+    team_.start_force_pass(schedule.threads);
+    detail::TeamCounts counts(schedule.threads);
     auto               body = [&](int) {
       // Each thread's range through the vectorised loop of one thread (an `omp
       // for simd` over the functors ran scalar: HalfKick::range()): the range of
@@ -123,17 +123,17 @@ namespace mhbs::micro::dem
       const int   nt = detail::team_size(), t = detail::thread_id();
       auto       &c = counts[t];
       std::size_t lo, hi;
-      team_range(t, nt, lo, hi);
-      // Read before the drift marks: thread 0 counts its force pass in busy_steps_
+      team_.team_range(t, nt, particles.size(), lo, hi);
+      // Read before the drift marks: thread 0 counts its force pass in busy_steps
       // after them, and a thread reading it later would take the other branch.
-      const bool lists_stale = force_lists_stale(nt);
-      team_moved_[t] = detail::serial_kick_and_drift(std::int64_t(lo), std::int64_t(hi), kick_k, move);
-      detail::mark_and_wait(drift_marks_, t, nt, force_passes_); // every drift done: a barrier
+      const bool lists_stale = team_.stale(schedule, nt, bonds.size());
+      team_.team_moved[t] = detail::serial_kick_and_drift(std::int64_t(lo), std::int64_t(hi), kick_k, move);
+      detail::mark_and_wait(team_.drift_marks, t, nt, team_.force_passes); // every drift done: a barrier
       // Every thread decides from the same inputs, so all take the same branch
       // and a step without a rebuild or new lists has no barrier here. Work that
       // moves those inputs (the rebuild's reference, the partition) waits for a
       // barrier: a slower thread may still be reading them.
-      const double moved2  = *std::max_element(team_moved_.begin(), team_moved_.begin() + nt);
+      const double moved2  = *std::max_element(team_.team_moved.begin(), team_.team_moved.begin() + nt);
       const bool   rebuild = cell.needs_rebuild(moved2, reach_, skin);
       if (rebuild || lists_stale)
         {
@@ -150,12 +150,13 @@ namespace mhbs::micro::dem
           // pass (no barrier; the walls' totals are summed after the region),
           // then their second half kick (a new HalfKick: a rebuild may have
           // renumbered the arrays).
-          cell.boundary_forces_range(particles, particles.fx.data(), particles.fy.data(), part_lo_[t], part_lo_[t + 1]);
+          cell.boundary_forces_range(particles, particles.fx.data(), particles.fy.data(), team_.part_lo[t],
+                                                   team_.part_lo[t + 1]);
           const HalfKick second(particles, damping, 0.5 * dt);
-          second.range(part_lo_[t], part_lo_[t + 1]);
+          second.range(team_.part_lo[t], team_.part_lo[t + 1]);
         }
     };
-    detail::ThreadTeam::of_this_thread(threads).run(body);
+    detail::ThreadTeam::of_this_thread(schedule.threads).run(body);
     if (failure)
       std::rethrow_exception(failure);
     cell.sum_boundary_forces();

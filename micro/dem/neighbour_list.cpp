@@ -137,13 +137,14 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::build_bond_csr()
   {
-    build_csr(particles.size(), bonds.i, bonds.j, bp_start_, bp_ref_);
-    bond_csr_size_ = bonds.size();
+    build_csr(particles.size(), bonds.i, bonds.j, team_.bond_start, team_.bond_ref);
+    team_.bond_lists_size = bonds.size();
     // Bonds made from the sorted pair list come by their smaller end; a
     // renumbering (permute()) or bonds added by hand may not.
-    bonds_by_row_ = true;
-    for (std::size_t k = 1; k < bonds.size() && bonds_by_row_; ++k)
-      bonds_by_row_ = std::min(bonds.i[k - 1], bonds.j[k - 1]) <= std::min(bonds.i[k], bonds.j[k]);
+    bool by_row = true;
+    for (std::size_t k = 1; k < bonds.size() && by_row; ++k)
+      by_row = std::min(bonds.i[k - 1], bonds.j[k - 1]) <= std::min(bonds.i[k], bonds.j[k]);
+    team_.bonds_by_row = by_row;
   }
 
   template <class Cell>
@@ -180,7 +181,7 @@ namespace mhbs::micro::dem
     // Each thread searches the disks of its force-pass range where that is
     // current (sized from the measured busy times, so a slower core gets fewer).
     std::size_t lo, hi;
-    team_range(t, nt, lo, hi);
+    team_.team_range(t, nt, particles.size(), lo, hi);
     find_candidates(grid_, cell_start_, cell_items_, particles, cell, skin, lo, hi, team_i_[t], team_j_[t]);
     detail::team_barrier();
     detail::team_single([&] {
@@ -335,7 +336,7 @@ namespace mhbs::micro::dem
   template <class Cell>
   void System<Cell>::build_lists()
   {
-    part_threads_ = 0; // the thread partition follows the new pairs
+    team_.part_threads = 0; // the thread partition follows the new pairs
     build_bond_csr();
     cell.build_boundary_lists(particles, x_ref_, y_ref_, skin);
     // The pairs' minimum images: constant until the next rebuild (the reach is

@@ -34,7 +34,7 @@ namespace mhbs::micro::dem::detail
     /// order: publish(e, k) says "of pass e, every item below k is written"
     /// (all_items: the whole part), so a reader waits for the items it needs,
     /// not for the whole part. The mark holds e·2³² + k, ordered like (e, k):
-    /// the pass numbers stay below 2³² (System::start_force_pass() restarts them).
+    /// the pass numbers stay below 2³² (TeamSchedule::start_force_pass() restarts them).
     static constexpr std::uint32_t all_items = 0xffffffffu;
     static constexpr std::uint64_t progress(std::uint64_t e, std::uint32_t k) { return e << 32 | k; }
     void                           publish(std::uint64_t e, std::uint32_t k) { publish(progress(e, k)); }

@@ -133,8 +133,8 @@ namespace mhbs::micro::dem
       const double r0 = std::min(1.0, 0.98 * 0.5 * std::min(sx, sy) / rmax); // initial radius scale
 
       Sys fresh;
-      fresh.contact = sys.contact, fresh.damping = sys.damping, fresh.threads = sys.threads;
-      fresh.parallel_min_items = sys.parallel_min_items;
+      fresh.contact = sys.contact, fresh.damping = sys.damping, fresh.schedule.threads = sys.schedule.threads;
+      fresh.schedule.parallel_min_items = sys.schedule.parallel_min_items;
       place(fresh, W, H);
       for (std::size_t k = 0; k < N; ++k)
         {

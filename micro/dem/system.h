@@ -20,7 +20,8 @@
 // bonds' in bond order, whatever the thread count: one thread adds straight from
 // the pair and bond loops; several own contiguous particle ranges and add only
 // into them (parallel_forces() in forces.cpp), so results are bitwise
-// independent of the thread count.
+// independent of the thread count. How the threads are scheduled (the knobs
+// `schedule`, the partition and hand-offs) is thread_schedule.h.
 #pragma once
 
 #include "micro/bond_law.h"
@@ -28,7 +29,7 @@
 #include "micro/dem/contact_law.h"
 #include "micro/dem/linked_cells.h"
 #include "micro/dem/particles.h"
-#include "micro/dem/pass_mark.h"
+#include "micro/dem/thread_schedule.h"
 
 #include <cstdint>
 #include <exception>
@@ -84,22 +85,10 @@ namespace mhbs::micro::dem
     ContactLaw contact;
     Cell       cell; ///< the boundary: walls (cell.walls) or the periodic cell
 
-    double damping = 0.7; ///< PFC local damping coefficient α [-]
-    double skin    = 0;   ///< Verlet skin [m]; 0: 0.1 × smallest radius
-    double dt      = 0;   ///< time step [s]
-    int    threads = 1;   ///< OpenMP threads for the force loops
-    /// Loops shorter than this run on one thread: below a few thousand items a
-    /// parallel region costs more than it saves (much more on a busy machine).
-    std::int64_t parallel_min_items = 8192;
-    /// Share of the pairs each thread's particle range holds in the parallel force
-    /// pass. With `balance_threads`, rebalanced every `balance_interval` parallel
-    /// steps (and at rebuilds) from the threads' measured busy times, so that a
-    /// slower core gets less (the cores of a shared host differ by up to 1.5×);
-    /// empty: equal. Any split gives the same bits (each disk adds its pairs in
-    /// pair order whoever owns it), so the timing never reaches the results.
-    std::vector<double> thread_shares;
-    bool                balance_threads  = true;
-    int                 balance_interval = 100;
+    double         damping = 0.7; ///< PFC local damping coefficient α [-]
+    double         skin    = 0;   ///< Verlet skin [m]; 0: 0.1 × smallest radius
+    double         dt      = 0;   ///< time step [s]
+    ThreadSchedule schedule;      ///< threads and their load balance (thread_schedule.h)
     /// Every `reorder_interval`-th neighbour rebuild renumbers the disks along a
     /// Morton (Z-order) curve over the linked cells, so that disks close in space
     /// are close in memory (permute(); 0: never). The physics is the same; the
@@ -184,26 +173,9 @@ namespace mhbs::micro::dem
     std::vector<std::uint32_t>              cell_start_, cell_items_, new_i_, new_j_;
     std::vector<std::vector<std::uint32_t>> team_i_, team_j_; // per-thread search results
     std::vector<double>                     new_fs_;
-    std::vector<std::size_t>                team_offset_; // where each thread's search results go in new_i_
-    // Per-particle bond lists (bond << 1 | side) of parallel_forces().
-    std::vector<std::uint32_t> bp_start_, bp_ref_;
-    std::size_t                bond_csr_size_ = 0;
-    // Thread partition of parallel_forces(): particle ranges, their own pair
-    // ranges, the cross pairs of each range; for part_threads_ threads (0: stale).
-    std::vector<std::uint32_t> part_lo_, part_k_, part_b_, cross_start_, cross_; // part_b_: bond ranges
-    // Bonds whose smaller end lies in an earlier range than their larger end, by
-    // the larger end's range (bonds_by_row_ only: see force_pass()).
-    std::vector<std::uint32_t>    cross_b_start_, cross_b_;
-    bool                          bonds_by_row_ = false; // min(i, j) never decreases along the bonds
-    int                           part_threads_ = 0;
-    std::vector<double>           busy_;             // per thread: force-pass seconds since the last partition
-    int                           busy_steps_ = 0;   // force passes timed in busy_
-    std::vector<double>           team_moved_;       // per thread: largest squared displacement of its drift
-    std::vector<detail::PassMark> cross_marks_;      // per thread: its cross pairs of pass force_passes_ are stored
-    std::vector<detail::PassMark> drift_marks_;      // per thread: its kick + drift before pass force_passes_ is done
-    std::vector<detail::PassMark> bond_marks_;       // per thread: its cross bonds of pass force_passes_ are stored
-    std::uint64_t                 force_passes_ = 0; // parallel force passes so far (the marks' numbers)
-    std::vector<std::int8_t>      image0_, image1_;  // see pair_images_0()
+    std::vector<std::size_t>                team_offset_;     // where each thread's search results go in new_i_
+    detail::TeamSchedule                    team_;            // the thread schedule's state (thread_schedule.h)
+    std::vector<std::int8_t>                image0_, image1_; // see pair_images_0()
 
     // neighbour_list.cpp
     void rebuild_neighbours();
@@ -231,24 +203,11 @@ namespace mhbs::micro::dem
     /// `lists_ready`: prepare_force_lists() was called for this team already.
     void force_pass(double h, std::uint64_t &touching, std::uint64_t &evals, std::uint64_t &broken, bool lists_ready);
     // force_pass()'s phases for thread t of nt: A + B (the pairs), C by rows or by shares (the bonds).
-    void        pair_phase(double h, int t, int nt, std::uint64_t &touching);
-    void        bond_phase_by_rows(double h, int t, int nt, std::uint64_t &evals, std::uint64_t &broken);
-    void        bond_phase_by_shares(double h, int t, std::uint64_t &evals, std::uint64_t &broken, double &busy,
-                                     double &start);
-    std::size_t range_of(std::uint32_t q, int nt) const; // the thread whose range holds disk q, beyond this one's
-    void        prepare_force_lists(int nt);             // bond lists and thread partition, where stale
-    bool        force_lists_stale(int nt) const;         // whether prepare_force_lists() has work
-    void        start_force_pass();                      // before a region's force_pass(): its number, the marks
-    void        build_partition(int nt);                 // particle ranges and cross pairs per thread
-    /// Thread t's disks [lo, hi) of nt: its force-pass range where the partition
-    /// is current for nt threads (a slower core has fewer), else an equal share.
-    void team_range(int t, int nt, std::size_t &lo, std::size_t &hi) const
-    {
-      const std::size_t n     = particles.size();
-      const bool        owned = part_threads_ == nt;
-      lo = owned ? part_lo_[t] : n * t / nt, hi = owned ? part_lo_[t + 1] : n * (t + 1) / nt;
-    }
-    void rebalance_shares(int nt); // thread_shares from busy_ (balance_threads)
+    void pair_phase(double h, int t, int nt, std::uint64_t &touching);
+    void bond_phase_by_rows(double h, int t, int nt, std::uint64_t &evals, std::uint64_t &broken);
+    void bond_phase_by_shares(double h, int t, std::uint64_t &evals, std::uint64_t &broken, double &busy,
+                              double &start);
+    void prepare_force_lists(int nt); // bond lists and thread partition, where stale
     void record_breaks();
     // integrator.cpp
     void kick(double half_dt);
