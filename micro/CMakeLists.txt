@@ -1,6 +1,7 @@
 # Bonded DEM and hydrate laws. Eigen (and HDF5 for state files) only: no deal.II here.
 add_library(mhbs_micro STATIC
   input_text.cpp
+  parameter_set.cpp
   hydrate_properties.cpp
   bond_geometry.cpp
   bond_law.cpp
@@ -8,6 +9,7 @@ add_library(mhbs_micro STATIC
   interrupt.cpp
   dem/system.cpp
   dem/thread_team.cpp
+  dem/thread_schedule.cpp
   dem/neighbour_list.cpp
   dem/forces.cpp
   dem/integrator.cpp
