@@ -114,7 +114,10 @@ namespace mhbs::app
       if (!(set.increment < set.max_strain))
         throw InputError("calibrate/strain_increment", to_string_exact(set.increment),
                          "allowed: < calibrate/max_strain = " + to_string_exact(set.max_strain));
-      r.nu_zz                      = prm.real("material/poisson_ratio");
+      r.nu_zz = prm.real("material/poisson_ratio");
+      // In situ: every path's RVE forms at the wellbore's in-situ effective stress.
+      const double sw = prm.real("state/sigma_w");
+      r.formation_stress << prm.real("in_situ/sigma_H") - sw, 0.0, 0.0, prm.real("in_situ/sigma_h") - sw;
       r.threads                    = static_cast<int>(prm.integer("calibrate/threads"));
       r.surrogate.modulus          = prm.string("calibrate/modulus");
       r.surrogate.poisson_ratio    = prm.string("calibrate/poisson_ratio");
@@ -200,6 +203,7 @@ namespace mhbs::app
               {"G", p.elastic.G},
               {"G_shear", p.elastic.G_shear},
               {"initial_tangent", C},
+              {"prepared_intact_bond_fraction", p.curve.front().intact_fraction},
               {"intact_bond_fraction_at_peak", r.intact_at_peak},
               {"psi", r.psi_deg},
               {"increments", p.curve.size() - 1},
@@ -259,6 +263,7 @@ namespace mhbs::app
               << (o.poisson_ratio == "material" ? "material/poisson_ratio of the input (the FE2 nu_zz)"
                                                 : "mean of the tangents' nu")
               << "; dilatancy_angle = " << (o.fitted_dilatancy ? "mean post-peak psi clipped to [0, phi]" : "0") << "\n"
+              << "# strength: the in-plane t-s line above (the RVE has no sigma_z)\n"
               << "# use: mhbs wellbore <FE2 file>.prm surrogate.prm --set material/model=mohr_coulomb\n"
               << "subsection material\n"
               << "  set parameters      = explicit\n"
@@ -267,6 +272,7 @@ namespace mhbs::app
               << "  set phi             = " << to_string_exact(line.phi_deg) << "\n"
               << "  set poisson_ratio   = " << to_string_exact(f.nu) << "\n"
               << "  set dilatancy_angle = " << to_string_exact(f.psi_deg) << "\n"
+              << "  set strength        = in_plane\n" // the RVE is 2D: its strength is the in-plane one
               << "end\n";
       return prmfile.str();
     }

@@ -65,11 +65,13 @@ namespace mhbs::app
       if (f.string("material/parameters") != "explicit")
         throw InputError("compare/fitted_surrogate", path,
                          "allowed: a file that sets material/parameters = explicit (as mhbs calibrate writes)");
-      m.E       = f.real("material/E");
-      m.c       = f.real("material/c");
-      m.phi_deg = f.real("material/phi");
-      m.nu      = f.real("material/poisson_ratio");
-      m.psi_deg = f.real("material/dilatancy_angle");
+      m.E        = f.real("material/E");
+      m.c        = f.real("material/c");
+      m.phi_deg  = f.real("material/phi");
+      m.nu       = f.real("material/poisson_ratio");
+      m.psi_deg  = f.real("material/dilatancy_angle");
+      m.strength = f.string("material/strength") == "in_plane" ? macro::StrengthPlanes::in_plane
+                                                               : macro::StrengthPlanes::three_dimensional;
       return m;
     }
 

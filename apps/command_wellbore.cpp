@@ -119,7 +119,8 @@ namespace mhbs::app
                   to_string_exact(a) + " m: small-strain theory is not valid above 10 %");
     if (r.reference.available && r.reference.name == "mohr_coulomb_cavity")
       {
-        // The cavity solution is for unloading (p_i <= p0) with sigma_z the intermediate stress.
+        // The cavity solution is for unloading (p_i <= p0) with sigma_z the intermediate
+        // stress, or outside the criterion (in-plane strength).
         const double                   p0 = p.sigma_H - p.pore_pressure, p_i = p.mud_pressure - p.pore_pressure;
         const auto                    &k = p.material.constants;
         const macro::MohrCoulombCavity cav(a, p0, p_i, k.E, k.nu, k.c, k.phi_deg, k.psi_deg);
@@ -128,8 +129,9 @@ namespace mhbs::app
           why = "the mud pressure exceeds the in-situ stress (injection)";
         for (const double r_check : {a, cav.plastic_radius()})
           {
-            const auto s = cav.at(r_check);
-            if (why.empty() && s.sigma_z < std::min(s.sigma_r, s.sigma_theta))
+            const auto s        = cav.at(r_check);
+            const bool in_plane = k.strength == macro::StrengthPlanes::in_plane; // σz outside the criterion
+            if (why.empty() && !in_plane && s.sigma_z < std::min(s.sigma_r, s.sigma_theta))
               why = "sigma_z is the minor principal stress at r = " + to_string_exact(r_check) + " m";
           }
         if (!why.empty())

@@ -212,27 +212,21 @@ namespace mhbs::macro
     breaks_last_           = breaks_committed_step_; // yielding() is the committed step's, as before the save
   }
 
-  namespace
+  bool consolidate_rve_to(micro::PeriodicRve &rve, const micro::Matrix2 &target)
   {
-    /// Consolidates a prepared RVE by the cell servo to the full 2×2 stress
-    /// `target` (compression positive) unless it is there already, then relaxes
-    /// and commits. False if the servo did not reach it within max_relax_steps.
-    bool consolidate_rve_to(micro::PeriodicRve &rve, const micro::Matrix2 &target)
-    {
-      const micro::RveSpec &spec = rve.spec();
-      const double          mean = 0.5 * (target(0, 0) + target(1, 1));
-      if ((target - rve.stress()).norm() <= 0.5 * spec.stress_tolerance * mean)
-        return true;
-      const std::uint64_t n =
-          micro::consolidate_cell(rve.system(), target, spec.servo_gain, spec.servo_max_rate, spec.stress_tolerance,
-                                  spec.ufr_tolerance * 10, spec.max_relax_steps);
-      if (n >= spec.max_relax_steps)
-        return false;
-      rve.apply_strain_increment(micro::Matrix2::Zero()); // relaxes to the equilibrium tolerance
-      rve.commit();
+    const micro::RveSpec &spec = rve.spec();
+    const double          mean = 0.5 * (target(0, 0) + target(1, 1));
+    if ((target - rve.stress()).norm() <= 0.5 * spec.stress_tolerance * mean)
       return true;
-    }
-  } // namespace
+    const std::uint64_t n =
+        micro::consolidate_cell(rve.system(), target, spec.servo_gain, spec.servo_max_rate, spec.stress_tolerance,
+                                spec.ufr_tolerance * 10, spec.max_relax_steps);
+    if (n >= spec.max_relax_steps)
+      return false;
+    rve.apply_strain_increment(micro::Matrix2::Zero()); // relaxes to the equilibrium tolerance
+    rve.commit();
+    return true;
+  }
 
   std::unique_ptr<DemRvePoint> DemRvePoint::at_stress(const Mandel6 &sigma) const
   {

@@ -126,4 +126,9 @@ namespace mhbs::macro
   /// stresses are beyond what the RVE resolves or the servo cannot reach them.
   micro::PeriodicRve prepare_rve_at(micro::RveSpec spec, const Mandel6 &sigma0,
                                     const micro::PreparationProgress &progress = {});
+
+  /// Consolidates a prepared RVE by the cell servo to the full 2×2 stress
+  /// `target` (compression positive) unless it is there already, then relaxes
+  /// and commits. False if the servo did not reach it within max_relax_steps.
+  bool consolidate_rve_to(micro::PeriodicRve &rve, const micro::Matrix2 &target);
 } // namespace mhbs::macro

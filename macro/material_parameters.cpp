@@ -16,6 +16,10 @@ namespace mhbs::macro
     prm.declare_real("material/c", 0.6e6, "Pa", RealRange::non_negative(), "cohesion (explicit)");
     prm.declare_real("material/phi", 20.0, "deg", RealRange::open(0.0, 90.0), "friction angle (explicit)");
     prm.declare_real("material/poisson_ratio", 0.3, "-", RealRange{0.0, 0.5, true, false}, "Poisson's ratio");
+    prm.declare_choice("material/strength", "three_dimensional", "three_dimensional|in_plane",
+                       "the principal stresses the Mohr-Coulomb criterion sees: all three (sigma_z of plane strain "
+                       "included), or the two in-plane ones (a 2D RVE's strength, as mhbs calibrate measures it; "
+                       "sigma_z elastic)");
     prm.declare_real("material/dilatancy_angle", 0.0, "deg", RealRange::closed(0.0, 90.0),
                      "dilatancy angle psi <= phi (psi = phi: associated flow)");
     prm.declare_real("material/softening_modulus", 0.0, "Pa", RealRange{-1e300, 0.0, true, true},
@@ -62,7 +66,9 @@ namespace mhbs::macro
     void read_material_constants(const ParameterSet &prm, const InSituStress &in_situ, MaterialSpec &m,
                                  nlohmann::json *info)
     {
-      m.constants.nu                = prm.real("material/poisson_ratio");
+      m.constants.nu = prm.real("material/poisson_ratio");
+      m.constants.strength =
+          prm.string("material/strength") == "in_plane" ? StrengthPlanes::in_plane : StrengthPlanes::three_dimensional;
       m.constants.psi_deg           = prm.real("material/dilatancy_angle");
       m.constants.softening_modulus = prm.real("material/softening_modulus");
       m.softening_length            = prm.real("material/softening_length");

@@ -147,9 +147,46 @@ namespace mhbs::macro
       r.type = ReturnType::apex;
     }
 
+    /// In-plane apex: σ1 = σ3 = c cotφ in plane at the committed cohesion (the
+    /// fixed point of perfect plasticity; softening is not followed there), the
+    /// in-plane volumetric plastic strain Δε_v^p = (σ1 + σ3 − 2c cotφ)_tr / 2(λ + G)
+    /// unloading σzz (slot 1) elastically by λ Δε_v^p.
+    void return_apex_in_plane(const MohrCoulombMaterial &m, const Constants &k, const Eigen::Vector3d &st, double eps_n,
+                              PrincipalReturn &r)
+    {
+      const double p   = m.cohesion(eps_n) * k.cot_phi;
+      const double dev = (st[0] + st[2] - 2 * p) / (2 * (k.lambda + k.G));
+      r.dgamma         = dev;
+      r.dgamma_a = r.dgamma_b = 0;
+      r.eps_p                 = eps_n + k.alpha_apex * dev;
+      r.s << p, st[1] - k.lambda * dev, p;
+      r.J.setZero();
+      const double dz = k.lambda / (2 * (k.lambda + k.G)); // ∂σzz/∂σ_tr of the in-plane values
+      r.J(1, 0) = -dz, r.J(1, 1) = 1, r.J(1, 2) = -dz;
+      r.type = ReturnType::apex;
+    }
+
+    /// The in-plane criterion: slots (σ1, σzz, σ3) with σ1 ≥ σ3 the in-plane
+    /// principal values; the main-plane return leaves σzz out of f and of the
+    /// flow (M1, N1 have no middle entry), so only the apex remains beyond it.
+    PrincipalReturn principal_return_in_plane(const MohrCoulombMaterial &m, const Constants &k,
+                                              const Eigen::Vector3d &st, double eps_n, double scale)
+    {
+      PrincipalReturn r;
+      r.s = st, r.J = Eigen::Matrix3d::Identity(), r.eps_p = eps_n;
+      if (k.M1.dot(st) - 2 * k.cphi * m.cohesion(eps_n) <= 1e-12 * scale)
+        return r;
+      return_plane(m, k, st, eps_n, 1e-13 * scale, r);
+      if (r.s[0] < r.s[2]) // beyond the in-plane apex
+        return_apex_in_plane(m, k, st, eps_n, r);
+      return r;
+    }
+
     PrincipalReturn principal_return(const MohrCoulombMaterial &m, const Constants &k, const Eigen::Vector3d &st,
                                      double eps_n, double scale)
     {
+      if (m.strength == StrengthPlanes::in_plane)
+        return principal_return_in_plane(m, k, st, eps_n, scale);
       PrincipalReturn r;
       const double    tol = 1e-13 * scale;
       const double    ft  = k.M1.dot(st) - 2 * k.cphi * m.cohesion(eps_n);
@@ -266,6 +303,40 @@ namespace mhbs::macro
     return "?";
   }
 
+  namespace
+  {
+    /// The trial principal values in the return's slots and their eigenvectors:
+    /// descending σ1 ≥ σ2 ≥ σ3 (three_dimensional), or (σ1, σzz, σ3) with σ1 ≥ σ3
+    /// the in-plane ones (in_plane; σzz is principal in plane strain's stress).
+    void principal_slots(StrengthPlanes planes, const Mandel6 &stress, Eigen::Vector3d &st, Eigen::Matrix3d &V)
+    {
+      Eigen::Matrix3d s = to_matrix(stress);
+      if (planes == StrengthPlanes::in_plane)
+        s(0, 2) = s(2, 0) = s(1, 2) = s(2, 1) = 0; // plane strain: no out-of-plane shear
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(s);
+      for (int i = 0; i < 3; ++i)
+        {
+          st[i]    = es.eigenvalues()[2 - i];
+          V.col(i) = es.eigenvectors().col(2 - i);
+        }
+      if (planes == StrengthPlanes::three_dimensional)
+        return;
+      // Move the z eigenvector (|V(2, i)| = 1) to the middle slot, in-plane ones around it.
+      int z = 0;
+      for (int i = 1; i < 3; ++i)
+        if (std::abs(V(2, i)) > std::abs(V(2, z)))
+          z = i;
+      int ip[2], n = 0;
+      for (int i = 0; i < 3; ++i)
+        if (i != z)
+          ip[n++] = i;
+      const Eigen::Vector3d s_sorted = st;
+      const Eigen::Matrix3d V_sorted = V;
+      st << s_sorted[ip[0]], s_sorted[z], s_sorted[ip[1]];
+      V.col(0) = V_sorted.col(ip[0]), V.col(1) = V_sorted.col(z), V.col(2) = V_sorted.col(ip[1]);
+    }
+  } // namespace
+
   double mohr_coulomb_yield_principal(double s1, double s3, double c, double phi_deg)
   {
     return (s1 - s3) + (s1 + s3) * std::sin(phi_deg * deg) - 2 * c * std::cos(phi_deg * deg);
@@ -273,6 +344,12 @@ namespace mhbs::macro
 
   double mohr_coulomb_yield(const MohrCoulombMaterial &m, const Mandel6 &stress, double eps_p)
   {
+    if (m.strength == StrengthPlanes::in_plane)
+      {
+        const double sm = 0.5 * (stress[0] + stress[1]),
+                     r  = std::hypot(0.5 * (stress[0] - stress[1]), stress[5] / sqrt2);
+        return mohr_coulomb_yield_principal(sm + r, sm - r, m.cohesion(eps_p), m.phi_deg);
+      }
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(to_matrix(stress), Eigen::EigenvaluesOnly);
     const Eigen::Vector3d                         &ev = es.eigenvalues(); // ascending
     return mohr_coulomb_yield_principal(ev[2], ev[0], m.cohesion(eps_p), m.phi_deg);
@@ -284,15 +361,9 @@ namespace mhbs::macro
     const Constants   k(m);
     MohrCoulombReturn out;
 
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(to_matrix(trial_stress));
-    // Descending order σ1 ≥ σ2 ≥ σ3 and the matching eigenvectors.
     Eigen::Vector3d st;
     Eigen::Matrix3d V;
-    for (int i = 0; i < 3; ++i)
-      {
-        st[i]    = es.eigenvalues()[2 - i];
-        V.col(i) = es.eigenvectors().col(2 - i);
-      }
+    principal_slots(m.strength, trial_stress, st, V);
     const double scale = std::max({st.cwiseAbs().maxCoeff(), m.cohesion(eps_p_committed), 1e-300});
 
     const PrincipalReturn r = principal_return(m, k, st, eps_p_committed, scale);
@@ -331,11 +402,14 @@ namespace mhbs::macro
       {
         const int  i = p[0], j = p[1];
         double     ratio;
-        const bool coincident_by_return = r.type == ReturnType::apex ||
+        const bool apex_pair            = m.strength == StrengthPlanes::three_dimensional || (i == 0 && j == 2);
+        const bool coincident_by_return = (r.type == ReturnType::apex && apex_pair) ||
                                           (r.type == ReturnType::left_edge && i == 0 && j == 1) ||
                                           (r.type == ReturnType::right_edge && i == 1 && j == 2);
         const double dt = st[i] - st[j];
-        if (coincident_by_return)
+        if (m.strength == StrengthPlanes::in_plane && (i == 1 || j == 1))
+          ratio = 1; // out-of-plane shear: outside the criterion, elastic
+        else if (coincident_by_return)
           ratio = 0;
         else if (std::abs(dt) > 1e-12 * scale)
           ratio = (r.s[i] - r.s[j]) / dt;

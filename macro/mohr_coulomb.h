@@ -32,17 +32,30 @@
 
 namespace mhbs::macro
 {
+  /// Which principal stresses the yield function sees. three_dimensional: all
+  /// three, σzz of plane strain included (the classical model). in_plane: the
+  /// two in-plane ones only, f = (σ1 − σ3) + (σ1 + σ3) sinφ − 2c cosφ with σ1, σ3
+  /// the principal values of (σxx, σyy, σxy), and plastic flow in plane (σzz
+  /// stays elastic): the strength of a 2D RVE, which has no σzz, so that a
+  /// surrogate calibrated on it holds whatever its ν makes of σzz.
+  enum class StrengthPlanes
+  {
+    three_dimensional,
+    in_plane
+  };
+
   /// Mohr–Coulomb material constants (SI units, angles in degrees).
   struct MohrCoulombMaterial
   {
-    double E                       = 0;   ///< Young's modulus [Pa] (e.g. E50 of fit::MohrCoulombParameters)
-    double nu                      = 0.3; ///< Poisson's ratio [-]
-    double c                       = 0;   ///< cohesion [Pa]
-    double phi_deg                 = 0;   ///< friction angle [°], 0 < φ < 90
-    double psi_deg                 = 0;   ///< dilatancy angle [°], 0 ≤ ψ ≤ φ (ψ = φ: associated)
-    double c_residual              = 0;   ///< residual cohesion [Pa], 0 ≤ c_res ≤ c (only with H < 0)
-    double softening_modulus       = 0;   ///< H = dc/dε̄p ≤ 0 [Pa]; 0 = perfect plasticity
-    double apex_stiffness_fraction = 0;   ///< ≥ 0, fraction of C added to the apex tangent
+    double         E                       = 0;   ///< Young's modulus [Pa] (e.g. E50 of fit::MohrCoulombParameters)
+    double         nu                      = 0.3; ///< Poisson's ratio [-]
+    double         c                       = 0;   ///< cohesion [Pa]
+    double         phi_deg                 = 0;   ///< friction angle [°], 0 < φ < 90
+    double         psi_deg                 = 0;   ///< dilatancy angle [°], 0 ≤ ψ ≤ φ (ψ = φ: associated)
+    double         c_residual              = 0;   ///< residual cohesion [Pa], 0 ≤ c_res ≤ c (only with H < 0)
+    double         softening_modulus       = 0;   ///< H = dc/dε̄p ≤ 0 [Pa]; 0 = perfect plasticity
+    double         apex_stiffness_fraction = 0;   ///< ≥ 0, fraction of C added to the apex tangent
+    StrengthPlanes strength                = StrengthPlanes::three_dimensional;
 
     /// Throws mhbs::InputError unless E > 0, 0 ≤ ν < 0.5, c ≥ 0, 0 < φ < 90,
     /// 0 ≤ ψ ≤ φ, H ≤ 0, 0 ≤ c_res ≤ c, apex fraction ≥ 0, and the softening is not
@@ -61,7 +74,7 @@ namespace mhbs::macro
     plane,      ///< main plane f1 = 0
     left_edge,  ///< σ1 = σ2 (f1 = 0 and f(σ2, σ3) = 0)
     right_edge, ///< σ2 = σ3 (f1 = 0 and f(σ1, σ2) = 0)
-    apex        ///< σ = c cotφ · 1
+    apex        ///< σ = c cotφ · 1 (in_plane: the in-plane stress; σzz elastic)
   };
   const char *to_string(ReturnType t);
 
@@ -86,7 +99,8 @@ namespace mhbs::macro
   MohrCoulombReturn mohr_coulomb_return(const MohrCoulombMaterial &m, const Mandel6 &trial_stress,
                                         double eps_p_committed);
 
-  /// f of a stress (principal values sorted internally) at ε̄p [Pa]; > 0 outside.
+  /// f of a stress (principal values sorted internally; in plane only with
+  /// StrengthPlanes::in_plane) at ε̄p [Pa]; > 0 outside.
   double mohr_coulomb_yield(const MohrCoulombMaterial &m, const Mandel6 &stress, double eps_p);
   /// f(σ1, σ3) for given principal values (σ1 major, σ3 minor), at cohesion c.
   double mohr_coulomb_yield_principal(double sigma1, double sigma3, double c, double phi_deg);

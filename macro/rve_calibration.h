@@ -19,6 +19,11 @@ namespace mhbs::macro
     fit::SurrogateOptions surrogate;
     double                nu_zz   = 0; ///< out-of-plane ν of the prepared isotropic state
     int                   threads = 1; ///< paths at once (the results do not depend on it)
+    /// rve formation in_situ: the in-plane effective stress at which the RVE of
+    /// every path forms (compression positive: the wellbore's in-situ state),
+    /// before the cell servo takes it to the path's σ3'. Zero: each path's RVE
+    /// forms at its own σ3'.
+    micro::Matrix2 formation_stress = micro::Matrix2::Zero();
   };
 
   /// Called once per finished path, one call at a time (any thread, any order).
@@ -32,9 +37,11 @@ namespace mhbs::macro
   };
 
   /// prepare_rve_at the isotropic σ3' (tension-positive Mandel σ0 = −σ3' in xx
-  /// and yy, −2 ν_zz σ3' in zz), then fit::follow_biaxial_path.
+  /// and yy, −2 ν_zz σ3' in zz) — or, in situ with a formation stress, at that
+  /// stress and then consolidated to σ3' — then fit::follow_biaxial_path.
   fit::CalibrationPath run_calibration_path(const micro::RveSpec &spec, double sigma3, double nu_zz,
-                                            const fit::PathSettings &set);
+                                            const fit::PathSettings &set,
+                                            const micro::Matrix2    &formation_stress = micro::Matrix2::Zero());
 
   /// The paths at every σ3' (the first error rethrown after all have ended) and
   /// the surrogate fitted to them.

@@ -725,3 +725,40 @@ TEST(LinearElastic, UpdateCommitRollbackClone)
   EXPECT_FALSE(p.yielding());
   EXPECT_EQ(p.equivalent_plastic_strain(), 0.0);
 }
+
+TEST(MohrCoulomb, InPlaneStrengthIgnoresSigmaZAndItsTangentMatchesFiniteDifferences)
+{
+  // σ = (−10, −4, −1) MPa (x, y, z; c = 0.3 MPa, φ = 25°): in plane t = 3 MPa,
+  // s = 7 MPa, t_f = c cosφ + s sinφ = 3.23 MPa: elastic; with σz = −1 MPa the
+  // minor stress, the 3D criterion sees (σ1, σ3) = (−1, −10): far outside.
+  MohrCoulombMaterial m;
+  m.E = 100e6, m.nu = 0.1, m.c = 0.3e6, m.phi_deg = 25.0, m.psi_deg = 5.0;
+  MohrCoulombMaterial m3 = m;
+  m.strength             = StrengthPlanes::in_plane;
+  Mandel6 s              = Mandel6::Zero();
+  s << -10e6, -4e6, -1e6, 0, 0, 0;
+  EXPECT_LT(mohr_coulomb_yield(m, s, 0), 0.0);
+  EXPECT_GT(mohr_coulomb_yield(m3, s, 0), 0.0);
+  EXPECT_EQ(mohr_coulomb_return(m, s, 0).type, ReturnType::elastic);
+  // Beyond the in-plane surface (rotated about z): a plane return onto f = 0
+  // with no plastic σz flow, and beyond the in-plane apex (tension).
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double          nC = isotropic_elastic_tangent(m.E, m.nu).norm();
+  for (const auto &[trial, type] : {std::pair(Eigen::Vector3d(-12e6, -1e6, -2e6), ReturnType::plane),
+                                    std::pair(Eigen::Vector3d(1e6, -0.5e6, -3e6), ReturnType::plane),
+                                    std::pair(Eigen::Vector3d(3e6, -1e6, 2.5e6), ReturnType::apex)})
+    {
+      // trial: (σ_a, σz, σ_b) with σ_a, σ_b in plane along the rotated x and y axes.
+      const Eigen::Vector3d d(trial[0], trial[2], trial[1]);
+      auto                  c = make_case(m, rotated(d, Rz));
+      const auto            r = c.point.update(c.d_strain);
+      SCOPED_TRACE(to_string(type));
+      ASSERT_EQ(c.point.last_return(), type);
+      if (type == ReturnType::plane)
+        {
+          EXPECT_LE(std::abs(mohr_coulomb_yield(m, r.stress, 0)), 1e-10 * trial.norm());
+        }
+      EXPECT_NEAR(c.point.plastic_strain()[2], 0.0, 1e-15) << "no plastic flow out of plane";
+      EXPECT_LE((r.tangent - fd_tangent(c.point, c.d_strain, 1e-7)).norm(), 1e-6 * nC);
+    }
+}

@@ -229,3 +229,30 @@ TEST(WellboreInput, APassEndsOnABugWithItsType)
       EXPECT_STREQ(e.what(), "rve preparation: no reach");
     }
 }
+
+TEST(WellboreMohrCoulomb, InPlaneStrengthIsTheCavityClosedFormWhateverSigmaZ)
+{
+  // ν = 0.1 makes σz' = ν (σr' + σθ') the minor principal stress at the wall:
+  // there the closed form's stress lies outside the three-dimensional criterion
+  // (checked first, so the test means something), but on the in-plane one, which
+  // is the closed form's own whatever σz; the FE solution must then meet the
+  // cavity's 0.5 % as the 3D model does with ν = 0.3.
+  auto p                        = base("mohr_coulomb", 4, 2);
+  p.material.constants.nu       = 0.1;
+  p.load_steps                  = 20;
+  p.material.constants.strength = StrengthPlanes::in_plane;
+  const auto  &k                = p.material.constants;
+  const double p0 = p.sigma_H - p.pore_pressure, p_i = p.mud_pressure - p.pore_pressure;
+  const auto wall = MohrCoulombCavity(p.inner_radius, p0, p_i, k.E, k.nu, k.c, k.phi_deg, k.psi_deg).at(p.inner_radius);
+  Mandel6    s0   = Mandel6::Zero(); // tension positive, r along x
+  s0[0] = -wall.sigma_r, s0[1] = -wall.sigma_theta, s0[2] = -wall.sigma_z;
+  MohrCoulombMaterial three_d = k;
+  three_d.strength            = StrengthPlanes::three_dimensional;
+  EXPECT_GT(mohr_coulomb_yield(three_d, s0, 0), 0.1 * k.c) << "sigma_z minor: outside the 3D surface";
+  EXPECT_NEAR(mohr_coulomb_yield(k, s0, 0), 0.0, 1e-9 * p0) << "on the in-plane surface";
+  const auto r = run_wellbore(p);
+  ASSERT_TRUE(r.reference.available);
+  EXPECT_LT(r.reference.error_plastic_radius, 5e-3);
+  EXPECT_LT(r.reference.error_wall_displacement, 5e-3);
+  EXPECT_LT(r.reference.error_stress_l2, 5e-3);
+}
