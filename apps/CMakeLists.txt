@@ -13,6 +13,8 @@ add_library(mhbs_app STATIC
   command_fit.cpp
   command_campaign.cpp
   command_calibrate.cpp
+  command_validate.cpp
+  checkpoint.cpp
 )
 target_link_libraries(mhbs_app mhbs_macro mhbs_fit mhbs_micro nlohmann_json::nlohmann_json MPI::MPI_C)
 target_include_directories(mhbs_app PUBLIC ${PROJECT_SOURCE_DIR})

@@ -118,44 +118,6 @@ namespace mhbs::app
       return j;
     }
 
-    micro::BiaxialSpec read_biaxial_spec(const ParameterSet &prm, const micro::HydrateState &state)
-    {
-      micro::BiaxialSpec spec;
-      read_bonded_sample(prm, biaxial_sample_keys, spec);
-      spec.sample.aspect         = prm.real("sample/aspect");
-      spec.sample.density        = prm.real("sample/density");
-      spec.mu_generation         = prm.real("sample/mu_generation");
-      spec.density_scaling       = prm.real("sample/density_scaling");
-      spec.wall_kn               = prm.real("contact/wall_kn");
-      spec.bonded                = prm.boolean("bond/enabled");
-      spec.bond_state            = {prm.real("bond/sigma_w"), prm.real("bond/T"), state.rho};
-      spec.S_MH                  = prm.real("state/S_MH");
-      spec.S_MH0                 = prm.real("bond/S_MH0");
-      spec.t0_ratio              = prm.real("bond/t0_ratio");
-      spec.strain_rate           = prm.real("test/strain_rate");
-      spec.max_strain            = prm.real("test/max_strain");
-      spec.curve_points          = static_cast<int>(prm.integer("test/curve_points"));
-      spec.secant_strain         = prm.real("test/secant_strain");
-      spec.tangent_from          = prm.real("test/tangent_from");
-      spec.tangent_to            = prm.real("test/tangent_to");
-      spec.hold_steps            = static_cast<std::uint64_t>(prm.integer("test/hold_steps"));
-      spec.pause_on_break        = prm.boolean("test/pause_on_break");
-      spec.relax_increment       = prm.real("test/relax_increment");
-      spec.relax_ufr_tolerance   = prm.real("test/relax_ufr_tolerance");
-      spec.relax_check_steps     = static_cast<std::uint64_t>(prm.integer("test/relax_check_steps"));
-      spec.max_relax_steps       = static_cast<std::uint64_t>(prm.integer("test/max_relax_steps"));
-      spec.adaptive_ufr          = prm.real("test/adaptive_ufr");
-      spec.min_strain_rate       = prm.real("test/min_strain_rate");
-      spec.servo_gain            = prm.real("test/servo_gain");
-      spec.dt_safety             = prm.real("test/dt_safety");
-      spec.stress_tolerance      = prm.real("test/stress_tolerance");
-      spec.ufr_tolerance         = prm.real("test/ufr_tolerance");
-      spec.max_equilibrium_steps = static_cast<std::uint64_t>(prm.integer("test/max_equilibrium_steps"));
-      spec.threads               = static_cast<int>(prm.integer("test/threads"));
-      spec.snapshot_strains      = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
-      return spec;
-    }
-
     /// The σw and σ3' of the tests, every one checked before the (long) preparation.
     std::pair<std::vector<double>, std::vector<double>> test_states(const ParameterSet &prm, bool bonded,
                                                                     const micro::HydrateState &state)
@@ -345,6 +307,44 @@ namespace mhbs::app
       prm.declare_bool("output/plot", false, "run scripts/plot.py on curve.csv (needs python3-matplotlib)");
     }
   } // namespace
+
+  micro::BiaxialSpec read_biaxial_spec(const ParameterSet &prm, const micro::HydrateState &state)
+  {
+    micro::BiaxialSpec spec;
+    read_bonded_sample(prm, biaxial_sample_keys, spec);
+    spec.sample.aspect         = prm.real("sample/aspect");
+    spec.sample.density        = prm.real("sample/density");
+    spec.mu_generation         = prm.real("sample/mu_generation");
+    spec.density_scaling       = prm.real("sample/density_scaling");
+    spec.wall_kn               = prm.real("contact/wall_kn");
+    spec.bonded                = prm.boolean("bond/enabled");
+    spec.bond_state            = {prm.real("bond/sigma_w"), prm.real("bond/T"), state.rho};
+    spec.S_MH                  = prm.real("state/S_MH");
+    spec.S_MH0                 = prm.real("bond/S_MH0");
+    spec.t0_ratio              = prm.real("bond/t0_ratio");
+    spec.strain_rate           = prm.real("test/strain_rate");
+    spec.max_strain            = prm.real("test/max_strain");
+    spec.curve_points          = static_cast<int>(prm.integer("test/curve_points"));
+    spec.secant_strain         = prm.real("test/secant_strain");
+    spec.tangent_from          = prm.real("test/tangent_from");
+    spec.tangent_to            = prm.real("test/tangent_to");
+    spec.hold_steps            = static_cast<std::uint64_t>(prm.integer("test/hold_steps"));
+    spec.pause_on_break        = prm.boolean("test/pause_on_break");
+    spec.relax_increment       = prm.real("test/relax_increment");
+    spec.relax_ufr_tolerance   = prm.real("test/relax_ufr_tolerance");
+    spec.relax_check_steps     = static_cast<std::uint64_t>(prm.integer("test/relax_check_steps"));
+    spec.max_relax_steps       = static_cast<std::uint64_t>(prm.integer("test/max_relax_steps"));
+    spec.adaptive_ufr          = prm.real("test/adaptive_ufr");
+    spec.min_strain_rate       = prm.real("test/min_strain_rate");
+    spec.servo_gain            = prm.real("test/servo_gain");
+    spec.dt_safety             = prm.real("test/dt_safety");
+    spec.stress_tolerance      = prm.real("test/stress_tolerance");
+    spec.ufr_tolerance         = prm.real("test/ufr_tolerance");
+    spec.max_equilibrium_steps = static_cast<std::uint64_t>(prm.integer("test/max_equilibrium_steps"));
+    spec.threads               = static_cast<int>(prm.integer("test/threads"));
+    spec.snapshot_strains      = prm.real_list("output/snapshot_strains", RealRange::closed(0, 0.5));
+    return spec;
+  }
 
   void declare_biaxial(ParameterSet &prm)
   {

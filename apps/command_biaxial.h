@@ -7,6 +7,8 @@
 namespace mhbs::app
 {
   void declare_biaxial(ParameterSet &prm);
+  /// The walled test's specification from the parameters declare_biaxial declares.
+  micro::BiaxialSpec read_biaxial_spec(const ParameterSet &prm, const micro::HydrateState &state);
 
   /// Everything `mhbs biaxial` measured, typed (for `campaign`), and its summary.json.
   struct BiaxialTests

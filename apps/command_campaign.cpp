@@ -7,6 +7,7 @@
 // campaign continues with `--resume` from the next sample (README "Campaign").
 #include "apps/command_campaign.h"
 
+#include "apps/checkpoint.h"
 #include "apps/command_biaxial.h"
 #include "apps/command_fit.h"
 #include "fit/campaign.h"
@@ -72,42 +73,8 @@ namespace mhbs::app
       return s;
     }
 
-    /// The parameters that define the campaign's results (everything but output/*).
-    nlohmann::json defining_parameters(const ParameterSet &prm)
-    {
-      nlohmann::json p = nlohmann::json::object();
-      for (const auto &[path, value] : prm.values())
-        if (path.rfind("output/", 0) != 0 && path != "campaign/stop_after_samples" &&
-            path != "campaign/parallel_samples")
-          p[path] = value;
-      return p;
-    }
-
-    /// The checkpoint of the interrupted campaign, after checking that it ran the
-    /// same problem.
-    nlohmann::json read_checkpoint(const ParameterSet &prm, const std::string &path)
-    {
-      std::ifstream      in(path);
-      nlohmann::json     j;
-      std::ostringstream text;
-      text << in.rdbuf();
-      try
-        {
-          j = nlohmann::json::parse(text.str());
-        }
-      catch (const std::exception &)
-        {
-          throw InputError("--resume", path, "unreadable campaign checkpoint; allowed: run without --resume");
-        }
-      const nlohmann::json now = defining_parameters(prm), then = j.value("parameters", nlohmann::json::object());
-      for (const auto &[key, value] : now.items())
-        if (!then.contains(key) || then[key] != value)
-          throw InputError(key, value.get<std::string>(),
-                           "changed since the interrupted campaign (was '" +
-                               (then.contains(key) ? then[key].get<std::string>() : std::string("not set")) +
-                               "'); allowed: the same parameters with --resume, or a run without it");
-      return j;
-    }
+    /// What may change between a campaign and its --resume (besides output/*).
+    const std::vector<std::string> free_parameters{"campaign/stop_after_samples", "campaign/parallel_samples"};
 
     /// With --resume: the samples the interrupted campaign finished (their entries
     /// into `entries`). Samples finished outside the working directory (resuming a
@@ -117,8 +84,9 @@ namespace mhbs::app
     {
       if (ctx.resume_from.empty())
         return {};
-      namespace fs                       = std::filesystem;
-      const nlohmann::json             j = read_checkpoint(prm, (fs::path(ctx.resume_from) / checkpoint_name).string());
+      namespace fs = std::filesystem;
+      const nlohmann::json j =
+          read_checkpoint(prm, (fs::path(ctx.resume_from) / checkpoint_name).string(), free_parameters, "campaign");
       std::vector<fit::CampaignSample> done;
       for (const auto &s : j.at("samples"))
         {
@@ -142,9 +110,10 @@ namespace mhbs::app
       for (std::size_t i = 0; i < progress.plan.size(); ++i)
         if (progress.finished[i])
           samples.push_back(sample_json(progress.plan[i], entries.at(progress.plan[i].directory)));
-      write_file_atomically(ctx.output->file(checkpoint_name),
-                            nlohmann::json{{"parameters", defining_parameters(prm)}, {"samples", samples}}.dump(1) +
-                                "\n");
+      write_file_atomically(
+          ctx.output->file(checkpoint_name),
+          nlohmann::json{{"parameters", defining_parameters(prm, free_parameters)}, {"samples", samples}}.dump(1) +
+              "\n");
     }
 
     /// Generates, bonds and shears one planned sample (seed, S_target, directory)
@@ -230,15 +199,8 @@ namespace mhbs::app
     /// campaign/seeds, or sample/seed alone (`one_seed`).
     std::vector<long> campaign_seeds(const ParameterSet &prm, bool &one_seed)
     {
-      std::vector<long> seeds;
-      for (double x : prm.real_list("campaign/seeds", RealRange::closed(0, 2147483647)))
-        {
-          if (x != std::floor(x) || std::find(seeds.begin(), seeds.end(), long(x)) != seeds.end())
-            throw InputError("campaign/seeds", "'" + prm.string("campaign/seeds") + "'",
-                             "allowed: distinct integers 0 ... 2147483647");
-          seeds.push_back(long(x));
-        }
-      one_seed = seeds.empty();
+      std::vector<long> seeds = prm.distinct_integer_list("campaign/seeds", 0, 2147483647);
+      one_seed                = seeds.empty();
       if (one_seed)
         seeds.push_back(prm.integer("sample/seed"));
       return seeds;
@@ -273,11 +235,7 @@ namespace mhbs::app
     prm.declare_string("campaign/seeds", "",
                        "generation seeds, one sample per seed and S_MH: the scatter over them is the error bar "
                        "(empty: sample/seed alone)");
-    prm.declare_integer("campaign/parallel_samples", 1, 1, 64,
-                        "samples run at once, one thread each (results are the same for any value)");
-    prm.declare_integer("campaign/stop_after_samples", 0, 0, 1000000,
-                        "stop after this many finished samples (0: run them all); the output then holds the "
-                        "checkpoint, and the same command with --resume continues it");
+    declare_work_queue_parameters(prm, "campaign/parallel_samples", "campaign/stop_after_samples", "samples");
   }
 
   nlohmann::json run_campaign(const ParameterSet &prm, RunContext &ctx)

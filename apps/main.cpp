@@ -8,6 +8,7 @@
 #include "apps/command_compare.h"
 #include "apps/command_fit.h"
 #include "apps/command_laws.h"
+#include "apps/command_validate.h"
 #include "apps/command_wellbore.h"
 #include "apps/one_line.h"
 #include "micro/input_error.h"
@@ -45,6 +46,9 @@ namespace mhbs::app
          declare_calibrate, run_calibrate},
         {"compare", "wellbore variants (surrogates, adaptive, full DEM) against a reference: speed and error table",
          declare_compare, run_compare},
+        {"validate",
+         "RVE validation: the periodic RVE by size against the walled biaxial test over seeds (agreement, cost)",
+         declare_validate, run_validate, true},
     };
     return list;
   }
@@ -205,7 +209,7 @@ namespace mhbs::app
         }
       if (a.resume && !a.command->checkpoints)
         throw InputError("--resume", a.command->name,
-                         "this command writes no checkpoints; allowed: --resume with wellbore or campaign");
+                         "this command writes no checkpoints; allowed: --resume with wellbore, campaign or validate");
 
       // Rank 0 checks the output policy and makes the working directory; every
       // rank writes into it.

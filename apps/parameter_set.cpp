@@ -5,6 +5,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -365,6 +366,19 @@ namespace mhbs::app
           throw InputError(path, "'" + raw + "'",
                            "allowed: a comma-separated list of numbers with " + range.describe());
         v.push_back(x);
+      }
+    return v;
+  }
+
+  std::vector<long> ParameterSet::distinct_integer_list(const std::string &path, long min, long max) const
+  {
+    std::vector<long> v;
+    for (double x : real_list(path, RealRange::closed(double(min), double(max))))
+      {
+        if (x != std::floor(x) || std::find(v.begin(), v.end(), long(x)) != v.end())
+          throw InputError(path, "'" + string(path) + "'",
+                           "allowed: distinct integers " + std::to_string(min) + " ... " + std::to_string(max));
+        v.push_back(long(x));
       }
     return v;
   }

@@ -73,6 +73,8 @@ namespace mhbs::app
     std::string string(const std::string &path) const;
     /// A string parameter holding "a, b, c": the numbers, each checked against `range`.
     std::vector<double> real_list(const std::string &path, const RealRange &range) const;
+    /// A string parameter holding distinct integers min ... max, in their order.
+    std::vector<long> distinct_integer_list(const std::string &path, long min, long max) const;
 
     /// Takes the value of every parameter that `other` declares too (commands that
     /// run another command with a few parameters changed).

@@ -5,5 +5,6 @@ add_library(mhbs_fit STATIC
   law_fits.cpp
   rve_calibration.cpp
   campaign.cpp
+  validation.cpp
 )
 target_link_libraries(mhbs_fit PUBLIC mhbs_micro)

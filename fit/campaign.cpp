@@ -1,71 +1,17 @@
 #include "fit/campaign.h"
 
+#include "fit/work_queue.h"
 #include "micro/input_error.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <exception>
 #include <map>
-#include <mutex>
 #include <sstream>
-#include <thread>
 #include <tuple>
 
 namespace mhbs::fit
 {
-  namespace
-  {
-    /// The workers' shared state; `lock` guards all of it.
-    struct SampleQueue
-    {
-      /// The resumed samples count as started.
-      SampleQueue(CampaignProgress &p, std::size_t stop_after)
-        : progress(p)
-        , stop(stop_after)
-        , started(std::size_t(std::count(p.finished.begin(), p.finished.end(), true)))
-      {}
-
-      CampaignProgress  &progress;
-      std::size_t        stop = 0, started = 0, next = 0;
-      std::mutex         lock;
-      std::exception_ptr failure;
-
-      /// The next sample to run, or false when the workers are done.
-      bool take(std::size_t &i)
-      {
-        std::lock_guard<std::mutex> g(lock);
-        while (next < progress.plan.size() && progress.finished[next])
-          ++next;
-        if (failure || next >= progress.plan.size() || (stop > 0 && started >= stop))
-          return false;
-        i = next++, ++started;
-        return true;
-      }
-    };
-
-    void work(SampleQueue &q, const RunSample &run, const SampleFinished &finished)
-    {
-      std::size_t i;
-      while (q.take(i))
-        try
-          {
-            CampaignSample              s = run(q.progress.plan[i]);
-            std::lock_guard<std::mutex> g(q.lock);
-            q.progress.plan[i] = std::move(s), q.progress.finished[i] = true;
-            if (finished)
-              finished(q.progress);
-          }
-        catch (...)
-          {
-            std::lock_guard<std::mutex> g(q.lock);
-            if (!q.failure)
-              q.failure = std::current_exception();
-            return;
-          }
-    }
-  } // namespace
-
   std::vector<CampaignSample> plan_campaign(const std::vector<long> &seeds, const std::vector<double> &S_values,
                                             bool one_seed)
   {
@@ -121,15 +67,10 @@ namespace mhbs::fit
   void run_campaign_samples(CampaignProgress &progress, long workers, std::size_t stop_after, const RunSample &run,
                             const SampleFinished &finished)
   {
-    SampleQueue              q(progress, stop_after);
-    std::vector<std::thread> pool;
-    for (long w = 1; w < workers; ++w)
-      pool.emplace_back([&] { work(q, run, finished); });
-    work(q, run, finished);
-    for (auto &t : pool)
-      t.join();
-    if (q.failure)
-      std::rethrow_exception(q.failure);
+    run_work_queue<CampaignSample>(progress.plan, progress.finished, workers, stop_after, run, [&](std::size_t) {
+      if (finished)
+        finished(progress);
+    });
   }
 
   std::vector<CampaignSample> finished_samples(const CampaignProgress &progress)
