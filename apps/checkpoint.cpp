@@ -11,8 +11,7 @@ namespace mhbs::app
   void declare_work_queue_parameters(ParameterSet &prm, const std::string &parallel, const std::string &stop_after,
                                      const std::string &items)
   {
-    prm.declare_integer(parallel, 1, 1, 64,
-                        items + " run at once, one thread each (results are the same for any value)");
+    prm.declare_integer(parallel, 1, 1, 64, items + " at once, one thread each (results are the same for any value)");
     prm.declare_integer(stop_after, 0, 0, 1000000,
                         "stop after this many finished " + items +
                             " (0: run them all); the output then holds the checkpoint, and the same command with "
