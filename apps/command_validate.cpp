@@ -80,9 +80,10 @@ namespace mhbs::app
     {
       if (ctx.resume_from.empty())
         return;
-      const std::string path = (std::filesystem::path(ctx.resume_from) / checkpoint_name).string();
-      std::size_t       n    = 0;
-      for (const auto &c : read_checkpoint(prm, path, free_parameters, "validation").at("runs"))
+      const std::string    path       = (std::filesystem::path(ctx.resume_from) / checkpoint_name).string();
+      std::size_t          n          = 0;
+      const nlohmann::json checkpoint = read_checkpoint(prm, path, free_parameters, "validation");
+      for (const auto &c : checkpoint.at("runs")) // not on the temporary: it would end before the loop
         {
           fit::ValidationRun r = run_from_json(c);
           const auto it = std::find_if(plan.begin(), plan.end(), [&](const auto &p) { return p.name == r.name; });

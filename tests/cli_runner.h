@@ -52,6 +52,24 @@ namespace mhbs::test
     return r;
   }
 
+  /// `args --output dir --resume` with a changed parameter: refused with exit
+  /// code 2 and a message starting with `message`.
+  inline void expect_resume_refused(const std::string &args, const std::string &dir, const std::string &message)
+  {
+    const CliResult r = run_mhbs(args + " --output " + dir + " --resume");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err.rfind(message, 0), 0u) << r.err;
+  }
+
+  /// `args --output dir --resume`: succeeds and says `note` on stderr.
+  inline CliResult expect_resumed(const std::string &args, const std::string &dir, const std::string &note)
+  {
+    CliResult r = run_mhbs(args + " --output " + dir + " --resume");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find(note), std::string::npos) << r.err;
+    return r;
+  }
+
   /// A fresh (non-existent) output directory under the test temp dir.
   inline std::string fresh_output_dir(const std::string &name)
   {

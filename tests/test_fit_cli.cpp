@@ -256,13 +256,10 @@ TEST(CampaignCli, SeedsGiveErrorBarsAndAStoppedCampaignResumesToTheSameResults)
   EXPECT_FALSE(nlohmann::json::parse(stopped.out)["complete"].get<bool>());
   EXPECT_TRUE(fs::exists(d + "/checkpoint_campaign.json"));
   EXPECT_FALSE(fs::exists(d + "/S_MH_0.5_seed_1"));
-  const auto changed = run_mhbs(seeded_campaign() + " --set contact/mu=0.45 --output " + d + " --resume");
-  EXPECT_EQ(changed.code, 2);
-  EXPECT_EQ(changed.err.rfind("mhbs: error: contact/mu = 0.45: changed since the interrupted campaign", 0), 0u)
-      << changed.err;
-  const auto resumed = run_mhbs(seeded_campaign() + " --set campaign/parallel_samples=2 --output " + d + " --resume");
-  ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find("resuming after 1 finished sample"), std::string::npos) << resumed.err;
+  mhbs::test::expect_resume_refused(seeded_campaign() + " --set contact/mu=0.45", d,
+                                    "mhbs: error: contact/mu = 0.45: changed since the interrupted campaign");
+  mhbs::test::expect_resumed(seeded_campaign() + " --set campaign/parallel_samples=2", d,
+                             "resuming after 1 finished sample");
   expect_same_campaign(full, d); // resumed on two workers: the same bytes
 }
 

@@ -146,13 +146,14 @@ TEST(ValidateCli, AStoppedValidationResumesToTheUninterruptedFiles)
   ASSERT_EQ(stopped.code, 0) << stopped.err;
   EXPECT_FALSE(nlohmann::json::parse(stopped.out)["complete"].get<bool>());
   EXPECT_EQ(nlohmann::json::parse(stopped.out)["runs"].size(), 3u);
-  const auto changed = run_mhbs(tiny_validation() + " --set contact/mu=0.45 --output " + d + " --resume");
-  EXPECT_EQ(changed.code, 2);
-  EXPECT_EQ(changed.err.rfind("mhbs: error: contact/mu = 0.45: changed since the interrupted validation", 0), 0u)
-      << changed.err;
-  const auto resumed = run_mhbs(tiny_validation() + " --set validate/parallel_runs=2 --output " + d + " --resume");
-  ASSERT_EQ(resumed.code, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find("resuming after 3 finished run(s)"), std::string::npos) << resumed.err;
+  mhbs::test::expect_resume_refused(tiny_validation() + " --set contact/mu=0.45", d,
+                                    "mhbs: error: contact/mu = 0.45: changed since the interrupted validation");
+  const auto resumed = mhbs::test::expect_resumed(tiny_validation() + " --set validate/parallel_runs=2", d,
+                                                  "resuming after 3 finished run(s)");
+  // Only the three unfinished runs are run again (the walled ones came first):
+  // identical files alone would not show it, the runs are deterministic.
+  EXPECT_EQ(resumed.err.find("start walled"), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find("start rve 40 disks seed 2"), std::string::npos) << resumed.err;
   for (const char *f : {"validation.csv", "curves.csv"})
     EXPECT_EQ(file_text(full + "/" + f), file_text(d + "/" + f)) << f;
 }
