@@ -113,7 +113,7 @@ TEST(ValidateCli, TinyValidationWritesEveryFileWithFiniteValuesAndBothPathsHoldT
   // lateral stress (walls, cell servo) and every curves.csv point within 3 % of
   // state/sigma3 = 1 MPa (the walls' servo follows the fast shear within ~1 %,
   // the cell servo holds 0.2 % after each increment). A run at another σ3'
-  // (a spec that forgot to pass it) is off by its default 1 MPa vs ≥ 0.2 MPa.
+  // loses it: checked once with the RVE's path at 1.5 σ3', which fails here.
   const auto runs = csv_rows(d + "/runs.csv");
   ASSERT_EQ(runs.size(), 6u);
   std::map<std::string, int> kinds;

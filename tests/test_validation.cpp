@@ -33,7 +33,8 @@ TEST(Validation, AgreementIsTheDifferenceWithinTwoOfItsStandardErrors)
   // Walled {7, 9}: mean 8, sd √2, se 1. RVE {10, 12}: mean 11, se 1. The
   // difference 3 has the standard error √(1 + 1) = 1.414, 2 se = 2.83 < 3: no.
   // RVE {9, 11} (mean 10): 2 <= 2.83: yes. Both sides of the bound, so a verdict
-  // that ignored the scatter (or used one standard error) fails one of them.
+  // that ignored the scatter (or used one standard error) fails one of them
+  // (with a factor 1 in fit::agreement the d = 2 and 2.5 cases fail).
   const Estimate  walled = estimate({7, 9});
   const Agreement off    = agreement(estimate({10, 12}), walled);
   EXPECT_NEAR(off.difference, 3.0, 1e-12);
