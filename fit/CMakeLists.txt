@@ -6,5 +6,6 @@ add_library(mhbs_fit STATIC
   rve_calibration.cpp
   campaign.cpp
   state_parameters.cpp
+  validation.cpp
 )
 target_link_libraries(mhbs_fit PUBLIC mhbs_micro)
