@@ -143,6 +143,8 @@ namespace mhbs::app
                                            {"status", row.status}};
       if (std::isfinite(v.margin))
         e["switch_margin"] = v.margin;
+      if (std::isfinite(r.prepared_intact_mean)) // DEM points' RVEs: after preparation and at the end
+        e["intact_bond_fraction"] = {{"prepared_mean", r.prepared_intact_mean}, {"final_mean", r.final_intact_mean}};
       return e;
     }
 
