@@ -17,6 +17,7 @@
 //
 //   rve_accuracy [--particles 400] [--seeds 1] [--repeat 3] [--only default]
 //                [--no-reference-check] [--detail]   (--detail: error per increment)
+//                [--formation laboratory|in_situ]   (laboratory: the formation of the recorded tables)
 #include "micro/rve.h"
 
 #include <algorithm>
@@ -204,6 +205,7 @@ int main(int argc, char **argv)
   int               repeats = 3;
   std::string       only;
   bool              check = true, detail = false;
+  Formation         formation = Formation::laboratory; // the formation the recorded tables used
   for (int a = 1; a < argc; ++a)
     {
       const bool more = a + 1 < argc;
@@ -219,10 +221,12 @@ int main(int argc, char **argv)
         check = false;
       else if (!std::strcmp(argv[a], "--detail"))
         detail = true;
+      else if (!std::strcmp(argv[a], "--formation") && more)
+        formation = !std::strcmp(argv[++a], "in_situ") ? Formation::in_situ : Formation::laboratory;
       else
         {
           std::fprintf(stderr, "usage: rve_accuracy [--particles N] [--seeds 1,2] [--repeat R] [--only LABEL] "
-                               "[--no-reference-check] [--detail]\n");
+                               "[--no-reference-check] [--detail] [--formation laboratory|in_situ]\n");
           return 2;
         }
     }
@@ -238,8 +242,9 @@ int main(int argc, char **argv)
   std::vector<Result>    results(all.size());
   for (long seed : seeds)
     {
-      const RveSpec spec = base_spec(particles, seed);
-      PeriodicRve   prepared(spec);
+      RveSpec spec   = base_spec(particles, seed);
+      spec.formation = formation;
+      PeriodicRve prepared(spec);
       prepared.prepare();
       std::printf("# %ld disks, seed %ld, %zu bonds, beta %.3f, dt %.3e s, sigma0 = (%.4f, %.4f, %.4f) MPa\n",
                   particles, seed, prepared.system().bonds.size(), prepared.beta(), prepared.system().dt,

@@ -102,6 +102,7 @@ namespace mhbs::fit
   micro::RveSpec validation_rve_spec(const ValidationSpec &spec, std::size_t particles, long seed)
   {
     micro::RveSpec r;
+    r.formation             = micro::Formation::laboratory; // the walled test's own procedure, the paper's
     r.base                  = spec.biaxial; // the shared bonded sample: grains, contact, damping, bonding
     r.base.sample.particles = particles, r.base.sample.seed = std::uint64_t(seed), r.base.sample.aspect = 1;
     r.test_state     = spec.state;
