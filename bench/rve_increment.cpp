@@ -56,6 +56,7 @@ int main(int argc, char **argv)
   for (long n : sizes)
     {
       RveSpec s;
+      s.formation             = Formation::laboratory; // the formation of the recorded tables
       s.base.sample.particles = n;
       PeriodicRve rve(s);
       auto        t0 = clock::now();

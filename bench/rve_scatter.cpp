@@ -109,6 +109,7 @@ int main(int argc, char **argv)
           s.base.sample.seed      = static_cast<std::uint64_t>(seeds[si]);
           s.test_state            = {10e6, 1.0, 900.0};
           s.sigma                 = sigma3;
+          s.formation             = Formation::laboratory; // the formation of the recorded tables
           PeriodicRve rve(s);
           Sample      r;
           auto        t0 = clock::now();
