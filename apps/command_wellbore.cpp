@@ -176,6 +176,8 @@ namespace mhbs::app
         {"recomputed_steps", r.recomputed_steps},
         {"contact_updates", r.contact_updates},
         {"material_updates", r.material_updates},
+        {"dem_updates", r.dem_updates},
+        {"dem_update_fraction", r.material_updates > 0 ? double(r.dem_updates) / double(r.material_updates) : 0.0},
         {"failed_material_updates", r.failed_updates},
         {"inaccurate_material_updates", r.inaccurate_updates},
         {"timings_s", r.timings_s},

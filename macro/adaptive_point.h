@@ -94,6 +94,7 @@ namespace mhbs::macro
   protected:
     MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) override;
     std::uint64_t    contact_updates() const override { return dem_ ? dem_->cost().contact_updates : 0; }
+    std::uint64_t    dem_updates() const override { return dem_ ? dem_->cost().updates : 0; }
 
   private:
     MaterialPoint       &active() { return dem_ ? static_cast<MaterialPoint &>(*dem_) : *surrogate_; }

@@ -100,6 +100,7 @@ namespace mhbs::macro
     /// relax to its tolerance reports `inaccurate`; one that threw, `failed`.
     MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) override;
     std::uint64_t    contact_updates() const override { return contact_updates_; }
+    std::uint64_t    dem_updates() const override { return update_count(); }
 
   private:
     void refresh_tangent();

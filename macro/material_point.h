@@ -69,10 +69,11 @@ namespace mhbs::macro
   {
     std::uint64_t updates         = 0; ///< update() calls
     std::uint64_t contact_updates = 0; ///< DEM contact and bond evaluations (0 for continuum models)
+    std::uint64_t dem_updates     = 0; ///< of the update() calls, those a DEM RVE answered
 
     MaterialCost &operator+=(const MaterialCost &o)
     {
-      updates += o.updates, contact_updates += o.contact_updates;
+      updates += o.updates, contact_updates += o.contact_updates, dem_updates += o.dem_updates;
       return *this;
     }
   };
@@ -117,7 +118,7 @@ namespace mhbs::macro
     /// dimensionless: < 0 inside, 0 on the strength surface. −∞ for a model
     /// without strength (linear elasticity).
     virtual double yield_margin() const { return -std::numeric_limits<double>::infinity(); }
-    MaterialCost   cost() const { return {updates_, contact_updates()}; }
+    MaterialCost   cost() const { return {updates_, contact_updates(), dem_updates()}; }
     /// The accuracy of the returned stress as a fraction of the stress level (0:
     /// exact to round-off). A DEM RVE's stress is accurate to its relaxation
     /// criterion only: Newton cannot reduce the residual below this floor.
@@ -161,6 +162,10 @@ namespace mhbs::macro
   protected:
     virtual MaterialResponse compute(const Mandel6 &d_strain, TangentRequest tangent) = 0;
     virtual std::uint64_t    contact_updates() const { return 0; }
+    /// update() calls a DEM RVE answered (0 for continuum models).
+    virtual std::uint64_t dem_updates() const { return 0; }
+    /// update() calls of this point so far.
+    std::uint64_t update_count() const { return updates_; }
     /// For restore_state(): throws unless `state` is this model's with the given sizes.
     void check_state(const ModelState &state, std::size_t reals, std::size_t integers = 0) const;
 

@@ -117,6 +117,7 @@ namespace mhbs::macro
     unsigned long n_dofs = 0, n_cells = 0, n_gauss_points = 0;
     unsigned long dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
     unsigned long material_updates = 0;                ///< MaterialPoint::update() calls, all points
+    unsigned long dem_updates      = 0;                ///< of those, the ones a DEM RVE answered
     /// Intact-bond fraction over the Gauss points with a DEM RVE (NaN: none):
     /// mean and least of their RVEs at preparation, and at the last step [-].
     double prepared_intact_mean = std::numeric_limits<double>::quiet_NaN(), prepared_intact_min = prepared_intact_mean;

@@ -110,6 +110,9 @@ TEST(AdaptivePoint, ASwitchedPointStartsAtAnAnisotropicCommittedStress)
   for (int i : {0, 1, 5})
     EXPECT_NEAR(r0.stress[i], committed[i], 1e4) << "component " << i;
   EXPECT_GT(p->cost().contact_updates, 0u) << "the consolidation counts";
+  // Of the point's three updates, the DEM answered the last one only.
+  EXPECT_EQ(p->cost().updates, 3u);
+  EXPECT_EQ(p->cost().dem_updates, 1u);
 }
 
 TEST(AdaptivePoint, SavedStatesRestoreEitherModelAndRefuseOthers)

@@ -179,6 +179,7 @@ namespace mhbs::macro::wellbore
     for (const GaussPoint *gp : points)
       total += gp->model->cost();
     res.material_updates = Utilities::MPI::sum(total.updates, comm);
+    res.dem_updates      = Utilities::MPI::sum(total.dem_updates, comm);
     res.contact_updates  = Utilities::MPI::sum(total.contact_updates, comm);
     res.dem_points       = count_dem_points();
     add_intact_fractions(res);
