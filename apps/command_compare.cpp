@@ -120,33 +120,32 @@ namespace mhbs::app
     {
       const macro::ComparisonVariant &v = *row.variant;
       const macro::WellboreResult    &r = *row.run;
-      nlohmann::json                  e = {
-                           {"variant", v.text},
-                           {"model", v.model},
-                           {"constants", v.fitted ? "fitted" : "material"},
-                           {"global_refinements", v.closed_form() ? nlohmann::json() : nlohmann::json(v.refinements)},
-                           {"dofs", r.n_dofs},
-                           {"gauss_points", r.n_gauss_points},
-                           {"wall_time_s", row.wall_time},
-                           {"speedup", number_or_null(row.speedup)},
-                           {"newton_iterations", r.total_newton_iterations},
-                           {"cutbacks", r.cutbacks},
-                           {"dem_points", r.dem_points},
-                           {"model_switches", r.switches},
-                           {"model_switches_ahead", r.switches_ahead},
-                           {"recomputed_steps", r.recomputed_steps},
-                           {"contact_updates", r.contact_updates},
-                           {"dem_update_fraction", r.material_updates > 0 ? double(r.dem_updates) / double(r.material_updates) : 0.0},
-                           {"wall_displacement", number_or_null(row.wall_displacement)},
-                           {"plastic_radius", number_or_null(row.plastic_radius)},
-                           {"error_wall_displacement", number_or_null(row.error_wall_displacement)},
-                           {"error_plastic_radius", number_or_null(row.error_plastic_radius)},
-                           {"error_stress_l2", number_or_null(row.error_stress_l2)},
-                           {"status", row.status}};
+      nlohmann::json                  e = {{"variant", v.text},
+                                           {"model", v.model},
+                                           {"constants", v.fitted ? "fitted" : "material"},
+                                           {"global_refinements", v.closed_form() ? nlohmann::json() : nlohmann::json(v.refinements)},
+                                           {"dofs", r.n_dofs},
+                                           {"gauss_points", r.n_gauss_points},
+                                           {"wall_time_s", row.wall_time},
+                                           {"speedup", number_or_null(row.speedup)},
+                                           {"newton_iterations", r.total_newton_iterations},
+                                           {"cutbacks", r.cutbacks},
+                                           {"dem_points", r.dem_points},
+                                           {"model_switches", r.switches},
+                                           {"model_switches_ahead", r.switches_ahead},
+                                           {"recomputed_steps", r.recomputed_steps},
+                                           {"contact_updates", r.contact_updates},
+                                           {"dem_update_fraction", dem_update_fraction(r)},
+                                           {"wall_displacement", number_or_null(row.wall_displacement)},
+                                           {"plastic_radius", number_or_null(row.plastic_radius)},
+                                           {"error_wall_displacement", number_or_null(row.error_wall_displacement)},
+                                           {"error_plastic_radius", number_or_null(row.error_plastic_radius)},
+                                           {"error_stress_l2", number_or_null(row.error_stress_l2)},
+                                           {"status", row.status}};
       if (std::isfinite(v.margin))
         e["switch_margin"] = v.margin;
       if (std::isfinite(r.prepared_intact_mean)) // DEM points' RVEs: after preparation and at the end
-        e["intact_bond_fraction"] = {{"prepared_mean", r.prepared_intact_mean}, {"final_mean", r.final_intact_mean}};
+        e["intact_bond_fraction"] = intact_bond_fractions(r);
       return e;
     }
 

@@ -151,6 +151,21 @@ namespace mhbs::app
         std::cerr << "mhbs: warning: " << one_line(w) << "\n";
   }
 
+  double dem_update_fraction(const macro::WellboreResult &r)
+  {
+    return r.material_updates > 0 ? double(r.dem_updates) / double(r.material_updates) : 0.0;
+  }
+
+  nlohmann::json intact_bond_fractions(const macro::WellboreResult &r)
+  {
+    if (!std::isfinite(r.prepared_intact_mean))
+      return nullptr;
+    return {{"prepared_mean", r.prepared_intact_mean},
+            {"prepared_min", r.prepared_intact_min},
+            {"final_mean", r.final_intact_mean},
+            {"final_min", r.final_intact_min}};
+  }
+
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)
   {
     std::vector<unsigned>      its;
@@ -177,7 +192,7 @@ namespace mhbs::app
         {"contact_updates", r.contact_updates},
         {"material_updates", r.material_updates},
         {"dem_updates", r.dem_updates},
-        {"dem_update_fraction", r.material_updates > 0 ? double(r.dem_updates) / double(r.material_updates) : 0.0},
+        {"dem_update_fraction", dem_update_fraction(r)},
         {"failed_material_updates", r.failed_updates},
         {"inaccurate_material_updates", r.inaccurate_updates},
         {"timings_s", r.timings_s},
@@ -199,10 +214,7 @@ namespace mhbs::app
           {"intact_bond_fraction",
            "intact / formed bonds of the DEM points' RVEs, after preparation and at the end"}}}};
     if (std::isfinite(r.prepared_intact_mean))
-      j["intact_bond_fraction"] = {{"prepared_mean", r.prepared_intact_mean},
-                                   {"prepared_min", r.prepared_intact_min},
-                                   {"final_mean", r.final_intact_mean},
-                                   {"final_min", r.final_intact_min}};
+      j["intact_bond_fraction"] = intact_bond_fractions(r);
     if (r.reference.available)
       j["reference"] = {{"solution", r.reference.name},
                         {"wall_displacement", r.reference.wall_closure_exact},

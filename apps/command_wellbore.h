@@ -19,4 +19,8 @@ namespace mhbs::app
   void print_warnings(const std::vector<std::string> &warnings, const RunContext &ctx);
   /// summary.json of one wellbore run.
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r);
+  /// Of the Gauss-point updates, the share a DEM RVE answered (0 without updates).
+  double dem_update_fraction(const macro::WellboreResult &r);
+  /// The DEM points' intact-bond fractions (prepared and final, mean and least); null without DEM points.
+  nlohmann::json intact_bond_fractions(const macro::WellboreResult &r);
 } // namespace mhbs::app
