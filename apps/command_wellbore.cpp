@@ -32,7 +32,14 @@ namespace mhbs::app
                      "total far-field stress along y (theta = 90 deg)");
     prm.declare_real("loading/mud_pressure", 11e6, "Pa", RealRange::non_negative(),
                      "final total mud pressure; the drawdown starts from the in-situ stress");
-    prm.declare_integer("loading/load_steps", 10, 1, 10000, "load steps of the drawdown");
+    prm.declare_integer("loading/load_steps", 10, 1, 10000,
+                        "load steps of the drawdown (closure control: steps up to loading/closure)");
+    prm.declare_choice("loading/control", "pressure", "pressure|closure",
+                       "pressure: each step prescribes the mud pressure (stops at a limit point); closure: each step "
+                       "prescribes the mean wall closure and solves for the mud pressure (passes the limit point)");
+    prm.declare_real("loading/closure", 0.0, "m", RealRange::non_negative(),
+                     "closure control: the final mean wall closure; the path ends there, or at loading/mud_pressure "
+                     "if the formation stands that far");
     prm.declare_choice("loading/outer_boundary", "in_situ", "in_situ|exact",
                        "outer traction: in-situ stress, or the infinite-medium closed form (verification)");
     macro::declare_material_parameters(prm, macro::ParameterPart::model);
@@ -71,6 +78,8 @@ namespace mhbs::app
     p.mud_pressure          = prm.real("loading/mud_pressure");
     p.load_steps            = prm.integer("loading/load_steps");
     p.outer_boundary        = prm.string("loading/outer_boundary");
+    p.load_control          = prm.string("loading/control");
+    p.closure               = prm.real("loading/closure");
     p.newton_tolerance      = prm.real("solver/newton_tolerance");
     p.max_newton_iterations = prm.integer("solver/max_newton_iterations");
     p.max_cutbacks          = prm.integer("solver/max_cutbacks");
@@ -166,6 +175,14 @@ namespace mhbs::app
             {"final_min", r.final_intact_min}};
   }
 
+  nlohmann::json limit_point(const macro::WellboreResult &r)
+  {
+    if (!r.limit_point_passed)
+      return nullptr;
+    return {
+        {"collapse_mud_pressure", r.collapse_mud_pressure}, {"closure", r.collapse_closure}, {"step", r.collapse_step}};
+  }
+
   nlohmann::json wellbore_summary(const macro::WellboreParameters &p, const macro::WellboreResult &r)
   {
     std::vector<unsigned>      its;
@@ -184,6 +201,10 @@ namespace mhbs::app
         {"cutbacks", r.cutbacks},
         {"complete", r.complete},
         {"final_load_factor", r.steps.back().lambda},
+        {"load_control", p.load_control},
+        {"path_end", r.path_end},
+        {"limit_point", limit_point(r)},
+        {"breakout", {{"width_deg", r.steps.back().breakout_width_deg}, {"depth", r.steps.back().breakout_depth}}},
         {"dem_points", r.dem_points},
         {"dem_points_per_step", dem},
         {"model_switches", r.switches},
@@ -211,6 +232,12 @@ namespace mhbs::app
         {"units",
          {{"wall_displacement", "m, inward radial displacement of the wall (closure), mean over the quarter wall"},
           {"plastic_radius", "m, along theta = 0"},
+          {"breakout",
+           "the arc of failed points next to the wall centred on theta = 90 deg (along sigma_h): full width (deg, "
+           "180: the whole wall) and depth r - a (m), at the last step"},
+          {"limit_point",
+           "the least mud pressure of a closure-controlled path (Pa, total) and the closure there (m), if the "
+           "pressure rose after it: the collapse pressure; null: not passed"},
           {"intact_bond_fraction",
            "intact / formed bonds of the DEM points' RVEs, after preparation and at the end"}}}};
     if (std::isfinite(r.prepared_intact_mean))

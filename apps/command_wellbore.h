@@ -23,4 +23,6 @@ namespace mhbs::app
   double dem_update_fraction(const macro::WellboreResult &r);
   /// The DEM points' intact-bond fractions (prepared and final, mean and least); null without DEM points.
   nlohmann::json intact_bond_fractions(const macro::WellboreResult &r);
+  /// The limit point of a closure-controlled path (collapse pressure), or null.
+  nlohmann::json limit_point(const macro::WellboreResult &r);
 } // namespace mhbs::app

@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,13 @@ namespace mhbs::macro
     double   mud_pressure = 11e6; ///< final mud pressure, total [Pa]
     unsigned load_steps   = 10;
     unsigned max_cutbacks = 6;
+    /// "pressure": each step prescribes the mud pressure (load control), so the
+    /// path ends at a limit point. "closure": each step prescribes the mean wall
+    /// closure and solves for the mud pressure (a bordered Newton system), so the
+    /// path passes the limit point; it ends at `closure`, or at mud_pressure if
+    /// the formation stands that far.
+    std::string load_control = "pressure";
+    double      closure      = 0; ///< closure control: final mean wall closure [m], in load_steps equal steps
 
     /// "in_situ": outer traction = in-situ stress (the production setting);
     /// "exact": traction of the infinite-medium closed form (verification: Kirsch,
@@ -75,15 +83,20 @@ namespace mhbs::macro
   /// One converged load step.
   struct LoadStepRecord
   {
-    double              lambda            = 0; ///< load factor in [0, 1]
-    double              mud_pressure      = 0; ///< total [Pa]
-    double              wall_closure      = 0; ///< mean inward radial wall displacement [m]
-    double              wall_closure_x    = 0; ///< at θ = 0 (along σH) [m]
-    double              wall_closure_y    = 0; ///< at θ = 90° [m]
-    unsigned            newton_iterations = 0;
-    unsigned            yielding_points   = 0;
-    unsigned long       dem_points        = 0; ///< Gauss points that have run a DEM RVE (adaptive: switched so far)
-    std::vector<double> residuals;             ///< ‖R‖/‖F_drawdown‖ at each Newton iteration
+    double        lambda            = 0; ///< load factor in [0, 1]
+    double        mud_pressure      = 0; ///< total [Pa]
+    double        wall_closure      = 0; ///< mean inward radial wall displacement [m]
+    double        wall_closure_x    = 0; ///< at θ = 0 (along σH) [m]
+    double        wall_closure_y    = 0; ///< at θ = 90° [m]
+    unsigned      newton_iterations = 0;
+    unsigned      yielding_points   = 0;
+    unsigned long dem_points        = 0; ///< Gauss points that have run a DEM RVE (adaptive: switched so far)
+    /// The failed zone around θ = 90° (along σh, where the Kirsch hoop stress
+    /// peaks for σH > σh): the full angular width of the arc of failed Gauss
+    /// points next to the wall, centred on θ = 90° (180: the whole wall) [deg],
+    /// and its radial depth, the largest r − a of a failed point in that arc [m].
+    double              breakout_width_deg = 0, breakout_depth = 0;
+    std::vector<double> residuals; ///< ‖R‖/‖F_drawdown‖ at each Newton iteration
   };
 
   /// Error against the closed form, where one applies (isotropic far field for
@@ -111,9 +124,19 @@ namespace mhbs::macro
     ReferenceError                     reference;
     unsigned                           total_newton_iterations = 0;
     unsigned                           cutbacks                = 0;
-    unsigned long switches         = 0; ///< adaptive: surrogate → DEM switches, ahead of a step or after it
-    unsigned long switches_ahead   = 0; ///< of those, switched before their step (MaterialPoint::refine_ahead())
-    unsigned long recomputed_steps = 0; ///< load steps solved again because points switched after them
+    /// Where the path ended: "mud_pressure" (loading/mud_pressure reached),
+    /// "closure" (closure control: loading/closure reached), "stopped" (stop_after_steps).
+    std::string path_end = "mud_pressure";
+    /// The limit point of mud pressure against closure (closure control): the
+    /// least mud pressure of the path, if the pressure rose after it. The
+    /// formation collapses when the mud pressure falls below it.
+    bool          limit_point_passed    = false;
+    double        collapse_mud_pressure = std::numeric_limits<double>::quiet_NaN(); ///< total [Pa]
+    double        collapse_closure      = std::numeric_limits<double>::quiet_NaN(); ///< mean wall closure there [m]
+    unsigned      collapse_step         = 0;
+    unsigned long switches              = 0; ///< adaptive: surrogate → DEM switches, ahead of a step or after it
+    unsigned long switches_ahead        = 0; ///< of those, switched before their step (MaterialPoint::refine_ahead())
+    unsigned long recomputed_steps      = 0; ///< load steps solved again because points switched after them
     unsigned long n_dofs = 0, n_cells = 0, n_gauss_points = 0;
     unsigned long dem_points = 0, contact_updates = 0; ///< Gauss points with DEM contacts; their updates
     unsigned long material_updates = 0;                ///< MaterialPoint::update() calls, all points
@@ -131,6 +154,11 @@ namespace mhbs::macro
     bool                          complete    = true; ///< false when stopped by stop_after_steps
     std::vector<std::string>      files;              ///< written, relative to output_directory
   };
+
+  /// The step of a path's limit point: its largest load factor (least mud
+  /// pressure, for a drawdown) if the load factor fell after it by more than
+  /// 1e-3 of its value; none if the path did not turn.
+  std::optional<std::size_t> limit_point_step(const std::vector<LoadStepRecord> &steps);
 
   /// Runs the whole analysis (collective over MPI_COMM_WORLD). Throws InputError
   /// on bad parameters, NumericalFailure when Newton fails after max_cutbacks.

@@ -15,3 +15,6 @@ add_dependencies(test_fem_dem_cli mhbs)
 mhbs_add_test(test_adaptive_cli LABELS integration SOURCES test_adaptive_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_adaptive_cli PRIVATE MHBS_EXECUTABLE="$<TARGET_FILE:mhbs>")
 add_dependencies(test_adaptive_cli mhbs)
+
+# Path following (loading/control = closure): bordered Newton, limit point, restart.
+mhbs_add_test(test_wellbore_path LABELS integration SOURCES test_wellbore_path.cpp mpi_main.cpp LIBS mhbs_macro DEALII)

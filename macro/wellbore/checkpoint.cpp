@@ -26,11 +26,11 @@ namespace mhbs::macro::wellbore
 
   namespace
   {
-    constexpr int record_size = 5; // λ, mud pressure, closure mean/θ0/θ90
+    constexpr int record_size = 7; // λ, mud pressure, closure mean/θ0/θ90, breakout width/depth
     constexpr int counts_size = 3; // Newton iterations, yielding points, DEM points
     // 8: DEM points' prepared intact-bond fraction; 7: counts, ids and flags as
     // integer datasets and attributes; 6: checksummed files, last-step breaks.
-    constexpr std::int64_t checkpoint_format = 8;
+    constexpr std::int64_t checkpoint_format = 9; // 9: breakout width and depth per load step
 
     std::string checkpoint_name(const std::string &dir, unsigned step, unsigned rank)
     {
@@ -84,7 +84,8 @@ namespace mhbs::macro::wellbore
       states.add(gp->model->save_state());
     for (const auto &r : res.steps)
       {
-        steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y});
+        steps.insert(steps.end(), {r.lambda, r.mud_pressure, r.wall_closure, r.wall_closure_x, r.wall_closure_y,
+                                   r.breakout_width_deg, r.breakout_depth});
         counts.insert(counts.end(),
                       {std::int64_t(r.newton_iterations), std::int64_t(r.yielding_points), std::int64_t(r.dem_points)});
       }
@@ -285,6 +286,7 @@ namespace mhbs::macro::wellbore
         LoadStepRecord r;
         r.lambda = steps[i], r.mud_pressure = steps[i + 1], r.wall_closure = steps[i + 2];
         r.wall_closure_x = steps[i + 3], r.wall_closure_y = steps[i + 4];
+        r.breakout_width_deg = steps[i + 5], r.breakout_depth = steps[i + 6];
         r.newton_iterations = unsigned(counts[c]), r.yielding_points = unsigned(counts[c + 1]);
         r.dem_points = static_cast<unsigned long>(counts[c + 2]);
         res.steps.push_back(r);

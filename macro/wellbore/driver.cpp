@@ -68,8 +68,8 @@ namespace mhbs::macro::wellbore
   {
     Timer          wall_clock(comm, true);
     WellboreResult res;
-    double         lambda = 0, d_lambda = 1.0 / prm.load_steps;
-    unsigned       step = 0;
+    double   lambda = 0, d_lambda = prm.load_control == "closure" ? prm.closure / prm.load_steps : 1.0 / prm.load_steps;
+    unsigned step = 0;
     initialise(res, lambda, d_lambda, step);
     load_stepping(res, lambda, d_lambda, step);
     res.wall_time_s = wall_clock.wall_time();
@@ -84,6 +84,7 @@ namespace mhbs::macro::wellbore
                            prm.angular_cells, prm.global_refinements);
       setup_system();
       setup_gauss_points();
+      setup_closure_functional();
       force_scale = load_scale();
     }
     {
@@ -112,47 +113,49 @@ namespace mhbs::macro::wellbore
             << "\n";
   }
 
-  void WellboreProblem::load_stepping(WellboreResult &res, double &lambda, double &d_lambda, unsigned &step)
+  void WellboreProblem::load_stepping(WellboreResult &res, double &lambda, double &d_step, unsigned &step)
   {
-    Timer    clock;
-    unsigned steps_this_run    = 0;
-    long     checkpointed_step = -1; // by this run, into its own output
-    while (lambda < 1.0 - 1e-12)
+    // d_step is the load-factor increment (pressure control) or the closure
+    // increment [m] (closure control); a cutback halves it.
+    const bool closure_control = prm.load_control == "closure";
+    Timer      clock;
+    unsigned   steps_this_run    = 0;
+    long       checkpointed_step = -1; // by this run, into its own output
+    while (!path_complete(res, lambda))
       {
         throw_if_interrupted(comm);
         if (prm.stop_after_steps > 0 && steps_this_run == prm.stop_after_steps)
           {
-            res.complete = false;
+            res.complete = false, res.path_end = "stopped";
             pcerr << "wellbore: stopping after " << steps_this_run << " steps as asked; restart from the checkpoint\n";
             break;
           }
-        const double target = std::min(1.0, lambda + d_lambda);
-        unsigned     its    = 0;
-        // Adaptive models switch now the points that the coming step, predicted
-        // from the last one, would switch, so that the step is solved once.
-        const std::size_t n         = res.steps.size();
-        const double      last_step = n >= 2 ? res.steps[n - 1].lambda - res.steps[n - 2].lambda : 0.0;
-        if (last_step > 0)
-          if (const unsigned long ahead = refine_gauss_points_ahead((target - lambda) / last_step); ahead > 0)
-            {
-              res.switches += ahead, res.switches_ahead += ahead;
-              pcerr << "wellbore: " << ahead << " Gauss point(s) switched to a finer model ahead of step " << step + 1
-                    << "\n";
-            }
-        if (!solve_load_step(target, its))
+        const double          committed_closure = res.steps.back().wall_closure;
+        std::optional<double> closure_target;
+        if (closure_control)
+          closure_target = std::min(prm.closure, committed_closure + d_step);
+        double   trial = closure_control ? lambda : std::min(1.0, lambda + d_step);
+        unsigned its   = 0;
+        switch_points_ahead(res, closure_target ? *closure_target - committed_closure : trial - lambda, step);
+        bool converged = solve_load_step(trial, closure_target, its);
+        if (converged && closure_control && trial > 1.0)
+          {
+            // The mud pressure would fall below loading/mud_pressure: the formation
+            // stands there; the last step goes to it under pressure control.
+            rollback_gauss_points();
+            u_owned = u_committed_owned, trial = 1.0, closure_target.reset();
+            converged = solve_load_step(trial, closure_target, its);
+          }
+        if (!converged)
           {
             // Cutback: back to the committed state with half the step.
             rollback_gauss_points();
             u_owned = u_committed_owned;
             if (++res.cutbacks > prm.max_cutbacks)
-              throw NumericalFailure("wellbore: no equilibrium at mud pressure " +
-                                     to_string_exact(effective_wall_pressure(target) + prm.pore_pressure) +
-                                     " Pa: Newton did not converge at load factor " + to_string_exact(target) +
-                                     " after " + std::to_string(prm.max_cutbacks) +
-                                     " cutbacks; allowed: a gentler drawdown (more loading/load_steps), more "
-                                     "solver/max_cutbacks, or a mud pressure nearer the in-situ stress");
-            d_lambda *= 0.5;
-            pcerr << "wellbore: no convergence at lambda " << target << ", cutting the step to " << d_lambda << "\n";
+              throw NumericalFailure(no_equilibrium_message(trial, closure_target));
+            d_step *= 0.5;
+            pcerr << "wellbore: no convergence at " << (closure_target ? "closure " : "lambda ")
+                  << (closure_target ? *closure_target : trial) << ", cutting the step to " << d_step << "\n";
             continue;
           }
         // Adaptive models check the converged step; a point that switched to a
@@ -169,29 +172,80 @@ namespace mhbs::macro::wellbore
           }
         commit_gauss_points();
         u_committed_owned = u_owned;
-        lambda            = target;
+        lambda            = trial;
         ++step;
-        LoadStepRecord rec    = measure_wall(lambda);
-        rec.newton_iterations = its;
-        rec.dem_points        = count_dem_points();
-        rec.residuals         = residual_history;
-        res.total_newton_iterations += its;
-        res.steps.push_back(rec);
-        ++steps_this_run;
-        const bool last = lambda >= 1.0 - 1e-12;
-        if (last || (prm.vtu_interval > 0 && step % prm.vtu_interval == 0))
-          write_vtu(step, lambda, res);
-        write_snapshot(step, res);
-        if (prm.checkpoint_interval > 0 &&
-            (step % prm.checkpoint_interval == 0 || last || steps_this_run == prm.stop_after_steps))
-          write_checkpoint(lambda, d_lambda, step, res), checkpointed_step = step;
-        const double t = clock.wall_time();
-        pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda << "  mud pressure "
-              << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3 << " mm  Newton " << its
-              << "  yielding " << rec.yielding_points << "  DEM points " << rec.dem_points << "  " << int(100 * lambda)
-              << "%  ETA " << std::setprecision(2) << t * (1 - lambda) / lambda << " s\n";
+        record_step(res, lambda, its, step, steps_this_run, d_step, checkpointed_step, clock);
       }
-    finish(res, lambda, d_lambda, step, checkpointed_step);
+    if (res.complete)
+      res.path_end = lambda >= 1.0 - 1e-12 ? "mud_pressure" : "closure";
+    find_limit_point(res);
+    finish(res, lambda, d_step, step, checkpointed_step);
+  }
+
+  bool WellboreProblem::path_complete(const WellboreResult &res, double lambda) const
+  {
+    if (lambda >= 1.0 - 1e-12) // loading/mud_pressure reached
+      return true;
+    return prm.load_control == "closure" && res.steps.back().wall_closure >= prm.closure - 1e-9 * std::abs(prm.closure);
+  }
+
+  void WellboreProblem::switch_points_ahead(WellboreResult &res, double increment, unsigned step)
+  {
+    // Adaptive models switch now the points that the coming step, predicted
+    // from the last one, would switch, so that the step is solved once. The
+    // ratio is of the controlled quantity (load factor or closure).
+    const std::size_t n = res.steps.size();
+    if (n < 2)
+      return;
+    const double last = prm.load_control == "closure" ? res.steps[n - 1].wall_closure - res.steps[n - 2].wall_closure
+                                                      : res.steps[n - 1].lambda - res.steps[n - 2].lambda;
+    if (!(last > 0))
+      return;
+    if (const unsigned long ahead = refine_gauss_points_ahead(increment / last); ahead > 0)
+      {
+        res.switches += ahead, res.switches_ahead += ahead;
+        pcerr << "wellbore: " << ahead << " Gauss point(s) switched to a finer model ahead of step " << step + 1
+              << "\n";
+      }
+  }
+
+  std::string WellboreProblem::no_equilibrium_message(double lambda, const std::optional<double> &closure_target) const
+  {
+    const std::string where = closure_target ? "closure " + to_string_exact(*closure_target) + " m"
+                                             : "load factor " + to_string_exact(lambda);
+    return "wellbore: no equilibrium at mud pressure " +
+           to_string_exact(effective_wall_pressure(lambda) + prm.pore_pressure) + " Pa: Newton did not converge at " +
+           where + " after " + std::to_string(prm.max_cutbacks) +
+           " cutbacks; allowed: a gentler drawdown (more loading/load_steps), more solver/max_cutbacks, " +
+           (closure_target ? std::string("or a smaller loading/closure")
+                           : std::string("loading/control = closure to pass a limit point, or a mud pressure nearer "
+                                         "the in-situ stress"));
+  }
+
+  void WellboreProblem::record_step(WellboreResult &res, double lambda, unsigned its, unsigned step,
+                                    unsigned &steps_this_run, double d_step, long &checkpointed_step, Timer &clock)
+  {
+    LoadStepRecord rec    = measure_wall(lambda);
+    rec.newton_iterations = its;
+    rec.dem_points        = count_dem_points();
+    rec.residuals         = residual_history;
+    res.total_newton_iterations += its;
+    res.steps.push_back(rec);
+    ++steps_this_run;
+    const bool last = path_complete(res, lambda);
+    if (last || (prm.vtu_interval > 0 && step % prm.vtu_interval == 0))
+      write_vtu(step, lambda, res);
+    write_snapshot(step, res);
+    if (prm.checkpoint_interval > 0 &&
+        (step % prm.checkpoint_interval == 0 || last || steps_this_run == prm.stop_after_steps))
+      write_checkpoint(lambda, d_step, step, res), checkpointed_step = step;
+    // Progress: the share of the path done (load factor, or closure of its target).
+    const double done = prm.load_control == "closure" ? std::max(lambda, rec.wall_closure / prm.closure) : lambda;
+    const double t    = clock.wall_time();
+    pcerr << "wellbore: step " << step << "  lambda " << std::setprecision(3) << lambda << "  mud pressure "
+          << rec.mud_pressure / 1e6 << " MPa  closure " << rec.wall_closure * 1e3 << " mm  Newton " << its
+          << "  yielding " << rec.yielding_points << "  DEM points " << rec.dem_points << "  " << int(100 * done)
+          << "%  ETA " << std::setprecision(2) << t * (1 - done) / std::max(done, 1e-12) << " s\n";
   }
 
   void WellboreProblem::finish(WellboreResult &res, double lambda, double d_lambda, unsigned step,
@@ -245,6 +299,18 @@ namespace mhbs::macro
                            " Pa");
     if (p.outer_boundary != "in_situ" && p.outer_boundary != "exact")
       throw InputError("loading/outer_boundary", p.outer_boundary, "allowed: in_situ|exact");
+    if (p.load_control != "pressure" && p.load_control != "closure")
+      throw InputError("loading/control", p.load_control, "allowed: pressure|closure");
+    if (p.load_control == "closure")
+      {
+        if (!(p.closure > 0))
+          throw InputError("loading/closure", to_string_exact(p.closure),
+                           "allowed: > 0 m with loading/control = closure (the final mean wall closure)");
+        if (!(p.mud_pressure < 0.5 * (p.sigma_H + p.sigma_h)))
+          throw InputError("loading/mud_pressure", to_string_exact(p.mud_pressure),
+                           "allowed with loading/control = closure: below the mean in-situ stress " +
+                               to_string_exact(0.5 * (p.sigma_H + p.sigma_h)) + " Pa (a drawdown closes the hole)");
+      }
     material_model(p.material.model); // a registered model
     if (p.outer_boundary == "exact" &&
         !wellbore_closed_form(p.material, p.inner_radius, p.sigma_H - p.pore_pressure, p.sigma_h - p.pore_pressure,

@@ -54,14 +54,16 @@ namespace mhbs::macro::wellbore
     return std::max(drawdown, 1e-12 * std::abs(sigma0[0]) * prm.inner_radius);
   }
 
-  double WellboreProblem::traction_norm(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t)
+  void
+  WellboreProblem::assemble_tractions(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t,
+                                      TrilinosWrappers::MPI::Vector                                               &out)
   {
     FEFaceValues<dim>                    fe_face(mapping, fe, face_quadrature,
                                                  update_values | update_quadrature_points | update_JxW_values);
     const unsigned                       dofs_per_cell = fe.n_dofs_per_cell();
     Vector<double>                       cell_rhs(dofs_per_cell);
     std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
-    system_rhs = 0;
+    out = 0;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned() || !cell->at_boundary())
@@ -69,10 +71,34 @@ namespace mhbs::macro::wellbore
         cell_rhs = 0;
         add_boundary_tractions(cell, fe_face, cell_rhs, t);
         cell->get_dof_indices(dof_indices);
-        constraints.distribute_local_to_global(cell_rhs, dof_indices, system_rhs);
+        constraints.distribute_local_to_global(cell_rhs, dof_indices, out);
       }
-    system_rhs.compress(VectorOperation::add);
-    return system_rhs.l2_norm();
+    out.compress(VectorOperation::add);
+  }
+
+  double WellboreProblem::traction_norm(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t)
+  {
+    TrilinosWrappers::MPI::Vector f(locally_owned, comm);
+    assemble_tractions(t, f);
+    return f.l2_norm();
+  }
+
+  void WellboreProblem::assemble_load_direction(double lambda, TrilinosWrappers::MPI::Vector &out)
+  {
+    // The wall traction is linear in λ, the in-situ outer traction constant; the
+    // closed form's outer traction ("exact") is smooth in λ: a forward difference
+    // (the closed form has no injection side, λ < 0), whose O(h) error only
+    // slows Newton's last digits.
+    const double h = 1e-6;
+    assemble_tractions(
+        [this, lambda, h](const Point<dim> &x, types::boundary_id b) {
+          if (b == wall_id)
+            return wall_traction(x, 1) - wall_traction(x, 0);
+          if (prm.outer_boundary == "in_situ")
+            return Tensor<1, dim>();
+          return (outer_traction(x, lambda + h) - outer_traction(x, lambda)) / h;
+        },
+        out);
   }
 
   void WellboreProblem::add_boundary_tractions(

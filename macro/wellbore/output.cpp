@@ -52,7 +52,8 @@ namespace mhbs::macro::wellbore
     u_ghost = u_owned;
     // Cell averages of the Gauss-point fields (compression-positive stress).
     const unsigned     n = triangulation.n_active_cells();
-    Vector<float>      sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), model(n), subdomain(n), switched(n);
+    Vector<float>      sxx(n), syy(n), sxy(n), szz(n), eps_p(n), plastic(n), failed(n), model(n), subdomain(n);
+    Vector<float>      switched(n);
     Vector<float>      intact(n), coordination(n), contact_updates(n); // DEM points only
     bool               micro = false;
     TimerOutput::Scope scope(timer, "output");
@@ -69,6 +70,7 @@ namespace mhbs::macro::wellbore
               sxy[i] -= w * s[5] / std::sqrt(2.0);
               eps_p[i] += w * gp->model->equivalent_plastic_strain();
               plastic[i] += w * (gp->model->yielding() ? 1.0 : 0.0);
+              failed[i] += w * (has_failed(*gp->model) ? 1.0 : 0.0);
               contact_updates[i] += float(gp->model->cost().contact_updates);
             }
           const CellModels c = cell_models(gps);
@@ -90,6 +92,7 @@ namespace mhbs::macro::wellbore
     data_out.add_data_vector(szz, "stress_zz");
     data_out.add_data_vector(eps_p, "equivalent_plastic_strain");
     data_out.add_data_vector(plastic, "plastic_fraction");
+    data_out.add_data_vector(failed, "failed_fraction"); // yielded at some step (breakouts)
     data_out.add_data_vector(model, "material_model");
     data_out.add_data_vector(switched, "switch_step"); // −1: never switched
     data_out.add_data_vector(subdomain, "subdomain");
@@ -185,12 +188,13 @@ namespace mhbs::macro::wellbore
       std::ofstream w(prm.output_directory + "/wall.csv");
       w << "# wall displacement vs mud pressure; closure = inward radial displacement (positive toward the axis)\n"
         << "load_factor[-],mud_pressure[Pa],effective_wall_pressure[Pa],closure_mean[m],closure_theta0[m],"
-           "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-],dem_gauss_points[-]\n";
+           "closure_theta90[m],newton_iterations[-],yielding_gauss_points[-],dem_gauss_points[-],"
+           "breakout_width[deg],breakout_depth[m]\n";
       w << std::setprecision(10);
       for (const auto &s : res.steps)
         w << s.lambda << ',' << s.mud_pressure << ',' << s.mud_pressure - prm.pore_pressure << ',' << s.wall_closure
           << ',' << s.wall_closure_x << ',' << s.wall_closure_y << ',' << s.newton_iterations << ','
-          << s.yielding_points << ',' << s.dem_points << '\n';
+          << s.yielding_points << ',' << s.dem_points << ',' << s.breakout_width_deg << ',' << s.breakout_depth << '\n';
       check(w, prm.output_directory + "/wall.csv");
       std::ofstream f(prm.output_directory + "/profile.csv");
       f << "# radial profiles at the final load step, Gauss points next to the symmetry lines;"

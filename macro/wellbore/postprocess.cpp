@@ -5,6 +5,27 @@
 
 #include <deal.II/fe/fe_values.h>
 
+namespace mhbs::macro
+{
+  std::optional<std::size_t> limit_point_step(const std::vector<LoadStepRecord> &steps)
+  {
+    // The largest load factor (least mud pressure) of the path is a limit point
+    // if the load factor fell after it by more than 1e-3 of its value: the
+    // formation needed more support to close further. The margin lies above the
+    // Newton bound of a surrogate and below a DEM path's peak-to-residual drop.
+    if (steps.size() < 3)
+      return std::nullopt;
+    std::size_t peak = 0;
+    for (std::size_t i = 1; i < steps.size(); ++i)
+      if (steps[i].lambda > steps[peak].lambda)
+        peak = i;
+    const double drop = steps[peak].lambda - steps.back().lambda;
+    if (peak + 1 >= steps.size() || !(drop > 1e-3 * steps[peak].lambda))
+      return std::nullopt;
+    return peak;
+  }
+} // namespace mhbs::macro
+
 namespace mhbs::macro::wellbore
 {
   LoadStepRecord WellboreProblem::measure_wall(double lambda) const
@@ -48,7 +69,103 @@ namespace mhbs::macro::wellbore
     for (const GaussPoint *gp : points)
       yielding += gp->model->yielding() ? 1 : 0;
     r.yielding_points = Utilities::MPI::sum(yielding, comm);
+    measure_breakout(r);
     return r;
+  }
+
+  void WellboreProblem::setup_closure_functional()
+  {
+    // g_i = ∫ −φ_i·x/|x| ds / ∫ ds over the wall, with measure_wall's quadrature,
+    // so that g·u is the closure it reports. Constrained (symmetry) entries are
+    // dropped: those displacement components are zero.
+    const QGaussLobatto<dim - 1> q_face(prm.fe_degree + 2);
+    FEFaceValues<dim> fe_face(mapping, fe, q_face, update_values | update_quadrature_points | update_JxW_values);
+    const unsigned    dofs_per_cell = fe.n_dofs_per_cell();
+    Vector<double>    cell_g(dofs_per_cell);
+    std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
+    closure_functional.reinit(locally_owned, comm);
+    double length = 0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary() && face->boundary_id() == wall_id)
+            {
+              fe_face.reinit(cell, face);
+              cell_g = 0;
+              for (unsigned q = 0; q < q_face.size(); ++q)
+                {
+                  const Point<dim> &x = fe_face.quadrature_point(q);
+                  length += fe_face.JxW(q);
+                  for (unsigned i = 0; i < dofs_per_cell; ++i)
+                    cell_g(i) += -x[fe.system_to_component_index(i).first] / x.norm() * fe_face.shape_value(i, q) *
+                                 fe_face.JxW(q);
+                }
+              cell->get_dof_indices(dof_indices);
+              constraints.distribute_local_to_global(cell_g, dof_indices, closure_functional);
+            }
+    closure_functional.compress(VectorOperation::add);
+    closure_functional /= Utilities::MPI::sum(length, comm);
+  }
+
+  void WellboreProblem::measure_breakout(LoadStepRecord &rec) const
+  {
+    // (θ, r, failed, next to the wall) of every Gauss point, gathered on all ranks.
+    FEValues<dim>       fe_values(mapping, fe, quadrature, update_quadrature_points);
+    std::vector<double> local;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned())
+          continue;
+        bool at_wall = false;
+        for (const auto &face : cell->face_iterators())
+          at_wall = at_wall || (face->at_boundary() && face->boundary_id() == wall_id);
+        fe_values.reinit(cell);
+        const auto gps   = gauss_points.get_data(cell);
+        double     r_min = 1e300; // the cell's row of points nearest the wall
+        for (unsigned q = 0; q < quadrature.size(); ++q)
+          r_min = std::min(r_min, fe_values.quadrature_point(q).norm());
+        for (unsigned q = 0; q < quadrature.size(); ++q)
+          {
+            const Point<dim> &x         = fe_values.quadrature_point(q);
+            const bool        first_row = at_wall && x.norm() <= r_min * (1 + 1e-3); // rows lie ≥ 1 % apart in r
+            local.insert(local.end(), {std::atan2(x[1], x[0]), x.norm(), has_failed(*gps[q]->model) ? 1.0 : 0.0,
+                                       first_row ? 1.0 : 0.0});
+          }
+      }
+    // The arc grows from θ = 90° while the points of the row nearest the wall
+    // are failed: its edge is the smallest θ down to which every one has failed.
+    std::vector<std::array<double, 4>> wall, all;
+    for (const auto &part : Utilities::MPI::all_gather(comm, local))
+      for (std::size_t i = 0; i + 4 <= part.size(); i += 4)
+        (part[i + 3] > 0 ? wall : all).push_back({part[i], part[i + 1], part[i + 2], part[i + 3]});
+    std::sort(wall.begin(), wall.end(), [](const auto &a, const auto &b) { return a[0] > b[0]; });
+    double edge = 0.5 * M_PI; // no failed point next to θ = 90°: no breakout
+    bool   any  = false;
+    for (const auto &w : wall)
+      {
+        if (w[2] == 0)
+          break;
+        edge = w[0], any = true;
+      }
+    const bool whole       = any && wall.back()[2] > 0 && edge == wall.back()[0];
+    rec.breakout_width_deg = !any ? 0.0 : whole ? 180.0 : 2 * (0.5 * M_PI - edge) * 180 / M_PI;
+    rec.breakout_depth     = 0;
+    all.insert(all.end(), wall.begin(), wall.end());
+    if (any)
+      for (const auto &g : all)
+        if (g[2] > 0 && g[0] >= edge)
+          rec.breakout_depth = std::max(rec.breakout_depth, g[1] - prm.inner_radius);
+  }
+
+  void WellboreProblem::find_limit_point(WellboreResult &res) const
+  {
+    if (const auto k = limit_point_step(res.steps))
+      {
+        res.limit_point_passed    = true;
+        res.collapse_mud_pressure = res.steps[*k].mud_pressure;
+        res.collapse_closure      = res.steps[*k].wall_closure;
+        res.collapse_step         = unsigned(*k);
+      }
   }
 
   std::vector<ProfilePoint> WellboreProblem::gather_profile(types::boundary_id line) const

@@ -52,6 +52,7 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -125,6 +126,16 @@ namespace mhbs::macro::wellbore
     double cell_key; ///< the radius of the cell centre: equal for points of one cell
   };
 
+  /// A point has failed (breakouts, the VTU's failed_fraction) when it yields
+  /// now, has yielded (plastic strain), or its RVE has lost more than 5 % of its
+  /// prepared bonds.
+  inline bool has_failed(const MaterialPoint &m)
+  {
+    const MaterialDiagnostics d = m.diagnostics();
+    return m.yielding() || m.equivalent_plastic_strain() > 0 ||
+           (std::isfinite(d.intact_bond_fraction) && d.intact_bond_fraction < d.prepared_intact_bond_fraction - 0.05);
+  }
+
   // ----- MPI: rank-local failures become collective ---------------------------
 
   /// Runs a rank-local action (file I/O); an error on any rank becomes the same
@@ -195,7 +206,15 @@ namespace mhbs::macro::wellbore
   private:
     // driver.cpp
     void initialise(WellboreResult &res, double &lambda, double &d_lambda, unsigned &step);
-    void load_stepping(WellboreResult &res, double &lambda, double &d_lambda, unsigned &step);
+    void load_stepping(WellboreResult &res, double &lambda, double &d_step, unsigned &step);
+    /// loading/mud_pressure reached, or (closure control) loading/closure.
+    bool path_complete(const WellboreResult &res, double lambda) const;
+    /// Adaptive models: refine_gauss_points_ahead() for a step of `increment` in the controlled quantity.
+    void        switch_points_ahead(WellboreResult &res, double increment, unsigned step);
+    std::string no_equilibrium_message(double lambda, const std::optional<double> &closure_target) const;
+    /// A converged, committed step: its record, VTU, snapshot, checkpoint and progress line.
+    void record_step(WellboreResult &res, double lambda, unsigned its, unsigned step, unsigned &steps_this_run,
+                     double d_step, long &checkpointed_step, Timer &clock);
     void finish(WellboreResult &res, double lambda, double d_lambda, unsigned step, long checkpointed_step);
 
     // assembly.cpp
@@ -232,15 +251,26 @@ namespace mhbs::macro::wellbore
     void add_intact_fractions(WellboreResult &res) const;
 
     // newton.cpp
-    /// δu from the tangent system; a solver's failure is a NumericalFailure (a cutback).
-    void solve_linear(TrilinosWrappers::MPI::Vector &du);
-    void solve_linear_system(TrilinosWrappers::MPI::Vector &du);
+    /// x_k = K⁻¹ b_k for each (x_k, b_k), with one factorisation (or one
+    /// preconditioner) of the tangent; a solver's failure is a NumericalFailure (a cutback).
+    using LinearSystems =
+        std::vector<std::pair<TrilinosWrappers::MPI::Vector *, const TrilinosWrappers::MPI::Vector *>>;
+    void solve_linear(const LinearSystems &systems);
+    void solve_linear_systems(const LinearSystems &systems);
+    /// Closure control's Newton correction (Batoz–Dhatt bordering): with K a = −R
+    /// and K b = ∂F/∂λ, δu = a + δλ b, where δλ makes g·(u + δu) = closure_target.
+    /// Returns δλ and sets du.
+    double solve_bordered(double lambda, double closure_target, TrilinosWrappers::MPI::Vector &du);
     /// Material update, then assembly: ‖R‖, or NaN if a material point failed.
     double residual(double lambda, TangentRequest tangent);
-    bool   solve_load_step(double lambda, unsigned &iterations);
-    /// Backtracking along du from u_start when the full step increased ‖R‖ tenfold.
-    double line_search(double lambda, const TrilinosWrappers::MPI::Vector &u_start,
-                       const TrilinosWrappers::MPI::Vector &du, double res, double full);
+    /// Newton–Raphson from the committed state to equilibrium at the load factor
+    /// `lambda` (pressure control), or, with a closure target, at that mean wall
+    /// closure with `lambda` an unknown (closure control).
+    bool solve_load_step(double &lambda, std::optional<double> closure_target, unsigned &iterations);
+    /// Backtracking along (du, dλ) from (u_start, λ_start) when the full step increased ‖R‖ tenfold.
+    double line_search(double &lambda, double lambda_start, double d_lambda,
+                       const TrilinosWrappers::MPI::Vector &u_start, const TrilinosWrappers::MPI::Vector &du,
+                       double res, double full);
     void   set_trial(const TrilinosWrappers::MPI::Vector &u);
 
     // loading.cpp
@@ -251,8 +281,12 @@ namespace mhbs::macro::wellbore
     std::optional<WellboreClosedForm> closed_form(double lambda) const;
     /// ‖F‖ of the whole drawdown's load vector, from the tractions alone.
     double load_scale();
-    /// ‖∫ t(x)·φ_i ds‖ over the wall and outer faces.
+    /// ∫ t(x)·φ_i ds over the wall and outer faces, into `out`.
+    void   assemble_tractions(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t,
+                              TrilinosWrappers::MPI::Vector                                               &out);
     double traction_norm(const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t);
+    /// ∂F/∂λ at λ: the load vector's change per unit load factor.
+    void assemble_load_direction(double lambda, TrilinosWrappers::MPI::Vector &out);
     /// Newton's absolute tolerance: the larger of newton_tolerance·‖F_drawdown‖
     /// and the materials' stress noise floor (MaterialPoint::stress_accuracy() ×
     /// the in-situ wall traction), below which no iteration can reduce ‖R‖.
@@ -263,7 +297,14 @@ namespace mhbs::macro::wellbore
                                 const std::function<Tensor<1, dim>(const Point<dim> &, types::boundary_id)> &t) const;
 
     // postprocess.cpp
-    LoadStepRecord            measure_wall(double lambda) const;
+    LoadStepRecord measure_wall(double lambda) const;
+    /// g with g·u = the mean inward radial wall displacement (the closure that
+    /// measure_wall reports: the same face quadrature).
+    void setup_closure_functional();
+    /// Breakout width and depth of the committed state into `rec` (see LoadStepRecord).
+    void measure_breakout(LoadStepRecord &rec) const;
+    /// The limit point of the converged path (closure control), into `res`.
+    void                      find_limit_point(WellboreResult &res) const;
     std::vector<ProfilePoint> gather_profile(types::boundary_id line) const;
     double                    plastic_radius_from_profile(const std::vector<ProfilePoint> &prof) const;
     void                      compute_reference_error(WellboreResult &res) const;
@@ -309,6 +350,7 @@ namespace mhbs::macro::wellbore
     TrilinosWrappers::MPI::Vector  system_rhs;
     TrilinosWrappers::MPI::Vector  u_owned, u_committed_owned; // displacement from in situ
     TrilinosWrappers::MPI::Vector  du_ghost;                   // u − u_committed, ghosted
+    TrilinosWrappers::MPI::Vector  closure_functional;         // g: closure = g·u
 
     MaterialFactory                                                         factory;
     CellDataStorage<typename Triangulation<dim>::cell_iterator, GaussPoint> gauss_points;
