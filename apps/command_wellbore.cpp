@@ -46,7 +46,8 @@ namespace mhbs::app
     prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
-    prm.declare_integer("solver/max_cutbacks", 6, 0, 50, "load-step halvings before giving up");
+    prm.declare_integer("solver/max_cutbacks", 6, 0, 50,
+                        "load-step halvings before giving up (closure control: in a row; its step grows back)");
     prm.declare_choice("solver/linear_solver", "direct", "direct|gmres_amg",
                        "direct (Amesos KLU, rank-count independent) or GMRES + AMG (large meshes)");
     prm.declare_integer("solver/threads", 1, 1, 256,

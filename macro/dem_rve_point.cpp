@@ -51,15 +51,41 @@ namespace mhbs::macro
     const Eigen::Vector3d eig = Eigen::SelfAdjointEigenSolver<micro::Tangent3>(0.5 * (c + c.transpose())).eigenvalues();
     if (C_(0, 0) != 0 && !(eig.minCoeff() > 0.05 * eig.maxCoeff()))
       return;
-    C_.setZero();
+    if (C_(0, 0) == 0)
+      C_prepared_ = c;
+    set_tangent(c);
+  }
+
+  void DemRvePoint::set_tangent(const Eigen::Matrix3d &c) { C_ = plane_strain_tangent(c); }
+
+  Tangent6 DemRvePoint::plane_strain_tangent(const Eigen::Matrix3d &c) const
+  {
+    Tangent6 C = Tangent6::Zero();
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        C_(plane_index[i], plane_index[j]) = c(i, j);
+        C(plane_index[i], plane_index[j]) = c(i, j);
     for (int j = 0; j < 3; ++j)
-      C_(2, plane_index[j]) = nu_zz_ * (c(0, j) + c(1, j));
+      C(2, plane_index[j]) = nu_zz_ * (c(0, j) + c(1, j));
     // Out-of-plane responses (εzz, γyz, γxz) never occur in plane strain; keep the
     // matrix regular with the in-plane shear stiffness.
-    C_(2, 2) = C_(3, 3) = C_(4, 4) = c(2, 2);
+    C(2, 2) = C(3, 3) = C(4, 4) = c(2, 2);
+    return C;
+  }
+
+  Eigen::Matrix3d secant_tangent(const Eigen::Matrix3d &C0, const Eigen::Vector3d &s, const Eigen::Vector3d &y,
+                                 double floor)
+  {
+    const Eigen::Vector3d C0s = C0 * s;
+    const double          sCs = s.dot(C0s);
+    if (!(sCs > 0))
+      return C0;
+    Eigen::Vector3d yd = y;
+    if (const double ys = y.dot(s); ys < floor * sCs) // Powell: θ so that ŷᵀs = floor · sᵀC0s
+      {
+        const double theta = (1 - floor) * sCs / (sCs - ys);
+        yd                 = theta * y + (1 - theta) * C0s;
+      }
+    return C0 - C0s * C0s.transpose() / sCs + yd * yd.transpose() / yd.dot(s);
   }
 
   MaterialResponse DemRvePoint::compute(const Mandel6 &d_strain, TangentRequest tangent)
@@ -106,7 +132,11 @@ namespace mhbs::macro
     sigma_[5] -= sqrt2 * 0.5 * (ds(0, 1) + ds(1, 0));
     sigma_[2] -= nu_zz_ * (ds(0, 0) + ds(1, 1));
     r.stress = sigma_;
-    if (tangent != TangentRequest::none)
+    // The secant tangent answers consistent requests; an elastic request (Newton's
+    // fallback when the secant iterates drift) gets the stiff prepared one.
+    if (tangent == TangentRequest::elastic && settings_.tangent == TangentRefresh::secant)
+      r.tangent = plane_strain_tangent(C_prepared_);
+    else if (tangent != TangentRequest::none)
       r.tangent = C_;
     if (!rve_.last_increment().converged)
       r.status = UpdateStatus::inaccurate;
@@ -115,6 +145,15 @@ namespace mhbs::macro
 
   void DemRvePoint::commit()
   {
+    if (settings_.tangent == TangentRefresh::secant)
+      {
+        // The step's strain and stress change (in plane, Mandel, tension positive).
+        Eigen::Vector3d ds, dsigma;
+        for (int i = 0; i < 3; ++i)
+          ds[i] = applied_[plane_index[i]], dsigma[i] = sigma_[plane_index[i]] - sigma_n_[plane_index[i]];
+        if (ds.norm() > 0)
+          set_tangent(secant_tangent(C_prepared_, ds, dsigma));
+      }
     rve_.commit();
     applied_               = Mandel6::Zero();
     sigma_n_               = sigma_;
@@ -183,6 +222,7 @@ namespace mhbs::macro
     f.write("point_sigma0", values(sigma0_.data(), 6));
     f.write("point_sigma_n", values(sigma_n_.data(), 6));
     f.write("point_tangent", values(C_.data(), 36));
+    f.write("point_tangent_prepared", values(C_prepared_.data(), 9));
     f.write("point_reference", values(rve_reference_.data(), 4));
     f.set_attribute("point_nu_zz", nu_zz_);
     f.set_integer_attribute("point_breaks_committed", std::int64_t(breaks_committed_));
@@ -201,6 +241,7 @@ namespace mhbs::macro
     assign(sigma0_, f.read("point_sigma0"));
     assign(sigma_n_, f.read("point_sigma_n"));
     assign(C_, f.read("point_tangent"));
+    assign(C_prepared_, f.read("point_tangent_prepared"));
     assign(rve_reference_, f.read("point_reference"));
     nu_zz_                 = f.attribute("point_nu_zz");
     breaks_committed_      = std::size_t(f.integer_attribute("point_breaks_committed"));

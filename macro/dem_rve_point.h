@@ -12,13 +12,25 @@
 namespace mhbs::macro
 {
   /// When a DemRvePoint's probed tangent is refreshed: only at construction
-  /// (cheap: clones copy it), or at every commit (three more RVE increments per
-  /// load step).
+  /// (cheap: clones copy it), at every commit (three more RVE increments per
+  /// load step), or, `secant`, the prepared tangent corrected at every commit so
+  /// that it reproduces the last step's stress change (secant_tangent(); free).
   enum class TangentRefresh
   {
     initial,
-    committed
+    committed,
+    secant
   };
+
+  /// The damped BFGS stiffness update of C0 (in plane, symmetric positive
+  /// definite) by the step s = Δε, y = Δσ: C = C0 − C0 s sᵀC0 / sᵀC0s + ŷŷᵀ/ŷᵀs,
+  /// which satisfies the secant condition C s = ŷ and leaves the C0-conjugate
+  /// directions of s alone. ŷ = y while yᵀs ≥ floor · sᵀC0s; below (softening,
+  /// past a peak) Powell's damping ŷ = θy + (1 − θ)C0 s holds the curvature
+  /// along s at floor · sᵀC0s, so C stays positive definite. Returns C0 for a
+  /// step too small to say anything (|s| = 0).
+  Eigen::Matrix3d secant_tangent(const Eigen::Matrix3d &C0, const Eigen::Vector3d &s, const Eigen::Vector3d &y,
+                                 double floor = 0.05);
   /// How successive updates of one load step drive the RVE. rollback: every
   /// update restarts from the committed state and applies the whole Δε, so σ
   /// is a function of Δε alone (bond breaks make it a discontinuous one).
@@ -104,12 +116,16 @@ namespace mhbs::macro
 
   private:
     void refresh_tangent();
+    /// C_ from an in-plane 3×3 (xx, yy, √2 xy) tangent, with the out-of-plane rows.
+    void     set_tangent(const Eigen::Matrix3d &c);
+    Tangent6 plane_strain_tangent(const Eigen::Matrix3d &c) const;
 
     micro::PeriodicRve rve_;
     micro::Matrix2     rve_reference_; ///< RVE stress at construction (compression +)
     Mandel6            sigma0_, sigma_n_, sigma_;
-    Mandel6            applied_ = Mandel6::Zero(); ///< Δε the trial RVE holds since the commit
-    Tangent6           C_       = Tangent6::Zero();
+    Mandel6            applied_    = Mandel6::Zero(); ///< Δε the trial RVE holds since the commit
+    Tangent6           C_          = Tangent6::Zero();
+    Eigen::Matrix3d    C_prepared_ = Eigen::Matrix3d::Zero(); ///< the first probe, in plane: secant's base
     DemRveSettings     settings_;
     double             nu_zz_;
     std::size_t        breaks_committed_ = 0, breaks_last_ = 0;

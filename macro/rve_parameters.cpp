@@ -13,7 +13,9 @@ namespace mhbs::macro
 
   const char *tangent_refresh_name(macro::TangentRefresh t)
   {
-    return t == macro::TangentRefresh::committed ? "committed" : "initial";
+    return t == macro::TangentRefresh::committed ? "committed"
+           : t == macro::TangentRefresh::secant  ? "secant"
+                                                 : "initial";
   }
 
   const char *newton_path_name(macro::NewtonPath p)
@@ -37,9 +39,10 @@ namespace mhbs::macro
     prm.declare_choice("rve/realisations", "shared", "shared|independent",
                        "shared: one prepared RVE copied to every point of one in-situ stress; independent: a "
                        "realisation per Gauss point, seeded from its global cell id and quadrature index");
-    prm.declare_choice("rve/tangent", tangent_refresh_name(p.tangent), "initial|committed",
+    prm.declare_choice("rve/tangent", tangent_refresh_name(p.tangent), "initial|committed|secant",
                        "the probed RVE tangent Newton uses: the prepared state's (stiff, positive definite: "
-                       "robust), or re-probed at every committed load step (kept only while positive definite)");
+                       "robust), re-probed at every committed load step (kept only while positive definite), or "
+                       "the prepared one corrected at every commit to the last step's secant (damped BFGS, no probes)");
     prm.declare_choice("rve/newton_path", newton_path_name(p.path), "continue|rollback",
                        "continue: each Newton update applies the correction to the last trial RVE (cheap); "
                        "rollback: it restarts from the committed RVE and applies the whole step increment");
@@ -101,8 +104,10 @@ namespace mhbs::macro
   macro::DemRveSettings read_dem_rve_settings(const ParameterSet &prm)
   {
     macro::DemRveSettings s;
-    s.tangent =
-        prm.string("rve/tangent") == "committed" ? macro::TangentRefresh::committed : macro::TangentRefresh::initial;
+    const std::string     tangent = prm.string("rve/tangent");
+    s.tangent                     = tangent == "committed" ? macro::TangentRefresh::committed
+                                    : tangent == "secant"  ? macro::TangentRefresh::secant
+                                                           : macro::TangentRefresh::initial;
     s.path =
         prm.string("rve/newton_path") == "continue" ? macro::NewtonPath::continue_trial : macro::NewtonPath::rollback;
     s.max_increment = prm.real("rve/max_strain_increment");

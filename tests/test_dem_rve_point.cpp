@@ -250,3 +250,52 @@ TEST(DemRvePoint, AnRveWhoseBondsHaveAllBrokenGoesOnAsSand)
   EXPECT_NE(r.status, macro::UpdateStatus::failed);
   EXPECT_NEAR(r.stress[0], p.committed_stress()[0], 0.05 * std::abs(p.committed_stress()[0]));
 }
+
+TEST(SecantTangent, SatisfiesTheSecantConditionAndStaysPositiveDefinite)
+{
+  // A hand-made SPD C0 (in plane, Pa) and a step s: with y = 0.3 C0 s (a point
+  // softened to 30 %), C s = y to round-off (1e-12 relative), C is symmetric and
+  // positive definite, and a direction C0-conjugate to s keeps C0's response.
+  Eigen::Matrix3d C0;
+  C0 << 3e9, 1e9, 0.1e9, 1e9, 2.5e9, -0.2e9, 0.1e9, -0.2e9, 1.2e9;
+  const Eigen::Vector3d s(-1e-4, 2e-5, 3e-5), y = 0.3 * C0 * s;
+  const Eigen::Matrix3d C = macro::secant_tangent(C0, s, y);
+  EXPECT_LE((C * s - y).norm(), 1e-12 * y.norm());
+  EXPECT_LE((C - C.transpose()).norm(), 1e-12 * C.norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues().minCoeff(), 0.0);
+  // t ⟂ C0 s: C t = C0 t − C0 s (sᵀC0 t)/sᵀC0s + ... = C0 t − 0 + y (yᵀt)/yᵀs, yᵀt = 0.3 sᵀC0 t = 0.
+  const Eigen::Vector3d C0s = C0 * s, u(1, 0, 0);
+  const Eigen::Vector3d t   = u - C0s * (C0s.dot(u) / C0s.squaredNorm()); // ⟂ C0 s
+  EXPECT_LE((C * t - C0 * t).norm(), 1e-9 * (C0 * t).norm());
+}
+
+TEST(SecantTangent, PastThePeakTheCurvatureIsHeldAtTheFloor)
+{
+  // y = −0.5 C0 s (softening): Powell's damping gives sᵀC s = 0.05 sᵀC0 s exactly
+  // (the floor), and C stays positive definite; s = 0 returns C0 unchanged.
+  Eigen::Matrix3d C0;
+  C0 << 3e9, 1e9, 0, 1e9, 2.5e9, 0, 0, 0, 1.2e9;
+  const Eigen::Vector3d s(-1e-4, 2e-5, 3e-5), y = -0.5 * C0 * s;
+  const Eigen::Matrix3d C = macro::secant_tangent(C0, s, y, 0.05);
+  EXPECT_NEAR(s.dot(C * s), 0.05 * s.dot(C0 * s), 1e-12 * s.dot(C0 * s));
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (C + C.transpose())).eigenvalues().minCoeff(), 0.0);
+  EXPECT_EQ(macro::secant_tangent(C0, Eigen::Vector3d::Zero(), y), C0);
+}
+
+TEST(DemRvePoint, SecantTangentFollowsTheCommittedStep)
+{
+  // rve/tangent = secant: after a committed step Δε with stress change Δσ, the
+  // tangent in use maps Δε to Δσ (in plane, to round-off relative to |Δσ|).
+  macro::DemRveSettings secant;
+  secant.tangent = macro::TangentRefresh::secant;
+  macro::DemRvePoint p(prepared(), insitu(), secant);
+  macro::Mandel6     de       = macro::Mandel6::Zero();
+  de[1]                       = -5e-4;
+  const macro::Mandel6 before = p.committed_stress();
+  p.update(de, macro::TangentRequest::none);
+  p.commit();
+  const macro::Mandel6  dsigma = p.committed_stress() - before;
+  const Eigen::Vector3d s(de[0], de[1], de[5]), y(dsigma[0], dsigma[1], dsigma[5]);
+  const Eigen::Matrix3d c = p.probed_tangent()({0, 1, 5}, {0, 1, 5});
+  EXPECT_LE((c * s - y).norm(), 1e-9 * y.norm());
+}

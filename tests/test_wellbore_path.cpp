@@ -169,14 +169,14 @@ TEST(WellborePath, BreakoutStartsWhereKirschHoopStressPeaksAndGrows)
   // sitting at r ≈ 1.01a (hoop stress ~2 % lower), within two steps of 0.05; it
   // is a breakout centred on θ = 90°, narrower than the quarter wall, that widens
   // and deepens.
-  auto p                       = cavity("mohr_coulomb");
+  auto p                        = cavity("mohr_coulomb");
   p.material.constants.strength = StrengthPlanes::in_plane;
-  p.outer_boundary             = "in_situ";
-  p.sigma_H                    = 16e6;
-  p.sigma_h                    = 14e6;
-  p.load_steps                 = 20;
-  const auto r                 = run_wellbore(p);
-  std::size_t first            = 0;
+  p.outer_boundary              = "in_situ";
+  p.sigma_H                     = 16e6;
+  p.sigma_h                     = 14e6;
+  p.load_steps                  = 20;
+  const auto  r                 = run_wellbore(p);
+  std::size_t first             = 0;
   for (std::size_t k = 0; k < r.steps.size() && first == 0; ++k)
     if (r.steps[k].breakout_width_deg > 0)
       first = k;

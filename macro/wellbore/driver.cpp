@@ -121,6 +121,7 @@ namespace mhbs::macro::wellbore
     Timer      clock;
     unsigned   steps_this_run    = 0;
     long       checkpointed_step = -1; // by this run, into its own output
+    unsigned   cutbacks_in_row   = 0;
     while (!path_complete(res, lambda))
       {
         throw_if_interrupted(comm);
@@ -151,7 +152,10 @@ namespace mhbs::macro::wellbore
             // Cutback: back to the committed state with half the step.
             rollback_gauss_points();
             u_owned = u_committed_owned;
-            if (++res.cutbacks > prm.max_cutbacks)
+            // Pressure control: solver/max_cutbacks halvings in all; closure
+            // control, whose step grows back: in a row, since the last converged step.
+            ++res.cutbacks, ++cutbacks_in_row;
+            if ((closure_control ? cutbacks_in_row : res.cutbacks) > prm.max_cutbacks)
               throw NumericalFailure(no_equilibrium_message(trial, closure_target));
             d_step *= 0.5;
             pcerr << "wellbore: no convergence at " << (closure_target ? "closure " : "lambda ")
@@ -173,7 +177,14 @@ namespace mhbs::macro::wellbore
         commit_gauss_points();
         u_committed_owned = u_owned;
         lambda            = trial;
+        cutbacks_in_row   = 0;
         ++step;
+        // Closure control: after a cutback the increment grows back (doubling,
+        // up to the nominal loading/closure / load_steps) once a step converges
+        // in at most a third of the allowed iterations; past a difficult point
+        // the path would otherwise crawl on at the halved step.
+        if (closure_control && its <= prm.max_newton_iterations / 3)
+          d_step = std::min(prm.closure / prm.load_steps, 2 * d_step);
         record_step(res, lambda, its, step, steps_this_run, d_step, checkpointed_step, clock);
       }
     if (res.complete)

@@ -110,11 +110,23 @@ namespace mhbs::macro::wellbore
       return closure_target ? std::abs(closure_functional * u_owned - *closure_target) : 0.0;
     };
     const double closure_tol = closure_target ? 1e-9 * std::max(std::abs(*closure_target), prm.inner_radius * 1e-9) : 0;
+    // Three rises of |R| in a row: the consistent (for DEM points: secant)
+    // iterates drift; the rest of the step uses the elastic tangent, whose
+    // modified-Newton iterates converge linearly but surely.
+    TangentRequest tangent = TangentRequest::consistent;
+    unsigned       rises   = 0;
     set_trial(u_owned);
-    double res = residual(lambda, TangentRequest::consistent);
+    double res = residual(lambda, tangent);
     residual_history.clear();
     for (iterations = 0;; ++iterations)
       {
+        if (!residual_history.empty() && res > residual_history.back() * force_scale && ++rises == 3)
+          {
+            tangent = TangentRequest::elastic;
+            res     = residual(lambda, tangent); // the same state, the elastic tangent
+          }
+        else if (!residual_history.empty() && res <= residual_history.back() * force_scale)
+          rises = 0;
         residual_history.push_back(res / force_scale);
         if (std::getenv("MHBS_NEWTON_TRACE"))
           pcerr << "  newton " << iterations << " |R|/|F| " << res / force_scale << "  lambda " << lambda << "\n";
@@ -149,16 +161,17 @@ namespace mhbs::macro::wellbore
         u_owned.add(1.0, du);
         lambda += d_lambda;
         set_trial(u_owned);
-        const double full = residual(lambda, TangentRequest::consistent);
+        const double full = residual(lambda, tangent);
         res               = std::isfinite(full) && full < 10 * res // non-monotone: the active set may still move
                                 ? full
-                                : line_search(lambda, lambda_start, d_lambda, u_start, du, res, full);
+                                : line_search(lambda, lambda_start, d_lambda, u_start, du, res, full, tangent);
       }
   }
 
   double WellboreProblem::line_search(double &lambda, double lambda_start, double d_lambda,
                                       const TrilinosWrappers::MPI::Vector &u_start,
-                                      const TrilinosWrappers::MPI::Vector &du, double res, double full)
+                                      const TrilinosWrappers::MPI::Vector &du, double res, double full,
+                                      TangentRequest tangent)
   {
     // α = ½, ¼, ... with residual-only evaluations (no tangent), the first α that
     // reduces ‖R‖ below the start, or else the best one seen; then the tangent there.
@@ -178,6 +191,6 @@ namespace mhbs::macro::wellbore
         if (r < res)
           break;
       }
-    return try_alpha(best_alpha, TangentRequest::consistent);
+    return try_alpha(best_alpha, tangent);
   }
 } // namespace mhbs::macro::wellbore

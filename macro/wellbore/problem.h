@@ -267,10 +267,11 @@ namespace mhbs::macro::wellbore
     /// `lambda` (pressure control), or, with a closure target, at that mean wall
     /// closure with `lambda` an unknown (closure control).
     bool solve_load_step(double &lambda, std::optional<double> closure_target, unsigned &iterations);
-    /// Backtracking along (du, dλ) from (u_start, λ_start) when the full step increased ‖R‖ tenfold.
+    /// Backtracking along (du, dλ) from (u_start, λ_start) when the full step increased ‖R‖ tenfold;
+    /// the tangent there of kind `tangent`.
     double line_search(double &lambda, double lambda_start, double d_lambda,
                        const TrilinosWrappers::MPI::Vector &u_start, const TrilinosWrappers::MPI::Vector &du,
-                       double res, double full);
+                       double res, double full, TangentRequest tangent);
     void   set_trial(const TrilinosWrappers::MPI::Vector &u);
 
     // loading.cpp
