@@ -191,3 +191,38 @@ TEST(FemDemCli, ExtremeRveValuesEndInOneLineWithinAMinute)
       EXPECT_LT(s, 60.0) << set;
     }
 }
+
+TEST(FemDemCli, TheFailureExampleFollowsTheClosurePath)
+{
+  // examples/wellbore_fem_dem_failure.prm (closure control) on the small mesh,
+  // 200-disk RVEs, 3 steps of 0.01 mm: every step ends at its prescribed closure
+  // (a linear constraint: 1e-9 relative), the mud pressure falls monotonically
+  // (the RVEs stay before their peak at 0.03 mm), and the summary says how the
+  // path ended and where the breakout is.
+  const auto d = fresh_output_dir("fe2_closure");
+  const auto r =
+      run_mhbs(std::string("wellbore ") + MHBS_SOURCE_DIR +
+               "/examples/wellbore_fem_dem_failure.prm --set mesh/global_refinements=0 --set "
+               "rve/particles=200 --set loading/closure=0.03e-3 --set loading/load_steps=3 --json --output " +
+               d);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["load_control"], "closure");
+  EXPECT_EQ(j["path_end"], "closure");
+  EXPECT_TRUE(j["limit_point"].is_null());
+  EXPECT_NEAR(j["wall_displacement"].get<double>(), 0.03e-3, 1e-9 * 0.03e-3);
+  EXPECT_GE(j["breakout"]["width_deg"].get<double>(), 0.0);
+  EXPECT_LE(j["breakout"]["width_deg"].get<double>(), 180.0);
+  std::ifstream wall(d + "/wall.csv");
+  std::string   line;
+  std::getline(wall, line), std::getline(wall, line); // comment, header
+  double last_pressure = 1e300;
+  int    rows          = 0;
+  while (std::getline(wall, line))
+    {
+      const double p = std::stod(line.substr(line.find(',') + 1));
+      EXPECT_LT(p, last_pressure) << line;
+      last_pressure = p, ++rows;
+    }
+  EXPECT_EQ(rows, 4); // the in-situ row and 3 steps
+}
