@@ -18,6 +18,9 @@
 //   rve_accuracy [--particles 400] [--seeds 1] [--repeat 3] [--only default]
 //                [--no-reference-check] [--detail]   (--detail: error per increment)
 //                [--formation laboratory|in_situ]   (laboratory: the formation of the recorded tables)
+//                [--increment_solver explicit|static|both] (static: every setting's increments by Newton,
+//                 handing over to the setting's explicit DEM on a bond break, labelled [static];
+//                 both: each setting twice; the reference stays explicit)
 #include "micro/rve.h"
 
 #include <algorithm>
@@ -39,12 +42,15 @@ namespace
 
   struct Path
   {
-    std::vector<Matrix2> sigma; // σ_0 .. σ_10
-    std::size_t          intact  = 0;
-    int                  elastic = increments; // increments before the first bond break
-    std::vector<double>  ms;                   // per increment, one value per repeat
-    double               steps     = 0;
-    bool                 converged = true;
+    std::vector<Matrix2>     sigma; // σ_0 .. σ_10
+    std::size_t              intact  = 0;
+    int                      elastic = increments; // increments before the first bond break
+    std::vector<double>      ms;                   // per increment, one value per repeat
+    double                   steps     = 0;
+    bool                     converged = true;
+    std::vector<std::size_t> breaks;                      // per increment
+    int                      answered = 0, fallbacks = 0; // static solver: increments it answered, handed over
+    double                   newton = 0;                  // Newton iterations per static increment
   };
 
   Path run_path(const PeriodicRve &prepared, const RveSpec &spec, int repeats)
@@ -55,17 +61,22 @@ namespace
         PeriodicRve rve(spec, prepared);
         Matrix2     e = Matrix2::Zero();
         e(1, 1)       = d_eps;
-        std::vector<Matrix2> sig{rve.stress()};
-        double               steps   = 0;
-        bool                 conv    = true;
-        int                  elastic = increments;
-        const auto           t0      = std::chrono::steady_clock::now();
+        std::vector<Matrix2>     sig{rve.stress()};
+        std::vector<std::size_t> breaks;
+        double                   steps   = 0;
+        bool                     conv    = true;
+        int                      elastic = increments, answered = 0, fallbacks = 0;
+        double                   newton = 0;
+        const auto               t0     = std::chrono::steady_clock::now();
         for (int k = 0; k < increments; ++k)
           {
             sig.push_back(rve.apply_strain_increment(e));
             const auto &c = rve.last_increment();
             steps += c.loading_steps + c.relax_steps;
             conv = conv && c.converged;
+            answered += c.solved_static, fallbacks += c.fallback != StaticFallback::none;
+            newton += c.newton_iterations;
+            breaks.push_back(c.breaks);
             if (c.breaks > 0 && elastic == increments)
               elastic = k;
           }
@@ -73,6 +84,8 @@ namespace
         path.ms.push_back(1e3 * s / increments);
         path.sigma = sig, path.intact = rve.system().bonds.intact, path.steps = steps / increments;
         path.converged = conv, path.elastic = elastic;
+        path.answered = answered, path.fallbacks = fallbacks, path.breaks = breaks;
+        path.newton = answered + fallbacks > 0 ? newton / (answered + fallbacks) : 0;
       }
     std::sort(path.ms.begin(), path.ms.end());
     return path;
@@ -167,6 +180,22 @@ namespace
     return r;
   }
 
+  /// Each setting once per increment solver (static rows labelled [static]).
+  std::vector<Row> with_solvers(const std::vector<Row> &rows, const std::vector<IncrementSolver> &solvers)
+  {
+    std::vector<Row> r;
+    for (const Row &row : rows)
+      for (IncrementSolver solver : solvers)
+        {
+          const bool st = solver == IncrementSolver::static_equilibrium;
+          r.push_back({row.label + (st ? " [static]" : ""), [set = row.set, solver](RveSpec &s) {
+                         set(s);
+                         s.increment_solver = solver;
+                       }});
+        }
+    return r;
+  }
+
   std::vector<long> list(const char *a)
   {
     std::string t(a);
@@ -200,12 +229,13 @@ namespace
 
 int main(int argc, char **argv)
 {
-  long              particles = 400;
-  std::vector<long> seeds{1};
-  int               repeats = 3;
-  std::string       only;
-  bool              check = true, detail = false;
-  Formation         formation = Formation::laboratory; // the formation the recorded tables used
+  long                         particles = 400;
+  std::vector<long>            seeds{1};
+  int                          repeats = 3;
+  std::string                  only;
+  bool                         check = true, detail = false;
+  Formation                    formation = Formation::laboratory; // the formation the recorded tables used
+  std::vector<IncrementSolver> solvers{IncrementSolver::explicit_dem};
   for (int a = 1; a < argc; ++a)
     {
       const bool more = a + 1 < argc;
@@ -223,10 +253,20 @@ int main(int argc, char **argv)
         detail = true;
       else if (!std::strcmp(argv[a], "--formation") && more)
         formation = !std::strcmp(argv[++a], "in_situ") ? Formation::in_situ : Formation::laboratory;
+      else if (!std::strcmp(argv[a], "--increment_solver") && more)
+        {
+          const std::string v = argv[++a];
+          solvers.clear();
+          if (v == "explicit" || v == "both")
+            solvers.push_back(IncrementSolver::explicit_dem);
+          if (v == "static" || v == "both")
+            solvers.push_back(IncrementSolver::static_equilibrium);
+        }
       else
         {
           std::fprintf(stderr, "usage: rve_accuracy [--particles N] [--seeds 1,2] [--repeat R] [--only LABEL] "
-                               "[--no-reference-check] [--detail] [--formation laboratory|in_situ]\n");
+                               "[--no-reference-check] [--detail] [--formation laboratory|in_situ] "
+                               "[--increment_solver explicit|static|both]\n");
           return 2;
         }
     }
@@ -237,8 +277,10 @@ int main(int argc, char **argv)
     std::vector<double> steps, best, median;
     std::size_t         intact = 0, ref_intact = 0;
     bool                converged = true;
+    int                 answered = 0, fallbacks = 0, same_breaks = 0;
+    double              newton = 0;
   };
-  const std::vector<Row> all = rows();
+  const std::vector<Row> all = with_solvers(rows(), solvers);
   std::vector<Result>    results(all.size());
   for (long seed : seeds)
     {
@@ -279,19 +321,25 @@ int main(int argc, char **argv)
           res.e.push_back(e), res.steps.push_back(p.steps);
           res.best.push_back(p.ms.front()), res.median.push_back(p.ms[p.ms.size() / 2]);
           res.intact = p.intact, res.ref_intact = ref.intact, res.converged = res.converged && p.converged;
+          res.answered += p.answered, res.fallbacks += p.fallbacks, res.newton += p.newton / seeds.size();
+          res.same_breaks += p.breaks == ref.breaks;
           if (detail)
             {
               std::printf("#   %-48s seed %ld per increment [%%]:", all[k].label.c_str(), seed);
               for (double x : e.per)
-                std::printf(" %.2f", 100 * x);
-              std::printf("\n");
+                std::printf(" %.4f", 100 * x);
+              std::printf("; breaks per increment (reference):");
+              for (std::size_t i = 0; i < p.breaks.size(); ++i)
+                std::printf(" %zu(%zu)", p.breaks[i], ref.breaks[i]);
+              std::printf("; static %d, handed over %d\n", p.answered, p.fallbacks);
               std::fflush(stdout);
             }
         }
     }
   // The table: the errors of each seed, their maximum, and the cost (means over seeds).
   std::printf("\n| setting | e_dsig [%%] per seed | e_dsig max [%%] | e_end max [%%] | e_sig max [%%] | elastic part "
-              "e_dsig max [%%] | steps/incr | ms/incr best | median |\n|---|---|---|---|---|---|---|---|---|\n");
+              "e_dsig max [%%] | steps/incr | ms/incr best | median | static / handed over | Newton/incr | seeds with "
+              "the reference's breaks |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   auto mean = [](const std::vector<double> &v) {
     double s = 0;
     for (double x : v)
@@ -313,8 +361,9 @@ int main(int argc, char **argv)
           dmax = std::max(dmax, e.dsig), emax = std::max(emax, e.end), smax = std::max(smax, e.sig);
           elmax = std::max(elmax, e.elastic);
         }
-      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.3f | %.0f%s | %.1f | %.1f |\n", all[k].label.c_str(), per.c_str(),
-                  100 * dmax, 100 * emax, 100 * smax, 100 * elmax, mean(res.steps), res.converged ? "" : " (cap)",
-                  mean(res.best), mean(res.median));
+      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.4f | %.0f%s | %.2f | %.2f | %d / %d | %.1f | %d of %zu |\n",
+                  all[k].label.c_str(), per.c_str(), 100 * dmax, 100 * emax, 100 * smax, 100 * elmax, mean(res.steps),
+                  res.converged ? "" : " (cap)", mean(res.best), mean(res.median), res.answered, res.fallbacks,
+                  res.newton, res.same_breaks, res.e.size());
     }
 }

@@ -61,6 +61,12 @@ namespace mhbs::macro
                      "mhbs biaxial; 1: the paper as printed)");
     prm.declare_real("rve/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
                      "cell strain rate of an increment");
+    prm.declare_choice("rve/increment_solver",
+                       d.increment_solver == micro::IncrementSolver::static_equilibrium ? "static" : "explicit",
+                       "explicit|static",
+                       "how a strain increment (and a tangent probe) is solved: explicit, loading at rve/strain_rate "
+                       "and damped relaxation; static, the equilibrium of the affinely deformed packing by Newton, "
+                       "handing over to explicit from the start of the increment when a bond would break");
     prm.declare_choice("rve/relax_rule",
                        d.relax_rule == micro::RelaxRule::stress_change ? "stress_change" : "unbalanced_force",
                        "stress_change|unbalanced_force",
@@ -120,9 +126,11 @@ namespace mhbs::macro
     b.bond_state.rho = s.hydrate.rho;
     r.formation   = prm.string("rve/formation") == "in_situ" ? micro::Formation::in_situ : micro::Formation::laboratory;
     r.strain_rate = prm.real("rve/strain_rate");
-    r.ufr_tolerance            = prm.real("rve/ufr_tolerance");
-    r.relax_rule               = prm.string("rve/relax_rule") == "stress_change" ? micro::RelaxRule::stress_change
-                                                                                 : micro::RelaxRule::unbalanced_force;
+    r.increment_solver = prm.string("rve/increment_solver") == "static" ? micro::IncrementSolver::static_equilibrium
+                                                                        : micro::IncrementSolver::explicit_dem;
+    r.ufr_tolerance    = prm.real("rve/ufr_tolerance");
+    r.relax_rule       = prm.string("rve/relax_rule") == "stress_change" ? micro::RelaxRule::stress_change
+                                                                         : micro::RelaxRule::unbalanced_force;
     r.stress_change_tolerance  = prm.real("rve/stress_change_tolerance");
     r.pause_on_break           = prm.boolean("rve/pause_on_break");
     r.probe_strain             = prm.real("rve/probe_strain");

@@ -26,6 +26,7 @@ add_library(mhbs_micro STATIC
   durable_file.cpp
   hdf5_file.cpp
   rve.cpp
+  static_increment.cpp
 )
 # The step loop (kick, drift, pair and bond laws, neighbour search) for this
 # machine's vector width: the kick and drift vectorise four or eight wide

@@ -270,9 +270,39 @@ namespace mhbs::micro
     return stress();
   }
 
+  bool PeriodicRve::static_increment(const Matrix2 &E)
+  {
+    const std::uint64_t updates0 = sys_.contact_updates, rebuilds0 = sys_.rebuilds;
+    StaticIncrement     solver(sys_, affine_map(E));
+    const StaticOutcome o = solver.solve();
+    last_                 = {};
+    if (o.fallback == StaticFallback::none)
+      solver.apply();
+    sys_.contact_updates += o.evaluations; // the cost of the attempt, answered or not
+    last_.fallback          = o.fallback;
+    last_.newton_iterations = o.iterations;
+    last_.solved_static     = o.fallback == StaticFallback::none;
+    last_.converged         = last_.solved_static;
+    last_.contact_updates   = sys_.contact_updates - updates0;
+    last_.rebuilds          = sys_.rebuilds - rebuilds0;
+    last_.ufr               = o.residual;
+    return last_.solved_static;
+  }
+
   Matrix2 PeriodicRve::apply_strain_increment(const Matrix2 &d_eps)
   {
-    return increment(0.5 * (d_eps + d_eps.transpose()), nullptr);
+    const Matrix2 E = 0.5 * (d_eps + d_eps.transpose());
+    if (spec_.increment_solver == IncrementSolver::static_equilibrium && static_increment(E))
+      return stress();
+    const RveIncrementStats attempt = last_;
+    const Matrix2           s       = increment(E, nullptr);
+    if (spec_.increment_solver == IncrementSolver::static_equilibrium) // the explicit answer after a hand-over
+      {
+        last_.fallback          = attempt.fallback;
+        last_.newton_iterations = attempt.newton_iterations;
+        last_.contact_updates += attempt.contact_updates;
+      }
+    return s;
   }
 
   Matrix2 PeriodicRve::apply_mixed_increment(double d_eps_yy, double sigma_xx)

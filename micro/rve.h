@@ -20,6 +20,7 @@
 #include "micro/dem/system.h"
 #include "micro/flat_state.h"
 #include "micro/hdf5_file.h"
+#include "micro/static_increment.h"
 
 #include <Eigen/Dense>
 
@@ -33,6 +34,17 @@ namespace mhbs::micro
   {
     unbalanced_force, ///< unbalanced-force ratio below ufr_tolerance
     stress_change     ///< stress moved less than stress_change_tolerance over relax_check_steps
+  };
+
+  /// How a strain increment is solved. explicit_dem: loading at the cell's
+  /// strain rate and damped relaxation (the reference method); static_equilibrium:
+  /// the equilibrium of the affinely deformed packing by Newton
+  /// (static_increment.h), handing over to explicit_dem from the start of the
+  /// increment when a bond would break or Newton does not settle.
+  enum class IncrementSolver
+  {
+    explicit_dem,
+    static_equilibrium
   };
 
   /// How the RVE's hydrate bonds were formed, a choice the paper leaves open for
@@ -81,6 +93,9 @@ namespace mhbs::micro
     /// strain, as in the quasi-static limit, instead of under further loading.
     bool   pause_on_break        = true;
     double prepare_ufr_tolerance = 1e-6; ///< unbalanced-force ratio that ends prepare() [-]
+    /// apply_strain_increment() (and the tangent's probes); mixed increments and
+    /// the preparation are always explicit.
+    IncrementSolver increment_solver = IncrementSolver::explicit_dem;
 
     static BondedSampleSpec default_base()
     {
@@ -102,6 +117,11 @@ namespace mhbs::micro
     double        inertial_number = 0; ///< I = ε̇ d50 √(ρ/p) of the loading
     double        ufr             = 0; ///< unbalanced-force ratio at the end
     bool          converged       = false;
+    /// increment_solver = static_equilibrium: whether Newton answered (else the
+    /// explicit DEM did, from the start of the increment), why not, and its work.
+    bool           solved_static     = false;
+    StaticFallback fallback          = StaticFallback::none;
+    int            newton_iterations = 0;
   };
 
   /// Symmetric 2×2, compression positive.
@@ -194,7 +214,10 @@ namespace mhbs::micro
     /// step), pausing on bond breaks when asked; returns the pause steps.
     std::uint64_t load(std::uint64_t n, const Servo *servo, const Matrix2 &s_start);
     Matrix2       increment(const Matrix2 &E, const Servo *servo);
-    double        tol() const
+    /// The static increment (StaticIncrement) of the symmetric strain E:
+    /// applied and true if it answered; false with the state untouched.
+    bool   static_increment(const Matrix2 &E);
+    double tol() const
     {
       return spec_.relax_rule == RelaxRule::unbalanced_force ? spec_.ufr_tolerance : spec_.stress_change_tolerance;
     }

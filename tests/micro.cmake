@@ -23,3 +23,6 @@ mhbs_add_test(test_durable_file LABELS unit SOURCES test_durable_file.cpp LIBS m
 
 # Integers stored as integers in state records and HDF5 files.
 mhbs_add_test(test_integer_state LABELS unit SOURCES test_integer_state.cpp LIBS mhbs_micro)
+
+# The static RVE increment (rve/increment_solver = static, issue 35).
+mhbs_add_test(test_static_increment LABELS unit SOURCES test_static_increment.cpp LIBS mhbs_micro)

@@ -40,3 +40,29 @@ TEST(DemRveSettings, EveryChoiceReadsBack)
   EXPECT_STREQ(macro::tangent_refresh_name(s.tangent), "committed");
   EXPECT_STREQ(macro::newton_path_name(s.path), "rollback");
 }
+
+// rve/increment_solver: the default is the explicit DEM; `static` reads back
+// into the RveSpec; any other value is the one-line InputError naming the
+// parameter, the value and the choices.
+TEST(RveParameters, IncrementSolverReadsBackAndABadValueIsOneLine)
+{
+  ParameterSet prm;
+  macro::declare_rve_parameters(prm);
+  EXPECT_EQ(prm.string("rve/increment_solver"), "explicit");
+  EXPECT_EQ(micro::RveSpec{}.increment_solver, micro::IncrementSolver::explicit_dem);
+  prm.set("rve/increment_solver", "static");
+  EXPECT_EQ(prm.string("rve/increment_solver"), "static");
+  std::string message;
+  try
+    {
+      prm.set("rve/increment_solver", "implicit");
+    }
+  catch (const InputError &e)
+    {
+      message = e.what();
+    }
+  EXPECT_NE(message.find("rve/increment_solver"), std::string::npos) << message;
+  EXPECT_NE(message.find("implicit"), std::string::npos) << message;
+  EXPECT_NE(message.find("explicit|static"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}

@@ -1,0 +1,147 @@
+// A quasi-static RVE increment that is not a dynamic simulation (issue 35 §1):
+// the equilibrium of the bonded periodic packing after an affine increment of
+// its cell, found by Newton's method on the disks' fluctuation displacements
+// and rotations instead of by damped explicit dynamics.
+//
+// Unknowns: per disk the fluctuation u_i (2) and the rotation φ_i, the final
+// position x_i = F x_i⁰ + u_i with F the affine map of the cell (H¹ = F H⁰).
+// A link (a grain contact of the pair list or an intact bond) between a and b
+// with start branch vector l⁰ (its minimum image) has the final branch
+// l = F l⁰ + u_b − u_a: the image shift moves with the cell, so no image
+// bookkeeping is needed. Its forces are the engine's laws integrated over the
+// increment:
+//   normal   contact fn = kn (r_a + r_b − |l|) while positive; bond
+//            Fn = Fn⁰ + Kn (u_n − u_n⁰) (Eq 1a, path independent);
+//   shear    F_s = F_s⁰ − k_s Δu_s with Δu_s = ∫ v_t dt, the tangential relative
+//            displacement minus the contact points' rotation r_a φ_a + r_b φ_b.
+//            The explicit engine integrates it with the current normal; over one
+//            increment the normal turns by O(ε), so Δu_s = Δl·t_m − r_a φ_a − r_b φ_b
+//            with t_m the normal of the mid-configuration (l⁰ + l)/2 (the midpoint
+//            rule, second order: an error O(ε²) relative, 1e-8 at ε = 1e-4);
+//            contact: Coulomb cap |fs| ≤ μ fn (sliding: fs = ±μ fn, which is also
+//            where the explicit slider ends under a monotone increment); a
+//            contact that closes during the increment carries the shear of the
+//            part of the path it touched, fraction ov/(ov − ov⁰) on a linear path;
+//   moment   M = M⁰ + Kr (φ_b − φ_a) (bond).
+// Equilibrium R(u, φ) = 0 (force and torque on every disk) is solved by
+// Newton with the links' tangent (normal, shear and rotational stiffness plus
+// the geometric term fn/|l| of the turning normal), the active set
+// (stick / slide / open per contact) re-evaluated at every iterate. One
+// disk's translation is fixed (the periodic packing's rigid translation);
+// a disk without links (a rattler) is held by a regularisation of 1e-12 of
+// the mean diagonal, which changes no converged force.
+//
+// Hand-over: the increment is refused (the caller runs the explicit DEM from
+// the start of the increment, so the answer stays the explicit one) when a
+// bond's forces at the equilibrium lie outside its strength envelope (Eqs 3–4:
+// the envelope is convex — its shape S = x ln(K/x)^0.59 is concave — so a
+// monotone, nearly linear force path inside at both ends stays inside), or
+// when Newton or its active set do not settle within the iteration limit.
+#pragma once
+
+#include "micro/dem/system.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <cstdint>
+#include <vector>
+
+namespace mhbs::micro
+{
+  /// Why a static increment handed over to the explicit DEM.
+  enum class StaticFallback : std::uint8_t
+  {
+    none          = 0,
+    bond_break    = 1, ///< a bond's forces at the equilibrium break it (Eqs 3–4)
+    not_converged = 2  ///< Newton or its active set did not settle
+  };
+  const char *to_string(StaticFallback f);
+
+  struct StaticSettings
+  {
+    /// Equilibrium: mean |resultant| (forces, and torques over the radius) over
+    /// the mean link force, the explicit reference's unbalanced-force ratio [-].
+    double tolerance      = 1e-10;
+    int    max_iterations = 30;
+  };
+
+  /// What a static increment did.
+  struct StaticOutcome
+  {
+    StaticFallback fallback       = StaticFallback::none;
+    int            iterations     = 0;                  ///< Newton iterations (linear solves)
+    int            factorizations = 0;                  ///< of the tangent
+    std::uint64_t  evaluations    = 0;                  ///< link-law evaluations (the engine's contact updates)
+    double         residual       = 0;                  ///< the residual ratio at the end
+    std::size_t    sliding = 0, opened = 0, closed = 0; ///< contacts at the solution: sliding, opened, new
+    std::size_t    broken = 0;                          ///< bonds outside their envelope (bond_break)
+  };
+
+  /// The affine map F = exp(−Δε) of a compression-positive symmetric strain
+  /// increment: the limit of the explicit cell's Ḣ = L H at constant L = −Δε/T.
+  Eigen::Matrix2d affine_map(const Eigen::Matrix2d &d_eps);
+
+  class StaticIncrement
+  {
+  public:
+    /// The start state `sys` and the cell's affine map F; solve() only reads `sys`.
+    StaticIncrement(dem::PeriodicSystem &sys, const Eigen::Matrix2d &F);
+    /// Newton to equilibrium; on fallback != none nothing may be applied.
+    StaticOutcome solve(const StaticSettings &settings = {});
+    /// Writes the equilibrium into the system: positions,
+    /// rotations, zero fluctuating velocities, the cell, the contacts' shear
+    /// histories and the bonds' forces, then refresh() (neighbour list, forces),
+    /// so that explicit increments continue from it.
+    void apply() const;
+
+  private:
+    /// A contact of the pair list or an intact bond, with its start state.
+    struct Link
+    {
+      std::uint32_t a = 0, b = 0, index = 0; ///< disks, pair or bond index
+      bool          bond = false;
+      double        l0x = 0, l0y = 0; ///< start branch vector (minimum image), a to b
+      double        ov0 = 0;          ///< start overlap (bond: u_n⁰)
+      double        fn0 = 0, fs0 = 0, m0 = 0;
+    };
+    /// A link's forces and tangent at the current iterate.
+    struct LinkState
+    {
+      double fn = 0, fs = 0, m = 0, ov = 0;
+      bool   touching = false, sliding = false;
+    };
+    using Block = Eigen::Matrix<double, 6, 6>;
+    using Local = Eigen::Matrix<double, 6, 1>;
+
+    dem::PeriodicSystem   &sys_;
+    Eigen::Matrix2d        F_;
+    std::vector<Link>      links_;
+    std::vector<LinkState> state_;
+    Eigen::VectorXd        q_; ///< 3 per disk: u_x, u_y, φ
+    double                 force_scale_ = 0;
+    std::uint64_t          evaluations_ = 0;
+
+    /// The stiffness −∂R/∂q in a pattern fixed at construction (every link's
+    /// 6 × 6 block, disk 0's translation left out, the whole diagonal), so that
+    /// the ordering and symbolic factorisation are done once; slots_ are the
+    /// positions of each link's 36 entries in K_'s values (−1: a fixed dof).
+    Eigen::SparseMatrix<double>                        K_;
+    std::vector<int>                                   slots_;
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+    std::vector<std::uint8_t>                          assembled_; ///< each link's active set in K_
+
+    void build_pattern();
+    /// Evaluates every link at q_ into state_ and the residual (net force and
+    /// torque per disk); with `assemble`, the stiffness into K_. Returns the
+    /// number of links whose active set differs from the one in K_.
+    std::size_t evaluate(Eigen::VectorXd &R, bool assemble);
+    /// One link's generalised forces (−g, τa, g, τb) and, with `J`, their
+    /// derivative by (u_a, φ_a, u_b, φ_b).
+    Local  link_forces(const Link &k, LinkState &s, Block *J) const;
+    double residual_ratio(const Eigen::VectorXd &R) const;
+    bool   factorize();
+    void   count_active_set(StaticOutcome &o) const;
+  };
+} // namespace mhbs::micro
