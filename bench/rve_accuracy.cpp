@@ -42,15 +42,16 @@ namespace
 
   struct Path
   {
-    std::vector<Matrix2>     sigma; // σ_0 .. σ_10
-    std::size_t              intact  = 0;
-    int                      elastic = increments; // increments before the first bond break
-    std::vector<double>      ms;                   // per increment, one value per repeat
-    double                   steps     = 0;
-    bool                     converged = true;
-    std::vector<std::size_t> breaks;                      // per increment
-    int                      answered = 0, fallbacks = 0; // static solver: increments it answered, handed over
-    double                   newton = 0;                  // Newton iterations per static increment
+    std::vector<Matrix2>             sigma; // σ_0 .. σ_10
+    std::size_t                      intact  = 0;
+    int                              elastic = increments; // increments before the first bond break
+    std::vector<double>              ms;                   // per increment, one value per repeat
+    std::vector<std::vector<double>> each_ms;              // per repeat, the wall time of each increment
+    double                           steps     = 0;
+    bool                             converged = true;
+    std::vector<std::size_t>         breaks;                      // per increment
+    int                              answered = 0, fallbacks = 0; // static solver: increments it answered, handed over
+    double                           newton = 0;                  // Newton iterations per static increment
   };
 
   Path run_path(const PeriodicRve &prepared, const RveSpec &spec, int repeats)
@@ -67,10 +68,13 @@ namespace
         bool                     conv    = true;
         int                      elastic = increments, answered = 0, fallbacks = 0;
         double                   newton = 0;
-        const auto               t0     = std::chrono::steady_clock::now();
+        std::vector<double>      each;
+        const auto               t0 = std::chrono::steady_clock::now();
         for (int k = 0; k < increments; ++k)
           {
+            const auto ti = std::chrono::steady_clock::now();
             sig.push_back(rve.apply_strain_increment(e));
+            each.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - ti).count());
             const auto &c = rve.last_increment();
             steps += c.loading_steps + c.relax_steps;
             conv = conv && c.converged;
@@ -82,6 +86,7 @@ namespace
           }
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         path.ms.push_back(1e3 * s / increments);
+        path.each_ms.push_back(each);
         path.sigma = sig, path.intact = rve.system().bonds.intact, path.steps = steps / increments;
         path.converged = conv, path.elastic = elastic;
         path.answered = answered, path.fallbacks = fallbacks, path.breaks = breaks;
@@ -89,6 +94,21 @@ namespace
       }
     std::sort(path.ms.begin(), path.ms.end());
     return path;
+  }
+
+  /// Best and median over the repeats of the mean wall time of increments 1..n.
+  std::pair<double, double> part_ms(const Path &p, int n)
+  {
+    std::vector<double> m;
+    for (const auto &each : p.each_ms)
+      {
+        double s = 0;
+        for (int k = 0; k < n; ++k)
+          s += each[k];
+        m.push_back(n > 0 ? s / n : 0.0);
+      }
+    std::sort(m.begin(), m.end());
+    return {m.front(), m[m.size() / 2]};
   }
 
   struct Errors
@@ -273,8 +293,8 @@ int main(int argc, char **argv)
   // Per seed: the prepared RVE, the reference and its check; then every setting.
   struct Result
   {
-    std::vector<Errors> e; // per seed
-    std::vector<double> steps, best, median;
+    std::vector<Errors> e;                                       // per seed
+    std::vector<double> steps, best, median, el_best, el_median; // el: the elastic part
     std::size_t         intact = 0, ref_intact = 0;
     bool                converged = true;
     int                 answered = 0, fallbacks = 0, same_breaks = 0;
@@ -320,6 +340,8 @@ int main(int argc, char **argv)
           Result      &res = results[k];
           res.e.push_back(e), res.steps.push_back(p.steps);
           res.best.push_back(p.ms.front()), res.median.push_back(p.ms[p.ms.size() / 2]);
+          const auto el = part_ms(p, ref.elastic);
+          res.el_best.push_back(el.first), res.el_median.push_back(el.second);
           res.intact = p.intact, res.ref_intact = ref.intact, res.converged = res.converged && p.converged;
           res.answered += p.answered, res.fallbacks += p.fallbacks, res.newton += p.newton / seeds.size();
           res.same_breaks += p.breaks == ref.breaks;
@@ -338,8 +360,9 @@ int main(int argc, char **argv)
     }
   // The table: the errors of each seed, their maximum, and the cost (means over seeds).
   std::printf("\n| setting | e_dsig [%%] per seed | e_dsig max [%%] | e_end max [%%] | e_sig max [%%] | elastic part "
-              "e_dsig max [%%] | steps/incr | ms/incr best | median | static / handed over | Newton/incr | seeds with "
-              "the reference's breaks |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "e_dsig max [%%] | steps/incr | ms/incr best | median | elastic part ms/incr best | median | static / "
+              "handed over | Newton/incr | seeds with the reference's breaks |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   auto mean = [](const std::vector<double> &v) {
     double s = 0;
     for (double x : v)
@@ -361,9 +384,10 @@ int main(int argc, char **argv)
           dmax = std::max(dmax, e.dsig), emax = std::max(emax, e.end), smax = std::max(smax, e.sig);
           elmax = std::max(elmax, e.elastic);
         }
-      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.4f | %.0f%s | %.2f | %.2f | %d / %d | %.1f | %d of %zu |\n",
+      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.4f | %.0f%s | %.2f | %.2f | %.2f | %.2f | %d / %d | %.1f | %d of "
+                  "%zu |\n",
                   all[k].label.c_str(), per.c_str(), 100 * dmax, 100 * emax, 100 * smax, 100 * elmax, mean(res.steps),
-                  res.converged ? "" : " (cap)", mean(res.best), mean(res.median), res.answered, res.fallbacks,
-                  res.newton, res.same_breaks, res.e.size());
+                  res.converged ? "" : " (cap)", mean(res.best), mean(res.median), mean(res.el_best),
+                  mean(res.el_median), res.answered, res.fallbacks, res.newton, res.same_breaks, res.e.size());
     }
 }

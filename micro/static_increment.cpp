@@ -75,57 +75,85 @@ namespace mhbs::micro
     build_pattern();
   }
 
-  namespace
-  {
-    /// The generalised coordinates of a link's ends: (u_a, φ_a, u_b, φ_b).
-    void link_dofs(std::uint32_t a, std::uint32_t b, int (&idx)[6])
-    {
-      for (int c = 0; c < 3; ++c)
-        idx[c] = int(3 * a + c), idx[3 + c] = int(3 * b + c);
-    }
-  } // namespace
-
   void StaticIncrement::build_pattern()
   {
-    const int                           n = int(q_.size());
-    std::vector<Eigen::Triplet<double>> t;
-    t.reserve(36 * links_.size() + n);
-    for (int i = 0; i < n; ++i)
-      t.emplace_back(i, i, 0.0);
-    int idx[6];
+    // The disk graph (each disk, its linked disks and itself) in CSR.
+    const std::size_t          nd = sys_.particles.size();
+    std::vector<std::uint32_t> start(nd + 1, 0), end(nd);
     for (const Link &k : links_)
+      ++start[k.a + 1], ++start[k.b + 1];
+    for (std::size_t i = 0; i < nd; ++i)
+      start[i + 1] += start[i] + 1;
+    std::vector<int> adj(start[nd]);
+    std::copy(start.begin(), start.end() - 1, end.begin());
+    for (std::size_t i = 0; i < nd; ++i)
+      adj[end[i]++] = int(i);
+    for (const Link &k : links_)
+      adj[end[k.a]++] = int(k.b), adj[end[k.b]++] = int(k.a);
+    // A fill-reducing order of the disks (AMD on the disk graph, 1/9 of the
+    // dof graph's entries); disk i's three dofs are block place_[i] of K_.
+    Eigen::SparseMatrix<double> G(static_cast<int>(nd), static_cast<int>(nd));
+    {
+      std::vector<Eigen::Triplet<double>> t;
+      t.reserve(adj.size());
+      for (std::size_t i = 0; i < nd; ++i)
+        for (std::uint32_t s = start[i]; s < end[i]; ++s)
+          t.emplace_back(adj[s], int(i), 1.0);
+      G.setFromTriplets(t.begin(), t.end());
+    }
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order; // order[new] = old
+    Eigen::AMDOrdering<int>()(G, order);
+    place_.resize(nd);
+    for (std::size_t k = 0; k < nd; ++k)
+      place_[order.indices()[k]] = std::uint32_t(k);
+    // K_: 3 × 3 blocks column by column in the new order (a disk's three
+    // columns hold the same rows, its neighbours' dofs in order).
+    std::vector<int> col(3 * nd + 1, 0), row, nbr(nd), first(nd);
+    row.reserve(9 * adj.size());
+    for (std::size_t k = 0; k < nd; ++k)
       {
-        link_dofs(k.a, k.b, idx);
-        for (int r = 0; r < 6; ++r)
-          for (int c = 0; c < 6; ++c)
-            if (idx[r] > 1 && idx[c] > 1) // disk 0's translation is fixed
-              t.emplace_back(idx[r], idx[c], 0.0);
+        const int o = order.indices()[int(k)];
+        first[k]    = int(row.size());
+        std::vector<int> n;
+        for (std::uint32_t s = start[o]; s < end[o]; ++s)
+          n.push_back(int(place_[adj[s]]));
+        std::sort(n.begin(), n.end());
+        n.erase(std::unique(n.begin(), n.end()), n.end());
+        nbr[k] = int(n.size());
+        for (int c = 0; c < 3; ++c)
+          {
+            for (int j : n)
+              for (int r = 0; r < 3; ++r)
+                row.push_back(3 * j + r);
+            col[3 * k + c + 1] = int(row.size());
+          }
       }
-    K_.resize(n, n);
-    K_.setFromTriplets(t.begin(), t.end());
-    K_.makeCompressed();
-    auto slot = [&](int r, int c) {
-      const int *in = K_.innerIndexPtr(), lo = K_.outerIndexPtr()[c], hi = K_.outerIndexPtr()[c + 1];
-      return int(std::lower_bound(in + lo, in + hi, r) - in);
+    const std::vector<double> zero(row.size(), 0.0);
+    K_ = Eigen::Map<const Eigen::SparseMatrix<double>>(int(3 * nd), int(3 * nd), int(row.size()), col.data(),
+                                                       row.data(), zero.data());
+    // Entry (3 r + i, 3 c + j) of blocks r, c: column 3c + j starts j × 3 nbr[c]
+    // after column 3c, and block r sits where r is among c's sorted neighbours.
+    auto slot = [&](int r, int c, int i, int j) {
+      const int *lo = row.data() + first[c], *hi = lo + 3 * nbr[c];
+      const int  at = int(std::lower_bound(lo, hi, 3 * r) - lo);
+      return first[c] + j * 3 * nbr[c] + at + i;
     };
-    slots_.assign(36 * links_.size(), -1);
+    slots_.resize(36 * links_.size());
     for (std::size_t e = 0; e < links_.size(); ++e)
       {
-        link_dofs(links_[e].a, links_[e].b, idx);
+        const int d[2] = {int(place_[links_[e].a]), int(place_[links_[e].b])};
         for (int r = 0; r < 6; ++r)
           for (int c = 0; c < 6; ++c)
-            if (idx[r] > 1 && idx[c] > 1)
-              slots_[36 * e + 6 * r + c] = slot(idx[r], idx[c]);
+            slots_[36 * e + 6 * r + c] = slot(d[r / 3], d[c / 3], r % 3, c % 3);
       }
-    ldlt_.analyzePattern(K_); // the fill-reducing ordering, once
-    assembled_.assign(links_.size(), 0);
+    ldlt_.analyzePattern(K_); // the elimination tree, once
   }
 
   StaticIncrement::Local StaticIncrement::link_forces(const Link &k, LinkState &s, Block *J) const
   {
     const dem::Particles &p  = sys_.particles;
     const double          ra = p.r[k.a], rb = p.r[k.b];
-    const auto            ua = q_.segment<3>(3 * k.a), ub = q_.segment<3>(3 * k.b);
+    const auto            ua = q_.segment<3>(3 * place_[k.a]), ub = q_.segment<3>(3 * place_[k.b]);
     // Final branch l = F l⁰ + u_b − u_a; normal n, tangent t = (−n_y, n_x).
     const double lx = F_(0, 0) * k.l0x + F_(0, 1) * k.l0y + ub[0] - ua[0];
     const double ly = F_(1, 0) * k.l0x + F_(1, 1) * k.l0y + ub[1] - ua[1];
@@ -190,7 +218,7 @@ namespace mhbs::micro
     return f;
   }
 
-  std::size_t StaticIncrement::evaluate(Eigen::VectorXd &R, bool assemble)
+  void StaticIncrement::evaluate(Eigen::VectorXd &R, bool assemble)
   {
     R.setZero(q_.size());
     double *const v = K_.valuePtr();
@@ -198,32 +226,23 @@ namespace mhbs::micro
       std::fill(v, v + K_.nonZeros(), 0.0);
     Block       J;
     double      fsum = 0;
-    std::size_t nt = 0, changed = 0;
-    int         idx[6];
+    std::size_t nt   = 0;
     for (std::size_t e = 0; e < links_.size(); ++e)
       {
-        const Link   &k   = links_[e];
-        LinkState    &s   = state_[e];
-        const Local   f   = link_forces(k, s, assemble ? &J : nullptr);
-        const uint8_t set = std::uint8_t(s.touching | s.sliding << 1);
-        if (assemble)
-          assembled_[e] = set;
-        changed += set != assembled_[e];
+        const Link &k = links_[e];
+        LinkState  &s = state_[e];
+        const Local f = link_forces(k, s, assemble ? &J : nullptr);
         if (!s.touching)
           continue;
         ++nt, fsum += hypot2(f[3], f[4]);
-        link_dofs(k.a, k.b, idx);
-        for (int r = 0; r < 6; ++r)
-          R[idx[r]] += f[r];
+        R.segment<3>(3 * place_[k.a]) += f.head<3>();
+        R.segment<3>(3 * place_[k.b]) += f.tail<3>();
         if (assemble)
           for (int r = 0; r < 36; ++r)
-            if (slots_[36 * e + r] >= 0)
-              v[slots_[36 * e + r]] -= J(r / 6, r % 6);
+            v[slots_[36 * e + r]] -= J(r / 6, r % 6);
       }
-    R[0] = R[1]  = 0; // disk 0's translation: its force is minus the others' sum
     force_scale_ = nt > 0 ? fsum / nt : 1.0;
     evaluations_ += nt;
-    return changed;
   }
 
   double StaticIncrement::residual_ratio(const Eigen::VectorXd &R) const
@@ -232,18 +251,23 @@ namespace mhbs::micro
     const dem::Particles &p = sys_.particles;
     double                s = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
-      s += hypot2(R[3 * i], R[3 * i + 1]) + std::abs(R[3 * i + 2]) / p.r[i];
+      {
+        const auto f = R.segment<3>(3 * place_[i]);
+        s += hypot2(f[0], f[1]) + std::abs(f[2]) / p.r[i];
+      }
     return s / p.size() / force_scale_;
   }
 
   bool StaticIncrement::factorize()
   {
-    // Rattlers and disk 0's fixed translation: a diagonal of 1e-12 of the mean
-    // (the fixed rows: the mean itself), which leaves the converged forces alone.
-    const int    n    = int(q_.size());
+    // Disk 0's translation is held by a spring of the mean diagonal: the
+    // packing's rigid translation is K's null space and R sums to zero, so the
+    // solution is the one with disk 0 fixed. Rattlers: 1e-12 of the mean, which
+    // leaves the converged forces alone.
+    const int    n = int(q_.size()), fixed = int(3 * place_[0]);
     const double mean = K_.diagonal().sum() / n;
     for (int i = 0; i < n; ++i)
-      K_.coeffRef(i, i) += i < 2 ? mean : 1e-12 * mean;
+      K_.coeffRef(i, i) += i == fixed || i == fixed + 1 ? mean : 1e-12 * mean;
     ldlt_.factorize(K_);
     return ldlt_.info() == Eigen::Success;
   }
@@ -267,10 +291,10 @@ namespace mhbs::micro
           break;
         q_ += dq;
         ++o.iterations;
-        const double      before  = o.residual;
-        const std::size_t changed = evaluate(R, false);
-        o.residual                = residual_ratio(R);
-        if (!(o.residual < settings.tolerance) && (changed > 0 || o.residual > 0.25 * before))
+        const double before = o.residual;
+        evaluate(R, false);
+        o.residual = residual_ratio(R);
+        if (!(o.residual < settings.tolerance) && o.residual > 0.25 * before)
           {
             evaluate(R, true);
             ok = factorize();
@@ -309,9 +333,10 @@ namespace mhbs::micro
     for (std::size_t i = 0; i < p.size(); ++i)
       {
         const double x = p.x[i], y = p.y[i];
-        p.x[i] = F_(0, 0) * x + F_(0, 1) * y + q_[3 * i];
-        p.y[i] = F_(1, 0) * x + F_(1, 1) * y + q_[3 * i + 1];
-        p.theta[i] += q_[3 * i + 2];
+        const auto   u = q_.segment<3>(3 * place_[i]);
+        p.x[i]         = F_(0, 0) * x + F_(0, 1) * y + u[0];
+        p.y[i]         = F_(1, 0) * x + F_(1, 1) * y + u[1];
+        p.theta[i] += u[2];
         p.vx[i] = p.vy[i] = p.omega[i] = 0; // at rest in the equilibrium
       }
     const auto &H = sys_.cell.H;

@@ -124,19 +124,20 @@ namespace mhbs::micro
     std::uint64_t          evaluations_ = 0;
 
     /// The stiffness −∂R/∂q in a pattern fixed at construction (every link's
-    /// 6 × 6 block, disk 0's translation left out, the whole diagonal), so that
-    /// the ordering and symbolic factorisation are done once; slots_ are the
-    /// positions of each link's 36 entries in K_'s values (−1: a fixed dof).
-    Eigen::SparseMatrix<double>                        K_;
-    std::vector<int>                                   slots_;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
-    std::vector<std::uint8_t>                          assembled_; ///< each link's active set in K_
+    /// 6 × 6 block and the diagonal, disks in a fill-reducing order: disk i's
+    /// dofs u_x, u_y, φ are q_, R and K_ entries 3 place_[i] + 0, 1, 2), so
+    /// that the ordering and the symbolic factorisation are done once; slots_
+    /// are the positions of each link's 36 entries in K_'s values.
+    using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+    Eigen::SparseMatrix<double> K_;
+    std::vector<int>            slots_;
+    std::vector<std::uint32_t>  place_;
+    Ldlt                        ldlt_;
 
     void build_pattern();
     /// Evaluates every link at q_ into state_ and the residual (net force and
-    /// torque per disk); with `assemble`, the stiffness into K_. Returns the
-    /// number of links whose active set differs from the one in K_.
-    std::size_t evaluate(Eigen::VectorXd &R, bool assemble);
+    /// torque per disk); with `assemble`, the stiffness into K_.
+    void evaluate(Eigen::VectorXd &R, bool assemble);
     /// One link's generalised forces (−g, τa, g, τb) and, with `J`, their
     /// derivative by (u_a, φ_a, u_b, φ_b).
     Local  link_forces(const Link &k, LinkState &s, Block *J) const;
