@@ -384,7 +384,7 @@ int main(int argc, char **argv)
           dmax = std::max(dmax, e.dsig), emax = std::max(emax, e.end), smax = std::max(smax, e.sig);
           elmax = std::max(elmax, e.elastic);
         }
-      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.4f | %.0f%s | %.2f | %.2f | %.2f | %.2f | %d / %d | %.1f | %d of "
+      std::printf("| %s | %s | %.2f | %.2f | %.2f | %.1e | %.0f%s | %.2f | %.2f | %.2f | %.2f | %d / %d | %.1f | %d of "
                   "%zu |\n",
                   all[k].label.c_str(), per.c_str(), 100 * dmax, 100 * emax, 100 * smax, 100 * elmax, mean(res.steps),
                   res.converged ? "" : " (cap)", mean(res.best), mean(res.median), mean(res.el_best),

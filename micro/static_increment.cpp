@@ -108,13 +108,14 @@ namespace mhbs::micro
       place_[order.indices()[k]] = std::uint32_t(k);
     // K_: 3 × 3 blocks column by column in the new order (a disk's three
     // columns hold the same rows, its neighbours' dofs in order).
-    std::vector<int> col(3 * nd + 1, 0), row, nbr(nd), first(nd);
+    std::vector<Eigen::Index> col(3 * nd + 1, 0), row;
+    std::vector<int>          nbr(nd), first(nd), n;
     row.reserve(9 * adj.size());
     for (std::size_t k = 0; k < nd; ++k)
       {
         const int o = order.indices()[int(k)];
         first[k]    = int(row.size());
-        std::vector<int> n;
+        n.clear();
         for (std::uint32_t s = start[o]; s < end[o]; ++s)
           n.push_back(int(place_[adj[s]]));
         std::sort(n.begin(), n.end());
@@ -125,26 +126,31 @@ namespace mhbs::micro
             for (int j : n)
               for (int r = 0; r < 3; ++r)
                 row.push_back(3 * j + r);
-            col[3 * k + c + 1] = int(row.size());
+            col[3 * k + c + 1] = Eigen::Index(row.size());
           }
       }
-    const std::vector<double> zero(row.size(), 0.0);
-    K_ = Eigen::Map<const Eigen::SparseMatrix<double>>(int(3 * nd), int(3 * nd), int(row.size()), col.data(),
-                                                       row.data(), zero.data());
+    K_.resize(Eigen::Index(3 * nd), Eigen::Index(3 * nd));
+    K_.resizeNonZeros(Eigen::Index(row.size()));
+    std::copy(col.begin(), col.end(), K_.outerIndexPtr());
+    std::copy(row.begin(), row.end(), K_.innerIndexPtr());
+    std::fill(K_.valuePtr(), K_.valuePtr() + row.size(), 0.0);
     // Entry (3 r + i, 3 c + j) of blocks r, c: column 3c + j starts j × 3 nbr[c]
     // after column 3c, and block r sits where r is among c's sorted neighbours.
-    auto slot = [&](int r, int c, int i, int j) {
-      const int *lo = row.data() + first[c], *hi = lo + 3 * nbr[c];
-      const int  at = int(std::lower_bound(lo, hi, 3 * r) - lo);
-      return first[c] + j * 3 * nbr[c] + at + i;
-    };
     slots_.resize(36 * links_.size());
     for (std::size_t e = 0; e < links_.size(); ++e)
       {
         const int d[2] = {int(place_[links_[e].a]), int(place_[links_[e].b])};
-        for (int r = 0; r < 6; ++r)
-          for (int c = 0; c < 6; ++c)
-            slots_[36 * e + 6 * r + c] = slot(d[r / 3], d[c / 3], r % 3, c % 3);
+        for (int br = 0; br < 2; ++br)
+          for (int bc = 0; bc < 2; ++bc)
+            {
+              const int           c  = d[bc];
+              const Eigen::Index *lo = row.data() + first[c];
+              const int           at = first[c] + int(std::lower_bound(lo, lo + 3 * nbr[c], 3 * d[br]) - lo);
+              int *const          s  = slots_.data() + 36 * e;
+              for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j)
+                  s[6 * (3 * br + i) + 3 * bc + j] = at + j * 3 * nbr[c] + i;
+            }
       }
     ldlt_.analyzePattern(K_); // the elimination tree, once
   }
@@ -274,9 +280,9 @@ namespace mhbs::micro
 
   StaticOutcome StaticIncrement::solve(const StaticSettings &settings)
   {
-    // Newton with the tangent refactorised only where it pays: after an
-    // active-set change, or when the residual fell by less than a factor 4
-    // (else the last factorisation serves, a modified Newton step).
+    // Newton with the tangent refactorised only where it pays: when the
+    // residual fell by less than a factor 4 (else the last factorisation
+    // serves, a modified Newton step; the first one is the start's tangent).
     StaticOutcome   o;
     Eigen::VectorXd R;
     evaluations_ = 0;
@@ -284,7 +290,8 @@ namespace mhbs::micro
     bool ok          = factorize();
     o.factorizations = 1;
     o.residual       = residual_ratio(R);
-    while (ok && !(o.residual < settings.tolerance) && o.iterations < settings.max_iterations)
+    bool breaking    = false;
+    while (ok && !breaking && !(o.residual < settings.tolerance) && o.iterations < settings.max_iterations)
       {
         const Eigen::VectorXd dq = ldlt_.solve(R);
         if (!dq.allFinite())
@@ -294,7 +301,11 @@ namespace mhbs::micro
         const double before = o.residual;
         evaluate(R, false);
         o.residual = residual_ratio(R);
-        if (!(o.residual < settings.tolerance) && o.residual > 0.25 * before)
+        // Near equilibrium (forces within ~1e-4 of the mean force of their
+        // end values) a bond 1 % beyond its envelope breaks at the end too:
+        // hand over now instead of converging first.
+        breaking = o.residual < 1e-4 && broken_bonds(0.99) > 0;
+        if (!breaking && !(o.residual < settings.tolerance) && o.residual > 0.25 * before)
           {
             evaluate(R, true);
             ok = factorize();
@@ -303,11 +314,25 @@ namespace mhbs::micro
       }
     o.evaluations = evaluations_;
     count_active_set(o);
-    if (!(o.residual < settings.tolerance))
-      o.fallback = StaticFallback::not_converged;
-    else if (o.broken > 0)
+    o.broken = broken_bonds(1.0);
+    if (breaking || o.broken > 0)
       o.fallback = StaticFallback::bond_break;
+    else if (!(o.residual < settings.tolerance))
+      o.fallback = StaticFallback::not_converged;
     return o;
+  }
+
+  std::size_t StaticIncrement::broken_bonds(double scale) const
+  {
+    std::size_t n = 0;
+    for (std::size_t e = 0; e < links_.size(); ++e)
+      if (links_[e].bond)
+        {
+          const LinkState &s = state_[e];
+          n += breakage_test(sys_.bonds.params[links_[e].index], scale * s.fn, scale * s.fs, scale * s.m) !=
+               BreakMode::none;
+        }
+    return n;
   }
 
   void StaticIncrement::count_active_set(StaticOutcome &o) const
@@ -316,9 +341,7 @@ namespace mhbs::micro
       {
         const Link &k = links_[e];
         const auto &s = state_[e];
-        if (k.bond)
-          o.broken += breakage_test(sys_.bonds.params[k.index], s.fn, s.fs, s.m) != BreakMode::none;
-        else
+        if (!k.bond)
           {
             o.sliding += s.sliding;
             o.opened += k.ov0 > 0 && !s.touching;

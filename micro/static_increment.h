@@ -63,7 +63,10 @@ namespace mhbs::micro
   {
     /// Equilibrium: mean |resultant| (forces, and torques over the radius) over
     /// the mean link force, the explicit reference's unbalanced-force ratio [-].
-    double tolerance      = 1e-10;
+    /// 1e-9, 100 × below bench/rve_accuracy's reference (ufr 1e-7): from 1e-7
+    /// to 1e-10 the elastic path's distance to the reference stays 5e-8 (the
+    /// reference's own), each decade costs about one more iteration.
+    double tolerance      = 1e-9;
     int    max_iterations = 30;
   };
 
@@ -128,11 +131,14 @@ namespace mhbs::micro
     /// dofs u_x, u_y, φ are q_, R and K_ entries 3 place_[i] + 0, 1, 2), so
     /// that the ordering and the symbolic factorisation are done once; slots_
     /// are the positions of each link's 36 entries in K_'s values.
-    using Ldlt = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>;
-    Eigen::SparseMatrix<double> K_;
-    std::vector<int>            slots_;
-    std::vector<std::uint32_t>  place_;
-    Ldlt                        ldlt_;
+    /// 64-bit indices: Eigen's LDLT takes the natural order without copying
+    /// the matrix only for NaturalOrdering<Eigen::Index> (and the upper part).
+    using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, Eigen::Index>;
+    using Ldlt   = Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<Eigen::Index>>;
+    Matrix                     K_;
+    std::vector<int>           slots_;
+    std::vector<std::uint32_t> place_;
+    Ldlt                       ldlt_;
 
     void build_pattern();
     /// Evaluates every link at q_ into state_ and the residual (net force and
@@ -144,5 +150,7 @@ namespace mhbs::micro
     double residual_ratio(const Eigen::VectorXd &R) const;
     bool   factorize();
     void   count_active_set(StaticOutcome &o) const;
+    /// Intact bonds whose forces × scale at the current iterate break them (Eqs 3–4).
+    std::size_t broken_bonds(double scale) const;
   };
 } // namespace mhbs::micro
