@@ -242,6 +242,7 @@ namespace mhbs::micro
 
   Matrix2 PeriodicRve::increment(const Matrix2 &E, const Servo *servo)
   {
+    static_tangent_.clear(); // bond breaks and sliding change the stiffness: a static increment refactorises
     const double        norm     = E.norm();
     const std::uint64_t updates0 = sys_.contact_updates, rebuilds0 = sys_.rebuilds;
     const std::size_t   breaks0 = sys_.bonds.breaks.size();
@@ -273,7 +274,7 @@ namespace mhbs::micro
   bool PeriodicRve::static_increment(const Matrix2 &E)
   {
     const std::uint64_t updates0 = sys_.contact_updates, rebuilds0 = sys_.rebuilds;
-    StaticIncrement     solver(sys_, affine_map(E));
+    StaticIncrement     solver(sys_, affine_map(E), static_tangent_);
     const StaticOutcome o = solver.solve();
     last_                 = {};
     if (o.fallback == StaticFallback::none)
@@ -488,6 +489,7 @@ namespace mhbs::micro
 
   void PeriodicRve::load(const FlatState &f)
   {
+    static_tangent_.clear();
     read_state(f, sys_);
     beta_ = f.attribute("beta"), S_MH_ = f.attribute("S_MH"), d50_ = f.attribute("d50");
     committed_ = sys_;
@@ -502,6 +504,7 @@ namespace mhbs::micro
 
   void PeriodicRve::read(const std::string &path)
   {
+    static_tangent_.clear();
     const Hdf5File f(path, Hdf5File::Mode::read);
     read_state(f, sys_);
     beta_ = f.attribute("beta"), S_MH_ = f.attribute("S_MH"), d50_ = f.attribute("d50");

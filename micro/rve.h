@@ -175,10 +175,24 @@ namespace mhbs::micro
       dem::PeriodicSystem sys;
     };
     State save() const { return {sys_}; }
-    void  restore(const State &s) { sys_ = s.sys; }
+    void  restore(const State &s)
+    {
+      sys_ = s.sys;
+      static_tangent_.clear();
+    }
     /// The committed state: commit() takes a copy, rollback() returns to it.
-    void commit() { committed_ = sys_; }
-    void rollback() { sys_ = committed_; }
+    /// Both empty the static solver's tangent cache (StaticTangent), so that
+    /// what follows a commit depends on the committed state alone.
+    void commit()
+    {
+      committed_ = sys_;
+      static_tangent_.clear();
+    }
+    void rollback()
+    {
+      sys_ = committed_;
+      static_tangent_.clear();
+    }
 
     /// HDF5 state file of the full state (particles, pair and bond histories,
     /// cell H and L, clocks, neighbour reference): read() continues bitwise.
@@ -200,6 +214,7 @@ namespace mhbs::micro
     RveSpec             spec_;
     dem::PeriodicSystem sys_, committed_;
     RveIncrementStats   last_;
+    StaticTangent       static_tangent_; ///< the static increments' factorised tangent (a cache)
     double              beta_ = 0, S_MH_ = 0, d50_ = 0;
 
     struct Servo; // the lateral/shear stress control of a mixed increment

@@ -36,9 +36,10 @@ namespace mhbs::micro
     return e.eigenvectors() * x.asDiagonal() * e.eigenvectors().transpose();
   }
 
-  StaticIncrement::StaticIncrement(dem::PeriodicSystem &sys, const Eigen::Matrix2d &F)
+  StaticIncrement::StaticIncrement(dem::PeriodicSystem &sys, const Eigen::Matrix2d &F, StaticTangent &tangent)
     : sys_(sys)
     , F_(F)
+    , tangent_(tangent)
   {
     if (sys_.particles.size() != sys_.neighbour_reference().x.size())
       sys_.refresh(); // a system without a neighbour list yet (as step() would)
@@ -72,52 +73,79 @@ namespace mhbs::micro
       }
     state_.resize(links_.size());
     q_ = Eigen::VectorXd::Zero(3 * p.size());
-    build_pattern();
+    if (tangent_.place.size() != p.size())
+      order_disks();
+  }
+
+  namespace
+  {
+    /// Each disk's linked disks and itself, in CSR (unsorted, repeats kept).
+    struct DiskGraph
+    {
+      std::vector<std::uint32_t> start, end;
+      std::vector<int>           adj;
+    };
+
+    template <class Links>
+    DiskGraph disk_graph(const Links &links, std::size_t nd)
+    {
+      DiskGraph g;
+      g.start.assign(nd + 1, 0), g.end.resize(nd);
+      for (const auto &k : links)
+        ++g.start[k.a + 1], ++g.start[k.b + 1];
+      for (std::size_t i = 0; i < nd; ++i)
+        g.start[i + 1] += g.start[i] + 1;
+      g.adj.resize(g.start[nd]);
+      std::copy(g.start.begin(), g.start.end() - 1, g.end.begin());
+      for (std::size_t i = 0; i < nd; ++i)
+        g.adj[g.end[i]++] = int(i);
+      for (const auto &k : links)
+        g.adj[g.end[k.a]++] = int(k.b), g.adj[g.end[k.b]++] = int(k.a);
+      return g;
+    }
+  } // namespace
+
+  void StaticIncrement::order_disks()
+  {
+    // A fill-reducing order of the disks: AMD on the disk graph (1/9 of the
+    // dof graph's entries), each disk's three dofs one block.
+    const std::size_t                   nd = sys_.particles.size();
+    const DiskGraph                     g  = disk_graph(links_, nd);
+    Eigen::SparseMatrix<double>         G(static_cast<int>(nd), static_cast<int>(nd));
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(g.adj.size());
+    for (std::size_t i = 0; i < nd; ++i)
+      for (std::uint32_t s = g.start[i]; s < g.end[i]; ++s)
+        t.emplace_back(g.adj[s], int(i), 1.0);
+    G.setFromTriplets(t.begin(), t.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order; // order[new] = old
+    Eigen::AMDOrdering<int>()(G, order);
+    tangent_.place.resize(nd);
+    for (std::size_t k = 0; k < nd; ++k)
+      tangent_.place[order.indices()[k]] = std::uint32_t(k);
+    tangent_.factorized = false;
   }
 
   void StaticIncrement::build_pattern()
   {
-    // The disk graph (each disk, its linked disks and itself) in CSR.
-    const std::size_t          nd = sys_.particles.size();
-    std::vector<std::uint32_t> start(nd + 1, 0), end(nd);
-    for (const Link &k : links_)
-      ++start[k.a + 1], ++start[k.b + 1];
+    // K_: 3 × 3 blocks column by column in the tangent's disk order (a disk's
+    // three columns hold the same rows: its neighbours' dofs in order).
+    const std::size_t                 nd    = sys_.particles.size();
+    const DiskGraph                   g     = disk_graph(links_, nd);
+    const std::vector<std::uint32_t> &place = tangent_.place;
+    std::vector<std::uint32_t>        old(nd);
     for (std::size_t i = 0; i < nd; ++i)
-      start[i + 1] += start[i] + 1;
-    std::vector<int> adj(start[nd]);
-    std::copy(start.begin(), start.end() - 1, end.begin());
-    for (std::size_t i = 0; i < nd; ++i)
-      adj[end[i]++] = int(i);
-    for (const Link &k : links_)
-      adj[end[k.a]++] = int(k.b), adj[end[k.b]++] = int(k.a);
-    // A fill-reducing order of the disks (AMD on the disk graph, 1/9 of the
-    // dof graph's entries); disk i's three dofs are block place_[i] of K_.
-    Eigen::SparseMatrix<double> G(static_cast<int>(nd), static_cast<int>(nd));
-    {
-      std::vector<Eigen::Triplet<double>> t;
-      t.reserve(adj.size());
-      for (std::size_t i = 0; i < nd; ++i)
-        for (std::uint32_t s = start[i]; s < end[i]; ++s)
-          t.emplace_back(adj[s], int(i), 1.0);
-      G.setFromTriplets(t.begin(), t.end());
-    }
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order; // order[new] = old
-    Eigen::AMDOrdering<int>()(G, order);
-    place_.resize(nd);
-    for (std::size_t k = 0; k < nd; ++k)
-      place_[order.indices()[k]] = std::uint32_t(k);
-    // K_: 3 × 3 blocks column by column in the new order (a disk's three
-    // columns hold the same rows, its neighbours' dofs in order).
+      old[place[i]] = std::uint32_t(i);
     std::vector<Eigen::Index> col(3 * nd + 1, 0), row;
     std::vector<int>          nbr(nd), first(nd), n;
-    row.reserve(9 * adj.size());
+    row.reserve(9 * g.adj.size());
     for (std::size_t k = 0; k < nd; ++k)
       {
-        const int o = order.indices()[int(k)];
-        first[k]    = int(row.size());
+        const std::uint32_t o = old[k];
+        first[k]              = int(row.size());
         n.clear();
-        for (std::uint32_t s = start[o]; s < end[o]; ++s)
-          n.push_back(int(place_[adj[s]]));
+        for (std::uint32_t s = g.start[o]; s < g.end[o]; ++s)
+          n.push_back(int(place[g.adj[s]]));
         std::sort(n.begin(), n.end());
         n.erase(std::unique(n.begin(), n.end()), n.end());
         nbr[k] = int(n.size());
@@ -133,13 +161,12 @@ namespace mhbs::micro
     K_.resizeNonZeros(Eigen::Index(row.size()));
     std::copy(col.begin(), col.end(), K_.outerIndexPtr());
     std::copy(row.begin(), row.end(), K_.innerIndexPtr());
-    std::fill(K_.valuePtr(), K_.valuePtr() + row.size(), 0.0);
     // Entry (3 r + i, 3 c + j) of blocks r, c: column 3c + j starts j × 3 nbr[c]
     // after column 3c, and block r sits where r is among c's sorted neighbours.
     slots_.resize(36 * links_.size());
     for (std::size_t e = 0; e < links_.size(); ++e)
       {
-        const int d[2] = {int(place_[links_[e].a]), int(place_[links_[e].b])};
+        const int d[2] = {int(place[links_[e].a]), int(place[links_[e].b])};
         for (int br = 0; br < 2; ++br)
           for (int bc = 0; bc < 2; ++bc)
             {
@@ -152,14 +179,13 @@ namespace mhbs::micro
                   s[6 * (3 * br + i) + 3 * bc + j] = at + j * 3 * nbr[c] + i;
             }
       }
-    ldlt_.analyzePattern(K_); // the elimination tree, once
   }
 
   StaticIncrement::Local StaticIncrement::link_forces(const Link &k, LinkState &s, Block *J) const
   {
     const dem::Particles &p  = sys_.particles;
     const double          ra = p.r[k.a], rb = p.r[k.b];
-    const auto            ua = q_.segment<3>(3 * place_[k.a]), ub = q_.segment<3>(3 * place_[k.b]);
+    const auto            ua = q_.segment<3>(3 * tangent_.place[k.a]), ub = q_.segment<3>(3 * tangent_.place[k.b]);
     // Final branch l = F l⁰ + u_b − u_a; normal n, tangent t = (−n_y, n_x).
     const double lx = F_(0, 0) * k.l0x + F_(0, 1) * k.l0y + ub[0] - ua[0];
     const double ly = F_(1, 0) * k.l0x + F_(1, 1) * k.l0y + ub[1] - ua[1];
@@ -227,6 +253,8 @@ namespace mhbs::micro
   void StaticIncrement::evaluate(Eigen::VectorXd &R, bool assemble)
   {
     R.setZero(q_.size());
+    if (assemble && K_.nonZeros() == 0)
+      build_pattern();
     double *const v = K_.valuePtr();
     if (assemble)
       std::fill(v, v + K_.nonZeros(), 0.0);
@@ -241,8 +269,8 @@ namespace mhbs::micro
         if (!s.touching)
           continue;
         ++nt, fsum += hypot2(f[3], f[4]);
-        R.segment<3>(3 * place_[k.a]) += f.head<3>();
-        R.segment<3>(3 * place_[k.b]) += f.tail<3>();
+        R.segment<3>(3 * tangent_.place[k.a]) += f.head<3>();
+        R.segment<3>(3 * tangent_.place[k.b]) += f.tail<3>();
         if (assemble)
           for (int r = 0; r < 36; ++r)
             v[slots_[36 * e + r]] -= J(r / 6, r % 6);
@@ -258,42 +286,49 @@ namespace mhbs::micro
     double                s = 0;
     for (std::size_t i = 0; i < p.size(); ++i)
       {
-        const auto f = R.segment<3>(3 * place_[i]);
+        const auto f = R.segment<3>(3 * tangent_.place[i]);
         s += hypot2(f[0], f[1]) + std::abs(f[2]) / p.r[i];
       }
     return s / p.size() / force_scale_;
   }
 
-  bool StaticIncrement::factorize()
+  bool StaticIncrement::refactorize(Eigen::VectorXd &R)
   {
+    const bool first = K_.nonZeros() == 0;
+    evaluate(R, true);
     // Disk 0's translation is held by a spring of the mean diagonal: the
     // packing's rigid translation is K's null space and R sums to zero, so the
     // solution is the one with disk 0 fixed. Rattlers: 1e-12 of the mean, which
     // leaves the converged forces alone.
-    const int    n = int(q_.size()), fixed = int(3 * place_[0]);
+    const int    n = int(q_.size()), fixed = int(3 * tangent_.place[0]);
     const double mean = K_.diagonal().sum() / n;
     for (int i = 0; i < n; ++i)
       K_.coeffRef(i, i) += i == fixed || i == fixed + 1 ? mean : 1e-12 * mean;
-    ldlt_.factorize(K_);
-    return ldlt_.info() == Eigen::Success;
+    if (first)
+      tangent_.ldlt.analyzePattern(K_); // this increment's elimination tree
+    tangent_.ldlt.factorize(K_);
+    tangent_.factorized = tangent_.ldlt.info() == Eigen::Success;
+    return tangent_.factorized;
   }
 
   StaticOutcome StaticIncrement::solve(const StaticSettings &settings)
   {
-    // Newton with the tangent refactorised only where it pays: when the
-    // residual fell by less than a factor 4 (else the last factorisation
-    // serves, a modified Newton step; the first one is the start's tangent).
+    // Modified Newton: the factorised tangent serves (the last increment's,
+    // else this start's) until the residual falls by less than a factor 4 per
+    // iteration; then this iterate's tangent is factorised.
     StaticOutcome   o;
     Eigen::VectorXd R;
     evaluations_ = 0;
-    evaluate(R, true);
-    bool ok          = factorize();
-    o.factorizations = 1;
-    o.residual       = residual_ratio(R);
-    bool breaking    = false;
+    bool ok      = true;
+    if (tangent_.factorized)
+      evaluate(R, false);
+    else
+      ok = refactorize(R), ++o.factorizations;
+    o.residual    = residual_ratio(R);
+    bool breaking = false;
     while (ok && !breaking && !(o.residual < settings.tolerance) && o.iterations < settings.max_iterations)
       {
-        const Eigen::VectorXd dq = ldlt_.solve(R);
+        const Eigen::VectorXd dq = tangent_.ldlt.solve(R);
         if (!dq.allFinite())
           break;
         q_ += dq;
@@ -306,11 +341,7 @@ namespace mhbs::micro
         // hand over now instead of converging first.
         breaking = o.residual < 1e-4 && broken_bonds(0.99) > 0;
         if (!breaking && !(o.residual < settings.tolerance) && o.residual > 0.25 * before)
-          {
-            evaluate(R, true);
-            ok = factorize();
-            ++o.factorizations;
-          }
+          ok = refactorize(R), ++o.factorizations;
       }
     o.evaluations = evaluations_;
     count_active_set(o);
@@ -319,6 +350,8 @@ namespace mhbs::micro
       o.fallback = StaticFallback::bond_break;
     else if (!(o.residual < settings.tolerance))
       o.fallback = StaticFallback::not_converged;
+    if (!ok)
+      tangent_.factorized = false;
     return o;
   }
 
@@ -356,7 +389,7 @@ namespace mhbs::micro
     for (std::size_t i = 0; i < p.size(); ++i)
       {
         const double x = p.x[i], y = p.y[i];
-        const auto   u = q_.segment<3>(3 * place_[i]);
+        const auto   u = q_.segment<3>(3 * tangent_.place[i]);
         p.x[i]         = F_(0, 0) * x + F_(0, 1) * y + u[0];
         p.y[i]         = F_(1, 0) * x + F_(1, 1) * y + u[1];
         p.theta[i] += u[2];

@@ -86,11 +86,46 @@ namespace mhbs::micro
   /// increment: the limit of the explicit cell's Ḣ = L H at constant L = −Δε/T.
   Eigen::Matrix2d affine_map(const Eigen::Matrix2d &d_eps);
 
+  /// The factorised tangent a static increment leaves for the next ones (a
+  /// modified Newton across increments: the stiffness changes by O(ε) from one
+  /// increment to the next, so the last factorisation preconditions the next
+  /// increment's iterations until they slow down, when it is refactorised).
+  /// The disks' fill-reducing order is kept with it. It is a cache, not state:
+  /// a copy starts empty, and PeriodicRve empties it at commit(), rollback(),
+  /// restore(), load() and after an explicit increment, so that a restart from
+  /// a committed (saved) state repeats the uninterrupted run's operations
+  /// and continues bitwise.
+  class StaticTangent
+  {
+  public:
+    StaticTangent() = default;
+    StaticTangent(const StaticTangent &) {}
+    StaticTangent &operator=(const StaticTangent &)
+    {
+      clear();
+      return *this;
+    }
+    void clear()
+    {
+      place.clear();
+      factorized = false;
+    }
+
+    /// 64-bit indices: Eigen's LDLT takes the natural order without copying
+    /// the matrix only for NaturalOrdering<Eigen::Index> (and the upper part).
+    using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, Eigen::Index>;
+    using Ldlt   = Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<Eigen::Index>>;
+    std::vector<std::uint32_t> place; ///< disk i's dofs are 3 place[i] + 0, 1, 2 (empty: none yet)
+    Ldlt                       ldlt;
+    bool                       factorized = false;
+  };
+
   class StaticIncrement
   {
   public:
-    /// The start state `sys` and the cell's affine map F; solve() only reads `sys`.
-    StaticIncrement(dem::PeriodicSystem &sys, const Eigen::Matrix2d &F);
+    /// The start state `sys`, the cell's affine map F and the tangent left by
+    /// earlier increments (or an empty one); solve() only reads `sys`.
+    StaticIncrement(dem::PeriodicSystem &sys, const Eigen::Matrix2d &F, StaticTangent &tangent);
     /// Newton to equilibrium; on fallback != none nothing may be applied.
     StaticOutcome solve(const StaticSettings &settings = {});
     /// Writes the equilibrium into the system: positions,
@@ -126,21 +161,18 @@ namespace mhbs::micro
     double                 force_scale_ = 0;
     std::uint64_t          evaluations_ = 0;
 
-    /// The stiffness −∂R/∂q in a pattern fixed at construction (every link's
-    /// 6 × 6 block and the diagonal, disks in a fill-reducing order: disk i's
-    /// dofs u_x, u_y, φ are q_, R and K_ entries 3 place_[i] + 0, 1, 2), so
-    /// that the ordering and the symbolic factorisation are done once; slots_
-    /// are the positions of each link's 36 entries in K_'s values.
-    /// 64-bit indices: Eigen's LDLT takes the natural order without copying
-    /// the matrix only for NaturalOrdering<Eigen::Index> (and the upper part).
-    using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, Eigen::Index>;
-    using Ldlt   = Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<Eigen::Index>>;
-    Matrix                     K_;
-    std::vector<int>           slots_;
-    std::vector<std::uint32_t> place_;
-    Ldlt                       ldlt_;
+    /// The stiffness −∂R/∂q of this increment's links in the tangent's disk
+    /// order (every link's 6 × 6 block and the diagonal), built when first
+    /// needed; slots_ are the positions of each link's 36 entries in K_'s values.
+    StaticTangent        &tangent_;
+    StaticTangent::Matrix K_;
+    std::vector<int>      slots_;
 
+    /// The fill-reducing disk order (AMD on the disk graph) into tangent_.place.
+    void order_disks();
     void build_pattern();
+    /// K_ at the current iterate, factorised into tangent_ (false: breakdown).
+    bool refactorize(Eigen::VectorXd &R);
     /// Evaluates every link at q_ into state_ and the residual (net force and
     /// torque per disk); with `assemble`, the stiffness into K_.
     void evaluate(Eigen::VectorXd &R, bool assemble);
@@ -148,7 +180,6 @@ namespace mhbs::micro
     /// derivative by (u_a, φ_a, u_b, φ_b).
     Local  link_forces(const Link &k, LinkState &s, Block *J) const;
     double residual_ratio(const Eigen::VectorXd &R) const;
-    bool   factorize();
     void   count_active_set(StaticOutcome &o) const;
     /// Intact bonds whose forces × scale at the current iterate break them (Eqs 3–4).
     std::size_t broken_bonds(double scale) const;

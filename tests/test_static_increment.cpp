@@ -163,9 +163,11 @@ TEST(StaticIncrement, HandsOverToTheExplicitDemOnABondBreak)
   EXPECT_TRUE(handed_over);
 }
 
-// Checkpoint and restart in the middle of a static run: the state saved after
-// two static increments (FlatState, as a wellbore checkpoint holds it) and
-// loaded into a fresh RVE continues bitwise — stress and state after two more.
+// Checkpoint and restart in the middle of a static run: the state committed
+// and saved after two static increments (FlatState, as a wellbore checkpoint
+// holds it) and loaded into a fresh RVE continues bitwise — stress and state
+// after two more, although the first run's later increments reuse its
+// factorised tangent (the cache is emptied at commit, StaticTangent).
 TEST(StaticIncrement, ARestartBetweenStaticIncrementsContinuesBitwise)
 {
   const PeriodicRve &prepared_rve = prepared(Formation::in_situ);
@@ -173,6 +175,7 @@ TEST(StaticIncrement, ARestartBetweenStaticIncrementsContinuesBitwise)
   PeriodicRve        a(spec, prepared_rve);
   a.apply_strain_increment(axial(1e-4));
   a.apply_strain_increment(general());
+  a.commit();
   FlatState f;
   a.save(f);
   PeriodicRve b(spec, prepared_rve);
