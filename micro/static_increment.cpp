@@ -23,6 +23,8 @@ namespace mhbs::micro
           return "bond_break";
         case StaticFallback::not_converged:
           return "not_converged";
+        case StaticFallback::beyond_skin:
+          return "beyond_skin";
       }
     return "?";
   }
@@ -350,9 +352,30 @@ namespace mhbs::micro
       o.fallback = StaticFallback::bond_break;
     else if (!(o.residual < settings.tolerance))
       o.fallback = StaticFallback::not_converged;
+    else if (!within_skin())
+      o.fallback = StaticFallback::beyond_skin;
     if (!ok)
       tangent_.factorized = false;
     return o;
+  }
+
+  bool StaticIncrement::within_skin() const
+  {
+    const auto            ref = sys_.neighbour_reference();
+    const dem::Particles &p   = sys_.particles;
+    const auto           &H = sys_.cell.H, &Hr = ref.boundary.H_inv;
+    Eigen::Matrix2d       H0, Hinv;
+    H0 << H[0][0], H[0][1], H[1][0], H[1][1];
+    Hinv << Hr[0][0], Hr[0][1], Hr[1][0], Hr[1][1];
+    const Eigen::Matrix2d M      = F_ * H0 * Hinv; // the final cell over the rebuild's
+    double                moved2 = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      {
+        const auto            u = q_.segment<3>(3 * tangent_.place[i]);
+        const Eigen::Vector2d x = F_ * Eigen::Vector2d(p.x[i], p.y[i]) + u.head<2>();
+        moved2                  = std::max(moved2, (x - M * Eigen::Vector2d(ref.x[i], ref.y[i])).squaredNorm());
+      }
+    return 2 * std::sqrt(moved2) + (M - Eigen::Matrix2d::Identity()).norm() * ref.reach < sys_.skin;
   }
 
   std::size_t StaticIncrement::broken_bonds(double scale) const

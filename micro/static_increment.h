@@ -23,10 +23,16 @@
 //            contact that closes during the increment carries the shear of the
 //            part of the path it touched, fraction ov/(ov − ov⁰) on a linear path;
 //   moment   M = M⁰ + Kr (φ_b − φ_a) (bond).
-// Equilibrium R(u, φ) = 0 (force and torque on every disk) is solved by
-// Newton with the links' tangent (normal, shear and rotational stiffness plus
-// the geometric term fn/|l| of the turning normal), the active set
-// (stick / slide / open per contact) re-evaluated at every iterate. One
+// Equilibrium R(u, φ) = 0 (force and torque on every disk) is solved by a
+// modified Newton method with the links' symmetric tangent (normal, shear and
+// rotational stiffness plus the geometric term fn/|l| of the turning normal;
+// a sliding contact's ∂fs = ±μ ∂fn, which is not symmetric, is left out), the
+// active set (stick / slide / open per contact) re-evaluated at every iterate
+// from the exact residual. The tangent is factorised (sparse LDLᵀ, Eigen's
+// SimplicialLDLT, the disks in an AMD order) only when the iterations slow
+// down (the residual falls by less than 4× per iteration) and is otherwise
+// reused, also by the next increment (StaticTangent): the stiffness of an
+// elastic increment changes by O(ε), so one factorisation serves many. One
 // disk's translation is fixed (the periodic packing's rigid translation);
 // a disk without links (a rattler) is held by a regularisation of 1e-12 of
 // the mean diagonal, which changes no converged force.
@@ -35,8 +41,9 @@
 // the start of the increment, so the answer stays the explicit one) when a
 // bond's forces at the equilibrium lie outside its strength envelope (Eqs 3–4:
 // the envelope is convex — its shape S = x ln(K/x)^0.59 is concave — so a
-// monotone, nearly linear force path inside at both ends stays inside), or
-// when Newton or its active set do not settle within the iteration limit.
+// monotone, nearly linear force path inside at both ends stays inside), when
+// Newton or its active set do not settle within the iteration limit, or when
+// the disks moved beyond the Verlet skin (a pair outside the list could touch).
 #pragma once
 
 #include "micro/dem/system.h"
@@ -55,7 +62,8 @@ namespace mhbs::micro
   {
     none          = 0,
     bond_break    = 1, ///< a bond's forces at the equilibrium break it (Eqs 3–4)
-    not_converged = 2  ///< Newton or its active set did not settle
+    not_converged = 2, ///< Newton or its active set did not settle
+    beyond_skin   = 3  ///< the disks moved beyond the neighbour list's skin (a contact may be missing)
   };
   const char *to_string(StaticFallback f);
 
@@ -181,6 +189,10 @@ namespace mhbs::micro
     Local  link_forces(const Link &k, LinkState &s, Block *J) const;
     double residual_ratio(const Eigen::VectorXd &R) const;
     void   count_active_set(StaticOutcome &o) const;
+    /// The engine's rebuild criterion at the solution: every pair that may touch
+    /// is in the pair list (the links) while 2 max|x − M x_ref| + |M − I| reach
+    /// stays below the skin (M = H H_ref⁻¹, x_ref the last rebuild's positions).
+    bool within_skin() const;
     /// Intact bonds whose forces × scale at the current iterate break them (Eqs 3–4).
     std::size_t broken_bonds(double scale) const;
   };

@@ -208,3 +208,20 @@ TEST(StaticIncrement, ExplicitIncrementsContinueFromAStaticOne)
   std::printf("explicit increment after a static one: %.3g %% of its stress change\n", 100 * e);
   EXPECT_LT(e, 1e-4);
 }
+
+// The Verlet list holds every pair that may touch only while the disks move
+// less than its skin: a static equilibrium beyond it is refused (beyond_skin)
+// and nothing is applied; with the list's own skin the same increment is
+// answered. (The skin is made tiny by hand, as a proxy for a large increment.)
+TEST(StaticIncrement, AnEquilibriumBeyondTheVerletSkinIsHandedOver)
+{
+  PeriodicRve         rve = prepared(Formation::in_situ);
+  const Matrix2       F   = affine_map(general());
+  dem::PeriodicSystem a = rve.system(), b = rve.system();
+  StaticTangent       ta, tb;
+  StaticIncrement     normal(a, F, ta);
+  EXPECT_EQ(normal.solve().fallback, StaticFallback::none);
+  b.skin = 1e-12;
+  StaticIncrement tiny(b, F, tb);
+  EXPECT_EQ(tiny.solve().fallback, StaticFallback::beyond_skin);
+}
