@@ -6,6 +6,7 @@
 #include "macro/wellbore/problem.h"
 #include "micro/input_error.h"
 #include "micro/numerical_failure.h"
+#include "tests/wellbore_fixture.h"
 
 #include <gtest/gtest.h>
 
@@ -18,20 +19,7 @@ namespace
 {
   WellboreParameters base(const std::string &model, unsigned refinements, unsigned degree)
   {
-    WellboreParameters p;
-    p.material.model             = model;
-    p.material.constants.E       = 100e6;
-    p.material.constants.nu      = 0.3;
-    p.material.constants.c       = 0.6e6;
-    p.material.constants.phi_deg = 20.0;
-    p.global_refinements         = refinements;
-    p.fe_degree                  = degree;
-    p.outer_boundary             = "exact"; // only discretisation error remains
-    p.verbose                    = false;
-    p.pore_pressure              = 10e6;
-    p.sigma_H = p.sigma_h = 15e6; // effective 5 MPa
-    p.mud_pressure        = 11e6; // effective 1 MPa at the wall
-    return p;
+    return mhbs::test::cavity_problem(model, refinements, degree);
   }
 
   double order(double e_coarse, double e_fine) { return std::log2(e_coarse / e_fine); }

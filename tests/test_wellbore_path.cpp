@@ -4,6 +4,7 @@
 #include "macro/analytic_solutions.h"
 #include "macro/wellbore.h"
 #include "micro/input_error.h"
+#include "tests/wellbore_fixture.h"
 
 #include <gtest/gtest.h>
 
@@ -18,19 +19,7 @@ namespace
 {
   WellboreParameters cavity(const std::string &model)
   {
-    WellboreParameters p;
-    p.material.model             = model;
-    p.material.constants.E       = 100e6;
-    p.material.constants.nu      = 0.3;
-    p.material.constants.c       = 0.6e6;
-    p.material.constants.phi_deg = 20.0;
-    p.global_refinements         = 3;
-    p.fe_degree                  = 2;
-    p.outer_boundary             = "exact"; // only discretisation error remains
-    p.verbose                    = false;
-    p.pore_pressure              = 10e6;
-    p.sigma_H = p.sigma_h = 15e6; // effective 5 MPa
-    p.mud_pressure        = 11e6; // effective 1 MPa at the wall
+    WellboreParameters p  = mhbs::test::cavity_problem(model, 3, 2);
     p.checkpoint_interval = 0;
     return p;
   }
