@@ -64,9 +64,11 @@ namespace mhbs::macro
                      "mhbs biaxial; 1: the paper as printed)");
     prm.declare_real("rve/strain_rate", d.strain_rate, "1/s", RealRange::positive(),
                      "cell strain rate of an increment");
-    prm.declare_choice("rve/increment_solver",
-                       d.increment_solver == micro::IncrementSolver::static_equilibrium ? "static" : "explicit",
-                       "explicit|static",
+    // The program's default is static (as accurate as the tight reference in the
+    // elastic part at 1/9 of the explicit cost, the explicit answer where bonds
+    // break: bench/results/2026-12-25-static-increment.md); RveSpec keeps the
+    // explicit DEM, the reference method, for code that builds an RVE directly.
+    prm.declare_choice("rve/increment_solver", "static", "explicit|static",
                        "how a strain increment (and a tangent probe) is solved: explicit, loading at rve/strain_rate "
                        "and damped relaxation; static, the equilibrium of the affinely deformed packing by Newton, "
                        "handing over to explicit from the start of the increment when a bond would break");

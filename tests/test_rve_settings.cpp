@@ -41,17 +41,18 @@ TEST(DemRveSettings, EveryChoiceReadsBack)
   EXPECT_STREQ(macro::newton_path_name(s.path), "rollback");
 }
 
-// rve/increment_solver: the default is the explicit DEM; `static` reads back
-// into the RveSpec; any other value is the one-line InputError naming the
+// rve/increment_solver: the program's default is static, an RveSpec built in
+// code keeps the explicit DEM (the reference); `explicit` reads back into the
+// RveSpec; any other value is the one-line InputError naming the
 // parameter, the value and the choices.
 TEST(RveParameters, IncrementSolverReadsBackAndABadValueIsOneLine)
 {
   ParameterSet prm;
   macro::declare_rve_parameters(prm);
-  EXPECT_EQ(prm.string("rve/increment_solver"), "explicit");
-  EXPECT_EQ(micro::RveSpec{}.increment_solver, micro::IncrementSolver::explicit_dem);
-  prm.set("rve/increment_solver", "static");
   EXPECT_EQ(prm.string("rve/increment_solver"), "static");
+  EXPECT_EQ(micro::RveSpec{}.increment_solver, micro::IncrementSolver::explicit_dem);
+  prm.set("rve/increment_solver", "explicit");
+  EXPECT_EQ(prm.string("rve/increment_solver"), "explicit");
   std::string message;
   try
     {
