@@ -46,6 +46,9 @@ namespace mhbs::app
     prm.declare_real("solver/newton_tolerance", 1e-9, "-", RealRange::open(0.0, 1.0),
                      "Newton stops when |R| <= tol |F_drawdown|");
     prm.declare_integer("solver/max_newton_iterations", 25, 1, 1000, "per load step");
+    prm.declare_integer(
+        "solver/anderson_depth", 0, 0, 10,
+        "Anderson mixing of the last n Newton corrections (0: off); for DEM points' linear convergence");
     prm.declare_integer("solver/max_cutbacks", 6, 0, 50,
                         "load-step halvings before giving up (closure control: in a row; its step grows back)");
     prm.declare_choice("solver/linear_solver", "direct", "direct|gmres_amg",
@@ -84,6 +87,7 @@ namespace mhbs::app
     p.newton_tolerance      = prm.real("solver/newton_tolerance");
     p.max_newton_iterations = prm.integer("solver/max_newton_iterations");
     p.max_cutbacks          = prm.integer("solver/max_cutbacks");
+    p.anderson_depth        = prm.integer("solver/anderson_depth");
     p.linear_solver         = prm.string("solver/linear_solver");
     p.threads               = prm.integer("solver/threads");
     p.vtu_interval          = prm.integer("output/vtu_interval");

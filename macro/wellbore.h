@@ -52,9 +52,12 @@ namespace mhbs::macro
     MaterialSpec material;
 
     // Newton–Raphson.
-    double      newton_tolerance      = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
-    unsigned    max_newton_iterations = 25;
-    std::string linear_solver         = "direct"; ///< direct | gmres_amg
+    double   newton_tolerance      = 1e-9; ///< ‖R‖ ≤ tol · ‖F_wall(in situ)‖
+    unsigned max_newton_iterations = 25;
+    /// Anderson mixing of the last n Newton corrections (0: plain Newton); for
+    /// the linearly converging DEM points' stiff tangent.
+    unsigned    anderson_depth = 0;
+    std::string linear_solver  = "direct"; ///< direct | gmres_amg
     /// Threads of the material-update pass (results do not depend on it).
     unsigned threads = 1;
 

@@ -183,3 +183,26 @@ TEST(WellborePath, BreakoutStartsWhereKirschHoopStressPeaksAndGrows)
   EXPECT_GT(r.steps.back().breakout_width_deg, r.steps[first].breakout_width_deg);
   EXPECT_GT(r.plastic_radius_y, r.plastic_radius) << "deeper along sigma_h";
 }
+
+TEST(WellborePath, AndersonMixingKeepsTheConstraintAndTheAnswer)
+{
+  // solver/anderson_depth = 2 on a closure-controlled Mohr–Coulomb path: the mix
+  // is an affine combination of corrected iterates, each on the closure
+  // constraint, so every step still ends at its closure (1e-12 relative), and
+  // the equilibrium is the plain Newton one to the Newton bound (1e-6 of the
+  // load factor: both stop at |R| ≤ 1e-9 |F|).
+  auto p           = cavity("mohr_coulomb");
+  p.load_control   = "closure";
+  p.closure        = 1.5e-3;
+  p.mud_pressure   = 10e6;
+  p.load_steps     = 6;
+  const auto plain = run_wellbore(p);
+  p.anderson_depth = 2;
+  const auto mixed = run_wellbore(p);
+  ASSERT_EQ(mixed.steps.size(), plain.steps.size());
+  for (std::size_t k = 1; k < mixed.steps.size(); ++k)
+    {
+      EXPECT_NEAR(mixed.steps[k].wall_closure, plain.steps[k].wall_closure, 1e-12 * p.closure) << "step " << k;
+      EXPECT_NEAR(mixed.steps[k].lambda, plain.steps[k].lambda, 1e-6 * plain.steps[k].lambda) << "step " << k;
+    }
+}

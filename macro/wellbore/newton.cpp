@@ -2,6 +2,8 @@
 // linear solves.
 #include "macro/wellbore/problem.h"
 
+#include "macro/wellbore/anderson.h"
+
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_solver.h>
@@ -115,6 +117,7 @@ namespace mhbs::macro::wellbore
     // modified-Newton iterates converge linearly but surely.
     TangentRequest tangent = TangentRequest::consistent;
     unsigned       rises   = 0;
+    AndersonMixing anderson(prm.anderson_depth);
     set_trial(u_owned);
     double res = residual(lambda, tangent);
     residual_history.clear();
@@ -124,6 +127,7 @@ namespace mhbs::macro::wellbore
           {
             tangent = TangentRequest::elastic;
             res     = residual(lambda, tangent); // the same state, the elastic tangent
+            anderson.reset();
           }
         else if (!residual_history.empty() && res <= residual_history.back() * force_scale)
           rises = 0;
@@ -154,6 +158,8 @@ namespace mhbs::macro::wellbore
           }
         if (Utilities::MPI::min(ok, comm) == 0)
           return false;
+        if (prm.anderson_depth > 0)
+          anderson.mix(u_owned, lambda, du, d_lambda);
         // Full step first, evaluated with its tangent (the usual case costs nothing
         // extra); on a tenfold increase of ‖R‖ search along (du, dλ).
         u_start                   = u_owned;
@@ -162,9 +168,10 @@ namespace mhbs::macro::wellbore
         lambda += d_lambda;
         set_trial(u_owned);
         const double full = residual(lambda, tangent);
-        res               = std::isfinite(full) && full < 10 * res // non-monotone: the active set may still move
-                                ? full
-                                : line_search(lambda, lambda_start, d_lambda, u_start, du, res, full, tangent);
+        if (std::isfinite(full) && full < 10 * res) // non-monotone: the active set may still move
+          res = full;
+        else
+          res = line_search(lambda, lambda_start, d_lambda, u_start, du, res, full, tangent), anderson.reset();
       }
   }
 
