@@ -17,7 +17,9 @@ namespace mhbs::macro::wellbore
   public:
     using Vector = dealii::TrilinosWrappers::MPI::Vector;
 
-    explicit AndersonMixing(unsigned depth) : depth_(depth) {}
+    explicit AndersonMixing(unsigned depth)
+      : depth_(depth)
+    {}
 
     /// Forgets the history (after a line search or a change of tangent).
     void reset() { history_.clear(); }
