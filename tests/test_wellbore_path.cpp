@@ -24,6 +24,17 @@ namespace
     return p;
   }
 
+  /// The Mohr–Coulomb cavity under closure control: 6 steps to 1.5 mm, the floor at the unsupported hole.
+  WellboreParameters closure_path()
+  {
+    WellboreParameters p = cavity("mohr_coulomb");
+    p.load_control       = "closure";
+    p.closure            = 1.5e-3;
+    p.mud_pressure       = 10e6;
+    p.load_steps         = 6;
+    return p;
+  }
+
   std::string fresh_dir(const std::string &name)
   {
     const fs::path d = fs::temp_directory_path() / ("mhbs_path_" + name + "_" + std::to_string(::getpid()));
@@ -107,11 +118,7 @@ TEST(WellborePath, RestartOnAClosurePathIsBitwise)
 {
   // The closure increment (after cutbacks, the halved one) is in the checkpoint:
   // 3 steps, stop, restart for the rest = the uninterrupted run, bit for bit.
-  auto p                = cavity("mohr_coulomb");
-  p.load_control        = "closure";
-  p.closure             = 1.5e-3;
-  p.mud_pressure        = 10e6;
-  p.load_steps          = 6;
+  auto p                = closure_path();
   p.checkpoint_interval = 1;
   p.output_directory    = fresh_dir("full");
   const auto full       = run_wellbore(p);
@@ -191,11 +198,7 @@ TEST(WellborePath, AndersonMixingKeepsTheConstraintAndTheAnswer)
   // constraint, so every step still ends at its closure (1e-12 relative), and
   // the equilibrium is the plain Newton one to the Newton bound (1e-6 of the
   // load factor: both stop at |R| ≤ 1e-9 |F|).
-  auto p           = cavity("mohr_coulomb");
-  p.load_control   = "closure";
-  p.closure        = 1.5e-3;
-  p.mud_pressure   = 10e6;
-  p.load_steps     = 6;
+  auto       p     = closure_path();
   const auto plain = run_wellbore(p);
   p.anderson_depth = 2;
   const auto mixed = run_wellbore(p);
